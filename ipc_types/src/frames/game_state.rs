@@ -1,0 +1,74 @@
+use super::{finite, FrameHeader};
+use domain::{GameState, RefereeCommand, Vec2};
+use iceoryx2::prelude::ZeroCopySend;
+
+/// The referee state as received (vision -> all), absolute colours and coordinates.
+#[derive(Debug, Clone, Copy, Default, PartialEq, ZeroCopySend)]
+#[repr(C)]
+#[type_name("ssl.GameStateFrame.v1")]
+pub struct GameStateFrame {
+    pub header: FrameHeader,
+    /// `Referee.command` wire value.
+    pub command: i32,
+    pub previous_command: i32,
+    pub command_counter: u32,
+    pub stage: i32,
+    pub blue_score: u32,
+    pub yellow_score: u32,
+    pub blue_goalkeeper: u32,
+    pub yellow_goalkeeper: u32,
+    /// -1 unknown, 0 false, 1 true.
+    pub blue_on_positive_half: i32,
+    pub has_designated_position: u32,
+    pub designated_x: f64,
+    pub designated_y: f64,
+    pub received: u32,
+    pub _reserved: u32,
+}
+
+const _: () = assert!(core::mem::size_of::<GameStateFrame>() == 24 + 40 + 16 + 8);
+
+impl GameStateFrame {
+    pub fn new(header: FrameHeader, g: &GameState) -> GameStateFrame {
+        GameStateFrame {
+            header,
+            command: g.command.to_wire(),
+            previous_command: g.previous_command.to_wire(),
+            command_counter: g.command_counter,
+            stage: g.stage,
+            blue_score: g.blue_score,
+            yellow_score: g.yellow_score,
+            blue_goalkeeper: g.blue_goalkeeper as u32,
+            yellow_goalkeeper: g.yellow_goalkeeper as u32,
+            blue_on_positive_half: g.blue_on_positive_half.map_or(-1, |b| b as i32),
+            has_designated_position: g.designated_position.is_some() as u32,
+            designated_x: g.designated_position.map_or(0.0, |p| p.x),
+            designated_y: g.designated_position.map_or(0.0, |p| p.y),
+            received: g.received as u32,
+            _reserved: 0,
+        }
+    }
+}
+
+impl From<&GameStateFrame> for GameState {
+    fn from(f: &GameStateFrame) -> GameState {
+        GameState {
+            command: RefereeCommand::from_wire(f.command),
+            previous_command: RefereeCommand::from_wire(f.previous_command),
+            command_counter: f.command_counter,
+            stage: f.stage,
+            blue_score: f.blue_score,
+            yellow_score: f.yellow_score,
+            blue_goalkeeper: f.blue_goalkeeper.min(15) as u8,
+            yellow_goalkeeper: f.yellow_goalkeeper.min(15) as u8,
+            designated_position: (f.has_designated_position != 0)
+                .then(|| Vec2::new(finite(f.designated_x), finite(f.designated_y))),
+            blue_on_positive_half: match f.blue_on_positive_half {
+                0 => Some(false),
+                1 => Some(true),
+                _ => None,
+            },
+            received: f.received != 0,
+        }
+    }
+}

@@ -1,0 +1,101 @@
+use super::{finite, FrameHeader};
+use domain::ball::BallModel;
+use domain::Field;
+use iceoryx2::prelude::ZeroCopySend;
+
+#[derive(Debug, Clone, Copy, Default, PartialEq, ZeroCopySend)]
+#[repr(C)]
+pub struct FieldFrame {
+    pub length: f64,
+    pub width: f64,
+    pub goal_width: f64,
+    pub goal_depth: f64,
+    pub boundary_width: f64,
+    pub defense_depth: f64,
+    pub defense_width: f64,
+    pub center_circle_radius: f64,
+}
+
+const _: () = assert!(core::mem::size_of::<FieldFrame>() == 64);
+
+/// Field geometry and ball model (vision -> all), metres.
+#[derive(Debug, Clone, Copy, Default, PartialEq, ZeroCopySend)]
+#[repr(C)]
+#[type_name("ssl.GeometryFrame.v1")]
+pub struct GeometryFrame {
+    pub header: FrameHeader,
+    pub field: FieldFrame,
+    /// 1 when the vision system sent `straight_two_phase`.
+    pub has_ball_model: u32,
+    pub _reserved: u32,
+    pub acc_slide: f64,
+    pub acc_roll: f64,
+    pub k_switch: f64,
+}
+
+const _: () = assert!(core::mem::size_of::<GeometryFrame>() == 24 + 64 + 8 + 24);
+
+impl From<&Field> for FieldFrame {
+    fn from(f: &Field) -> FieldFrame {
+        FieldFrame {
+            length: f.length,
+            width: f.width,
+            goal_width: f.goal_width,
+            goal_depth: f.goal_depth,
+            boundary_width: f.boundary_width,
+            defense_depth: f.defense_depth,
+            defense_width: f.defense_width,
+            center_circle_radius: f.center_circle_radius,
+        }
+    }
+}
+
+impl From<&FieldFrame> for Field {
+    /// A frame with a non-positive size (none received yet) reads as the Division B field.
+    fn from(f: &FieldFrame) -> Field {
+        if !(f.length.is_finite() && f.length > 0.0 && f.width.is_finite() && f.width > 0.0) {
+            return Field::default();
+        }
+        Field {
+            length: f.length,
+            width: f.width,
+            goal_width: finite(f.goal_width),
+            goal_depth: finite(f.goal_depth),
+            boundary_width: finite(f.boundary_width),
+            defense_depth: finite(f.defense_depth),
+            defense_width: finite(f.defense_width),
+            center_circle_radius: finite(f.center_circle_radius),
+        }
+    }
+}
+
+impl GeometryFrame {
+    pub fn new(header: FrameHeader, field: &Field, model: Option<&BallModel>) -> GeometryFrame {
+        let mut frame = GeometryFrame {
+            header,
+            field: field.into(),
+            ..Default::default()
+        };
+        if let Some(m) = model {
+            frame.has_ball_model = 1;
+            frame.acc_slide = m.acc_slide;
+            frame.acc_roll = m.acc_roll;
+            frame.k_switch = m.k_switch;
+        }
+        frame
+    }
+
+    pub fn field(&self) -> Field {
+        (&self.field).into()
+    }
+
+    /// The vision system's ball model, when it sent a plausible one.
+    pub fn ball_model(&self) -> Option<BallModel> {
+        let plausible = self.acc_slide < 0.0 && self.acc_roll < 0.0 && self.k_switch > 0.0 && self.k_switch < 1.0;
+        (self.has_ball_model != 0 && plausible).then_some(BallModel {
+            acc_slide: self.acc_slide,
+            acc_roll: self.acc_roll,
+            k_switch: self.k_switch,
+        })
+    }
+}

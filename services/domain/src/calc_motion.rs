@@ -1,0 +1,816 @@
+//! CalcMotion2D: near-time-optimal motion to rest (algorithms.md section 1, seed section 2).
+//!
+//! Each axis is a double integrator with |a| <= A and |v| <= V. The 1D problem (reach `xf` with
+//! zero velocity) is solved exactly as a sequence of at most three constant-acceleration phases.
+//! The 2D problem splits the budgets between the axes, (A cos alpha, V cos alpha) for x and
+//! (A sin alpha, V sin alpha) for y, and bisects alpha until both axes take the same time
+//! (Kalmar-Nagy et al., 2004). Orientation is a separate 1D profile on the wrapped angle.
+//!
+//! Everything here is pure, deterministic and allocation-free: a trajectory is a small `Copy`
+//! value holding its phases in a fixed array.
+
+use crate::geometry::{wrap_angle, Vec2};
+use std::f64::consts::{FRAC_1_SQRT_2, FRAC_PI_2, FRAC_PI_4, FRAC_PI_8, PI, TAU};
+
+/// Limits are clamped to at least this, so a zero or NaN limit gives a very slow but finite
+/// trajectory instead of a division by zero.
+const MIN_LIMIT: f64 = 1e-9;
+/// An infinite acceleration would make every phase 0 * inf; no robot comes near this.
+const MAX_ACCEL: f64 = 1e6;
+/// Bisection stops once the two axis times agree to this (s), as in algorithms.md section 1.
+const BISECTION_TOLERANCE: f64 = 1e-4;
+/// Hard cap on bisection iterations (the doc's 20-25 suffice when the axis times cross; more
+/// only happen where an axis time jumps). The last step is pi/8 * 2^-29, about 7e-10 rad.
+const MAX_BISECTION_ITERATIONS: usize = 30;
+/// After the bisection, a few Illinois (safeguarded regula falsi) steps inside its final
+/// bracket bring the two axis times together to this (s); the bisection alone would need about
+/// 20 more iterations (~1 us) for it. This makes a straight line from rest match the exact
+/// reference to 1e-9 s, and never makes a plan slower: the best alpha seen is kept.
+const POLISH_TOLERANCE: f64 = 1e-10;
+const MAX_POLISH_STEPS: usize = 6;
+
+/// Acceleration and speed limits of one axis (magnitudes).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Limits1D {
+    /// Maximum |acceleration| (m/s^2 or rad/s^2).
+    pub accel: f64,
+    /// Maximum |velocity| (m/s or rad/s); may be `f64::INFINITY` for "no speed limit".
+    pub speed: f64,
+}
+
+impl Limits1D {
+    pub fn new(accel: f64, speed: f64) -> Self {
+        Self { accel, speed }
+    }
+
+    /// The limits actually used: positive, finite acceleration; positive speed (infinity
+    /// allowed). NaN maps to the minimum (`f64::max` ignores a NaN operand).
+    #[inline(always)]
+    fn sanitized(self) -> (f64, f64) {
+        (
+            if self.accel > MIN_LIMIT {
+                self.accel.min(MAX_ACCEL)
+            } else {
+                MIN_LIMIT
+            },
+            self.speed.max(MIN_LIMIT),
+        )
+    }
+}
+
+/// The limits of a robot: linear (per trajectory, shared between the axes) and angular.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct MotionLimits {
+    /// m/s
+    pub max_speed: f64,
+    /// m/s^2
+    pub max_accel: f64,
+    /// rad/s
+    pub max_angular_speed: f64,
+    /// rad/s^2
+    pub max_angular_accel: f64,
+}
+
+impl Default for MotionLimits {
+    /// algorithms.md section 1 tunable defaults: V 3 m/s, A 3 m/s^2, 4pi rad/s, 4pi rad/s^2.
+    fn default() -> Self {
+        Self {
+            max_speed: 3.0,
+            max_accel: 3.0,
+            max_angular_speed: 4.0 * PI,
+            max_angular_accel: 4.0 * PI,
+        }
+    }
+}
+
+impl MotionLimits {
+    /// The full linear budget as one axis would see it (a straight line).
+    pub fn linear(&self) -> Limits1D {
+        Limits1D::new(self.max_accel, self.max_speed)
+    }
+
+    pub fn angular(&self) -> Limits1D {
+        Limits1D::new(self.max_angular_accel, self.max_angular_speed)
+    }
+}
+
+/// One constant-acceleration piece of a 1D trajectory.
+#[derive(Clone, Copy, Debug, PartialEq, Default)]
+pub struct Phase {
+    /// Time since the start of the trajectory at which the phase begins (s).
+    pub start_time: f64,
+    pub duration: f64,
+    /// State at the start of the phase.
+    pub position: f64,
+    pub velocity: f64,
+    pub accel: f64,
+}
+
+impl Phase {
+    /// (x, v) after `dt` seconds into the phase: x = xi + vi t + a t^2 / 2.
+    pub fn state_after(&self, dt: f64) -> (f64, f64) {
+        (
+            self.position + self.velocity * dt + 0.5 * self.accel * dt * dt,
+            self.velocity + self.accel * dt,
+        )
+    }
+}
+
+/// The phase durations and (signed) accelerations of a 1D solution, before positions are
+/// attached. Shared by the time-only and the full functions so they agree to the last bit.
+#[derive(Clone, Copy)]
+struct Profile {
+    durations: [f64; 3],
+    accels: [f64; 3],
+}
+
+impl Profile {
+    #[inline(always)]
+    fn total_time(&self) -> f64 {
+        self.durations[0] + self.durations[1] + self.durations[2]
+    }
+}
+
+/// Solves the 1D problem for a displacement `distance` from velocity `v0` (algorithms.md
+/// section 1, "1D, time-optimal"). `accel` and `speed` must already be sanitized and
+/// `inv_accel` be `1 / accel` (the bisection calls this ~60 times per plan; multiplying by a
+/// reciprocal is much cheaper than dividing).
+#[inline(always)]
+fn solve_profile(distance: f64, v0: f64, accel: f64, inv_accel: f64, speed: f64) -> Profile {
+    // Signed distance covered by braking at full deceleration right now.
+    let stop_distance = 0.5 * v0 * v0.abs() * inv_accel;
+    let excess = distance - stop_distance;
+    if excess == 0.0 {
+        // Braking lands exactly on the target (also "already there at rest": 0 s).
+        return Profile {
+            durations: [v0.abs() * inv_accel, 0.0, 0.0],
+            accels: [-accel.copysign(v0), 0.0, 0.0],
+        };
+    }
+    // Mirror so the final approach is in the +x direction (sigma = +1).
+    let sigma = if excess > 0.0 { 1.0 } else { -1.0 };
+    let d = distance * sigma;
+    let v = v0 * sigma;
+    let a = accel * sigma;
+    if v <= speed {
+        // A negative v (moving away) needs no special case: phase 1 passes through zero.
+        let peak = (accel * d + 0.5 * v * v).max(0.0).sqrt();
+        if peak <= speed {
+            // Triangle: accelerate to the peak, brake to rest.
+            Profile {
+                durations: [((peak - v) * inv_accel).max(0.0), peak * inv_accel, 0.0],
+                accels: [a, -a, 0.0],
+            }
+        } else {
+            // Trapezoid: accelerate to V, cruise, brake; the two ramps cover
+            // (V^2 - v^2) / 2A + V^2 / 2A.
+            let ramps = (2.0 * speed * speed - v * v) * 0.5 * inv_accel;
+            let cruise = ((d - ramps) / speed).max(0.0);
+            Profile {
+                durations: [(speed - v) * inv_accel, cruise, speed * inv_accel],
+                accels: [a, 0.0, -a],
+            }
+        }
+    } else {
+        // Faster than V towards the target: slow down to V, cruise, brake; the ramps cover
+        // (v^2 - V^2) / 2A + V^2 / 2A = v^2 / 2A <= d, so the cruise is never negative (up to
+        // rounding).
+        let ramps = v * v * 0.5 * inv_accel;
+        let cruise = ((d - ramps) / speed).max(0.0);
+        Profile {
+            durations: [(v - speed) * inv_accel, cruise, speed * inv_accel],
+            accels: [-a, 0.0, -a],
+        }
+    }
+}
+
+/// `solve_profile` from unsanitized limits.
+#[inline(always)]
+fn profile_for(distance: f64, v0: f64, limits: Limits1D) -> Profile {
+    let (accel, speed) = limits.sanitized();
+    solve_profile(distance, v0, accel, 1.0 / accel, speed)
+}
+
+/// The time-optimal 1D duration from (x0, v0) to rest at `xf`, without building phases.
+/// Always equal to `calc_motion_1d(x0, v0, xf, limits).duration()`.
+#[inline]
+pub fn time_1d(x0: f64, v0: f64, xf: f64, limits: Limits1D) -> f64 {
+    profile_for(xf - x0, v0, limits).total_time()
+}
+
+/// A 1D time-optimal trajectory to rest: up to three constant-acceleration phases.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Trajectory1D {
+    phases: [Phase; 3],
+    count: usize,
+    duration: f64,
+    start_position: f64,
+    start_velocity: f64,
+    end_position: f64,
+    limits: Limits1D,
+}
+
+impl Trajectory1D {
+    /// A trajectory that is already at rest at `position`.
+    pub fn at_rest(position: f64) -> Self {
+        Self {
+            phases: [Phase::default(); 3],
+            count: 0,
+            duration: 0.0,
+            start_position: position,
+            start_velocity: 0.0,
+            end_position: position,
+            limits: Limits1D::new(MIN_LIMIT, MIN_LIMIT),
+        }
+    }
+
+    fn build(x0: f64, v0: f64, distance: f64, limits: Limits1D) -> Self {
+        let profile = profile_for(distance, v0, limits);
+        let (accel, speed) = limits.sanitized();
+        let mut phases = [Phase::default(); 3];
+        let mut count = 0;
+        let (mut time, mut position, mut velocity) = (0.0, x0, v0);
+        for (&duration, &phase_accel) in profile.durations.iter().zip(&profile.accels) {
+            if duration > 0.0 {
+                let phase = Phase {
+                    start_time: time,
+                    duration,
+                    position,
+                    velocity,
+                    accel: phase_accel,
+                };
+                (position, velocity) = phase.state_after(duration);
+                phases[count] = phase;
+                count += 1;
+            }
+            // Accumulated like `Profile::total_time`, so the duration matches `time_1d`.
+            time += duration;
+        }
+        Self {
+            phases,
+            count,
+            duration: time,
+            start_position: x0,
+            start_velocity: v0,
+            end_position: position,
+            limits: Limits1D::new(accel, speed),
+        }
+    }
+
+    /// Total time to rest (s).
+    pub fn duration(&self) -> f64 {
+        self.duration
+    }
+
+    /// The non-empty phases, in order.
+    pub fn phases(&self) -> &[Phase] {
+        &self.phases[..self.count]
+    }
+
+    /// The (sanitized) limits the trajectory was planned with.
+    pub fn limits(&self) -> Limits1D {
+        self.limits
+    }
+
+    pub fn start_state(&self) -> (f64, f64) {
+        (self.start_position, self.start_velocity)
+    }
+
+    /// Where the trajectory comes to rest (the target, up to rounding).
+    pub fn end_position(&self) -> f64 {
+        self.end_position
+    }
+
+    fn phase_at(&self, t: f64) -> Option<&Phase> {
+        self.phases().iter().find(|p| t < p.start_time + p.duration)
+    }
+
+    /// (position, velocity) at time `t`: the start state before 0, at rest at the end from
+    /// `duration()` on.
+    pub fn state_at(&self, t: f64) -> (f64, f64) {
+        if t.is_nan() || t <= 0.0 {
+            return (self.start_position, self.start_velocity);
+        }
+        match self.phase_at(t) {
+            Some(phase) => phase.state_after(t - phase.start_time),
+            None => (self.end_position, 0.0),
+        }
+    }
+
+    pub fn position_at(&self, t: f64) -> f64 {
+        self.state_at(t).0
+    }
+
+    pub fn velocity_at(&self, t: f64) -> f64 {
+        self.state_at(t).1
+    }
+
+    /// The commanded acceleration at `t` (that of the first phase before 0, zero at rest).
+    pub fn accel_at(&self, t: f64) -> f64 {
+        self.phase_at(t.max(0.0)).map_or(0.0, |p| p.accel)
+    }
+}
+
+/// The time-optimal 1D trajectory from (x0, v0) to rest at `xf`.
+pub fn calc_motion_1d(x0: f64, v0: f64, xf: f64, limits: Limits1D) -> Trajectory1D {
+    Trajectory1D::build(x0, v0, xf - x0, limits)
+}
+
+/// A synchronised 2D trajectory: two independent axes sharing the budget.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Trajectory2D {
+    pub x: Trajectory1D,
+    pub y: Trajectory1D,
+}
+
+impl Trajectory2D {
+    /// Time until both axes are at rest (s).
+    pub fn duration(&self) -> f64 {
+        self.x.duration().max(self.y.duration())
+    }
+
+    pub fn position_at(&self, t: f64) -> Vec2 {
+        Vec2::new(self.x.position_at(t), self.y.position_at(t))
+    }
+
+    pub fn velocity_at(&self, t: f64) -> Vec2 {
+        Vec2::new(self.x.velocity_at(t), self.y.velocity_at(t))
+    }
+
+    pub fn acceleration_at(&self, t: f64) -> Vec2 {
+        Vec2::new(self.x.accel_at(t), self.y.accel_at(t))
+    }
+
+    /// (position, velocity) at `t`.
+    pub fn state_at(&self, t: f64) -> (Vec2, Vec2) {
+        let (x, vx) = self.x.state_at(t);
+        let (y, vy) = self.y.state_at(t);
+        (Vec2::new(x, y), Vec2::new(vx, vy))
+    }
+
+    pub fn end_position(&self) -> Vec2 {
+        Vec2::new(self.x.end_position(), self.y.end_position())
+    }
+}
+
+/// The per-axis limits for the budget split `(cos alpha, sin alpha)`.
+#[inline(always)]
+fn split_limits(accel: f64, speed: f64, cos: f64, sin: f64) -> (Limits1D, Limits1D) {
+    (
+        Limits1D::new(accel * cos, speed * cos),
+        Limits1D::new(accel * sin, speed * sin),
+    )
+}
+
+/// (step, cos step, sin step) of the bisection steps pi/8 * 2^-k. The search rotates
+/// (cos alpha, sin alpha) by these with the angle-addition formulas instead of calling
+/// `sin_cos` every iteration, which would cost about half of the time of a plan.
+const BISECTION_STEPS: [(f64, f64, f64); MAX_BISECTION_ITERATIONS] = bisection_steps();
+
+/// Taylor series of (cos x, sin x), for |x| <= pi/8 (terms below 1e-19 after 10).
+const fn cos_sin_series(x: f64) -> (f64, f64) {
+    let x2 = x * x;
+    let (mut cos, mut sin) = (0.0, 0.0);
+    let (mut cos_term, mut sin_term) = (1.0, x);
+    let mut n = 1.0;
+    let mut i = 0;
+    while i < 12 {
+        cos += cos_term;
+        sin += sin_term;
+        cos_term *= -x2 / (n * (n + 1.0));
+        sin_term *= -x2 / ((n + 1.0) * (n + 2.0));
+        n += 2.0;
+        i += 1;
+    }
+    (cos, sin)
+}
+
+const fn bisection_steps() -> [(f64, f64, f64); MAX_BISECTION_ITERATIONS] {
+    let mut table = [(0.0, 0.0, 0.0); MAX_BISECTION_ITERATIONS];
+    let mut step = FRAC_PI_8;
+    let mut k = 0;
+    while k < MAX_BISECTION_ITERATIONS {
+        let (cos, sin) = cos_sin_series(step);
+        table[k] = (step, cos, sin);
+        step *= 0.5;
+        k += 1;
+    }
+    table
+}
+
+/// One evaluated budget split.
+#[derive(Clone, Copy)]
+struct Split {
+    alpha: f64,
+    cos: f64,
+    sin: f64,
+    /// Tx - Ty: increasing in alpha (x loses budget, y gains it).
+    gap: f64,
+    /// max(Tx, Ty)
+    time: f64,
+}
+
+/// Bisection on alpha (algorithms.md section 1, "2D synchronisation"): start at pi/4 with a
+/// step of pi/8, halve the step every iteration, move budget towards the slower axis, stop when
+/// |Tx - Ty| < 1e-4 s. Then polish inside the final bracket (see `POLISH_TOLERANCE`). Returns
+/// the best split seen (smallest max(Tx, Ty)); keeping the best rather than the last also
+/// matters where an axis time jumps (the braking direction flips with the budget) and the two
+/// times never meet.
+#[inline(always)]
+fn synchronise(p0: Vec2, v0: Vec2, target: Vec2, limits: &MotionLimits) -> Split {
+    let (accel, speed) = (limits.max_accel, limits.max_speed);
+    let evaluate = |alpha: f64, cos: f64, sin: f64| {
+        let (lx, ly) = split_limits(accel, speed, cos, sin);
+        let tx = time_1d(p0.x, v0.x, target.x, lx);
+        let ty = time_1d(p0.y, v0.y, target.y, ly);
+        Split {
+            alpha,
+            cos,
+            sin,
+            gap: tx - ty,
+            time: tx.max(ty),
+        }
+    };
+    // An axis already at rest on its target takes 0 s whatever its budget, so the bisection
+    // would only drive alpha to its limit: give the whole budget to the other axis directly.
+    let x_done = target.x - p0.x == 0.0 && v0.x == 0.0;
+    let y_done = target.y - p0.y == 0.0 && v0.y == 0.0;
+    if y_done {
+        return evaluate(0.0, 1.0, 0.0);
+    }
+    if x_done {
+        return evaluate(FRAC_PI_2, 0.0, 1.0);
+    }
+
+    let mut current = evaluate(FRAC_PI_4, FRAC_1_SQRT_2, FRAC_1_SQRT_2);
+    let mut best = current;
+    // The latest (hence closest) splits with Tx <= Ty (below the crossing) and Tx > Ty.
+    let mut below: Option<Split> = None;
+    let mut above: Option<Split> = None;
+    for &(step, step_cos, step_sin) in &BISECTION_STEPS {
+        if current.gap > 0.0 {
+            above = Some(current);
+        } else {
+            below = Some(current);
+        }
+        // Also keep going until the crossing is bracketed, so the polish below has both ends
+        // (rarely more than one extra step: the start was already within the tolerance).
+        if current.gap.abs() < BISECTION_TOLERANCE && below.is_some() && above.is_some() {
+            break;
+        }
+        // The slower axis gets more budget: alpha decreases (more for x) when Tx > Ty. The
+        // direction is computed arithmetically because it is a coin flip for the branch
+        // predictor, and a mispredicted branch costs as much as the rest of the iteration.
+        let direction = -current.gap.signum();
+        let signed_sin = direction * step_sin;
+        let (cos, sin) = (
+            current.cos * step_cos - current.sin * signed_sin,
+            current.sin * step_cos + current.cos * signed_sin,
+        );
+        current = evaluate(current.alpha + direction * step, cos, sin);
+        // A NaN time (NaN input) is taken too, so it propagates instead of being ignored.
+        if current.time < best.time || current.time.is_nan() {
+            best = current;
+        }
+    }
+
+    // Illinois steps: interpolate the crossing linearly in the bracket; halve the kept end's
+    // gap when the same end is replaced twice in a row, so convergence never stalls.
+    if let (Some(mut low), Some(mut high)) = (below, above) {
+        let mut last_replaced_high = None;
+        for _ in 0..MAX_POLISH_STEPS {
+            if best.gap.abs() < POLISH_TOLERANCE || low.gap >= 0.0 || high.gap <= 0.0 {
+                break;
+            }
+            let alpha = low.alpha + (high.alpha - low.alpha) * low.gap / (low.gap - high.gap);
+            let (sin, cos) = alpha.sin_cos();
+            let trial = evaluate(alpha, cos, sin);
+            if trial.time < best.time {
+                best = trial;
+            }
+            let replaced_high = trial.gap > 0.0;
+            if replaced_high {
+                high = trial;
+                if last_replaced_high == Some(true) {
+                    low.gap *= 0.5;
+                }
+            } else {
+                low = trial;
+                if last_replaced_high == Some(false) {
+                    high.gap *= 0.5;
+                }
+            }
+            last_replaced_high = Some(replaced_high);
+        }
+    }
+    best
+}
+
+/// CalcMotion2D: the synchronised trajectory from (p0, v0) to rest at `target`.
+pub fn calc_motion_2d(p0: Vec2, v0: Vec2, target: Vec2, limits: &MotionLimits) -> Trajectory2D {
+    let split = synchronise(p0, v0, target, limits);
+    let (lx, ly) = split_limits(limits.max_accel, limits.max_speed, split.cos, split.sin);
+    Trajectory2D {
+        x: calc_motion_1d(p0.x, v0.x, target.x, lx),
+        y: calc_motion_1d(p0.y, v0.y, target.y, ly),
+    }
+}
+
+/// The duration of `calc_motion_2d(p0, v0, target, limits)` without building it.
+pub fn time_2d(p0: Vec2, v0: Vec2, target: Vec2, limits: &MotionLimits) -> f64 {
+    synchronise(p0, v0, target, limits).time
+}
+
+/// The orientation profile from (theta0, omega0) to rest at `theta_target` (algorithms.md
+/// section 1, "Orientation"). Plans on the wrapped difference; when the robot already spins,
+/// also tries the other way round (difference -/+ 2pi) and keeps the faster. Positions along
+/// the returned trajectory are unwrapped angles starting at `theta0`; wrap them for display.
+pub fn calc_rotation(theta0: f64, omega0: f64, theta_target: f64, limits: &MotionLimits) -> Trajectory1D {
+    let angular = limits.angular();
+    let direct = wrap_angle(theta_target - theta0);
+    let mut best_delta = direct;
+    // From rest the wrapped difference (|d| <= pi) is always the shorter way.
+    if omega0 != 0.0 {
+        let mut best_time = profile_for(direct, omega0, angular).total_time();
+        for other in [direct - TAU, direct + TAU] {
+            let time = profile_for(other, omega0, angular).total_time();
+            if time < best_time {
+                best_time = time;
+                best_delta = other;
+            }
+        }
+    }
+    Trajectory1D::build(theta0, omega0, best_delta, angular)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::geometry::angle_diff;
+
+    /// SplitMix64: a tiny deterministic generator, enough for test cases.
+    struct Rng(u64);
+
+    impl Rng {
+        fn next_u64(&mut self) -> u64 {
+            self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+            let mut z = self.0;
+            z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+            z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+            z ^ (z >> 31)
+        }
+
+        /// Uniform in [0, 1).
+        fn unit(&mut self) -> f64 {
+            (self.next_u64() >> 11) as f64 / (1u64 << 53) as f64
+        }
+
+        fn range(&mut self, lo: f64, hi: f64) -> f64 {
+            lo + (hi - lo) * self.unit()
+        }
+    }
+
+    /// algorithms.md section 1, "Exact reference for tests".
+    fn straight_line_reference(d: f64, accel: f64, speed: f64) -> f64 {
+        if d <= speed * speed / accel {
+            2.0 * (d / accel).sqrt()
+        } else {
+            d / speed + speed / accel
+        }
+    }
+
+    fn limits(accel: f64, speed: f64) -> MotionLimits {
+        MotionLimits {
+            max_accel: accel,
+            max_speed: speed,
+            ..MotionLimits::default()
+        }
+    }
+
+    #[test]
+    fn one_dimension_from_rest_matches_exact_reference() {
+        let lim = Limits1D::new(3.0, 3.0);
+        for &d in &[1e-6, 0.01, 0.5, 2.9, 3.0, 3.1, 5.0, 9.0, 12.0] {
+            let reference = straight_line_reference(d, 3.0, 3.0);
+            assert!((time_1d(0.0, 0.0, d, lim) - reference).abs() < 1e-9);
+            assert!((time_1d(1.0, 0.0, 1.0 - d, lim) - reference).abs() < 1e-9);
+            let traj = calc_motion_1d(0.0, 0.0, d, lim);
+            assert!((traj.duration() - reference).abs() < 1e-9);
+            assert!((traj.end_position() - d).abs() < 1e-12);
+        }
+    }
+
+    #[test]
+    fn two_dimensions_from_rest_match_exact_reference_in_any_direction() {
+        let mut rng = Rng(7);
+        for _ in 0..2000 {
+            let (accel, speed) = (rng.range(0.5, 6.0), rng.range(0.5, 4.0));
+            let p0 = Vec2::new(rng.range(-6.0, 6.0), rng.range(-4.5, 4.5));
+            let target = Vec2::new(rng.range(-6.0, 6.0), rng.range(-4.5, 4.5));
+            let lim = limits(accel, speed);
+            let reference = straight_line_reference((target - p0).norm(), accel, speed);
+            let t = time_2d(p0, Vec2::zeros(), target, &lim);
+            assert!((t - reference).abs() < 1e-9, "{p0:?} -> {target:?}: {t} vs {reference}");
+        }
+        // Axis-aligned and diagonal with the default limits.
+        let lim = MotionLimits::default();
+        for target in [Vec2::new(4.0, 0.0), Vec2::new(0.0, -0.3), Vec2::new(2.0, 2.0)] {
+            let reference = straight_line_reference(target.norm(), 3.0, 3.0);
+            let traj = calc_motion_2d(Vec2::zeros(), Vec2::zeros(), target, &lim);
+            assert!((traj.duration() - reference).abs() < 1e-9);
+            // From rest the path is the straight segment.
+            let mid = traj.position_at(0.5 * traj.duration());
+            assert!(crate::geometry::distance_to_segment(mid, Vec2::zeros(), target) < 1e-6);
+        }
+    }
+
+    #[test]
+    fn one_dimension_profiles_cover_every_branch() {
+        let lim = Limits1D::new(2.0, 1.0);
+        // Triangle from rest: 0.25 m needs peak sqrt(2 * 0.25) = 0.707 < 1.
+        let t = calc_motion_1d(0.0, 0.0, 0.25, lim);
+        assert_eq!(t.phases().len(), 2);
+        assert!((t.duration() - 2.0 * (0.25f64 / 2.0).sqrt()).abs() < 1e-12);
+        // Trapezoid: cruise at exactly V.
+        let t = calc_motion_1d(0.0, 0.0, 5.0, lim);
+        assert_eq!(t.phases().len(), 3);
+        assert!((t.phases()[1].velocity - 1.0).abs() < 1e-12);
+        assert_eq!(t.phases()[1].accel, 0.0);
+        // Above V towards the target: decelerate to V first.
+        let t = calc_motion_1d(0.0, 2.5, 10.0, lim);
+        assert_eq!(t.phases()[0].accel, -2.0);
+        assert!((t.phases()[1].velocity - 1.0).abs() < 1e-12);
+        assert!((t.end_position() - 10.0).abs() < 1e-9);
+        // Target behind a fast robot: brake through zero and come back.
+        let t = calc_motion_1d(0.0, 2.5, -1.0, lim);
+        assert_eq!(t.phases()[0].accel, -2.0);
+        assert!(t.state_at(1.0).0 > 1.0, "keeps going forward while braking");
+        assert!((t.end_position() + 1.0).abs() < 1e-9);
+        // Overshoot: too fast to stop before the target.
+        let t = calc_motion_1d(0.0, 2.0, 0.5, lim);
+        assert!((t.end_position() - 0.5).abs() < 1e-9);
+        assert!(t.duration() > 1.0);
+        // Braking lands exactly on the target: one phase.
+        let t = calc_motion_1d(0.0, 2.0, 1.0, lim);
+        assert_eq!(t.phases().len(), 1);
+        assert!((t.duration() - 1.0).abs() < 1e-12);
+        // Already there.
+        let t = calc_motion_1d(3.0, 0.0, 3.0, lim);
+        assert_eq!(t.duration(), 0.0);
+        assert_eq!(t.phases().len(), 0);
+        assert_eq!(t.state_at(1.0), (3.0, 0.0));
+        assert_eq!(t.accel_at(0.0), 0.0);
+    }
+
+    #[test]
+    fn one_dimension_is_mirror_symmetric() {
+        let mut rng = Rng(11);
+        for _ in 0..10_000 {
+            let lim = Limits1D::new(rng.range(0.5, 6.0), rng.range(0.5, 4.0));
+            let (x0, v0, xf) = (rng.range(-5.0, 5.0), rng.range(-5.0, 5.0), rng.range(-5.0, 5.0));
+            let a = time_1d(x0, v0, xf, lim);
+            let b = time_1d(-x0, -v0, -xf, lim);
+            assert!((a - b).abs() < 1e-9 * (1.0 + a), "{a} vs {b}");
+        }
+    }
+
+    #[test]
+    fn state_is_clamped_outside_the_trajectory() {
+        let traj = calc_motion_1d(1.0, -0.5, 2.0, Limits1D::new(3.0, 3.0));
+        assert_eq!(traj.state_at(-1.0), (1.0, -0.5));
+        assert_eq!(traj.accel_at(-1.0), 3.0);
+        let end = traj.state_at(traj.duration() + 10.0);
+        assert!((end.0 - 2.0).abs() < 1e-12 && end.1 == 0.0);
+        assert_eq!(traj.accel_at(traj.duration() + 10.0), 0.0);
+    }
+
+    #[test]
+    fn degenerate_inputs_stay_finite() {
+        let lim = MotionLimits::default();
+        let p = Vec2::new(1.0, -2.0);
+        // Already there.
+        let traj = calc_motion_2d(p, Vec2::zeros(), p, &lim);
+        assert_eq!(traj.duration(), 0.0);
+        assert_eq!(traj.position_at(0.3), p);
+        assert_eq!(time_2d(p, Vec2::zeros(), p, &lim), 0.0);
+        // At the target but moving: brake and come back.
+        let traj = calc_motion_2d(p, Vec2::new(2.0, 0.0), p, &lim);
+        assert!(traj.duration() > 0.0 && traj.duration().is_finite());
+        assert!((traj.end_position() - p).norm() < 1e-9);
+        // Zero, negative and NaN limits give a very slow but finite trajectory.
+        for bad in [0.0, -1.0, f64::NAN] {
+            let lim = limits(bad, bad);
+            let t = time_2d(Vec2::zeros(), Vec2::new(0.1, 0.0), Vec2::new(1e-3, 0.0), &lim);
+            assert!(t.is_finite() && t > 0.0, "{bad}: {t}");
+            let traj = calc_motion_2d(Vec2::zeros(), Vec2::zeros(), Vec2::new(1e-3, 0.0), &lim);
+            assert!(traj.position_at(1.0).x.is_finite());
+        }
+        // No speed limit.
+        let lim = limits(3.0, f64::INFINITY);
+        let t = time_2d(Vec2::zeros(), Vec2::zeros(), Vec2::new(12.0, 0.0), &lim);
+        assert!((t - 4.0).abs() < 1e-9);
+    }
+
+    #[test]
+    fn rotation_takes_the_wrapped_short_way_from_rest() {
+        let lim = MotionLimits::default();
+        let traj = calc_rotation(3.0, 0.0, -3.0, &lim);
+        // -3 - 3 wraps to 2pi - 6 = +0.283: rotate positively across +pi.
+        assert!(traj.state_at(0.01).1 > 0.0);
+        assert!(angle_diff(traj.end_position(), -3.0).abs() < 1e-9);
+        let expected = time_1d(0.0, 0.0, TAU - 6.0, lim.angular());
+        assert!((traj.duration() - expected).abs() < 1e-12);
+    }
+
+    #[test]
+    fn rotation_goes_the_other_way_round_when_spinning_fast() {
+        let lim = MotionLimits::default();
+        // Spinning at -4pi rad/s: stopping takes 2pi, so turning +0.5 the short way means
+        // braking through a full turn and coming back 6.8 rad, while -5.78 is on the way.
+        let traj = calc_rotation(0.0, -4.0 * PI, 0.5, &lim);
+        let short_way = time_1d(0.0, -4.0 * PI, 0.5, lim.angular());
+        let long_way = time_1d(0.0, -4.0 * PI, 0.5 - TAU, lim.angular());
+        assert!(long_way < short_way);
+        assert!((traj.duration() - long_way).abs() < 1e-12);
+        assert!((traj.end_position() - (0.5 - TAU)).abs() < 1e-9);
+        assert!(angle_diff(traj.end_position(), 0.5).abs() < 1e-9);
+        // Spinning slowly towards the target keeps the direct way.
+        let traj = calc_rotation(0.0, 1.0, 0.5, &lim);
+        assert!((traj.end_position() - 0.5).abs() < 1e-9);
+    }
+
+    /// Checks one random case; returns the number of acceleration samples taken.
+    fn check_case(p0: Vec2, v0: Vec2, target: Vec2, lim: &MotionLimits) {
+        let traj = calc_motion_2d(p0, v0, target, lim);
+        let duration = traj.duration();
+        let context = format!("p0 {p0:?} v0 {v0:?} target {target:?} lim {lim:?}");
+        assert!(duration.is_finite() && duration >= 0.0, "{context}");
+        assert_eq!(time_2d(p0, v0, target, lim), duration, "{context}");
+
+        // Starts where it is, ends at rest on the target.
+        assert!((traj.position_at(0.0) - p0).norm() < 1e-12, "{context}");
+        assert!((traj.velocity_at(0.0) - v0).norm() < 1e-12, "{context}");
+        let final_error = (traj.position_at(duration) - target).norm();
+        assert!(final_error < 1e-3, "{context}: final error {final_error}");
+        let left = (duration - 1e-7).max(0.0);
+        assert!(traj.velocity_at(left).norm() < 1e-2, "{context}");
+        assert!(traj.velocity_at(duration).norm() < 1e-2, "{context}");
+
+        // The axis budgets split A and V: (A cos, A sin) has norm A.
+        let (ax, ay) = (traj.x.limits().accel, traj.y.limits().accel);
+        assert!(((ax * ax + ay * ay).sqrt() - lim.max_accel).abs() < 1e-9 * lim.max_accel);
+
+        // |a| never above A, per axis never above its budget; speed never above the larger of
+        // the axis budget and the initial speed of that axis.
+        let accel_bound = lim.max_accel * (1.0 + 1e-9);
+        let check_at = |t: f64| {
+            let a = traj.acceleration_at(t);
+            assert!(a.norm() <= accel_bound, "{context}: |a| {} at {t}", a.norm());
+            assert!(a.x.abs() <= ax * (1.0 + 1e-12), "{context}");
+            assert!(a.y.abs() <= ay * (1.0 + 1e-12), "{context}");
+            let v = traj.velocity_at(t);
+            let vx_bound = traj.x.limits().speed.max(v0.x.abs()) * (1.0 + 1e-9) + 1e-12;
+            let vy_bound = traj.y.limits().speed.max(v0.y.abs()) * (1.0 + 1e-9) + 1e-12;
+            assert!(v.x.abs() <= vx_bound && v.y.abs() <= vy_bound, "{context} at {t}");
+        };
+        const SAMPLES: usize = 16;
+        for i in 0..=SAMPLES {
+            check_at(duration * i as f64 / SAMPLES as f64);
+        }
+        for axis in [&traj.x, &traj.y] {
+            for phase in axis.phases() {
+                check_at(phase.start_time + 0.5 * phase.duration);
+                // Continuity across phase boundaries.
+                let end = phase.start_time + phase.duration;
+                if end < axis.duration() {
+                    let eps = 1e-9;
+                    let (xa, va) = axis.state_at(end - eps);
+                    let (xb, vb) = axis.state_at(end + eps);
+                    assert!((xa - xb).abs() < 1e-6 && (va - vb).abs() < 1e-6, "{context}");
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn random_cases_reach_the_target_within_limits() {
+        let mut rng = Rng(2014);
+        for case in 0..100_000 {
+            let lim = limits(rng.range(0.5, 6.0), rng.range(0.5, 4.0));
+            let p0 = Vec2::new(rng.range(-6.0, 6.0), rng.range(-4.5, 4.5));
+            let mut v0 = crate::geometry::from_polar(rng.range(0.0, 1.5 * lim.max_speed), rng.range(-PI, PI));
+            let target = match case % 10 {
+                // Already there, or nearly.
+                0 => p0,
+                1 => p0 + Vec2::new(rng.range(-0.01, 0.01), rng.range(-0.01, 0.01)),
+                // Behind a fast-moving robot.
+                2 => p0 - v0 * rng.range(0.1, 1.0),
+                _ => Vec2::new(rng.range(-6.0, 6.0), rng.range(-4.5, 4.5)),
+            };
+            if case % 7 == 0 {
+                v0 = Vec2::zeros();
+            }
+            check_case(p0, v0, target, &lim);
+        }
+    }
+}

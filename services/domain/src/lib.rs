@@ -1,0 +1,17 @@
+//! The pure domain of the stack: geometry, the field, the game state, the world model and the
+//! algorithms on them (CalcMotion2D, the ball model, filters). No I/O, no IPC, no clock: time is
+//! always passed in, in seconds.
+
+pub mod ball;
+pub mod calc_motion;
+pub mod field;
+pub mod game;
+pub mod geometry;
+pub mod kalman;
+pub mod vision;
+pub mod world;
+
+pub use field::Field;
+pub use game::{GameState, RefereeCommand, Situation};
+pub use geometry::Vec2;
+pub use world::{BallState, Plan, RobotCommand, RobotPlan, RobotState, Skill, Team, World};

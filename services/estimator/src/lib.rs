@@ -1,0 +1,285 @@
+//! The estimator's logic: camera detections in, one filtered, fused, team-relative world per
+//! capture instant out. Pure: time is passed in (stack seconds), nothing here does I/O.
+//!
+//! - Cameras are grouped by capture instant: a world is published as soon as every camera seen
+//!   lately has reported that instant, or `camera_wait_ms` after the first one, whichever comes
+//!   first, so a late or missing camera delays a world by a bounded time only.
+//! - Every robot and the ball have a Kalman filter; detections of overlapping cameras are fused
+//!   as several measurements of one instant. Outliers are gated; tracks are added after a few
+//!   detections and dropped after a time unseen (hysteresis).
+//! - The world is predicted to the publish time and mirrored so that we always attack +x.
+
+mod tracks;
+
+use domain::ball::BallModel;
+use domain::game::{Color, TeamGame};
+use domain::vision::CameraDetections;
+use domain::{Field, GameState, Situation, World};
+use stack_config::EstimatorConfig;
+use std::collections::BTreeMap;
+use tracks::{BallTrack, RobotTracks};
+
+pub use tracks::mirror;
+
+/// Detections of one capture instant, collected across cameras.
+#[derive(Debug, Clone)]
+struct Batch {
+    t_capture: f64,
+    first_received: f64,
+    cameras: Vec<u32>,
+    frames: Vec<CameraDetections>,
+}
+
+/// What to do after a camera frame was added.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Flush {
+    /// The capture instant is complete: publish now.
+    Now,
+    /// Wait for the other cameras until this stack time (s) at the latest.
+    At(f64),
+}
+
+pub struct Estimator {
+    config: EstimatorConfig,
+    frame_period: f64,
+    us: Color,
+    default_goal_on_negative_x: bool,
+    field: Field,
+    ball_model: BallModel,
+    game: GameState,
+    /// Camera id -> stack time it was last heard from.
+    cameras: BTreeMap<u32, f64>,
+    batch: Option<Batch>,
+    /// Stack time minus capture time, smallest seen: maps capture instants onto the stack clock.
+    clock_offset: Option<f64>,
+    blue: RobotTracks,
+    yellow: RobotTracks,
+    ball: BallTrack,
+    last_capture: f64,
+    last_received: f64,
+    /// Detections rejected by the gate since start.
+    pub outliers: u64,
+}
+
+/// Identity of the team the estimator works for.
+#[derive(Debug, Clone, Copy)]
+pub struct Team {
+    pub color: Color,
+    /// Until the referee says otherwise.
+    pub goal_on_negative_x: bool,
+    pub frame_rate_hz: f64,
+}
+
+impl Estimator {
+    pub fn new(config: EstimatorConfig, team: Team) -> Estimator {
+        Estimator {
+            config,
+            frame_period: 1.0 / team.frame_rate_hz,
+            us: team.color,
+            default_goal_on_negative_x: team.goal_on_negative_x,
+            field: Field::default(),
+            ball_model: BallModel::default(),
+            game: GameState::default(),
+            cameras: BTreeMap::new(),
+            batch: None,
+            clock_offset: None,
+            blue: RobotTracks::default(),
+            yellow: RobotTracks::default(),
+            ball: BallTrack::default(),
+            last_capture: f64::NEG_INFINITY,
+            last_received: f64::NEG_INFINITY,
+            outliers: 0,
+        }
+    }
+
+    pub fn set_geometry(&mut self, field: Field, model: Option<BallModel>) {
+        self.field = field;
+        if let Some(m) = model {
+            self.ball_model = m;
+        }
+    }
+
+    pub fn set_game_state(&mut self, game: GameState) {
+        self.game = game;
+    }
+
+    /// Whether our goal is at negative x in vision coordinates.
+    pub fn our_goal_on_negative_x(&self) -> bool {
+        match self.game.blue_on_positive_half {
+            // The flag names the half of the blue goal.
+            Some(blue_goal_positive) => (self.us == Color::Blue) != blue_goal_positive,
+            None => self.default_goal_on_negative_x,
+        }
+    }
+
+    pub fn color(&self) -> Color {
+        self.us
+    }
+
+    /// Adds one camera's frame received at stack time `now`. A frame of a new capture instant
+    /// first completes the pending one: then `Flush::Now` is returned and the caller publishes
+    /// before adding more.
+    pub fn push(&mut self, frame: CameraDetections, now: f64) -> Flush {
+        if frame.t_capture <= self.last_capture - 1.0 {
+            // The vision system restarted (its clock went back): start over.
+            self.reset_clock();
+        }
+        self.cameras.insert(frame.camera_id, now);
+        let offset = frame.received - frame.t_capture;
+        self.clock_offset = Some(self.clock_offset.map_or(offset, |o: f64| o.min(offset) + 1e-5));
+        let same_instant = |b: &Batch| {
+            (frame.t_capture - b.t_capture).abs() < 0.5 * self.frame_period && !b.cameras.contains(&frame.camera_id)
+        };
+        match &mut self.batch {
+            Some(b) if same_instant(b) => {
+                b.cameras.push(frame.camera_id);
+                b.frames.push(frame);
+            }
+            Some(_) => {
+                // Keep the new frame aside by processing the old batch first.
+                let old = self.batch.take();
+                self.batch = Some(Batch {
+                    t_capture: frame.t_capture,
+                    first_received: now,
+                    cameras: vec![frame.camera_id],
+                    frames: vec![frame],
+                });
+                if let Some(old) = old {
+                    self.integrate(old);
+                }
+                return self.flush_state(now, true);
+            }
+            None => {
+                self.batch = Some(Batch {
+                    t_capture: frame.t_capture,
+                    first_received: now,
+                    cameras: vec![frame.camera_id],
+                    frames: vec![frame],
+                });
+            }
+        }
+        self.flush_state(now, false)
+    }
+
+    fn flush_state(&self, now: f64, integrated: bool) -> Flush {
+        if integrated {
+            return Flush::Now;
+        }
+        let Some(b) = &self.batch else { return Flush::Now };
+        let timeout = self.config.camera_timeout_ms * 1e-3;
+        let all_reported = self
+            .cameras
+            .iter()
+            .filter(|(_, &seen)| now - seen < timeout)
+            .all(|(id, _)| b.cameras.contains(id));
+        if all_reported {
+            Flush::Now
+        } else {
+            Flush::At(b.first_received + self.config.camera_wait_ms * 1e-3)
+        }
+    }
+
+    /// Integrates the pending capture instant, if any, and returns the world predicted to `now`.
+    pub fn world(&mut self, now: f64) -> World {
+        if let Some(b) = self.batch.take() {
+            self.integrate(b);
+        }
+        self.predict_world(now)
+    }
+
+    /// Whether a capture instant is waiting for more cameras.
+    pub fn pending(&self) -> bool {
+        self.batch.is_some()
+    }
+
+    fn reset_clock(&mut self) {
+        self.clock_offset = None;
+        self.last_capture = f64::NEG_INFINITY;
+        self.batch = None;
+        self.blue = RobotTracks::default();
+        self.yellow = RobotTracks::default();
+        self.ball = BallTrack::default();
+    }
+
+    fn integrate(&mut self, batch: Batch) {
+        let t = batch.t_capture;
+        let cfg = &self.config;
+        let mut outliers = 0;
+        outliers += self
+            .blue
+            .update(t, batch.frames.iter().flat_map(|f| f.blue.iter()), cfg);
+        outliers += self
+            .yellow
+            .update(t, batch.frames.iter().flat_map(|f| f.yellow.iter()), cfg);
+        outliers += self
+            .ball
+            .update(t, batch.frames.iter().flat_map(|f| f.balls.iter()), cfg);
+        self.outliers += outliers;
+        self.last_capture = self.last_capture.max(t);
+        self.last_received = self.last_received.max(
+            batch
+                .frames
+                .iter()
+                .map(|f| f.received)
+                .fold(f64::NEG_INFINITY, f64::max),
+        );
+    }
+
+    /// The newest state predicted to stack time `now`, team-relative.
+    fn predict_world(&self, now: f64) -> World {
+        let capture_now = self.clock_offset.map_or(self.last_capture, |o| now - o);
+        // Predict no further than a short horizon past the last measurement.
+        let horizon = (capture_now - self.last_capture).clamp(0.0, 0.2);
+        let t = self.last_capture + horizon;
+        let mirrored = !self.our_goal_on_negative_x();
+        let drop_after = self.config.drop_after_ms * 1e-3;
+        let (ours, theirs) = match self.us {
+            Color::Blue => (&self.blue, &self.yellow),
+            Color::Yellow => (&self.yellow, &self.blue),
+        };
+        let situation = Situation::from_referee(&self.game, self.us);
+        let (our_gk, their_gk, our_score, their_score) = match self.us {
+            Color::Blue => (
+                self.game.blue_goalkeeper,
+                self.game.yellow_goalkeeper,
+                self.game.blue_score,
+                self.game.yellow_score,
+            ),
+            Color::Yellow => (
+                self.game.yellow_goalkeeper,
+                self.game.blue_goalkeeper,
+                self.game.yellow_score,
+                self.game.blue_score,
+            ),
+        };
+        World {
+            time: now,
+            ball: self
+                .ball
+                .state(t, drop_after, &self.ball_model)
+                .map(|b| mirror::ball(b, mirrored)),
+            ours: ours
+                .states(t, drop_after, self.config.confirm_detections)
+                .map(|r| mirror::robot(r, mirrored))
+                .collect(),
+            theirs: theirs
+                .states(t, drop_after, self.config.confirm_detections)
+                .map(|r| mirror::robot(r, mirrored))
+                .collect(),
+            game: TeamGame {
+                situation,
+                command_counter: self.game.command_counter,
+                our_score,
+                their_score,
+                our_goalkeeper: our_gk,
+                their_goalkeeper: their_gk,
+                designated_position: self.game.designated_position.map(|p| mirror::point(p, mirrored)),
+            },
+            field: self.field,
+            stale: now - self.last_received > self.config.vision_timeout_ms * 1e-3,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests;

@@ -1,0 +1,151 @@
+//! The estimator process: camera frames in, one world frame per capture instant out.
+
+use domain::game::Color;
+use estimator::{Estimator, Flush, Team};
+use ipc_types::{
+    CameraFrame, GameStateFrame, GeometryFrame, StageId, StageState, StatusFrame, Topic, WorldFrame, WorldIdentity,
+};
+use runtime::{clock, Input, Output, Runtime, RuntimeError, Stage, Wait, Wake};
+use stack_config::TeamColor;
+use std::time::Duration;
+
+fn main() -> std::process::ExitCode {
+    runtime::main(StageId::Estimator, run)
+}
+
+#[derive(Debug, Clone, Copy)]
+enum Source {
+    Camera,
+    Geometry,
+    GameState,
+}
+
+fn run(rt: &Runtime) -> Result<(), RuntimeError> {
+    let cfg = &rt.config;
+    let team = Team {
+        color: match cfg.stack.team_color {
+            TeamColor::Blue => Color::Blue,
+            TeamColor::Yellow => Color::Yellow,
+        },
+        goal_on_negative_x: cfg.stack.our_goal_on_negative_x,
+        frame_rate_hz: cfg.stack.frame_rate_hz,
+    };
+    let cameras = rt.subscribe::<CameraFrame>(Topic::Camera)?;
+    let geometry = rt.subscribe::<GeometryFrame>(Topic::Geometry)?;
+    let game_state = rt.subscribe::<GameStateFrame>(Topic::GameState)?;
+    let vision_timeout = Duration::from_secs_f64(cfg.estimator.vision_timeout_ms * 1e-3);
+    let mut stage = EstimatorStage {
+        estimator: Estimator::new(cfg.estimator.clone(), team),
+        frame_period_ns: (1e9 / cfg.stack.frame_rate_hz) as u64,
+        cameras: &cameras,
+        geometry: &geometry,
+        game_state: &game_state,
+        world: rt.publish(Topic::World)?,
+        newest_origin_ns: 0,
+        vision_silent: false,
+    };
+    let waits = [
+        Wait::input(&cameras, Source::Camera).with_deadline(vision_timeout),
+        Wait::input(&geometry, Source::Geometry),
+        Wait::input(&game_state, Source::GameState),
+    ];
+    rt.run(&waits, &mut stage)
+}
+
+struct EstimatorStage<'a> {
+    estimator: Estimator,
+    frame_period_ns: u64,
+    cameras: &'a Input<CameraFrame>,
+    geometry: &'a Input<GeometryFrame>,
+    game_state: &'a Input<GameStateFrame>,
+    world: Output<WorldFrame>,
+    /// Receive time of the newest camera packet integrated: the origin of the next world.
+    newest_origin_ns: u64,
+    vision_silent: bool,
+}
+
+impl EstimatorStage<'_> {
+    fn publish(&mut self, now_ns: u64) {
+        let world = self.estimator.world(clock::ns_to_s(now_ns));
+        let identity = WorldIdentity {
+            our_color: self.estimator.color(),
+            our_goal_on_negative_x: self.estimator.our_goal_on_negative_x(),
+        };
+        self.world
+            .publish(self.newest_origin_ns, |h| WorldFrame::new(h, &world, identity));
+    }
+
+    /// Integrates every pending camera frame; returns when to close a waiting capture instant.
+    fn on_cameras(&mut self, now_ns: u64) -> Option<u64> {
+        let mut frames = Vec::new();
+        self.cameras.drain(|f| frames.push(*f));
+        let mut wake_at = None;
+        for frame in frames {
+            let now = clock::ns_to_s(clock::now_ns());
+            match self.estimator.push((&frame).into(), now) {
+                Flush::Now => {
+                    // A frame of a new instant closed the previous one, or this one is complete.
+                    self.publish(clock::now_ns());
+                    wake_at = None;
+                }
+                Flush::At(t) => wake_at = Some(clock::s_to_ns(t)),
+            }
+            self.newest_origin_ns = self.newest_origin_ns.max(frame.header.origin_ns);
+        }
+        if self.estimator.pending() && wake_at.is_none() {
+            wake_at = Some(now_ns);
+        }
+        wake_at
+    }
+}
+
+impl Stage for EstimatorStage<'_> {
+    type Event = Source;
+
+    fn on_wake(&mut self, wake: Wake<Source>, now_ns: u64) -> Option<u64> {
+        match wake {
+            Wake::Input(Source::Camera) => {
+                self.vision_silent = false;
+                self.on_cameras(now_ns)
+            }
+            Wake::Input(Source::Geometry) => {
+                if let Some(g) = self.geometry.latest() {
+                    self.estimator.set_geometry(g.field(), g.ball_model());
+                }
+                None
+            }
+            Wake::Input(Source::GameState) => {
+                if let Some(g) = self.game_state.latest() {
+                    self.estimator.set_game_state((&g).into());
+                }
+                None
+            }
+            Wake::Missed(Source::Camera) => {
+                // Vision is silent: keep the loop alive with predicted, stale worlds so that
+                // motion brakes instead of waiting.
+                if !self.vision_silent {
+                    tracing::warn!("no camera frame within the vision timeout: publishing stale worlds");
+                }
+                self.vision_silent = true;
+                Some(now_ns)
+            }
+            Wake::Missed(_) => None,
+            Wake::Timer => {
+                if self.estimator.pending() || self.vision_silent {
+                    self.publish(now_ns);
+                }
+                self.vision_silent.then_some(now_ns + self.frame_period_ns)
+            }
+        }
+    }
+
+    fn status(&self, status: &mut StatusFrame) -> StageState {
+        status.frames = self.world.published();
+        status.rejected = self.estimator.outliers;
+        match (self.world.published(), self.vision_silent) {
+            (0, _) => StageState::Starting,
+            (_, true) => StageState::Degraded,
+            _ => StageState::Running,
+        }
+    }
+}

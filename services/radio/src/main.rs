@@ -1,0 +1,131 @@
+//! The radio process: command frames to the robots (or the simulator), on arrival and on a
+//! 60 Hz floor of its own.
+
+use ipc_types::{CommandFrame, FeedbackFrame, StageId, StageState, StatusFrame, Topic};
+use radio::{decode_feedback, encode, Limits, Packet, Radio};
+use runtime::{clock, Input, Output, Runtime, RuntimeError, Stage, Wait, Wake};
+use stack_config::{RadioBackend, TeamColor};
+use std::net::UdpSocket;
+
+fn main() -> std::process::ExitCode {
+    runtime::main(StageId::Radio, run)
+}
+
+#[derive(Debug, Clone, Copy)]
+enum Source {
+    Commands,
+    Feedback,
+}
+
+fn run(rt: &Runtime) -> Result<(), RuntimeError> {
+    let cfg = &rt.config.radio;
+    let socket = UdpSocket::bind(if cfg.target.is_ipv4() { "0.0.0.0:0" } else { "[::]:0" })?;
+    socket
+        .connect(cfg.target)
+        .map_err(|e| std::io::Error::new(e.kind(), format!("radio target {}: {e}", cfg.target)))?;
+    socket.set_nonblocking(true)?;
+    let commands = rt.subscribe::<CommandFrame>(Topic::Commands)?;
+    let mut stage = RadioStage {
+        radio: Radio::new(cfg),
+        backend: cfg.backend,
+        limits: cfg.into(),
+        yellow: rt.config.stack.team_color == TeamColor::Yellow,
+        socket: &socket,
+        commands: &commands,
+        feedback: rt.publish(Topic::Feedback)?,
+        send_errors: 0,
+        buffer: vec![0; 65_536],
+    };
+    let waits = [
+        Wait::input(&commands, Source::Commands),
+        Wait::socket(&socket, Source::Feedback),
+    ];
+    rt.run(&waits, &mut stage)
+}
+
+struct RadioStage<'a> {
+    radio: Radio,
+    backend: RadioBackend,
+    limits: Limits,
+    yellow: bool,
+    socket: &'a UdpSocket,
+    commands: &'a Input<CommandFrame>,
+    feedback: Output<FeedbackFrame>,
+    send_errors: u64,
+    buffer: Vec<u8>,
+}
+
+impl RadioStage<'_> {
+    fn send(&mut self, packet: &Packet, now_ns: u64) {
+        let bytes = encode(
+            &packet.commands,
+            self.backend,
+            &self.limits,
+            self.yellow,
+            clock::ns_to_s(now_ns),
+        );
+        if let Err(e) = self.socket.send(&bytes) {
+            // The peer may not be up yet (connection refused on loopback): keep streaming.
+            self.send_errors += 1;
+            if self.send_errors <= 3 || self.send_errors % 1000 == 0 {
+                tracing::warn!(errors = self.send_errors, "send failed: {e}");
+            }
+        }
+    }
+}
+
+impl Stage for RadioStage<'_> {
+    type Event = Source;
+
+    fn on_wake(&mut self, wake: Wake<Source>, now_ns: u64) -> Option<u64> {
+        match wake {
+            Wake::Input(Source::Commands) => {
+                if let Some(frame) = self.commands.latest() {
+                    let packet = self.radio.on_commands(
+                        frame.commands().collect(),
+                        frame.header.publish_ns,
+                        frame.header.origin_ns,
+                        clock::now_ns(),
+                    );
+                    self.send(&packet, now_ns);
+                }
+            }
+            Wake::Input(Source::Feedback) => {
+                while let Ok(n) = self.socket.recv(&mut self.buffer) {
+                    if let Some(contacts) = decode_feedback(&self.buffer[..n]) {
+                        self.feedback.publish(now_ns, |h| FeedbackFrame::new(h, &contacts));
+                    }
+                }
+            }
+            Wake::Timer => {
+                if let Some(packet) = self.radio.on_tick(clock::now_ns()) {
+                    self.send(&packet, now_ns);
+                }
+            }
+            Wake::Missed(_) => {}
+        }
+        Some(self.radio.next_send_ns())
+    }
+
+    fn status(&self, status: &mut StatusFrame) -> StageState {
+        status.frames = self.radio.counters.ticks;
+        status.radio = self.radio.counters;
+        status.last_latency_ns = 0;
+        if self.radio.counters.fresh == 0 {
+            StageState::Starting
+        } else if self.radio.counters.stopping_since_ns != 0 {
+            StageState::Degraded
+        } else {
+            StageState::Running
+        }
+    }
+
+    fn on_shutdown(&mut self, now_ns: u64) {
+        // Leave the robots standing: a few stop packets, in case one is lost.
+        let stop = self.radio.stop_packet();
+        for _ in 0..3 {
+            self.send(&stop, now_ns);
+        }
+        tracing::info!("sent stop commands");
+    }
+}

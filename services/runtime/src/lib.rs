@@ -1,0 +1,151 @@
+//! The one stage runtime every pipeline stage uses.
+//!
+//! A stage is a value stepped with the current time and its newest inputs. The runtime does the
+//! rest: it reads the configuration the supervisor hands over (`SSL_STACK_CONFIG`), opens the
+//! stack's iceoryx2 services, sleeps in a WaitSet on the stage's input events, sockets and
+//! timers (no busy loop), notices a silent upstream with a deadline, publishes a heartbeat, and
+//! returns cleanly on SIGTERM.
+//!
+//! ```text
+//! main -> runtime::main(StageId, run) -> run(&Runtime) opens ports -> Runtime::run(waits, stage)
+//! ```
+
+pub mod clock;
+mod ports;
+mod stage_loop;
+
+pub use ports::{Input, Output};
+pub use stage_loop::{Stage, Wait, Wake};
+
+use ipc_types::{StageId, StageState, StatusFrame, Topic};
+use stack_config::StackConfig;
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+/// The environment variable naming the stack configuration file, set by the supervisor.
+pub const CONFIG_ENV: &str = "SSL_STACK_CONFIG";
+
+/// Exit code of a process whose configuration is unusable.
+pub const EXIT_CONFIG: u8 = 2;
+
+/// Why a stage could not run.
+#[derive(Debug, thiserror::Error)]
+pub enum RuntimeError {
+    #[error("{CONFIG_ENV} is not set: stages are started by the supervisor (or set it to a config file)")]
+    NoConfig,
+    #[error(transparent)]
+    Config(#[from] stack_config::ConfigError),
+    #[error("iceoryx2: {0}")]
+    Ipc(String),
+    #[error("{0}")]
+    Io(#[from] std::io::Error),
+}
+
+impl RuntimeError {
+    pub(crate) fn ipc(what: &str, e: impl std::fmt::Debug) -> RuntimeError {
+        RuntimeError::Ipc(format!("{what}: {e:?}"))
+    }
+}
+
+/// A running stage process: its configuration, its iceoryx2 node and its heartbeat.
+pub struct Runtime {
+    pub stage: StageId,
+    pub config: StackConfig,
+    pub config_path: PathBuf,
+    node: iceoryx2::node::Node<iceoryx2::service::ipc::Service>,
+    status: Output<StatusFrame>,
+    started_ns: u64,
+}
+
+impl Runtime {
+    /// Loads the configuration named by `SSL_STACK_CONFIG` and opens the stage's node.
+    pub fn from_env(stage: StageId) -> Result<Runtime, RuntimeError> {
+        let path = std::env::var_os(CONFIG_ENV)
+            .map(PathBuf::from)
+            .ok_or(RuntimeError::NoConfig)?;
+        let config = stack_config::load(&path)?;
+        Runtime::new(stage, config, path)
+    }
+
+    pub fn new(stage: StageId, config: StackConfig, config_path: PathBuf) -> Result<Runtime, RuntimeError> {
+        let ipc = ipc_types::ipc_config(&config.stack.ipc_prefix()).map_err(|e| RuntimeError::Ipc(e.to_string()))?;
+        let name = iceoryx2::prelude::NodeName::new(stage.name()).map_err(|e| RuntimeError::ipc("node name", e))?;
+        let node = iceoryx2::prelude::NodeBuilder::new()
+            .name(&name)
+            .config(&ipc)
+            .create::<iceoryx2::service::ipc::Service>()
+            .map_err(|e| RuntimeError::ipc("create node", e))?;
+        let status = ports::open_output(&node, Topic::Status(stage))?;
+        Ok(Runtime {
+            stage,
+            config,
+            config_path,
+            node,
+            status,
+            started_ns: clock::now_ns(),
+        })
+    }
+
+    /// Subscribes to a topic (history of one: a restarted stage gets the latest frame).
+    pub fn subscribe<T: ports::Frame>(&self, topic: Topic) -> Result<Input<T>, RuntimeError> {
+        ports::open_input(&self.node, topic)
+    }
+
+    /// Opens a publisher on a topic; its samples reach running subscribers, old and new.
+    pub fn publish<T: ports::Frame>(&self, topic: Topic) -> Result<Output<T>, RuntimeError> {
+        ports::open_output(&self.node, topic)
+    }
+
+    pub(crate) fn publish_status(&self, state: StageState, fill: impl FnOnce(&mut StatusFrame)) {
+        let mut frame = StatusFrame {
+            pid: std::process::id(),
+            state: state as u32,
+            started_ns: self.started_ns,
+            ..StatusFrame::default()
+        };
+        fill(&mut frame);
+        self.status
+            .publish(clock::now_ns(), |header| StatusFrame { header, ..frame });
+    }
+}
+
+/// The whole `main` of a stage: logging, configuration (exit code 2 when unusable), then `run`.
+/// Exit codes: 0 after SIGTERM/SIGINT, 1 on a runtime failure, 2 on a configuration error.
+pub fn main(stage: StageId, run: impl FnOnce(&Runtime) -> Result<(), RuntimeError>) -> ExitCode {
+    init_logging();
+    let runtime = match Runtime::from_env(stage) {
+        Ok(rt) => rt,
+        Err(e @ (RuntimeError::Config(_) | RuntimeError::NoConfig)) => {
+            eprintln!("error: {e}");
+            return ExitCode::from(EXIT_CONFIG);
+        }
+        Err(e) => {
+            eprintln!("error: {}: {e}", stage.name());
+            return ExitCode::FAILURE;
+        }
+    };
+    tracing::info!(stage = stage.name(), pid = std::process::id(), "started");
+    match run(&runtime) {
+        Ok(()) => {
+            tracing::info!(stage = stage.name(), "stopped");
+            ExitCode::SUCCESS
+        }
+        Err(e) => {
+            tracing::error!(stage = stage.name(), "{e}");
+            ExitCode::FAILURE
+        }
+    }
+}
+
+/// `tracing` to stderr, filtered by `RUST_LOG` (default `info`); iceoryx2's own log is quieted
+/// to warnings so that stage logs stay readable.
+pub fn init_logging() {
+    let filter = tracing_subscriber::EnvFilter::try_from_default_env()
+        .unwrap_or_else(|_| tracing_subscriber::EnvFilter::new("info"));
+    let _ = tracing_subscriber::fmt()
+        .with_env_filter(filter)
+        .with_writer(std::io::stderr)
+        .with_target(false)
+        .try_init();
+    iceoryx2::prelude::set_log_level(iceoryx2::prelude::LogLevel::Error);
+}

@@ -1,0 +1,544 @@
+//! Rigid-body physics at a fixed step: robots, the ball, kicker and dribbler, and every contact
+//! (robot-robot, ball-robot, walls, goals). Deterministic: no randomness, fixed iteration order.
+
+pub mod ball;
+pub mod contact;
+pub mod robot;
+
+pub use ball::{Ball, BallMotion, BallParams};
+pub use robot::{ActuatorCommand, MotionRequest, Robot, RobotParams};
+
+use crate::field::FieldGeometry;
+use contact::{bounce, hull_contact, segment_contact};
+use domain::Vec2;
+use stack_config::TeamColor;
+
+/// The physics step. 1 ms keeps a 6.5 m/s ball moving 6.5 mm a step, far less than the ball's
+/// radius, so no contact is ever stepped over.
+pub const STEP_US: u64 = 1_000;
+const STEP_S: f64 = STEP_US as f64 * 1e-6;
+
+/// Everything the physics needs to know besides the state.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PhysicsParams {
+    pub ball: BallParams,
+    pub robot: RobotParams,
+    /// Fraction of the normal speed a ball keeps off the boundary walls.
+    pub wall_restitution: f64,
+    /// ... off the goal walls, whose insides are covered with energy-absorbing material (rules).
+    pub goal_restitution: f64,
+    /// ... off the round robot hull, and off the (damped) front plate.
+    pub hull_restitution: f64,
+    pub front_restitution: f64,
+}
+
+impl Default for PhysicsParams {
+    fn default() -> Self {
+        PhysicsParams {
+            ball: BallParams::default(),
+            robot: RobotParams::default(),
+            wall_restitution: 0.6,
+            goal_restitution: 0.05,
+            hull_restitution: 0.5,
+            front_restitution: 0.2,
+        }
+    }
+}
+
+/// How a robot touched the ball.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum TouchKind {
+    Kick,
+    Chip,
+    Dribble,
+    Bounce,
+}
+
+/// A robot touched the ball during a step (the referee's "last toucher").
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct BallTouch {
+    pub team: TeamColor,
+    pub id: u32,
+    pub kind: TouchKind,
+}
+
+/// The simulated world.
+#[derive(Debug, Clone)]
+pub struct Physics {
+    pub field: FieldGeometry,
+    pub params: PhysicsParams,
+    pub ball: Ball,
+    /// Blue robots by id, then yellow robots by id.
+    pub robots: Vec<Robot>,
+    time_us: u64,
+}
+
+impl Physics {
+    pub fn new(field: FieldGeometry, params: PhysicsParams, robots: Vec<Robot>) -> Physics {
+        Physics {
+            field,
+            params,
+            ball: Ball::at_rest(Vec2::zeros()),
+            robots,
+            time_us: 0,
+        }
+    }
+
+    /// Simulation time (microseconds since start).
+    pub fn time_us(&self) -> u64 {
+        self.time_us
+    }
+
+    pub fn robot(&self, team: TeamColor, id: u32) -> Option<&Robot> {
+        self.robots.iter().find(|r| r.team == team && r.id == id)
+    }
+
+    pub fn robot_mut(&mut self, team: TeamColor, id: u32) -> Option<&mut Robot> {
+        self.robots.iter_mut().find(|r| r.team == team && r.id == id)
+    }
+
+    /// A command from the radio (or the scripted opponent) arriving now.
+    pub fn command_robot(&mut self, team: TeamColor, id: u32, command: ActuatorCommand) -> bool {
+        let now = self.time_us;
+        let params = self.params.robot;
+        match self.robot_mut(team, id) {
+            Some(robot) => {
+                robot.receive(command, now, &params);
+                true
+            }
+            None => false,
+        }
+    }
+
+    /// Whether the ball touches the robot's dribbler (what `dribbler_ball_contact` reports).
+    pub fn dribbler_contact(&self, team: TeamColor, id: u32) -> bool {
+        let Some(robot) = self.robot(team, id) else {
+            return false;
+        };
+        if self.ball.held_by() == Some((team, id)) {
+            return true;
+        }
+        robot.present && self.in_front_zone(robot, 0.005)
+    }
+
+    /// Advances the world by one step and returns the ball touches of that step.
+    pub fn step(&mut self) -> Vec<BallTouch> {
+        let start = self.time_us;
+        let params = self.params;
+        for robot in self.robots.iter_mut().filter(|r| r.present) {
+            robot.update_firmware(start, &params.robot);
+            robot.advance(STEP_S, &params.robot);
+        }
+        self.separate_robots();
+        self.keep_robots_inside_walls();
+        self.time_us = start + STEP_US;
+
+        let mut touches = Vec::new();
+        if self.ball.held_by().is_some() {
+            self.carry_held_ball(&mut touches);
+        } else {
+            self.ball.advance(STEP_S, &params.ball);
+            self.bounce_ball_off_walls();
+            self.ball_robot_contacts(&mut touches);
+        }
+        touches
+    }
+
+    /// Ball in the zone in front of the robot's flat front, up to `reach` beyond touching.
+    fn in_front_zone(&self, robot: &Robot, reach: f64) -> bool {
+        let p = robot.to_local(self.ball.pos);
+        let touching = robot_front_touch_distance(&self.params);
+        self.ball.z < self.params.ball.radius
+            && p.x >= self.params.robot.front_distance
+            && p.x <= touching + reach
+            && p.y.abs() <= self.params.robot.front_half_width()
+    }
+
+    fn separate_robots(&mut self) {
+        let diameter = 2.0 * self.params.robot.radius;
+        for i in 0..self.robots.len() {
+            for j in i + 1..self.robots.len() {
+                let (left, right) = self.robots.split_at_mut(j);
+                let (a, b) = (&mut left[i], &mut right[0]);
+                if !a.present || !b.present {
+                    continue;
+                }
+                let offset = a.pos - b.pos;
+                let distance = offset.norm();
+                if distance >= diameter {
+                    continue;
+                }
+                let normal = if distance > 1e-9 {
+                    offset / distance
+                } else {
+                    Vec2::new(1.0, 0.0)
+                };
+                let push = (diameter - distance) / 2.0;
+                a.pos += normal * push;
+                b.pos -= normal * push;
+                // Equal masses, no bounce: both end with the same normal speed.
+                let approach = (a.vel - b.vel).dot(&normal);
+                if approach < 0.0 {
+                    a.vel -= normal * (approach / 2.0);
+                    b.vel += normal * (approach / 2.0);
+                }
+            }
+        }
+    }
+
+    fn keep_robots_inside_walls(&mut self) {
+        let radius = self.params.robot.radius;
+        let (wall_x, wall_y) = (self.field.wall_x() - radius, self.field.wall_y() - radius);
+        let goal_walls = self.field.goal_walls();
+        let half_thickness = self.field.goal_wall_thickness / 2.0;
+        for robot in self.robots.iter_mut().filter(|r| r.present) {
+            if robot.pos.x.abs() > wall_x {
+                robot.pos.x = wall_x.copysign(robot.pos.x);
+                if robot.vel.x * robot.pos.x > 0.0 {
+                    robot.vel.x = 0.0;
+                }
+            }
+            if robot.pos.y.abs() > wall_y {
+                robot.pos.y = wall_y.copysign(robot.pos.y);
+                if robot.vel.y * robot.pos.y > 0.0 {
+                    robot.vel.y = 0.0;
+                }
+            }
+            for wall in &goal_walls {
+                let contact = segment_contact(robot.pos, wall.a, wall.b, half_thickness);
+                if contact.distance < radius {
+                    robot.pos = contact.point + contact.normal * radius;
+                    robot.vel = bounce(robot.vel, Vec2::zeros(), contact.normal, 0.0);
+                }
+            }
+        }
+    }
+
+    fn bounce_ball_off_walls(&mut self) {
+        let params = self.params;
+        let radius = params.ball.radius;
+        let ball = &mut self.ball;
+        let mut bounced = false;
+        let (wall_x, wall_y) = (self.field.wall_x() - radius, self.field.wall_y() - radius);
+        if ball.pos.x.abs() > wall_x {
+            ball.pos.x = wall_x.copysign(ball.pos.x);
+            if ball.vel.x * ball.pos.x > 0.0 {
+                ball.vel.x *= -params.wall_restitution;
+                bounced = true;
+            }
+        }
+        if ball.pos.y.abs() > wall_y {
+            ball.pos.y = wall_y.copysign(ball.pos.y);
+            if ball.vel.y * ball.pos.y > 0.0 {
+                ball.vel.y *= -params.wall_restitution;
+                bounced = true;
+            }
+        }
+        // A ball flying higher than the goal passes over it.
+        if ball.z < self.field.goal_height {
+            let half_thickness = self.field.goal_wall_thickness / 2.0;
+            for wall in self.field.goal_walls() {
+                let contact = segment_contact(ball.pos, wall.a, wall.b, half_thickness);
+                if contact.distance < radius {
+                    ball.pos = contact.point + contact.normal * radius;
+                    ball.vel = bounce(ball.vel, Vec2::zeros(), contact.normal, params.goal_restitution);
+                    bounced = true;
+                }
+            }
+        }
+        if bounced && !ball.is_airborne() {
+            let vel = ball.vel;
+            ball.start_sliding(vel, &params.ball);
+        }
+    }
+
+    fn ball_robot_contacts(&mut self, touches: &mut Vec<BallTouch>) {
+        let params = self.params;
+        let now = self.time_us;
+        for index in 0..self.robots.len() {
+            let robot = &self.robots[index];
+            if !robot.present || self.ball.z >= params.robot.height {
+                continue;
+            }
+            let command = *robot.active_command();
+            let (team, id) = (robot.team, robot.id);
+            let in_kick_zone = self.in_front_zone(robot, params.robot.kick_reach);
+            if command.kick_speed > 0.0 && robot.kicker_ready(now) && in_kick_zone {
+                let kind = self.kick(index, command);
+                touches.push(BallTouch { team, id, kind });
+                continue;
+            }
+            let robot = &self.robots[index];
+            let local_y = robot.to_local(self.ball.pos).y;
+            let relative_speed = (self.ball.vel - robot.velocity_at(self.ball.pos)).norm();
+            if command.dribbler_rpm > 0.0
+                && self.in_front_zone(robot, 0.01)
+                && relative_speed < params.robot.dribbler_catch_speed
+            {
+                self.ball.motion = BallMotion::Held {
+                    team,
+                    id,
+                    lateral: local_y,
+                };
+                self.ball.vz = 0.0;
+                self.ball.z = 0.0;
+                touches.push(BallTouch {
+                    team,
+                    id,
+                    kind: TouchKind::Dribble,
+                });
+                self.carry_held_ball(touches);
+                return;
+            }
+            let local = robot.to_local(self.ball.pos);
+            let contact = hull_contact(local, params.robot.radius, params.robot.front_distance);
+            if contact.distance >= params.ball.radius {
+                continue;
+            }
+            let normal = domain::geometry::rotate(contact.normal, robot.orientation);
+            let surface_point = robot.to_field(contact.point);
+            let surface_velocity = robot.velocity_at(surface_point);
+            let restitution = if contact.on_front {
+                params.front_restitution
+            } else {
+                params.hull_restitution
+            };
+            self.ball.pos = surface_point + normal * params.ball.radius;
+            let vel = bounce(self.ball.vel, surface_velocity, normal, restitution);
+            if self.ball.is_airborne() {
+                self.ball.vel = vel;
+            } else {
+                self.ball.start_sliding(vel, &params.ball);
+            }
+            touches.push(BallTouch {
+                team,
+                id,
+                kind: TouchKind::Bounce,
+            });
+        }
+    }
+
+    /// Fires the kicker of robot `index` at the ball in front of it.
+    fn kick(&mut self, index: usize, command: ActuatorCommand) -> TouchKind {
+        let params = self.params;
+        let now = self.time_us;
+        let robot = &mut self.robots[index];
+        robot.kicker_fired(now, &params.robot);
+        let speed = command.kick_speed.min(params.robot.max_kick_speed);
+        let lateral = robot.to_local(self.ball.pos).y;
+        let heading = robot.heading();
+        self.ball.pos = robot.to_field(Vec2::new(robot_front_touch_distance(&params), lateral));
+        self.ball.z = 0.0;
+        // The kick leaves along the heading at the kick speed, whatever the robot's own motion:
+        // the firmware's kick speed is the ball's speed.
+        if command.kick_angle > 0.0 {
+            let (sin, cos) = command.kick_angle.min(std::f64::consts::FRAC_PI_2).sin_cos();
+            self.ball.start_flying(heading * (speed * cos), speed * sin);
+            TouchKind::Chip
+        } else {
+            self.ball.vz = 0.0;
+            self.ball.start_sliding(heading * speed, &params.ball);
+            TouchKind::Kick
+        }
+    }
+
+    /// Moves a held ball with its robot; releases it when the dribbler stops or kicks it.
+    fn carry_held_ball(&mut self, touches: &mut Vec<BallTouch>) {
+        let params = self.params;
+        let now = self.time_us;
+        let BallMotion::Held { team, id, lateral } = self.ball.motion else {
+            return;
+        };
+        let Some(index) = self
+            .robots
+            .iter()
+            .position(|r| r.team == team && r.id == id && r.present)
+        else {
+            self.ball.motion = BallMotion::Rolling;
+            return;
+        };
+        let robot = &self.robots[index];
+        let command = *robot.active_command();
+        // The dribbler's spin pulls the ball toward the middle of the front.
+        let lateral = lateral * 0.98;
+        self.ball.motion = BallMotion::Held { team, id, lateral };
+        let held_at = robot.to_field(Vec2::new(robot_front_touch_distance(&params), lateral));
+        self.ball.pos = held_at;
+        self.ball.vel = robot.velocity_at(held_at);
+        if command.kick_speed > 0.0 && robot.kicker_ready(now) {
+            let kind = self.kick(index, command);
+            touches.push(BallTouch { team, id, kind });
+        } else if command.dribbler_rpm <= 0.0 {
+            let vel = self.ball.vel;
+            self.ball.start_sliding(vel, &params.ball);
+        } else {
+            touches.push(BallTouch {
+                team,
+                id,
+                kind: TouchKind::Dribble,
+            });
+        }
+    }
+
+    /// Places the ball (a teleport): it is released from any dribbler.
+    pub fn teleport_ball(&mut self, pos: Vec2, z: f64, vel: Vec2, vz: f64, roll: bool) {
+        let mut ball = Ball::at_rest(pos);
+        if z > 0.0 || vz > 0.0 {
+            ball.z = z.max(0.0);
+            ball.start_flying(vel, vz);
+        } else if roll {
+            ball.vel = vel;
+        } else {
+            ball.start_sliding(vel, &self.params.ball);
+        }
+        self.ball = ball;
+    }
+}
+
+/// Distance from a robot's centre to the centre of a ball touching its front.
+pub fn robot_front_touch_distance(params: &PhysicsParams) -> f64 {
+    params.robot.front_distance + params.ball.radius
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use stack_config::Division;
+
+    fn world(robots: Vec<Robot>) -> Physics {
+        Physics::new(
+            FieldGeometry::for_division(Division::B),
+            PhysicsParams::default(),
+            robots,
+        )
+    }
+
+    fn run(physics: &mut Physics, steps: usize) -> Vec<BallTouch> {
+        (0..steps).flat_map(|_| physics.step()).collect()
+    }
+
+    #[test]
+    fn robots_that_overlap_are_pushed_apart() {
+        let a = Robot::new(TeamColor::Blue, 0, Vec2::new(0.0, 0.0), 0.0);
+        let b = Robot::new(TeamColor::Yellow, 0, Vec2::new(0.1, 0.0), 0.0);
+        let mut physics = world(vec![a, b]);
+        physics.step();
+        let gap = (physics.robots[0].pos - physics.robots[1].pos).norm();
+        assert!((gap - 0.18).abs() < 1e-9, "{gap}");
+    }
+
+    #[test]
+    fn a_ball_bounces_off_the_boundary_wall() {
+        let mut physics = world(vec![]);
+        physics.teleport_ball(Vec2::new(0.0, 3.0), 0.0, Vec2::new(0.0, 2.0), 0.0, false);
+        run(&mut physics, 300);
+        assert!(physics.ball.vel.y < 0.0, "{:?}", physics.ball.vel);
+        assert!(physics.ball.pos.y <= physics.field.wall_y() - 0.0215 + 1e-12);
+    }
+
+    #[test]
+    fn a_ball_in_the_goal_stays_behind_the_goal_line() {
+        let mut physics = world(vec![]);
+        physics.teleport_ball(Vec2::new(4.0, 0.0), 0.0, Vec2::new(5.0, 0.0), 0.0, false);
+        run(&mut physics, 2000);
+        let p = physics.ball.pos;
+        assert!(p.x > 4.5 && p.x < 4.68 && p.y.abs() < 0.5, "{p:?}");
+    }
+
+    #[test]
+    fn a_kick_leaves_along_the_heading_at_the_clamped_speed() {
+        let heading = 0.3f64;
+        let robot = Robot::new(TeamColor::Blue, 2, Vec2::zeros(), heading);
+        let mut physics = world(vec![robot]);
+        let front = robot_front_touch_distance(&physics.params) + 0.005;
+        physics.teleport_ball(
+            Vec2::new(heading.cos(), heading.sin()) * front,
+            0.0,
+            Vec2::zeros(),
+            0.0,
+            true,
+        );
+        physics.command_robot(
+            TeamColor::Blue,
+            2,
+            ActuatorCommand {
+                kick_speed: 9.0,
+                ..ActuatorCommand::default()
+            },
+        );
+        let touches = run(&mut physics, 10);
+        assert_eq!(touches.first().map(|t| t.kind), Some(TouchKind::Kick));
+        let v = physics.ball.vel;
+        assert!((v.y.atan2(v.x) - heading).abs() < 1e-9);
+        assert!(v.norm() <= 6.5 && v.norm() > 6.4, "{}", v.norm());
+    }
+
+    #[test]
+    fn a_chip_kick_flies_over_a_robot_in_the_way() {
+        let kicker = Robot::new(TeamColor::Blue, 0, Vec2::zeros(), 0.0);
+        let blocker = Robot::new(TeamColor::Yellow, 0, Vec2::new(1.0, 0.0), 0.0);
+        let mut physics = world(vec![kicker, blocker]);
+        let front = robot_front_touch_distance(&physics.params);
+        physics.teleport_ball(Vec2::new(front, 0.0), 0.0, Vec2::zeros(), 0.0, true);
+        let chip = ActuatorCommand {
+            kick_speed: 4.0,
+            kick_angle: 45f64.to_radians(),
+            ..ActuatorCommand::default()
+        };
+        physics.command_robot(TeamColor::Blue, 0, chip);
+        let touches = run(&mut physics, 1500);
+        assert!(touches.iter().all(|t| t.team == TeamColor::Blue), "{touches:?}");
+        assert!(physics.ball.pos.x > 1.2, "{:?}", physics.ball.pos);
+    }
+
+    #[test]
+    fn the_dribbler_holds_the_ball_while_the_robot_turns() {
+        let robot = Robot::new(TeamColor::Yellow, 1, Vec2::zeros(), 0.0);
+        let mut physics = world(vec![robot]);
+        let front = robot_front_touch_distance(&physics.params);
+        physics.teleport_ball(Vec2::new(front + 0.005, 0.0), 0.0, Vec2::zeros(), 0.0, true);
+        let turn = ActuatorCommand {
+            motion: MotionRequest::Local {
+                forward: 0.0,
+                left: 0.0,
+                angular: 2.0,
+            },
+            dribbler_rpm: 3000.0,
+            ..ActuatorCommand::default()
+        };
+        for _ in 0..50 {
+            physics.command_robot(TeamColor::Yellow, 1, turn);
+            run(&mut physics, 10);
+        }
+        assert_eq!(physics.ball.held_by(), Some((TeamColor::Yellow, 1)));
+        assert!(physics.dribbler_contact(TeamColor::Yellow, 1));
+        let robot = &physics.robots[0];
+        let offset = physics.ball.pos - robot.pos;
+        assert!(robot.orientation > 0.5, "turned {}", robot.orientation);
+        assert!((offset.y.atan2(offset.x) - robot.orientation).abs() < 0.05);
+        physics.command_robot(TeamColor::Yellow, 1, ActuatorCommand::stop());
+        run(&mut physics, 20);
+        assert_eq!(physics.ball.held_by(), None);
+    }
+
+    #[test]
+    fn a_robot_driving_into_the_ball_pushes_it() {
+        let robot = Robot::new(TeamColor::Blue, 0, Vec2::new(-0.5, 0.0), 0.0);
+        let mut physics = world(vec![robot]);
+        let drive = ActuatorCommand {
+            motion: MotionRequest::Global {
+                vx: 1.0,
+                vy: 0.0,
+                angular: 0.0,
+            },
+            ..ActuatorCommand::default()
+        };
+        let mut touched = false;
+        for _ in 0..100 {
+            physics.command_robot(TeamColor::Blue, 0, drive);
+            touched |= run(&mut physics, 10).iter().any(|t| t.kind == TouchKind::Bounce);
+        }
+        assert!(touched);
+        assert!(physics.ball.pos.x > 0.1, "{:?}", physics.ball.pos);
+    }
+}

@@ -1,0 +1,366 @@
+//! One omnidirectional robot: its body, and the on-board firmware between the radio and the
+//! motors (command latency, watchdog, acceleration and speed limits).
+
+use domain::geometry::{rotate, wrap_angle};
+use domain::Vec2;
+use stack_config::TeamColor;
+use std::collections::VecDeque;
+
+/// The robots' shape and limits, shared by all robots.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RobotParams {
+    pub radius: f64,
+    pub height: f64,
+    /// Distance from the centre to the flat front (the kicker and dribbler).
+    pub front_distance: f64,
+    pub max_speed: f64,
+    pub max_accel: f64,
+    pub max_angular_speed: f64,
+    pub max_angular_accel: f64,
+    /// Commands act this many microseconds after they arrive.
+    pub command_latency_us: u64,
+    /// Without a command for this long the robot brakes (robot-side watchdog).
+    pub watchdog_us: u64,
+    pub max_kick_speed: f64,
+    /// How far in front of the kicker plate a ball still gets kicked (m).
+    pub kick_reach: f64,
+    /// Time the kicker needs between two kicks.
+    pub kicker_recharge_us: u64,
+    /// A dribbler catches balls slower than this relative to the robot (m/s).
+    pub dribbler_catch_speed: f64,
+}
+
+impl Default for RobotParams {
+    fn default() -> Self {
+        RobotParams {
+            radius: 0.09,
+            height: 0.15,
+            front_distance: 0.075,
+            max_speed: 3.5,
+            max_accel: 4.0,
+            max_angular_speed: 15.0,
+            max_angular_accel: 50.0,
+            command_latency_us: 5_000,
+            watchdog_us: 100_000,
+            max_kick_speed: 6.5,
+            kick_reach: 0.03,
+            kicker_recharge_us: 200_000,
+            dribbler_catch_speed: 2.0,
+        }
+    }
+}
+
+impl RobotParams {
+    /// Half the width of the flat front.
+    pub fn front_half_width(&self) -> f64 {
+        (self.radius * self.radius - self.front_distance * self.front_distance)
+            .max(0.0)
+            .sqrt()
+    }
+}
+
+/// The requested motion of a robot.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum MotionRequest {
+    /// In the robot's frame: forward, left (m/s), counter-clockwise (rad/s).
+    Local { forward: f64, left: f64, angular: f64 },
+    /// In the field frame (m/s, rad/s).
+    Global { vx: f64, vy: f64, angular: f64 },
+}
+
+impl Default for MotionRequest {
+    fn default() -> Self {
+        MotionRequest::Local {
+            forward: 0.0,
+            left: 0.0,
+            angular: 0.0,
+        }
+    }
+}
+
+/// What a robot is told to do: move, and kick or dribble when the ball is there.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct ActuatorCommand {
+    pub motion: MotionRequest,
+    /// Kick when the ball touches the kicker (m/s; 0 = kicker off).
+    pub kick_speed: f64,
+    /// Elevation of the kick (rad); 0 is a flat kick.
+    pub kick_angle: f64,
+    /// Dribbler speed (rpm); above 0 holds a ball touching the front.
+    pub dribbler_rpm: f64,
+}
+
+impl ActuatorCommand {
+    pub fn stop() -> ActuatorCommand {
+        ActuatorCommand::default()
+    }
+}
+
+/// A robot's true state and firmware state.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Robot {
+    pub team: TeamColor,
+    pub id: u32,
+    /// Absent robots are off the field: not simulated, not seen.
+    pub present: bool,
+    pub pos: Vec2,
+    pub orientation: f64,
+    pub vel: Vec2,
+    pub angular_vel: f64,
+    /// Commands received but not yet acting (latency), oldest first, with their due time.
+    pending: VecDeque<(u64, ActuatorCommand)>,
+    active: ActuatorCommand,
+    last_command_us: Option<u64>,
+    kicker_ready_us: u64,
+}
+
+impl Robot {
+    pub fn new(team: TeamColor, id: u32, pos: Vec2, orientation: f64) -> Robot {
+        Robot {
+            team,
+            id,
+            present: true,
+            pos,
+            orientation,
+            vel: Vec2::zeros(),
+            angular_vel: 0.0,
+            pending: VecDeque::new(),
+            active: ActuatorCommand::stop(),
+            last_command_us: None,
+            kicker_ready_us: 0,
+        }
+    }
+
+    /// A command arriving at `now_us`; it acts after the command latency.
+    pub fn receive(&mut self, command: ActuatorCommand, now_us: u64, params: &RobotParams) {
+        self.pending.push_back((now_us + params.command_latency_us, command));
+    }
+
+    /// The command the firmware executes at `now_us`: the newest due one, or a stop if the
+    /// watchdog expired.
+    pub fn update_firmware(&mut self, now_us: u64, params: &RobotParams) {
+        while let Some(&(due, command)) = self.pending.front() {
+            if due > now_us {
+                break;
+            }
+            self.pending.pop_front();
+            self.active = command;
+            self.last_command_us = Some(due);
+        }
+        let silent = match self.last_command_us {
+            Some(last) => now_us.saturating_sub(last) > params.watchdog_us,
+            None => true,
+        };
+        if silent {
+            self.active = ActuatorCommand::stop();
+        }
+    }
+
+    pub fn active_command(&self) -> &ActuatorCommand {
+        &self.active
+    }
+
+    /// Forgets all commands (teleport, HALT of a scripted robot).
+    pub fn clear_commands(&mut self) {
+        self.pending.clear();
+        self.active = ActuatorCommand::stop();
+    }
+
+    pub fn heading(&self) -> Vec2 {
+        Vec2::new(self.orientation.cos(), self.orientation.sin())
+    }
+
+    /// A point given in the robot's frame, in field coordinates.
+    pub fn to_field(&self, local: Vec2) -> Vec2 {
+        self.pos + rotate(local, self.orientation)
+    }
+
+    /// A field point in the robot's frame.
+    pub fn to_local(&self, point: Vec2) -> Vec2 {
+        rotate(point - self.pos, -self.orientation)
+    }
+
+    /// Velocity of a body point given in field coordinates (translation plus rotation).
+    pub fn velocity_at(&self, point: Vec2) -> Vec2 {
+        let r = point - self.pos;
+        self.vel + Vec2::new(-r.y, r.x) * self.angular_vel
+    }
+
+    pub fn kicker_ready(&self, now_us: u64) -> bool {
+        now_us >= self.kicker_ready_us
+    }
+
+    pub fn kicker_fired(&mut self, now_us: u64, params: &RobotParams) {
+        self.kicker_ready_us = now_us + params.kicker_recharge_us;
+    }
+
+    /// Drives the motors for `dt`: velocity toward the commanded one within the limits.
+    pub fn advance(&mut self, dt: f64, params: &RobotParams) {
+        let (mut target, mut target_angular) = match self.active.motion {
+            MotionRequest::Local { forward, left, angular } => {
+                (rotate(Vec2::new(forward, left), self.orientation), angular)
+            }
+            MotionRequest::Global { vx, vy, angular } => (Vec2::new(vx, vy), angular),
+        };
+        if !(target.x.is_finite() && target.y.is_finite()) {
+            target = Vec2::zeros();
+        }
+        if !target_angular.is_finite() {
+            target_angular = 0.0;
+        }
+        let speed = target.norm();
+        if speed > params.max_speed {
+            target *= params.max_speed / speed;
+        }
+        target_angular = target_angular.clamp(-params.max_angular_speed, params.max_angular_speed);
+
+        let old_vel = self.vel;
+        let change = target - self.vel;
+        let max_change = params.max_accel * dt;
+        let change_norm = change.norm();
+        self.vel += if change_norm > max_change {
+            change * (max_change / change_norm)
+        } else {
+            change
+        };
+        // Constant acceleration over the step: the mean velocity moves the robot.
+        self.pos += (old_vel + self.vel) * (dt / 2.0);
+
+        let old_angular = self.angular_vel;
+        let max_angular_change = params.max_angular_accel * dt;
+        self.angular_vel += (target_angular - self.angular_vel).clamp(-max_angular_change, max_angular_change);
+        self.orientation = wrap_angle(self.orientation + (old_angular + self.angular_vel) * (dt / 2.0));
+    }
+
+    /// Places the robot, at rest unless velocities are given.
+    pub fn teleport(&mut self, pos: Vec2, orientation: f64, vel: Vec2, angular_vel: f64) {
+        self.pos = pos;
+        self.orientation = wrap_angle(orientation);
+        self.vel = vel;
+        self.angular_vel = angular_vel;
+    }
+}
+
+/// Converts wheel speeds (m/s at the wheel contact: front right, back right, back left, front
+/// left) to a local velocity, for a robot with wheels at the given angles from the forward axis
+/// and `wheel_radius` from the centre (least squares over the four wheels).
+pub fn local_velocity_from_wheels(wheels: [f64; 4]) -> MotionRequest {
+    // Wheel axis angles, counter-clockwise from forward: front right, back right, back left,
+    // front left. Each wheel drives perpendicular to its axis.
+    const ANGLES_DEG: [f64; 4] = [-60.0, -135.0, 135.0, 60.0];
+    const CENTRE_DISTANCE: f64 = 0.08;
+    // Wheel speed = -sin(a) * forward + cos(a) * left + d * angular; stack the rows into A and
+    // solve the normal equations (A^T A) x = A^T w.
+    let rows: Vec<[f64; 3]> = ANGLES_DEG
+        .iter()
+        .map(|a| {
+            let a = a.to_radians();
+            [-a.sin(), a.cos(), CENTRE_DISTANCE]
+        })
+        .collect();
+    let mut ata = [[0.0; 3]; 3];
+    let mut atw = [0.0; 3];
+    for (row, w) in rows.iter().zip(wheels) {
+        for i in 0..3 {
+            atw[i] += row[i] * w;
+            for j in 0..3 {
+                ata[i][j] += row[i] * row[j];
+            }
+        }
+    }
+    let [forward, left, angular] = solve3(ata, atw);
+    MotionRequest::Local { forward, left, angular }
+}
+
+/// Cramer's rule for a 3x3 system; a singular system gives zeros (no motion).
+fn solve3(m: [[f64; 3]; 3], b: [f64; 3]) -> [f64; 3] {
+    let det = |m: [[f64; 3]; 3]| {
+        m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1]) - m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0])
+            + m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0])
+    };
+    let d = det(m);
+    if d.abs() < 1e-12 {
+        return [0.0; 3];
+    }
+    let mut out = [0.0; 3];
+    for (column, value) in out.iter_mut().enumerate() {
+        let mut replaced = m;
+        for row in 0..3 {
+            replaced[row][column] = b[row];
+        }
+        *value = det(replaced) / d;
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn robot() -> Robot {
+        Robot::new(TeamColor::Blue, 0, Vec2::zeros(), 0.0)
+    }
+
+    #[test]
+    fn commands_act_after_the_latency_and_stop_after_the_watchdog() {
+        let params = RobotParams::default();
+        let mut r = robot();
+        let go = ActuatorCommand {
+            kick_speed: 3.0,
+            ..ActuatorCommand::default()
+        };
+        r.receive(go, 1_000, &params);
+        r.update_firmware(5_999, &params);
+        assert_eq!(r.active_command().kick_speed, 0.0);
+        r.update_firmware(6_000, &params);
+        assert_eq!(r.active_command().kick_speed, 3.0);
+        r.update_firmware(6_000 + params.watchdog_us, &params);
+        assert_eq!(r.active_command().kick_speed, 3.0);
+        r.update_firmware(6_001 + params.watchdog_us, &params);
+        assert_eq!(r.active_command().kick_speed, 0.0);
+    }
+
+    #[test]
+    fn a_local_command_is_turned_by_the_orientation() {
+        let params = RobotParams::default();
+        let mut r = robot();
+        r.orientation = std::f64::consts::FRAC_PI_2;
+        let forward = MotionRequest::Local {
+            forward: 1.0,
+            left: 0.0,
+            angular: 0.0,
+        };
+        for step in 0..1000 {
+            r.receive(
+                ActuatorCommand {
+                    motion: forward,
+                    ..ActuatorCommand::default()
+                },
+                step * 1000,
+                &params,
+            );
+            r.update_firmware(step * 1000, &params);
+            r.advance(0.001, &params);
+        }
+        assert!(r.vel.x.abs() < 1e-9 && (r.vel.y - 1.0).abs() < 1e-9, "{:?}", r.vel);
+    }
+
+    #[test]
+    fn wheel_speeds_of_a_pure_motion_are_inverted() {
+        for (forward, left, angular) in [(1.0, 0.0, 0.0), (0.0, -0.5, 0.0), (0.3, 0.2, 2.0)] {
+            let wheels = [-60.0f64, -135.0, 135.0, 60.0].map(|a: f64| {
+                let a = a.to_radians();
+                -a.sin() * forward + a.cos() * left + 0.08 * angular
+            });
+            let MotionRequest::Local {
+                forward: f,
+                left: l,
+                angular: w,
+            } = local_velocity_from_wheels(wheels)
+            else {
+                panic!("local expected");
+            };
+            assert!((f - forward).abs() < 1e-9 && (l - left).abs() < 1e-9 && (w - angular).abs() < 1e-9);
+        }
+    }
+}

@@ -1,0 +1,125 @@
+//! `[process.*]`: what the supervisor spawns and how it restarts it.
+
+use crate::{positive_int, Violation};
+use serde::Deserialize;
+
+/// The processes of one stack. The five pipeline stages are always there; the simulator only
+/// when the stack plays against the built-in simulator.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Processes {
+    pub vision: ProcessConfig,
+    pub estimator: ProcessConfig,
+    pub strategy: ProcessConfig,
+    pub motion: ProcessConfig,
+    pub radio: ProcessConfig,
+    #[serde(default = "ProcessConfig::disabled")]
+    pub simulator: ProcessConfig,
+}
+
+impl Processes {
+    /// Name and configuration of every process, in start order (the simulator first, radio
+    /// last); the supervisor stops them in the reverse order.
+    pub fn in_start_order(&self) -> [(&'static str, &ProcessConfig); 6] {
+        [
+            ("simulator", &self.simulator),
+            ("vision", &self.vision),
+            ("estimator", &self.estimator),
+            ("strategy", &self.strategy),
+            ("motion", &self.motion),
+            ("radio", &self.radio),
+        ]
+    }
+
+    pub(crate) fn validate(&self) -> Result<(), Violation> {
+        for (name, p) in self.in_start_order() {
+            p.validate(&format!("process.{name}"))?;
+        }
+        Ok(())
+    }
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum RestartPolicy {
+    /// Restart after a crash or a non-zero exit, not after a clean exit.
+    OnFailure,
+    /// Restart whatever the exit.
+    Always,
+    /// Never restart: the stage stays down (used to rehearse a failure).
+    Never,
+}
+
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ProcessConfig {
+    #[serde(default = "yes")]
+    pub enabled: bool,
+    /// A file name looked up beside the supervisor's own executable, or a path.
+    pub binary: String,
+    #[serde(default)]
+    pub args: Vec<String>,
+    #[serde(default = "default_policy")]
+    pub restart: RestartPolicy,
+    /// First restart delay; doubled after each restart within the window, up to the ceiling.
+    #[serde(default = "default_backoff_initial")]
+    pub backoff_initial_ms: u64,
+    #[serde(default = "default_backoff_max")]
+    pub backoff_max_ms: u64,
+    /// More than this many restarts within `restart_window_s` and the supervisor gives up.
+    #[serde(default = "default_max_restarts")]
+    pub max_restarts: u32,
+    #[serde(default = "default_window")]
+    pub restart_window_s: u64,
+    /// Whether the process publishes a heartbeat that the supervisor watches.
+    #[serde(default = "yes")]
+    pub heartbeat: bool,
+}
+
+fn yes() -> bool {
+    true
+}
+fn default_policy() -> RestartPolicy {
+    RestartPolicy::Always
+}
+fn default_backoff_initial() -> u64 {
+    0
+}
+fn default_backoff_max() -> u64 {
+    2000
+}
+fn default_max_restarts() -> u32 {
+    100
+}
+fn default_window() -> u64 {
+    60
+}
+
+impl ProcessConfig {
+    fn disabled() -> ProcessConfig {
+        ProcessConfig {
+            enabled: false,
+            binary: "simulator".into(),
+            args: vec![],
+            restart: RestartPolicy::Always,
+            backoff_initial_ms: 0,
+            backoff_max_ms: default_backoff_max(),
+            max_restarts: default_max_restarts(),
+            restart_window_s: default_window(),
+            heartbeat: false,
+        }
+    }
+
+    fn validate(&self, key: &str) -> Result<(), Violation> {
+        if self.binary.trim().is_empty() {
+            return Err(Violation::new(format!("{key}.binary"), "must name an executable"));
+        }
+        if self.backoff_max_ms < self.backoff_initial_ms {
+            return Err(Violation::new(
+                format!("{key}.backoff_max_ms"),
+                "must not be smaller than backoff_initial_ms",
+            ));
+        }
+        positive_int(&format!("{key}.restart_window_s"), self.restart_window_s)
+    }
+}

@@ -1,0 +1,243 @@
+//! `[simulator]`: the built-in simulator (owned by the simulator crate's authors; add fields here).
+
+use crate::{positive, TeamColor, Violation};
+use serde::Deserialize;
+use std::net::{Ipv4Addr, SocketAddr};
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+pub enum Division {
+    A,
+    B,
+}
+
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct SimulatorConfig {
+    /// Where camera packets (`SSL_WrapperPacket`) are sent.
+    pub vision_target: SocketAddr,
+    /// Where referee packets are sent.
+    pub referee_target: SocketAddr,
+    /// The interface (its IPv4 address) multicast targets are sent on. Required when a target
+    /// is a multicast group: nothing may leave the machine by accident.
+    pub multicast_interface: Option<Ipv4Addr>,
+    /// Robot control for the blue and yellow teams (simulation protocol), bound locally.
+    pub blue_control_bind: SocketAddr,
+    pub yellow_control_bind: SocketAddr,
+    /// Simulator control (`SimulatorCommand`: teleport), bound locally.
+    pub control_bind: SocketAddr,
+    /// grSim legacy commands (`grSim_Packet`), bound locally; none to not listen.
+    pub grsim_bind: Option<SocketAddr>,
+    pub division: Division,
+    pub robots_per_team: u8,
+    pub cameras: u8,
+    pub camera_rate_hz: f64,
+    /// Width of the strip that two neighbouring cameras both see (m).
+    pub camera_overlap_m: f64,
+    /// Height of the cameras above the carpet (m): a flying ball is seen displaced by parallax.
+    pub camera_height_m: f64,
+    /// Camera 0 carries the geometry in every this many of its frames.
+    pub geometry_interval_frames: u32,
+    /// One sigma of the Gaussian position noise of detections (m).
+    pub noise_m: f64,
+    /// One sigma of the Gaussian orientation noise of robot detections (rad).
+    pub orientation_noise_rad: f64,
+    /// Probability that a detection is missed in a camera frame.
+    pub miss_probability: f64,
+    /// Delay between capture and sending of a camera frame (ms).
+    pub vision_latency_ms: f64,
+    /// Robot limits: the simulated motors follow commands within these.
+    pub robot_max_speed: f64,
+    pub robot_max_accel: f64,
+    pub robot_max_angular_speed: f64,
+    pub robot_max_angular_accel: f64,
+    /// Delay between receiving a robot command and the robot acting on it (ms).
+    pub command_latency_ms: f64,
+    /// A robot that got no command for this long brakes to a standstill (ms).
+    pub robot_watchdog_ms: f64,
+    /// Kick speeds above this are clamped (m/s, 6.5 by the rules).
+    pub max_kick_speed: f64,
+    /// Ball model (`straight_two_phase`, also sent in the geometry): deceleration while sliding
+    /// and rolling (m/s^2, negative) and the fraction of the kick speed at which rolling starts.
+    pub ball_acc_slide: f64,
+    pub ball_acc_roll: f64,
+    pub ball_k_switch: f64,
+    /// Chip model (`chip_fixed_loss`): speed kept at each bounce.
+    pub chip_damping_xy_first_hop: f64,
+    pub chip_damping_xy_other_hops: f64,
+    pub chip_damping_z: f64,
+    /// The team that takes the first kickoff.
+    pub first_kickoff: TeamColor,
+    pub blue_team_name: String,
+    pub yellow_team_name: String,
+    /// Time from PREPARE_KICKOFF to NORMAL_START (s).
+    pub kickoff_delay_s: f64,
+    /// Time the built-in referee stays in STOP after a goal or a ball out (s).
+    pub stop_duration_s: f64,
+    /// A kickoff or free kick not taken within this time becomes FORCE_START (s).
+    pub free_kick_timeout_s: f64,
+    /// Referee packets are repeated at this rate (and sent on every change).
+    pub referee_rate_hz: f64,
+    /// Whether the team that is not `stack.team_color` is played by the built-in scripted
+    /// opponent.
+    pub scripted_opponent: bool,
+    pub seed: u64,
+}
+
+impl Default for SimulatorConfig {
+    fn default() -> Self {
+        SimulatorConfig {
+            vision_target: SocketAddr::from(([127, 0, 0, 1], 10020)),
+            referee_target: SocketAddr::from(([127, 0, 0, 1], 10003)),
+            multicast_interface: None,
+            blue_control_bind: SocketAddr::from(([127, 0, 0, 1], 10301)),
+            yellow_control_bind: SocketAddr::from(([127, 0, 0, 1], 10302)),
+            control_bind: SocketAddr::from(([127, 0, 0, 1], 10300)),
+            grsim_bind: Some(SocketAddr::from(([127, 0, 0, 1], 20011))),
+            division: Division::B,
+            robots_per_team: 6,
+            cameras: 4,
+            camera_rate_hz: 60.0,
+            camera_overlap_m: 0.2,
+            camera_height_m: 4.0,
+            geometry_interval_frames: 10,
+            noise_m: 0.002,
+            orientation_noise_rad: 0.01,
+            miss_probability: 0.02,
+            vision_latency_ms: 4.0,
+            robot_max_speed: 3.5,
+            // Above motion's planning limit (3 m/s^2) so that feedback has headroom.
+            robot_max_accel: 4.0,
+            robot_max_angular_speed: 15.0,
+            robot_max_angular_accel: 50.0,
+            command_latency_ms: 5.0,
+            robot_watchdog_ms: 100.0,
+            max_kick_speed: 6.5,
+            ball_acc_slide: -3.0,
+            ball_acc_roll: -0.26,
+            ball_k_switch: 0.64,
+            chip_damping_xy_first_hop: 0.8,
+            chip_damping_xy_other_hops: 0.85,
+            chip_damping_z: 0.47,
+            first_kickoff: TeamColor::Blue,
+            blue_team_name: "Blue".into(),
+            yellow_team_name: "Yellow".into(),
+            kickoff_delay_s: 2.0,
+            stop_duration_s: 2.0,
+            free_kick_timeout_s: 10.0,
+            referee_rate_hz: 10.0,
+            scripted_opponent: true,
+            seed: 1,
+        }
+    }
+}
+
+impl SimulatorConfig {
+    pub(crate) fn validate(&self) -> Result<(), Violation> {
+        positive("simulator.camera_rate_hz", self.camera_rate_hz)?;
+        if !(1..=8).contains(&self.cameras) {
+            return Err(Violation::new("simulator.cameras", "must be between 1 and 8"));
+        }
+        if !(1..=11).contains(&self.robots_per_team) {
+            return Err(Violation::new("simulator.robots_per_team", "must be between 1 and 11"));
+        }
+        if !(0.0..1.0).contains(&self.miss_probability) {
+            return Err(Violation::new("simulator.miss_probability", "must be in [0, 1)"));
+        }
+        if !(self.noise_m >= 0.0 && self.vision_latency_ms >= 0.0) {
+            return Err(Violation::new(
+                "simulator.noise_m",
+                "noise and latency must not be negative",
+            ));
+        }
+        non_negative("simulator.orientation_noise_rad", self.orientation_noise_rad)?;
+        non_negative("simulator.camera_overlap_m", self.camera_overlap_m)?;
+        non_negative("simulator.command_latency_ms", self.command_latency_ms)?;
+        positive("simulator.camera_height_m", self.camera_height_m)?;
+        if self.geometry_interval_frames == 0 {
+            return Err(Violation::new(
+                "simulator.geometry_interval_frames",
+                "must be positive, got 0",
+            ));
+        }
+        positive("simulator.robot_max_speed", self.robot_max_speed)?;
+        positive("simulator.robot_max_accel", self.robot_max_accel)?;
+        positive("simulator.robot_max_angular_speed", self.robot_max_angular_speed)?;
+        positive("simulator.robot_max_angular_accel", self.robot_max_angular_accel)?;
+        positive("simulator.robot_watchdog_ms", self.robot_watchdog_ms)?;
+        positive("simulator.max_kick_speed", self.max_kick_speed)?;
+        if self.max_kick_speed > 6.5 {
+            return Err(Violation::new(
+                "simulator.max_kick_speed",
+                "must be at most 6.5 m/s (rules)",
+            ));
+        }
+        negative("simulator.ball_acc_slide", self.ball_acc_slide)?;
+        negative("simulator.ball_acc_roll", self.ball_acc_roll)?;
+        fraction("simulator.ball_k_switch", self.ball_k_switch)?;
+        fraction("simulator.chip_damping_xy_first_hop", self.chip_damping_xy_first_hop)?;
+        fraction("simulator.chip_damping_xy_other_hops", self.chip_damping_xy_other_hops)?;
+        fraction("simulator.chip_damping_z", self.chip_damping_z)?;
+        positive("simulator.kickoff_delay_s", self.kickoff_delay_s)?;
+        positive("simulator.stop_duration_s", self.stop_duration_s)?;
+        positive("simulator.free_kick_timeout_s", self.free_kick_timeout_s)?;
+        positive("simulator.referee_rate_hz", self.referee_rate_hz)?;
+        for (key, target) in [
+            ("simulator.vision_target", self.vision_target),
+            ("simulator.referee_target", self.referee_target),
+        ] {
+            self.check_stays_on_machine(key, target)?;
+        }
+        Ok(())
+    }
+
+    /// A target must be loopback, or a multicast group sent on an explicitly chosen interface.
+    fn check_stays_on_machine(&self, key: &str, target: SocketAddr) -> Result<(), Violation> {
+        let ip = target.ip();
+        if ip.is_loopback() {
+            return Ok(());
+        }
+        if ip.is_multicast() {
+            if !ip.is_ipv4() {
+                return Err(Violation::new(key, "only IPv4 multicast groups are supported"));
+            }
+            if self.multicast_interface.is_none() {
+                return Err(Violation::new(
+                    key,
+                    "a multicast target needs simulator.multicast_interface (the IPv4 address of the interface to send on)",
+                ));
+            }
+            return Ok(());
+        }
+        Err(Violation::new(
+            key,
+            format!("{target} is neither loopback nor multicast"),
+        ))
+    }
+}
+
+fn non_negative(key: &str, value: f64) -> Result<(), Violation> {
+    if value.is_finite() && value >= 0.0 {
+        Ok(())
+    } else {
+        Err(Violation::new(key, format!("must not be negative, got {value}")))
+    }
+}
+
+fn negative(key: &str, value: f64) -> Result<(), Violation> {
+    if value.is_finite() && value < 0.0 {
+        Ok(())
+    } else {
+        Err(Violation::new(
+            key,
+            format!("must be a negative number (a deceleration), got {value}"),
+        ))
+    }
+}
+
+fn fraction(key: &str, value: f64) -> Result<(), Violation> {
+    if value.is_finite() && value > 0.0 && value <= 1.0 {
+        Ok(())
+    } else {
+        Err(Violation::new(key, format!("must be in (0, 1], got {value}")))
+    }
+}

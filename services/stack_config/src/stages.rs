@@ -1,0 +1,243 @@
+//! One section per pipeline stage.
+
+use crate::{positive, positive_int, Violation};
+use serde::Deserialize;
+use std::net::{Ipv4Addr, SocketAddr};
+
+/// `[vision]`: where SSL-Vision (or the simulator) and the game controller are heard.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct VisionConfig {
+    /// Local address to bind for `SSL_WrapperPacket`s.
+    pub vision_bind: SocketAddr,
+    /// A multicast group to join on `vision_bind`'s port (e.g. 224.5.23.2), or none for unicast.
+    pub vision_group: Option<Ipv4Addr>,
+    /// Local address to bind for `Referee` packets.
+    pub referee_bind: SocketAddr,
+    pub referee_group: Option<Ipv4Addr>,
+    /// The interface (its IPv4 address) on which groups are joined. Required with a group:
+    /// multicast on the wrong interface is the most common field failure.
+    pub multicast_interface: Option<Ipv4Addr>,
+    /// Packets above this size are dropped and counted.
+    pub max_packet_bytes: usize,
+}
+
+impl Default for VisionConfig {
+    fn default() -> Self {
+        VisionConfig {
+            vision_bind: SocketAddr::from(([127, 0, 0, 1], 10020)),
+            vision_group: None,
+            referee_bind: SocketAddr::from(([127, 0, 0, 1], 10003)),
+            referee_group: None,
+            multicast_interface: None,
+            max_packet_bytes: 65_000,
+        }
+    }
+}
+
+impl VisionConfig {
+    pub(crate) fn validate(&self) -> Result<(), Violation> {
+        let group_without_interface = |g: &Option<Ipv4Addr>| g.is_some() && self.multicast_interface.is_none();
+        if group_without_interface(&self.vision_group) || group_without_interface(&self.referee_group) {
+            return Err(Violation::new(
+                "vision.multicast_interface",
+                "must be set when a multicast group is configured (the IPv4 address of the interface to join on)",
+            ));
+        }
+        for (key, group) in [
+            ("vision.vision_group", self.vision_group),
+            ("vision.referee_group", self.referee_group),
+        ] {
+            if let Some(g) = group {
+                if !g.is_multicast() {
+                    return Err(Violation::new(key, format!("{g} is not a multicast address")));
+                }
+            }
+        }
+        positive_int("vision.max_packet_bytes", self.max_packet_bytes as u64)
+    }
+}
+
+/// `[estimator]`: fusing cameras into one world per capture instant.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct EstimatorConfig {
+    /// Longest wait for the other cameras of a capture instant after the first one arrived.
+    pub camera_wait_ms: f64,
+    /// A camera not heard from for this long no longer holds up a capture instant.
+    pub camera_timeout_ms: f64,
+    /// Without any camera frame this long, the world is published as stale.
+    pub vision_timeout_ms: f64,
+    /// Measurement noise of a position detection (m, one sigma).
+    pub position_noise_m: f64,
+    /// Process noise: unmodelled acceleration of robots (m/s^2, one sigma).
+    pub robot_accel_noise: f64,
+    /// Process noise of the ball.
+    pub ball_accel_noise: f64,
+    /// Detections further than this from the prediction start a new track instead.
+    pub gate_m: f64,
+    /// A track is published after this many detections, and dropped after this long unseen.
+    pub confirm_detections: u32,
+    pub drop_after_ms: f64,
+}
+
+impl Default for EstimatorConfig {
+    fn default() -> Self {
+        EstimatorConfig {
+            camera_wait_ms: 6.0,
+            camera_timeout_ms: 500.0,
+            vision_timeout_ms: 100.0,
+            position_noise_m: 0.003,
+            robot_accel_noise: 6.0,
+            ball_accel_noise: 12.0,
+            gate_m: 0.5,
+            confirm_detections: 3,
+            drop_after_ms: 300.0,
+        }
+    }
+}
+
+impl EstimatorConfig {
+    pub(crate) fn validate(&self) -> Result<(), Violation> {
+        positive("estimator.camera_wait_ms", self.camera_wait_ms)?;
+        positive("estimator.camera_timeout_ms", self.camera_timeout_ms)?;
+        positive("estimator.vision_timeout_ms", self.vision_timeout_ms)?;
+        positive("estimator.position_noise_m", self.position_noise_m)?;
+        positive("estimator.robot_accel_noise", self.robot_accel_noise)?;
+        positive("estimator.ball_accel_noise", self.ball_accel_noise)?;
+        positive("estimator.gate_m", self.gate_m)?;
+        positive("estimator.drop_after_ms", self.drop_after_ms)
+    }
+}
+
+/// `[strategy]`.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct StrategyConfig {
+    /// Our goalkeeper when the referee does not name one.
+    pub default_goalkeeper: u8,
+    /// Speed of a shot on goal (m/s, at most 6.5 by the rules).
+    pub shot_speed: f64,
+}
+
+impl Default for StrategyConfig {
+    fn default() -> Self {
+        StrategyConfig {
+            default_goalkeeper: 0,
+            shot_speed: 5.0,
+        }
+    }
+}
+
+impl StrategyConfig {
+    pub(crate) fn validate(&self) -> Result<(), Violation> {
+        positive("strategy.shot_speed", self.shot_speed)?;
+        if self.shot_speed > 6.5 {
+            return Err(Violation::new("strategy.shot_speed", "must be at most 6.5 m/s (rules)"));
+        }
+        Ok(())
+    }
+}
+
+/// `[motion]`: the robots' limits and how long a plan or world stays usable.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct MotionConfig {
+    pub max_speed: f64,
+    pub max_accel: f64,
+    pub max_angular_speed: f64,
+    pub max_angular_accel: f64,
+    /// While strategy is silent the last plan is executed this long, then the robots brake.
+    pub plan_timeout_ms: f64,
+    /// Gain of the position feedback on top of the planned velocity (1/s).
+    pub position_gain: f64,
+}
+
+impl Default for MotionConfig {
+    fn default() -> Self {
+        MotionConfig {
+            max_speed: 3.0,
+            max_accel: 3.0,
+            max_angular_speed: 4.0 * std::f64::consts::PI,
+            max_angular_accel: 4.0 * std::f64::consts::PI,
+            plan_timeout_ms: 1000.0,
+            position_gain: 2.0,
+        }
+    }
+}
+
+impl MotionConfig {
+    pub(crate) fn validate(&self) -> Result<(), Violation> {
+        positive("motion.max_speed", self.max_speed)?;
+        positive("motion.max_accel", self.max_accel)?;
+        positive("motion.max_angular_speed", self.max_angular_speed)?;
+        positive("motion.max_angular_accel", self.max_angular_accel)?;
+        positive("motion.plan_timeout_ms", self.plan_timeout_ms)?;
+        positive("motion.position_gain", self.position_gain)
+    }
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum RadioBackend {
+    /// The simulation protocol (`RobotControl`, ports 10301 blue / 10302 yellow).
+    Simulation,
+    /// grSim's legacy `grSim_Packet` (port 20011).
+    Grsim,
+}
+
+/// `[radio]`: where commands go and the stream's timing.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct RadioConfig {
+    pub backend: RadioBackend,
+    pub target: SocketAddr,
+    /// The floor: with no new command in time the newest one is repeated at this rate.
+    pub rate_hz: f64,
+    /// A command older than this is never sent; stop commands are sent instead.
+    pub command_timeout_ms: f64,
+    /// Kick speed limit (m/s): 6.5 by the rules.
+    pub max_kick_speed: f64,
+    pub max_speed: f64,
+    pub max_angular_speed: f64,
+    /// Robot ids that receive stop commands even before any command named them.
+    pub robot_ids: Vec<u8>,
+}
+
+impl Default for RadioConfig {
+    fn default() -> Self {
+        RadioConfig {
+            backend: RadioBackend::Simulation,
+            target: SocketAddr::from(([127, 0, 0, 1], 10301)),
+            rate_hz: 60.0,
+            command_timeout_ms: 100.0,
+            max_kick_speed: 6.5,
+            max_speed: 3.5,
+            max_angular_speed: 4.0 * std::f64::consts::PI,
+            robot_ids: (0..6).collect(),
+        }
+    }
+}
+
+impl RadioConfig {
+    pub(crate) fn validate(&self) -> Result<(), Violation> {
+        positive("radio.rate_hz", self.rate_hz)?;
+        positive("radio.command_timeout_ms", self.command_timeout_ms)?;
+        positive("radio.max_kick_speed", self.max_kick_speed)?;
+        if self.max_kick_speed > 6.5 {
+            return Err(Violation::new(
+                "radio.max_kick_speed",
+                "must be at most 6.5 m/s (rules)",
+            ));
+        }
+        positive("radio.max_speed", self.max_speed)?;
+        positive("radio.max_angular_speed", self.max_angular_speed)?;
+        if let Some(id) = self.robot_ids.iter().find(|&&id| id >= 16) {
+            return Err(Violation::new(
+                "radio.robot_ids",
+                format!("robot id {id} is not below 16"),
+            ));
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,59 @@
+//! The strategy process: the newest world in, a plan out. Off the latency-critical path: motion
+//! always uses the newest plan, so a slow or restarting strategy only delays decisions.
+
+use domain::World;
+use ipc_types::{PlanFrame, StageId, StageState, StatusFrame, Topic, WorldFrame};
+use runtime::{Input, Output, Runtime, RuntimeError, Stage, Wait, Wake};
+use stack_config::StrategyConfig;
+
+fn main() -> std::process::ExitCode {
+    runtime::main(StageId::Strategy, run)
+}
+
+#[derive(Debug, Clone, Copy)]
+enum Source {
+    World,
+}
+
+fn run(rt: &Runtime) -> Result<(), RuntimeError> {
+    let world = rt.subscribe::<WorldFrame>(Topic::World)?;
+    let mut stage = StrategyStage {
+        config: rt.config.strategy.clone(),
+        world: &world,
+        plan: rt.publish(Topic::Plan)?,
+    };
+    rt.run(&[Wait::input(&world, Source::World)], &mut stage)
+}
+
+struct StrategyStage<'a> {
+    config: StrategyConfig,
+    world: &'a Input<WorldFrame>,
+    plan: Output<PlanFrame>,
+}
+
+impl Stage for StrategyStage<'_> {
+    type Event = Source;
+
+    fn on_wake(&mut self, wake: Wake<Source>, _now_ns: u64) -> Option<u64> {
+        match wake {
+            Wake::Input(Source::World) => {
+                // Skip to the newest world: planning on an old one is wasted work.
+                if let Some(frame) = self.world.latest() {
+                    let plan = strategy::plan(&World::from(&frame), &self.config);
+                    self.plan.publish(frame.header.origin_ns, |h| PlanFrame::new(h, &plan));
+                }
+            }
+            Wake::Missed(_) | Wake::Timer => {}
+        }
+        None
+    }
+
+    fn status(&self, status: &mut StatusFrame) -> StageState {
+        status.frames = self.plan.published();
+        if self.plan.published() == 0 {
+            StageState::Starting
+        } else {
+            StageState::Running
+        }
+    }
+}

@@ -1,0 +1,127 @@
+use super::*;
+use proto::referee::{Referee, TeamInfo};
+use proto::vision::{SslDetectionBall, SslDetectionFrame, SslDetectionRobot, SslWrapperPacket};
+
+fn robot(id: u32, x: f32, y: f32) -> SslDetectionRobot {
+    SslDetectionRobot {
+        confidence: 0.9,
+        robot_id: Some(id),
+        x,
+        y,
+        orientation: Some(0.5),
+        pixel_x: 0.0,
+        pixel_y: 0.0,
+        height: None,
+    }
+}
+
+fn frame(balls: Vec<SslDetectionBall>, blue: Vec<SslDetectionRobot>) -> Vec<u8> {
+    let detection = SslDetectionFrame {
+        frame_number: 7,
+        t_capture: 12.5,
+        t_sent: 12.51,
+        camera_id: 2,
+        balls,
+        robots_yellow: vec![],
+        robots_blue: blue,
+        t_capture_camera: None,
+    };
+    SslWrapperPacket {
+        detection: Some(detection),
+        geometry: None,
+        source: None,
+    }
+    .encode_to_vec()
+}
+
+fn ball(x: f32, y: f32) -> SslDetectionBall {
+    SslDetectionBall {
+        confidence: 1.0,
+        area: None,
+        x,
+        y,
+        z: None,
+        pixel_x: 0.0,
+        pixel_y: 0.0,
+    }
+}
+
+#[test]
+fn detections_arrive_in_metres_with_camera_identity() {
+    let bytes = frame(vec![ball(1000.0, -500.0)], vec![robot(3, 2000.0, 1500.0)]);
+    let packet = decode_vision(&bytes, 100.0, 65_000).unwrap();
+    let d = packet.detection.unwrap();
+    assert_eq!(
+        (d.camera_id, d.frame_number, d.t_capture, d.received),
+        (2, 7, 12.5, 100.0)
+    );
+    assert_eq!(d.balls[0].pos, Vec2::new(1.0, -0.5));
+    assert_eq!(d.blue[0].id, 3);
+    assert_eq!(d.blue[0].pos, Vec2::new(2.0, 1.5));
+}
+
+#[test]
+fn bad_packets_are_rejected_not_passed_on() {
+    assert!(matches!(
+        decode_vision(&[0xff, 0xff, 0xff], 0.0, 65_000),
+        Err(Rejected::Malformed(_))
+    ));
+    assert!(matches!(
+        decode_vision(&[0; 100], 0.0, 50),
+        Err(Rejected::Oversized(100))
+    ));
+    let nan = frame(vec![ball(f32::NAN, 0.0)], vec![]);
+    assert_eq!(
+        decode_vision(&nan, 0.0, 65_000),
+        Err(Rejected::OutOfRange("ball position"))
+    );
+    let far = frame(vec![], vec![robot(1, 1e9, 0.0)]);
+    assert_eq!(
+        decode_vision(&far, 0.0, 65_000),
+        Err(Rejected::OutOfRange("robot position"))
+    );
+}
+
+fn referee(command: i32, counter: u32) -> Vec<u8> {
+    let team = |score| TeamInfo {
+        name: "t".into(),
+        score,
+        goalkeeper: 1,
+        ..Default::default()
+    };
+    Referee {
+        command,
+        command_counter: counter,
+        blue: team(2),
+        yellow: team(1),
+        blue_team_on_positive_half: Some(true),
+        ..Default::default()
+    }
+    .encode_to_vec()
+}
+
+#[test]
+fn a_new_command_is_recognised_by_its_counter() {
+    let mut tracker = RefereeTracker::default();
+    assert!(tracker.apply(&referee(5, 1), 65_000).unwrap()); // PREPARE_KICKOFF_BLUE
+    assert!(
+        !tracker.apply(&referee(5, 1), 65_000).unwrap(),
+        "a repeated packet changes nothing"
+    );
+    assert!(tracker.apply(&referee(2, 2), 65_000).unwrap()); // NORMAL_START
+    let s = tracker.state();
+    assert_eq!(s.command, RefereeCommand::NormalStart);
+    assert_eq!(
+        s.previous_command,
+        RefereeCommand::PrepareKickoff(domain::game::Color::Blue)
+    );
+    assert_eq!(
+        (s.blue_score, s.yellow_score, s.blue_on_positive_half),
+        (2, 1, Some(true))
+    );
+    assert!(
+        tracker.apply(&referee(77, 3), 65_000).is_ok(),
+        "an unknown command value still decodes"
+    );
+    assert_eq!(tracker.state().command, RefereeCommand::Unknown(77));
+}
