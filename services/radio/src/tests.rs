@@ -80,7 +80,7 @@ fn commands_are_clamped_to_the_limits_on_the_wire() {
     let c = &decoded.robot_commands[0];
     assert_eq!(c.id, 3);
     assert_eq!(c.kick_speed, Some(6.5));
-    let Some(proto::sim::robot_move_command::Command::LocalVelocity(v)) = c.move_command.as_ref().unwrap().command
+    let Some(proto::sim::robot_move_command::Command::LocalVelocity(v)) = &c.move_command.as_ref().unwrap().command
     else {
         panic!("local velocity expected")
     };

@@ -68,13 +68,7 @@ impl Runtime {
     }
 
     pub fn new(stage: StageId, config: StackConfig, config_path: PathBuf) -> Result<Runtime, RuntimeError> {
-        let ipc = ipc_types::ipc_config(&config.stack.ipc_prefix()).map_err(|e| RuntimeError::Ipc(e.to_string()))?;
-        let name = iceoryx2::prelude::NodeName::new(stage.name()).map_err(|e| RuntimeError::ipc("node name", e))?;
-        let node = iceoryx2::prelude::NodeBuilder::new()
-            .name(&name)
-            .config(&ipc)
-            .create::<iceoryx2::service::ipc::Service>()
-            .map_err(|e| RuntimeError::ipc("create node", e))?;
+        let node = open_node(stage.name(), &config.stack.ipc_prefix())?;
         let status = ports::open_output(&node, Topic::Status(stage))?;
         Ok(Runtime {
             stage,
@@ -107,6 +101,32 @@ impl Runtime {
         self.status
             .publish(clock::now_ns(), |header| StatusFrame { header, ..frame });
     }
+}
+
+/// The stack's iceoryx2 node type.
+pub type Node = iceoryx2::node::Node<iceoryx2::service::ipc::Service>;
+
+/// Opens a named node in the stack's iceoryx2 configuration (its prefix).
+pub fn open_node(name: &str, prefix: &str) -> Result<Node, RuntimeError> {
+    let ipc = ipc_types::ipc_config(prefix).map_err(|e| RuntimeError::Ipc(e.to_string()))?;
+    let name = iceoryx2::prelude::NodeName::new(name).map_err(|e| RuntimeError::ipc("node name", e))?;
+    iceoryx2::prelude::NodeBuilder::new()
+        .name(&name)
+        .config(&ipc)
+        .create::<iceoryx2::service::ipc::Service>()
+        .map_err(|e| RuntimeError::ipc("create node", e))
+}
+
+/// Subscribes on a node that is not a stage's (the supervisor's).
+pub fn subscribe_on<T: ports::Frame>(node: &Node, topic: Topic) -> Result<Input<T>, RuntimeError> {
+    ports::open_input(node, topic)
+}
+
+/// Removes what dead processes of this stack left behind (nodes, ports, shared memory).
+/// Returns how many dead nodes were cleaned.
+pub fn cleanup_dead_nodes(node: &Node) -> u64 {
+    let state = node.try_cleanup_dead_nodes();
+    state.cleanups
 }
 
 /// The whole `main` of a stage: logging, configuration (exit code 2 when unusable), then `run`.

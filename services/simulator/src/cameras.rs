@@ -201,7 +201,7 @@ impl CameraSystem {
                 balls,
                 blue,
                 yellow,
-                with_geometry: camera.id == 0 && frame_number % self.settings.geometry_interval_frames == 0,
+                with_geometry: camera.id == 0 && frame_number.is_multiple_of(self.settings.geometry_interval_frames),
             });
         }
     }
@@ -237,7 +237,7 @@ fn zero_mean_normal(sigma: f64) -> Normal<f64> {
 /// toward its neighbours.
 pub fn layout(count: u8, overlap: f64, field: &FieldGeometry) -> Vec<Camera> {
     let count = u32::from(count.max(1));
-    let rows = if count >= 4 && count % 2 == 0 { 2 } else { 1 };
+    let rows = if count >= 4 && count.is_multiple_of(2) { 2 } else { 1 };
     let columns = count / rows;
     let (wall_x, wall_y) = (field.wall_x(), field.wall_y());
     let cell = Vec2::new(2.0 * wall_x / columns as f64, 2.0 * wall_y / rows as f64);

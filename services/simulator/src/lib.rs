@@ -1,5 +1,26 @@
+//! The built-in simulator of the stack: an SSL field with two teams of omnidirectional robots,
+//! a ball that slides, rolls and flies, cameras that see it like SSL-Vision, a minimal automatic
+//! game controller, and a scripted opponent team.
+//!
+//! The library is a lockstep simulator: [`Simulator::new`] builds a game for a seed,
+//! [`Simulator::step`] advances it by the time the caller chooses, and the caller feeds commands
+//! in ([`Simulator::apply_robot_control`], [`Simulator::apply_simulator_command`]) and takes
+//! packets out ([`Simulator::camera_packets`], [`Simulator::referee_packet`]). It never reads a
+//! clock or a global random source, so a seed and a sequence of calls give identical packets.
+//! The `simulator` binary runs it in real time over UDP ([`net`]).
+
 pub mod cameras;
 pub mod field;
+pub mod net;
 pub mod opponent;
 pub mod physics;
 pub mod referee;
+mod simulator;
+pub mod wire;
+
+pub use field::FieldGeometry;
+pub use opponent::Tactic;
+pub use physics::{ActuatorCommand, Ball, BallMotion, MotionRequest, Robot};
+pub use referee::{GameEvent, OperatorRequest};
+pub use simulator::{Simulator, SimulatorSetup};
+pub use stack_config::TeamColor;

@@ -1,0 +1,106 @@
+//! `simulator`: the built-in simulator as a process of the stack, in real time on UDP.
+//!
+//! Configuration: the stack file named by `--config FILE` or `SSL_STACK_CONFIG`. Exits 0 on
+//! SIGTERM/SIGINT, 2 when the configuration cannot be loaded, 1 on any other error.
+
+use simulator::net::RealTime;
+use simulator::SimulatorSetup;
+use std::path::PathBuf;
+use std::process::ExitCode;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::time::{Duration, Instant};
+
+const CONFIG_ENV: &str = "SSL_STACK_CONFIG";
+/// The loop turns this often: the physics steps 1 ms, cameras run at 60 Hz.
+const TURN: Duration = Duration::from_millis(1);
+const STATUS_EVERY: Duration = Duration::from_secs(5);
+
+static STOP: AtomicBool = AtomicBool::new(false);
+
+extern "C" fn request_stop(_signal: libc::c_int) {
+    STOP.store(true, Ordering::SeqCst);
+}
+
+fn install_signal_handlers() {
+    let handler = request_stop as extern "C" fn(libc::c_int);
+    for signal in [libc::SIGTERM, libc::SIGINT] {
+        // SAFETY: the handler only stores to an atomic, which is async-signal-safe.
+        unsafe {
+            libc::signal(signal, handler as libc::sighandler_t);
+        }
+    }
+}
+
+fn config_path() -> Result<PathBuf, String> {
+    let mut args = std::env::args().skip(1);
+    if let Some(arg) = args.next() {
+        let path = match arg.strip_prefix("--config=") {
+            Some(path) => Some(path.to_string()),
+            None if arg == "--config" => args.next(),
+            None => return Err(format!("unknown argument `{arg}` (usage: simulator [--config FILE])")),
+        };
+        return path
+            .map(PathBuf::from)
+            .ok_or_else(|| "--config needs a file".to_string());
+    }
+    std::env::var_os(CONFIG_ENV)
+        .map(PathBuf::from)
+        .ok_or_else(|| format!("no configuration: pass --config FILE or set {CONFIG_ENV}"))
+}
+
+fn main() -> ExitCode {
+    tracing_subscriber::fmt()
+        .with_env_filter(tracing_subscriber::EnvFilter::from_default_env())
+        .with_writer(std::io::stderr)
+        .init();
+    let config = match config_path().and_then(|path| stack_config::load(&path).map_err(|e| e.to_string())) {
+        Ok(config) => config,
+        Err(message) => {
+            eprintln!("simulator: {message}");
+            return ExitCode::from(2);
+        }
+    };
+    install_signal_handlers();
+    match run(SimulatorSetup::from(&config)) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("simulator: {e:#}");
+            ExitCode::from(1)
+        }
+    }
+}
+
+fn run(setup: SimulatorSetup) -> anyhow::Result<()> {
+    let mut real_time = RealTime::open(setup)?;
+    let start = Instant::now();
+    let unix_now = std::time::SystemTime::now().duration_since(std::time::UNIX_EPOCH)?;
+    real_time.simulator.set_unix_time_origin(unix_now.as_micros() as u64);
+    tracing::info!(
+        opponent = ?real_time.simulator.opponent_team(),
+        division = ?real_time.simulator.setup().simulator.division,
+        "simulator running"
+    );
+    let mut next_status = start + STATUS_EVERY;
+    let mut last_command = None;
+    while !STOP.load(Ordering::SeqCst) {
+        real_time.turn(start.elapsed().as_secs_f64())?;
+        let state = real_time.simulator.referee_state();
+        if last_command != Some(state.command_counter) {
+            last_command = Some(state.command_counter);
+            tracing::info!(command = ?state.command, counter = state.command_counter, "referee");
+        }
+        if Instant::now() >= next_status {
+            next_status += STATUS_EVERY;
+            tracing::info!(
+                time_s = format!("{:.1}", real_time.simulator.time()),
+                blue = state.blue_score,
+                yellow = state.yellow_score,
+                command = ?state.command,
+                "score"
+            );
+        }
+        std::thread::sleep(TURN);
+    }
+    tracing::info!("stopping on signal");
+    Ok(())
+}

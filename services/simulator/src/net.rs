@@ -1,0 +1,219 @@
+//! The simulator on the network: UDP sockets for the camera, referee and control streams, and
+//! the real-time loop that steps the lockstep [`Simulator`] to a clock the caller provides.
+
+use crate::simulator::{Simulator, SimulatorSetup};
+use anyhow::{bail, Context};
+use proto::Message;
+use stack_config::{SimulatorConfig, TeamColor};
+use std::io::ErrorKind;
+use std::net::{Ipv4Addr, SocketAddr, UdpSocket};
+use std::os::fd::AsRawFd;
+
+/// Largest datagram accepted on the control sockets.
+const MAX_DATAGRAM: usize = 65_536;
+/// The wall clock may run ahead of the simulation by at most this much per loop turn; beyond
+/// it (a stalled machine) the simulation skips time instead of racing to catch up.
+const MAX_CATCH_UP_S: f64 = 0.1;
+
+/// Checks that nothing sent to `target` can leave the machine by accident: loopback, or a
+/// multicast group sent on an explicitly configured interface.
+pub fn check_target(target: SocketAddr, multicast_interface: Option<Ipv4Addr>) -> anyhow::Result<()> {
+    match target.ip() {
+        ip if ip.is_loopback() => Ok(()),
+        std::net::IpAddr::V4(group) if group.is_multicast() => match multicast_interface {
+            Some(_) => Ok(()),
+            None => bail!("{target} is multicast but no simulator.multicast_interface is configured"),
+        },
+        _ => bail!("{target} is neither loopback nor multicast: refusing to send off the machine"),
+    }
+}
+
+/// One socket per stream.
+#[derive(Debug)]
+pub struct Sockets {
+    sender: UdpSocket,
+    blue_control: UdpSocket,
+    yellow_control: UdpSocket,
+    simulator_control: UdpSocket,
+    grsim: Option<UdpSocket>,
+    vision_target: SocketAddr,
+    referee_target: SocketAddr,
+}
+
+impl Sockets {
+    /// Binds the control sockets (nonblocking) and a sender for the outgoing streams.
+    pub fn open(config: &SimulatorConfig) -> anyhow::Result<Sockets> {
+        check_target(config.vision_target, config.multicast_interface)?;
+        check_target(config.referee_target, config.multicast_interface)?;
+        let bind = |address: SocketAddr, what: &str| -> anyhow::Result<UdpSocket> {
+            let socket = UdpSocket::bind(address).with_context(|| format!("cannot bind {what} on {address}"))?;
+            socket.set_nonblocking(true)?;
+            Ok(socket)
+        };
+        let any_multicast = [config.vision_target, config.referee_target]
+            .iter()
+            .any(|t| t.ip().is_multicast());
+        let sender_address = match (any_multicast, config.multicast_interface) {
+            (true, Some(interface)) => SocketAddr::from((interface, 0)),
+            _ => SocketAddr::from(([127, 0, 0, 1], 0)),
+        };
+        let sender =
+            UdpSocket::bind(sender_address).with_context(|| format!("cannot bind sender on {sender_address}"))?;
+        if let (true, Some(interface)) = (any_multicast, config.multicast_interface) {
+            set_multicast_interface(&sender, interface)?;
+            sender.set_multicast_ttl_v4(1)?;
+            sender.set_multicast_loop_v4(true)?;
+        }
+        Ok(Sockets {
+            sender,
+            blue_control: bind(config.blue_control_bind, "blue robot control")?,
+            yellow_control: bind(config.yellow_control_bind, "yellow robot control")?,
+            simulator_control: bind(config.control_bind, "simulator control")?,
+            grsim: config
+                .grsim_bind
+                .map(|address| bind(address, "grSim commands"))
+                .transpose()?,
+            vision_target: config.vision_target,
+            referee_target: config.referee_target,
+        })
+    }
+
+    /// Reads every waiting control datagram, applies it and answers the sender.
+    pub fn serve_control(&self, simulator: &mut Simulator) -> anyhow::Result<()> {
+        let mut buffer = vec![0u8; MAX_DATAGRAM];
+        for (socket, team) in [
+            (&self.blue_control, TeamColor::Blue),
+            (&self.yellow_control, TeamColor::Yellow),
+        ] {
+            while let Some((len, from)) = receive(socket, &mut buffer)? {
+                match proto::sim::RobotControl::decode(&buffer[..len]) {
+                    Ok(control) => {
+                        let response = simulator.apply_robot_control(team, &control);
+                        reply(socket, &response.encode_to_vec(), from);
+                    }
+                    Err(e) => tracing::debug!(%from, "undecodable RobotControl: {e}"),
+                }
+            }
+        }
+        while let Some((len, from)) = receive(&self.simulator_control, &mut buffer)? {
+            match proto::sim::SimulatorCommand::decode(&buffer[..len]) {
+                Ok(command) => {
+                    let response = simulator.apply_simulator_command(&command);
+                    reply(&self.simulator_control, &response.encode_to_vec(), from);
+                }
+                Err(e) => tracing::debug!(%from, "undecodable SimulatorCommand: {e}"),
+            }
+        }
+        if let Some(socket) = &self.grsim {
+            while let Some((len, from)) = receive(socket, &mut buffer)? {
+                match proto::grsim::GrSimPacket::decode(&buffer[..len]) {
+                    Ok(packet) => simulator.apply_grsim_packet(&packet),
+                    Err(e) => tracing::debug!(%from, "undecodable grSim packet: {e}"),
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// Sends the camera and referee packets that are due.
+    pub fn send_due(&self, simulator: &mut Simulator) {
+        for packet in simulator.camera_packets() {
+            self.send(&packet.encode_to_vec(), self.vision_target);
+        }
+        if let Some(packet) = simulator.referee_packet() {
+            self.send(&packet.encode_to_vec(), self.referee_target);
+        }
+    }
+
+    fn send(&self, bytes: &[u8], target: SocketAddr) {
+        // A receiver that is not up yet refuses loopback datagrams: that is not an error here.
+        if let Err(e) = self.sender.send_to(bytes, target) {
+            if e.kind() != ErrorKind::ConnectionRefused {
+                tracing::debug!(%target, "send failed: {e}");
+            }
+        }
+    }
+}
+
+fn receive(socket: &UdpSocket, buffer: &mut [u8]) -> anyhow::Result<Option<(usize, SocketAddr)>> {
+    loop {
+        match socket.recv_from(buffer) {
+            Ok(received) => return Ok(Some(received)),
+            Err(e) if e.kind() == ErrorKind::WouldBlock => return Ok(None),
+            // An earlier reply to a closed port comes back as an error on Linux: skip it.
+            Err(e) if e.kind() == ErrorKind::ConnectionRefused || e.kind() == ErrorKind::Interrupted => continue,
+            Err(e) => return Err(e).context("receive on a control socket"),
+        }
+    }
+}
+
+fn reply(socket: &UdpSocket, bytes: &[u8], to: SocketAddr) {
+    if let Err(e) = socket.send_to(bytes, to) {
+        tracing::debug!(%to, "reply failed: {e}");
+    }
+}
+
+/// std has no IP_MULTICAST_IF: the outgoing interface of multicast is set with setsockopt.
+fn set_multicast_interface(socket: &UdpSocket, interface: Ipv4Addr) -> anyhow::Result<()> {
+    let address = libc::in_addr {
+        s_addr: u32::from_ne_bytes(interface.octets()),
+    };
+    // SAFETY: the descriptor is a live UDP socket owned by `socket`, and the option value is an
+    // `in_addr` whose size is passed along.
+    let result = unsafe {
+        libc::setsockopt(
+            socket.as_raw_fd(),
+            libc::IPPROTO_IP,
+            libc::IP_MULTICAST_IF,
+            (&address as *const libc::in_addr).cast(),
+            std::mem::size_of::<libc::in_addr>() as libc::socklen_t,
+        )
+    };
+    if result != 0 {
+        return Err(std::io::Error::last_os_error()).context(format!("cannot send multicast on {interface}"));
+    }
+    Ok(())
+}
+
+/// The simulator running against a clock: each turn serves the control sockets, steps the
+/// simulation up to the clock (scaled by the requested simulation speed) and sends what is due.
+pub struct RealTime {
+    pub simulator: Simulator,
+    sockets: Sockets,
+    last_wall: Option<f64>,
+    target_time: f64,
+}
+
+impl RealTime {
+    pub fn open(setup: SimulatorSetup) -> anyhow::Result<RealTime> {
+        let sockets = Sockets::open(&setup.simulator)?;
+        let seed = setup.simulator.seed;
+        Ok(RealTime {
+            simulator: Simulator::new(setup, seed),
+            sockets,
+            last_wall: None,
+            target_time: 0.0,
+        })
+    }
+
+    /// One turn at wall-clock time `wall` (s, monotonic, any origin).
+    pub fn turn(&mut self, wall: f64) -> anyhow::Result<()> {
+        self.sockets.serve_control(&mut self.simulator)?;
+        let elapsed = self.last_wall.map_or(0.0, |last| (wall - last).max(0.0));
+        self.last_wall = Some(wall);
+        let scaled = elapsed * self.simulator.simulation_speed();
+        if scaled > MAX_CATCH_UP_S {
+            tracing::warn!(
+                behind_s = scaled,
+                "the simulation fell behind the clock; skipping ahead"
+            );
+        }
+        self.target_time += scaled.min(MAX_CATCH_UP_S);
+        let behind = self.target_time - self.simulator.time();
+        if behind > 0.0 {
+            self.simulator.step(behind);
+        }
+        self.sockets.send_due(&mut self.simulator);
+        Ok(())
+    }
+}

@@ -1,0 +1,140 @@
+//! `supervisor`: runs a stack, and controls a running one from another terminal.
+
+mod run;
+
+use clap::{Parser, Subcommand};
+use std::path::PathBuf;
+use std::process::ExitCode;
+use supervisor::control::{self, Request, Response};
+use supervisor::EXIT_CONFIG;
+
+#[derive(Parser)]
+#[command(
+    version,
+    about = "Runs and controls an SSL stack: vision, estimator, strategy, motion, radio"
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Run the stack in the foreground (Ctrl-C stops it, radio last).
+    Run {
+        /// Stack configuration (default: config/sim.toml, our team against the built-in simulator).
+        #[arg(long)]
+        config: Option<PathBuf>,
+        /// Stop by itself after this many seconds and print a summary.
+        #[arg(long)]
+        duration: Option<f64>,
+        /// Write the summary as JSON to this file.
+        #[arg(long)]
+        summary_json: Option<PathBuf>,
+    },
+    /// Show the running stack's stages.
+    Status {
+        #[arg(long)]
+        config: Option<PathBuf>,
+        #[arg(long)]
+        json: bool,
+    },
+    /// Hot-restart a stage from its binary on disk (e.g. a freshly built strategy).
+    Restart {
+        stage: String,
+        #[arg(long)]
+        config: Option<PathBuf>,
+    },
+    /// SIGKILL a stage, to rehearse a crash.
+    Kill {
+        stage: String,
+        #[arg(long)]
+        config: Option<PathBuf>,
+    },
+    /// Stop the running stack.
+    Stop {
+        #[arg(long)]
+        config: Option<PathBuf>,
+    },
+}
+
+fn default_config() -> PathBuf {
+    PathBuf::from("config/sim.toml")
+}
+
+fn load(config: Option<PathBuf>) -> Result<(PathBuf, stack_config::StackConfig), ExitCode> {
+    let path = config.unwrap_or_else(default_config);
+    match stack_config::load(&path) {
+        Ok(c) => Ok((path, c)),
+        Err(e) => {
+            eprintln!("error: {e}");
+            Err(ExitCode::from(EXIT_CONFIG))
+        }
+    }
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    runtime::init_logging();
+    let (config, request) = match cli.command {
+        Command::Run {
+            config,
+            duration,
+            summary_json,
+        } => {
+            let (path, cfg) = match load(config) {
+                Ok(v) => v,
+                Err(code) => return code,
+            };
+            if let Some(d) = duration.filter(|d| !(d.is_finite() && *d > 0.0)) {
+                eprintln!("error: --duration must be a positive number of seconds, got {d}");
+                return ExitCode::from(EXIT_CONFIG);
+            }
+            return run::run(run::Options {
+                config_path: path,
+                config: cfg,
+                duration,
+                summary_json,
+            });
+        }
+        Command::Status { config, json } => (
+            config,
+            if json { Some(true) } else { Some(false) }.map(|j| (Request::Status, j)),
+        ),
+        Command::Restart { stage, config } => (config, Some((Request::Restart { stage }, false))),
+        Command::Kill { stage, config } => (config, Some((Request::Kill { stage }, false))),
+        Command::Stop { config } => (config, Some((Request::Stop, false))),
+    };
+    let Some((request, json)) = request else {
+        return ExitCode::SUCCESS;
+    };
+    let (_, cfg) = match load(config) {
+        Ok(v) => v,
+        Err(code) => return code,
+    };
+    match control::request(&supervisor::control_socket(&cfg), &request) {
+        Ok(Response::Status(report)) => {
+            if json {
+                println!(
+                    "{}",
+                    serde_json::to_string_pretty(&report).expect("a report serialises")
+                );
+            } else {
+                println!("{}", report.table());
+            }
+            ExitCode::SUCCESS
+        }
+        Ok(Response::Done { message }) => {
+            println!("{message}");
+            ExitCode::SUCCESS
+        }
+        Ok(Response::Error { message }) => {
+            eprintln!("error: {message}");
+            ExitCode::FAILURE
+        }
+        Err(message) => {
+            eprintln!("error: {message}");
+            ExitCode::from(3)
+        }
+    }
+}

@@ -1,0 +1,603 @@
+//! `supervisor run`: spawn the processes, watch them, restart them, answer the control socket.
+
+use ipc_types::{GameStateFrame, LatencyHistogram, RadioCounters, StageId, StageState, StatusFrame, Topic};
+use runtime::{Input, Node};
+use stack_config::{ProcessConfig, StackConfig};
+use std::io::{BufRead, BufReader, IsTerminal, Write};
+use std::os::unix::net::UnixListener;
+use std::os::unix::process::{CommandExt, ExitStatusExt};
+use std::path::PathBuf;
+use std::process::{Child, ExitCode, Stdio};
+use std::time::{Duration, Instant};
+use supervisor::control::{Request, Response};
+use supervisor::policy::{Decision, Exit, RestartHistory};
+use supervisor::report::{LatencyUs, Score, StageStatus, StatusReport, Summary};
+use supervisor::EXIT_CONFIG;
+
+const LOOP_PERIOD: Duration = Duration::from_millis(5);
+
+pub struct Options {
+    pub config_path: PathBuf,
+    pub config: StackConfig,
+    pub duration: Option<f64>,
+    pub summary_json: Option<PathBuf>,
+}
+
+/// Where a process is in its life.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Life {
+    Running,
+    /// Waiting to be respawned at this time.
+    Backoff(Instant),
+    /// Stays down (policy `never`, or a clean exit under `on-failure`).
+    Down,
+    GaveUp,
+}
+
+/// Counters of one process, added up over its instances.
+#[derive(Debug, Clone, Default)]
+struct Totals {
+    frames: u64,
+    radio: RadioCounters,
+    latency: LatencyHistogram,
+}
+
+struct Process {
+    name: &'static str,
+    binary: PathBuf,
+    config: ProcessConfig,
+    stage: Option<StageId>,
+    status_input: Option<Input<StatusFrame>>,
+    child: Option<Child>,
+    life: Life,
+    spawned_at: Instant,
+    /// Last heartbeat of the current instance.
+    heartbeat_at: Option<Instant>,
+    last_status: Option<StatusFrame>,
+    /// Counters of finished instances.
+    finished: Totals,
+    history: RestartHistory,
+    restarts: u32,
+    /// (time, frames) samples for the frame rate.
+    rate_window: (Instant, u64, f64),
+    /// A restart asked over the control socket: respawn at once when it has exited.
+    hot_restart: bool,
+}
+
+impl Process {
+    fn pid(&self) -> Option<u32> {
+        self.child.as_ref().map(|c| c.id())
+    }
+
+    fn current_frames(&self) -> u64 {
+        self.last_status.map_or(0, |s| s.frames)
+    }
+
+    /// Folds the current instance's counters into the totals when it ends.
+    fn retire(&mut self) {
+        if let Some(s) = self.last_status.take() {
+            self.finished.frames += s.frames;
+            let r = &mut self.finished.radio;
+            r.ticks += s.radio.ticks;
+            r.stale_sent += s.radio.stale_sent;
+            r.stops += s.radio.stops;
+            r.max_gap_ns = r.max_gap_ns.max(s.radio.max_gap_ns);
+            self.finished.latency.merge(&s.radio.latency);
+        }
+        self.heartbeat_at = None;
+    }
+
+    fn state_name(&self) -> String {
+        match self.life {
+            Life::Running => match &self.last_status {
+                Some(s) => StageState::from_code(s.state).name().to_string(),
+                None => "starting".into(),
+            },
+            Life::Backoff(_) => "backoff".into(),
+            Life::Down => "down".into(),
+            Life::GaveUp => "gave-up".into(),
+        }
+    }
+}
+
+struct Supervisor {
+    options: Options,
+    node: Node,
+    processes: Vec<Process>,
+    game_state: Input<GameStateFrame>,
+    score: Score,
+    started: Instant,
+    stop_requested: bool,
+}
+
+fn exit_of(status: std::process::ExitStatus) -> Exit {
+    match (status.code(), status.signal()) {
+        (Some(0), _) => Exit::Clean,
+        (Some(code), _) => Exit::Failed(code),
+        (None, Some(sig)) => Exit::Signal(sig),
+        (None, None) => Exit::Failed(-1),
+    }
+}
+
+fn signal(pid: u32, sig: i32) {
+    // SAFETY: kill(2) on a pid we spawned and have not reaped yet.
+    unsafe {
+        libc::kill(pid as i32, sig);
+    }
+}
+
+/// Forwards a child's output line by line, prefixed with the stage's name.
+fn forward(name: &'static str, pipe: impl std::io::Read + Send + 'static) {
+    std::thread::spawn(move || {
+        for line in BufReader::new(pipe).lines().map_while(Result::ok) {
+            eprintln!("[{name:<9}] {line}");
+        }
+    });
+}
+
+impl Supervisor {
+    fn spawn(&mut self, index: usize) {
+        let config_path =
+            std::fs::canonicalize(&self.options.config_path).unwrap_or_else(|_| self.options.config_path.clone());
+        let p = &mut self.processes[index];
+        let mut command = std::process::Command::new(&p.binary);
+        command
+            .args(&p.config.args)
+            .env(runtime::CONFIG_ENV, &config_path)
+            .stdin(Stdio::null())
+            .stdout(Stdio::piped())
+            .stderr(Stdio::piped())
+            // Own process group: a Ctrl-C in the terminal reaches the supervisor only, which
+            // then stops the stages in order.
+            .process_group(0);
+        match command.spawn() {
+            Ok(mut child) => {
+                if let Some(out) = child.stdout.take() {
+                    forward(p.name, out);
+                }
+                if let Some(err) = child.stderr.take() {
+                    forward(p.name, err);
+                }
+                tracing::info!(stage = p.name, pid = child.id(), "spawned");
+                p.child = Some(child);
+                p.life = Life::Running;
+                p.spawned_at = Instant::now();
+                p.heartbeat_at = None;
+            }
+            Err(e) => {
+                tracing::error!(stage = p.name, "cannot spawn {}: {e}", p.binary.display());
+                p.life = Life::GaveUp;
+            }
+        }
+    }
+
+    /// Reaps exited children and decides about their restart.
+    fn reap(&mut self) {
+        let now = Instant::now();
+        let t = now.duration_since(self.started).as_secs_f64();
+        let mut cleaned = false;
+        for p in &mut self.processes {
+            let Some(child) = p.child.as_mut() else { continue };
+            let Ok(Some(status)) = child.try_wait() else { continue };
+            p.child = None;
+            p.retire();
+            if !cleaned {
+                // Free the dead process's ports and shared memory before anyone respawns.
+                let n = runtime::cleanup_dead_nodes(&self.node);
+                tracing::debug!(cleaned = n, "dead nodes removed");
+                cleaned = true;
+            }
+            let exit = exit_of(status);
+            if self.stop_requested {
+                p.life = Life::Down;
+                continue;
+            }
+            if std::mem::take(&mut p.hot_restart) {
+                p.restarts += 1;
+                p.life = Life::Backoff(now);
+                tracing::info!(stage = p.name, "hot restart");
+                continue;
+            }
+            match p.history.decide(&p.config, exit, t) {
+                Decision::Restart { after } => {
+                    p.restarts += 1;
+                    tracing::warn!(
+                        stage = p.name,
+                        ?exit,
+                        restart_in_ms = after.as_millis() as u64,
+                        "exited; restarting"
+                    );
+                    p.life = Life::Backoff(now + after);
+                }
+                Decision::StayDown => {
+                    tracing::warn!(stage = p.name, ?exit, "exited; policy keeps it down");
+                    p.life = Life::Down;
+                }
+                Decision::GiveUp => {
+                    tracing::error!(
+                        stage = p.name,
+                        ?exit,
+                        "exited too often within {} s: giving up",
+                        p.config.restart_window_s
+                    );
+                    p.life = Life::GaveUp;
+                }
+            }
+        }
+    }
+
+    fn respawn_due(&mut self) {
+        let now = Instant::now();
+        for i in 0..self.processes.len() {
+            if let Life::Backoff(at) = self.processes[i].life {
+                if now >= at && !self.stop_requested {
+                    self.spawn(i);
+                }
+            }
+        }
+    }
+
+    /// Reads heartbeats; kills a stage whose heartbeat stopped (hung or frozen).
+    fn watch_heartbeats(&mut self) {
+        let now = Instant::now();
+        let timeout = Duration::from_millis(self.options.config.supervisor.heartbeat_timeout_ms);
+        let grace = Duration::from_millis(self.options.config.supervisor.startup_grace_ms);
+        for p in &mut self.processes {
+            let Some(input) = &p.status_input else { continue };
+            let pid = p.pid();
+            input.drain(|s| {
+                // Only the current instance's heartbeats count (history may replay the old one's).
+                if Some(s.pid) == pid {
+                    p.last_status = Some(*s);
+                    p.heartbeat_at = Some(now);
+                }
+            });
+            if p.life != Life::Running || !p.config.heartbeat {
+                continue;
+            }
+            let silent = match p.heartbeat_at {
+                Some(at) => now.duration_since(at) > timeout,
+                None => now.duration_since(p.spawned_at) > grace,
+            };
+            if silent {
+                if let Some(pid) = pid {
+                    tracing::error!(
+                        stage = p.name,
+                        pid,
+                        "heartbeat missing for {} ms: killing the hung stage",
+                        timeout.as_millis()
+                    );
+                    signal(pid, libc::SIGKILL);
+                    p.heartbeat_at = Some(now); // wait for the reap, not another kill
+                }
+            }
+        }
+    }
+
+    fn report(&mut self) -> StatusReport {
+        let now = Instant::now();
+        let mut summary = Summary {
+            duration_s: now.duration_since(self.started).as_secs_f64(),
+            score: self.score,
+            ..Summary::default()
+        };
+        let mut latency = LatencyHistogram::default();
+        let mut stopping_since = 0;
+        let mut stages = Vec::new();
+        for p in &mut self.processes {
+            if !p.config.enabled {
+                continue;
+            }
+            let frames = p.current_frames();
+            let total = p.finished.frames + frames;
+            let (t0, f0, rate) = p.rate_window;
+            let elapsed = now.duration_since(t0).as_secs_f64();
+            if elapsed >= 1.0 {
+                let new_rate = total.saturating_sub(f0) as f64 / elapsed;
+                p.rate_window = (now, total, new_rate);
+            }
+            summary.restarts.insert(p.name.to_string(), p.restarts);
+            summary.frames.insert(p.name.to_string(), total);
+            let mut stage_latency = p
+                .last_status
+                .map(|s| s.last_latency_ns)
+                .filter(|&l| l > 0)
+                .map(|l| l as f64 / 1e6);
+            if p.stage == Some(StageId::Radio) {
+                let mut radio = p.finished.radio;
+                let mut hist = p.finished.latency;
+                if let Some(s) = &p.last_status {
+                    radio.ticks += s.radio.ticks;
+                    radio.stale_sent += s.radio.stale_sent;
+                    radio.stops += s.radio.stops;
+                    radio.max_gap_ns = radio.max_gap_ns.max(s.radio.max_gap_ns);
+                    hist.merge(&s.radio.latency);
+                    stopping_since = s.radio.stopping_since_ns;
+                }
+                summary.radio_ticks = radio.ticks;
+                summary.radio_max_gap_ms = radio.max_gap_ns as f64 / 1e6;
+                summary.stale_commands_sent = radio.stale_sent;
+                summary.radio_stops_sent = radio.stops;
+                stage_latency = hist.quantile_ns(0.5).map(|l| l as f64 / 1e6);
+                latency = hist;
+            }
+            stages.push(StageStatus {
+                stage: p.name.to_string(),
+                pid: p.pid(),
+                state: p.state_name(),
+                restarts: p.restarts,
+                uptime_s: if p.life == Life::Running {
+                    now.duration_since(p.spawned_at).as_secs_f64()
+                } else {
+                    0.0
+                },
+                frame_rate_hz: rate,
+                frames,
+                latency_ms: stage_latency,
+            });
+        }
+        summary.latency_us = LatencyUs::from_histogram(&latency);
+        StatusReport {
+            stack: self.options.config.stack.name.clone(),
+            uptime_s: summary.duration_s,
+            stages,
+            radio_stopping_since_ns: stopping_since,
+            summary,
+        }
+    }
+
+    fn find(&self, stage: &str) -> Option<usize> {
+        self.processes.iter().position(|p| p.name == stage && p.config.enabled)
+    }
+
+    fn handle(&mut self, request: Request) -> Response {
+        let done = |message: String| Response::Done { message };
+        match request {
+            Request::Status => Response::Status(self.report()),
+            Request::Stop => {
+                self.stop_requested = true;
+                done("stopping".into())
+            }
+            Request::Kill { stage } => match self.find(&stage).and_then(|i| self.processes[i].pid()) {
+                Some(pid) => {
+                    signal(pid, libc::SIGKILL);
+                    done(format!("killed {stage} (pid {pid})"))
+                }
+                None => Response::Error {
+                    message: format!("no running stage `{stage}`"),
+                },
+            },
+            Request::Restart { stage } => match self.find(&stage) {
+                Some(i) => {
+                    let p = &mut self.processes[i];
+                    match p.pid() {
+                        Some(pid) => {
+                            p.hot_restart = true;
+                            signal(pid, libc::SIGTERM);
+                            let deadline =
+                                Instant::now() + Duration::from_millis(self.options.config.supervisor.stop_timeout_ms);
+                            let p = &mut self.processes[i];
+                            // Wait for it here: a restart must not race the next request.
+                            while p.child.as_mut().is_some_and(|c| matches!(c.try_wait(), Ok(None))) {
+                                if Instant::now() > deadline {
+                                    signal(pid, libc::SIGKILL);
+                                }
+                                std::thread::sleep(Duration::from_millis(2));
+                            }
+                            self.reap();
+                            self.respawn_due();
+                            done(format!(
+                                "restarted {stage} (was pid {pid}, now pid {})",
+                                self.processes[i].pid().unwrap_or(0)
+                            ))
+                        }
+                        None => {
+                            p.life = Life::Backoff(Instant::now());
+                            p.restarts += 1;
+                            done(format!("starting {stage}"))
+                        }
+                    }
+                }
+                None => Response::Error {
+                    message: format!("no stage `{stage}` in this stack"),
+                },
+            },
+        }
+    }
+
+    fn serve(&mut self, listener: &UnixListener) {
+        while let Ok((stream, _)) = listener.accept() {
+            let _ = stream.set_nonblocking(false);
+            let _ = stream.set_read_timeout(Some(Duration::from_secs(2)));
+            let mut line = String::new();
+            let mut reader = BufReader::new(&stream);
+            if reader.read_line(&mut line).is_err() {
+                continue;
+            }
+            let response = match serde_json::from_str::<Request>(&line) {
+                Ok(request) => self.handle(request),
+                Err(e) => Response::Error {
+                    message: format!("bad request: {e}"),
+                },
+            };
+            let mut text = serde_json::to_string(&response).unwrap_or_default();
+            text.push('\n');
+            let _ = (&stream).write_all(text.as_bytes());
+        }
+    }
+
+    /// Stops the stages in order, radio after the others so that its last packets are stops,
+    /// the simulator last.
+    fn shutdown(&mut self) {
+        self.stop_requested = true;
+        let order = ["strategy", "motion", "estimator", "vision", "radio", "simulator"];
+        let timeout = Duration::from_millis(self.options.config.supervisor.stop_timeout_ms);
+        for name in order {
+            let Some(p) = self.processes.iter_mut().find(|p| p.name == name) else {
+                continue;
+            };
+            let Some(child) = p.child.as_mut() else { continue };
+            signal(child.id(), libc::SIGTERM);
+            let deadline = Instant::now() + timeout;
+            loop {
+                match child.try_wait() {
+                    Ok(Some(_)) | Err(_) => break,
+                    Ok(None) if Instant::now() > deadline => {
+                        tracing::warn!(stage = name, "did not stop in time: SIGKILL");
+                        let _ = child.kill();
+                        let _ = child.wait();
+                        break;
+                    }
+                    Ok(None) => std::thread::sleep(Duration::from_millis(2)),
+                }
+            }
+            p.child = None;
+            p.life = Life::Down;
+        }
+        runtime::cleanup_dead_nodes(&self.node);
+    }
+}
+
+pub fn run(options: Options) -> ExitCode {
+    match try_run(options) {
+        Ok(code) => code,
+        Err(e) => {
+            eprintln!("error: {e:#}");
+            ExitCode::FAILURE
+        }
+    }
+}
+
+fn try_run(options: Options) -> anyhow::Result<ExitCode> {
+    let own_dir = std::env::current_exe()?.parent().map(PathBuf::from).unwrap_or_default();
+    let binaries = match supervisor::resolve_all(&options.config_path, &options.config, &own_dir) {
+        Ok(b) => b,
+        Err(e) => {
+            eprintln!("error: {e}");
+            return Ok(ExitCode::from(EXIT_CONFIG));
+        }
+    };
+    let prefix = options.config.stack.ipc_prefix();
+    let node = runtime::open_node("supervisor", &prefix)?;
+    let stale = runtime::cleanup_dead_nodes(&node);
+    if stale > 0 {
+        tracing::info!(stale, "removed resources of dead processes from an earlier run");
+    }
+    let socket_path = supervisor::control_socket(&options.config);
+    if let Some(dir) = socket_path.parent() {
+        std::fs::create_dir_all(dir)?;
+    }
+    if std::os::unix::net::UnixStream::connect(&socket_path).is_ok() {
+        anyhow::bail!(
+            "a stack named `{}` is already running ({})",
+            options.config.stack.name,
+            socket_path.display()
+        );
+    }
+    let _ = std::fs::remove_file(&socket_path);
+    let listener = UnixListener::bind(&socket_path)
+        .map_err(|e| anyhow::anyhow!("control socket {}: {e}", socket_path.display()))?;
+    listener.set_nonblocking(true)?;
+
+    let mut processes = Vec::new();
+    for (name, binary) in binaries {
+        let config = options
+            .config
+            .process
+            .in_start_order()
+            .into_iter()
+            .find(|(n, _)| *n == name)
+            .map(|(_, c)| c.clone())
+            .expect("resolved from the same list");
+        let stage = StageId::from_name(name);
+        let status_input = match stage {
+            Some(s) => Some(runtime::subscribe_on::<StatusFrame>(&node, Topic::Status(s))?),
+            None => None,
+        };
+        processes.push(Process {
+            name,
+            binary,
+            config,
+            stage,
+            status_input,
+            child: None,
+            life: Life::Down,
+            spawned_at: Instant::now(),
+            heartbeat_at: None,
+            last_status: None,
+            finished: Totals::default(),
+            history: RestartHistory::default(),
+            restarts: 0,
+            rate_window: (Instant::now(), 0, 0.0),
+            hot_restart: false,
+        });
+    }
+    let game_state = runtime::subscribe_on::<GameStateFrame>(&node, Topic::GameState)?;
+    let mut sup = Supervisor {
+        options,
+        node,
+        processes,
+        game_state,
+        score: Score::default(),
+        started: Instant::now(),
+        stop_requested: false,
+    };
+    for i in 0..sup.processes.len() {
+        sup.spawn(i);
+    }
+    let interactive = std::io::stderr().is_terminal() && sup.options.duration.is_none();
+    let progress = Duration::from_secs_f64(sup.options.config.supervisor.progress_interval_s);
+    let mut next_progress = Instant::now() + progress;
+    loop {
+        // Returns an error on SIGINT/SIGTERM: the clean shutdown path.
+        if sup.node.wait(LOOP_PERIOD).is_err() {
+            tracing::info!("termination requested");
+            break;
+        }
+        sup.reap();
+        sup.respawn_due();
+        sup.watch_heartbeats();
+        if let Some(g) = sup.game_state.latest() {
+            sup.score = Score {
+                blue: g.blue_score,
+                yellow: g.yellow_score,
+            };
+        }
+        sup.serve(&listener);
+        if sup.stop_requested {
+            break;
+        }
+        if Instant::now() >= next_progress {
+            next_progress += progress;
+            let line = sup.report().line();
+            if interactive {
+                eprint!("\r\x1b[2K{line}");
+            } else {
+                tracing::info!("{line}");
+            }
+        }
+        if sup
+            .options
+            .duration
+            .is_some_and(|d| sup.started.elapsed().as_secs_f64() >= d)
+        {
+            break;
+        }
+    }
+    let report = sup.report();
+    sup.shutdown();
+    let _ = std::fs::remove_file(&socket_path);
+    let summary = StatusReport {
+        summary: Summary {
+            duration_s: sup.started.elapsed().as_secs_f64(),
+            ..report.summary.clone()
+        },
+        ..report
+    };
+    println!("{}", summary.table());
+    if let Some(path) = &sup.options.summary_json {
+        std::fs::write(path, serde_json::to_string_pretty(&summary.summary)?)?;
+    }
+    let gave_up = sup.processes.iter().any(|p| p.life == Life::GaveUp);
+    Ok(if gave_up { ExitCode::FAILURE } else { ExitCode::SUCCESS })
+}
