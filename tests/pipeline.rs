@@ -41,7 +41,12 @@ fn every_killed_stage_comes_back_while_radio_keeps_its_rate() {
     assert_eq!(summary["stale_commands_sent"], 0, "{summary:#}");
     let gap = summary["radio_max_gap_ms"].as_f64().unwrap();
     assert!(gap <= MAX_GAP_MS, "radio gap {gap} ms over two periods: {summary:#}");
-    assert!(summary["radio_ticks"].as_u64().unwrap() > 60, "{summary:#}");
+    // The 60 Hz floor held over the whole run (a radio restart costs a few milliseconds).
+    let expected = 60.0 * summary["duration_s"].as_f64().unwrap();
+    assert!(
+        summary["radio_ticks"].as_u64().unwrap() as f64 >= 0.8 * expected,
+        "{summary:#}"
+    );
     assert!(summary["latency_us"]["p50"].as_f64().unwrap() > 0.0, "{summary:#}");
 }
 

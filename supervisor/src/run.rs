@@ -89,6 +89,7 @@ impl Process {
 
     fn state_name(&self) -> String {
         match self.life {
+            Life::Running if !self.config.heartbeat => "running".into(),
             Life::Running => match &self.last_status {
                 Some(s) => StageState::from_code(s.state).name().to_string(),
                 None => "starting".into(),

@@ -52,7 +52,7 @@ impl Stage for MotionStage<'_> {
         if let Some(p) = self.plans.latest() {
             self.plan = Some((Plan::from(&p), now_ns));
         }
-        let Some(frame) = self.world.latest() else { return None };
+        let frame = self.world.latest()?;
         let timeout_ns = (self.config.plan_timeout_ms * 1e6) as u64;
         let fresh_plan = self
             .plan

@@ -68,7 +68,8 @@ impl Radio {
         }
         self.newest = Some(Newest { commands, published_ns });
         let packet = self.packet_at(now_ns);
-        if packet.kind == SendKind::Fresh {
+        // A frame with no vision origin (a world made before any camera was heard) has no latency.
+        if packet.kind == SendKind::Fresh && origin_ns > 0 {
             self.counters.latency.record(now_ns.saturating_sub(origin_ns));
         }
         self.sent(&packet, now_ns);

@@ -67,7 +67,7 @@ impl RadioStage<'_> {
         if let Err(e) = self.socket.send(&bytes) {
             // The peer may not be up yet (connection refused on loopback): keep streaming.
             self.send_errors += 1;
-            if self.send_errors <= 3 || self.send_errors % 1000 == 0 {
+            if self.send_errors <= 3 || self.send_errors.is_multiple_of(1000) {
                 tracing::warn!(errors = self.send_errors, "send failed: {e}");
             }
         }

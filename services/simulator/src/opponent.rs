@@ -191,7 +191,7 @@ impl ScriptedOpponent {
             } else {
                 MAX_SPEED
             };
-            let keep_off_ball = !intent.touch_ball && tactic != Tactic::Goalkeeper;
+            let keep_off_ball = Self::must_keep_off_ball(tactic, mode);
             let command = self.drive(robot, &intent, speed_limit, &everyone, keep_off_ball.then_some(ball));
             commands.push((robot.id, command));
         }
@@ -471,6 +471,17 @@ impl ScriptedOpponent {
         }
     }
 
+    /// Whether the rules keep this robot 0.5 m from the ball now (STOP, the rivals' set pieces,
+    /// kickoff preparation except for our own kicker).
+    fn must_keep_off_ball(tactic: Tactic, mode: Mode) -> bool {
+        let own_kicker = tactic == Tactic::Attacker && mode == (Mode::KickoffFormation { own_kickoff: true });
+        let rules_say_so = matches!(
+            mode,
+            Mode::Stop { .. } | Mode::RivalSetPiece | Mode::KickoffFormation { .. }
+        );
+        rules_say_so && !own_kicker && tactic != Tactic::Goalkeeper
+    }
+
     /// Rules that hold whatever the tactic: stay out of the defense areas (except our
     /// goalkeeper), keep off the ball when the rules say so, and the kickoff formation.
     fn apply_rules(&self, intent: &mut Intent, tactic: Tactic, mode: Mode, ball: Vec2) {
@@ -484,12 +495,8 @@ impl ScriptedOpponent {
             intent.target.y = intent.target.y.clamp(-half_width, half_width);
         }
         intent.target = self.outside_rival_defense_area(intent.target, 0.25);
-        let must_keep_off = matches!(
-            mode,
-            Mode::Stop { .. } | Mode::RivalSetPiece | Mode::KickoffFormation { .. }
-        );
         let own_kicker = tactic == Tactic::Attacker && mode == (Mode::KickoffFormation { own_kickoff: true });
-        if must_keep_off && !own_kicker && tactic != Tactic::Goalkeeper {
+        if Self::must_keep_off_ball(tactic, mode) {
             let offset = intent.target - ball;
             if offset.norm() < BALL_KEEP_OFF {
                 let goal = Vec2::new(-half_length, 0.0);

@@ -171,7 +171,7 @@ pub fn parse(text: &str, file: &Path) -> Result<StackConfig, ConfigError> {
     let deserializer = toml::Deserializer::new(text);
     let config: StackConfig = serde_path_to_error::deserialize(deserializer).map_err(|e| {
         let key = e.path().to_string();
-        let message = one_line(&e.inner().message().to_string());
+        let message = one_line(e.inner().message());
         let key = if key == "." { "(top level)".to_string() } else { key };
         invalid(key, message)
     })?;

@@ -25,7 +25,7 @@ pub struct SimulatorConfig {
     pub yellow_control_bind: SocketAddr,
     /// Simulator control (`SimulatorCommand`: teleport), bound locally.
     pub control_bind: SocketAddr,
-    /// grSim legacy commands (`grSim_Packet`), bound locally; none to not listen.
+    /// grSim legacy commands (`grSim_Packet`, usually 127.0.0.1:20011), bound locally if set.
     pub grsim_bind: Option<SocketAddr>,
     pub division: Division,
     pub robots_per_team: u8,
@@ -92,7 +92,7 @@ impl Default for SimulatorConfig {
             blue_control_bind: SocketAddr::from(([127, 0, 0, 1], 10301)),
             yellow_control_bind: SocketAddr::from(([127, 0, 0, 1], 10302)),
             control_bind: SocketAddr::from(([127, 0, 0, 1], 10300)),
-            grsim_bind: Some(SocketAddr::from(([127, 0, 0, 1], 20011))),
+            grsim_bind: None,
             division: Division::B,
             robots_per_team: 6,
             cameras: 4,

@@ -78,7 +78,7 @@ impl VisionStage<'_> {
     fn reject(&mut self, what: &str, e: vision::Rejected) {
         self.rejected += 1;
         // Log the first few and then every hundredth: a flood of garbage must not flood the log.
-        if self.rejected <= 5 || self.rejected % 100 == 0 {
+        if self.rejected <= 5 || self.rejected.is_multiple_of(100) {
             tracing::warn!(rejected = self.rejected, "{what} packet rejected: {e}");
         }
     }
