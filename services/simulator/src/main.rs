@@ -5,6 +5,7 @@
 
 use simulator::net::RealTime;
 use simulator::SimulatorSetup;
+use std::io::IsTerminal;
 use std::path::PathBuf;
 use std::process::ExitCode;
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -49,9 +50,13 @@ fn config_path() -> Result<PathBuf, String> {
 }
 
 fn main() -> ExitCode {
+    // Like the stages: info unless RUST_LOG says otherwise.
+    let filter = tracing_subscriber::EnvFilter::try_from_default_env()
+        .unwrap_or_else(|_| tracing_subscriber::EnvFilter::new("info"));
     tracing_subscriber::fmt()
-        .with_env_filter(tracing_subscriber::EnvFilter::from_default_env())
+        .with_env_filter(filter)
         .with_writer(std::io::stderr)
+        .with_ansi(std::io::stderr().is_terminal())
         .init();
     let config = match config_path().and_then(|path| stack_config::load(&path).map_err(|e| e.to_string())) {
         Ok(config) => config,
@@ -82,17 +87,28 @@ fn run(setup: SimulatorSetup) -> anyhow::Result<()> {
     );
     let mut next_status = start + STATUS_EVERY;
     let mut last_command = None;
+    let mut events_logged = 0;
     while !STOP.load(Ordering::SeqCst) {
         real_time.turn(start.elapsed().as_secs_f64())?;
-        let state = real_time.simulator.referee_state();
+        let simulator = &real_time.simulator;
+        let state = simulator.referee_state();
         if last_command != Some(state.command_counter) {
             last_command = Some(state.command_counter);
-            tracing::info!(command = ?state.command, counter = state.command_counter, "referee");
+            tracing::debug!(command = ?state.command, counter = state.command_counter, "referee");
         }
+        for event in &simulator.game_events()[events_logged..] {
+            tracing::info!(
+                ?event,
+                blue = state.blue_score,
+                yellow = state.yellow_score,
+                "game event"
+            );
+        }
+        events_logged = simulator.game_events().len();
         if Instant::now() >= next_status {
             next_status += STATUS_EVERY;
             tracing::info!(
-                time_s = format!("{:.1}", real_time.simulator.time()),
+                time_s = format!("{:.1}", simulator.time()),
                 blue = state.blue_score,
                 yellow = state.yellow_score,
                 command = ?state.command,

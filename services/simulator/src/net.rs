@@ -181,7 +181,6 @@ pub struct RealTime {
     pub simulator: Simulator,
     sockets: Sockets,
     last_wall: Option<f64>,
-    target_time: f64,
 }
 
 impl RealTime {
@@ -192,7 +191,6 @@ impl RealTime {
             simulator: Simulator::new(setup, seed),
             sockets,
             last_wall: None,
-            target_time: 0.0,
         })
     }
 
@@ -208,11 +206,7 @@ impl RealTime {
                 "the simulation fell behind the clock; skipping ahead"
             );
         }
-        self.target_time += scaled.min(MAX_CATCH_UP_S);
-        let behind = self.target_time - self.simulator.time();
-        if behind > 0.0 {
-            self.simulator.step(behind);
-        }
+        self.simulator.step(scaled.min(MAX_CATCH_UP_S));
         self.sockets.send_due(&mut self.simulator);
         Ok(())
     }

@@ -96,8 +96,6 @@ struct Intent {
     target: Vec2,
     orientation: f64,
     kick_speed: f64,
-    /// Drive straight at the target even if it is near the ball (the attacker's final approach).
-    touch_ball: bool,
 }
 
 /// A robot in the team frame.
@@ -334,7 +332,6 @@ impl ScriptedOpponent {
             target,
             orientation: facing,
             kick_speed: 0.0,
-            touch_ball: false,
         }
     }
 
@@ -366,7 +363,6 @@ impl ScriptedOpponent {
             target,
             orientation: angle_of(ball - target),
             kick_speed: 0.0,
-            touch_ball: false,
         }
     }
 
@@ -379,7 +375,6 @@ impl ScriptedOpponent {
             target,
             orientation: angle_of(ball - target),
             kick_speed: 0.0,
-            touch_ball: false,
         }
     }
 
@@ -397,7 +392,6 @@ impl ScriptedOpponent {
             target,
             orientation: angle_of(ball - target),
             kick_speed: 0.0,
-            touch_ball: false,
         }
     }
 
@@ -410,7 +404,6 @@ impl ScriptedOpponent {
                     target,
                     orientation: 0.0,
                     kick_speed: 0.0,
-                    touch_ball: false,
                 }
             }
             Mode::Play | Mode::OwnSetPiece => {
@@ -433,7 +426,6 @@ impl ScriptedOpponent {
                     target,
                     orientation: angle_of(ball - target),
                     kick_speed: 0.0,
-                    touch_ball: false,
                 }
             }
         }
@@ -452,7 +444,6 @@ impl ScriptedOpponent {
                 target: ball + direction * 0.1,
                 orientation,
                 kick_speed,
-                touch_ball: true,
             };
         }
         let staging = ball - direction * (self.touch_distance + 0.08);
@@ -467,7 +458,6 @@ impl ScriptedOpponent {
             target,
             orientation,
             kick_speed: 0.0,
-            touch_ball: false,
         }
     }
 
@@ -502,7 +492,6 @@ impl ScriptedOpponent {
                 let goal = Vec2::new(-half_length, 0.0);
                 intent.target = ball + unit_or(offset, unit_or(goal - ball, -Vec2::x())) * BALL_KEEP_OFF;
             }
-            intent.touch_ball = false;
             intent.kick_speed = 0.0;
         }
         if matches!(mode, Mode::KickoffFormation { .. }) && !own_kicker {

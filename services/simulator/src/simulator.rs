@@ -70,8 +70,9 @@ pub struct Simulator {
     geometry: SslGeometryData,
     referee: GameController,
     opponent: Option<ScriptedOpponent>,
-    /// Stepped time not yet simulated (less than one physics step).
-    owed_us: u64,
+    /// All time stepped so far (s): physics runs up to it in whole steps, so a remainder
+    /// shorter than a step is carried over without drifting.
+    requested_time: f64,
     next_decision_us: u64,
     /// What the cameras saw at the end of the previous physics step, to interpolate captures.
     previous_scene: Scene,
@@ -126,7 +127,7 @@ impl Simulator {
             cameras,
             geometry,
             opponent,
-            owed_us: 0,
+            requested_time: 0.0,
             next_decision_us: 0,
             previous_scene: Scene {
                 ball: None,
@@ -146,9 +147,9 @@ impl Simulator {
         if !(dt.is_finite() && dt > 0.0) {
             return;
         }
-        self.owed_us += (dt * 1e6).round() as u64;
-        while self.owed_us >= STEP_US {
-            self.owed_us -= STEP_US;
+        self.requested_time += dt;
+        let target_us = (self.requested_time * 1e6).round() as u64;
+        while self.physics.time_us() + STEP_US <= target_us {
             self.physics_step();
         }
     }

@@ -179,3 +179,56 @@ fn against_a_team_that_does_nothing_the_opponent_scores_and_the_game_restarts() 
     );
     assert_eq!(sim.score(TeamColor::Blue), 0);
 }
+
+#[test]
+fn at_our_kickoff_the_opponent_waits_in_its_half_outside_the_centre_circle() {
+    let mut sim = simulator(true, Division::B, 1);
+    run(&mut sim, 2.5, |_| {});
+    sim.operator_request(OperatorRequest::ForceStart);
+    sim.teleport_ball(Vec2::new(-2.0, 1.0), Vec2::zeros());
+    // Let the opponent come forward into our half first.
+    run(&mut sim, 3.0, |_| {});
+    assert!(
+        yellow_robots(&sim).iter().any(|(_, pos, _)| pos.x < 0.0),
+        "someone came forward"
+    );
+    sim.operator_request(OperatorRequest::Kickoff(TeamColor::Blue));
+    run(&mut sim, 6.0, |_| {});
+    assert_eq!(sim.referee_state().command, RefereeCommand::NormalStart);
+    for (id, pos, _) in yellow_robots(&sim) {
+        assert!(pos.x >= 0.09, "yellow {id} in our half at {pos:?}");
+        assert!(
+            pos.norm() >= 0.5 + 0.09,
+            "yellow {id} inside the centre circle at {pos:?}"
+        );
+    }
+}
+
+#[test]
+fn the_opponent_takes_its_own_kickoff_after_normal_start() {
+    let mut sim = simulator(true, Division::B, 1);
+    sim.operator_request(OperatorRequest::Kickoff(TeamColor::Yellow));
+    run(&mut sim, 1.9, |_| {});
+    assert!(
+        sim.ball().pos.norm() < 1e-9,
+        "nobody touches the ball before NORMAL_START"
+    );
+    let kicker = sim
+        .opponent_tactics()
+        .iter()
+        .find(|(_, t)| *t == Tactic::Attacker)
+        .unwrap()
+        .0;
+    assert!(
+        position_of(&sim, TeamColor::Yellow, kicker).norm() < 0.35,
+        "the kicker waits at the ball"
+    );
+    run(&mut sim, 1.5, |_| {});
+    assert!(
+        sim.ball().pos.norm() > 0.5,
+        "the kickoff was taken: ball at {:?}",
+        sim.ball().pos
+    );
+    // Yellow attacks the goal at -x.
+    assert!(sim.ball().vel.x < 0.0 || sim.ball().pos.x < -0.5);
+}

@@ -242,8 +242,9 @@ impl Robot {
 }
 
 /// Converts wheel speeds (m/s at the wheel contact: front right, back right, back left, front
-/// left) to a local velocity, for a robot with wheels at the given angles from the forward axis
-/// and `wheel_radius` from the centre (least squares over the four wheels).
+/// left) to a local velocity (least squares over the four wheels), for the usual SSL wheel
+/// layout: front wheels at 60 degrees, back wheels at 135 degrees from the forward axis, 8 cm
+/// from the centre.
 pub fn local_velocity_from_wheels(wheels: [f64; 4]) -> MotionRequest {
     // Wheel axis angles, counter-clockwise from forward: front right, back right, back left,
     // front left. Each wheel drives perpendicular to its axis.
