@@ -31,6 +31,15 @@ enum Command {
         /// Write the summary as JSON to this file.
         #[arg(long)]
         summary_json: Option<PathBuf>,
+        /// Record the raw vision and referee packets as an SSL log file.
+        #[arg(long)]
+        record_log: Option<PathBuf>,
+        /// Feed a recorded SSL log file into vision instead of the network (no simulator).
+        #[arg(long)]
+        replay_log: Option<PathBuf>,
+        /// Replay speed: 1 is real time, 4 four times faster.
+        #[arg(long, default_value_t = 1.0)]
+        replay_speed: f64,
     },
     /// Show the running stack's stages.
     Status {
@@ -81,6 +90,9 @@ fn main() -> ExitCode {
             config,
             duration,
             summary_json,
+            record_log,
+            replay_log,
+            replay_speed,
         } => {
             let (path, cfg) = match load(config) {
                 Ok(v) => v,
@@ -90,24 +102,33 @@ fn main() -> ExitCode {
                 eprintln!("error: --duration must be a positive number of seconds, got {d}");
                 return ExitCode::from(EXIT_CONFIG);
             }
+            if !(replay_speed.is_finite() && replay_speed > 0.0) {
+                eprintln!("error: --replay-speed must be a positive number, got {replay_speed}");
+                return ExitCode::from(EXIT_CONFIG);
+            }
+            if let Some(log) = replay_log.as_ref().filter(|l| !l.is_file()) {
+                eprintln!("error: --replay-log {}: no such file", log.display());
+                return ExitCode::from(EXIT_CONFIG);
+            }
+            let logs = run::Logs {
+                record: record_log,
+                replay: replay_log,
+                replay_speed,
+            };
             return run::run(run::Options {
                 config_path: path,
                 config: cfg,
                 duration,
                 summary_json,
+                logs,
             });
         }
-        Command::Status { config, json } => (
-            config,
-            if json { Some(true) } else { Some(false) }.map(|j| (Request::Status, j)),
-        ),
-        Command::Restart { stage, config } => (config, Some((Request::Restart { stage }, false))),
-        Command::Kill { stage, config } => (config, Some((Request::Kill { stage }, false))),
-        Command::Stop { config } => (config, Some((Request::Stop, false))),
+        Command::Status { config, json } => (config, (Request::Status, json)),
+        Command::Restart { stage, config } => (config, (Request::Restart { stage }, false)),
+        Command::Kill { stage, config } => (config, (Request::Kill { stage }, false)),
+        Command::Stop { config } => (config, (Request::Stop, false)),
     };
-    let Some((request, json)) = request else {
-        return ExitCode::SUCCESS;
-    };
+    let (request, json) = request;
     let (_, cfg) = match load(config) {
         Ok(v) => v,
         Err(code) => return code,

@@ -21,6 +21,19 @@ pub struct Options {
     pub config: StackConfig,
     pub duration: Option<f64>,
     pub summary_json: Option<PathBuf>,
+    pub logs: Logs,
+}
+
+/// SSL log files for the vision stage.
+#[derive(Debug, Clone, Default)]
+pub struct Logs {
+    pub record: Option<PathBuf>,
+    pub replay: Option<PathBuf>,
+    pub replay_speed: f64,
+}
+
+fn absolute(path: &std::path::Path) -> PathBuf {
+    std::path::absolute(path).unwrap_or_else(|_| path.to_path_buf())
 }
 
 /// Where a process is in its life.
@@ -151,6 +164,17 @@ impl Supervisor {
             // Own process group: a Ctrl-C in the terminal reaches the supervisor only, which
             // then stops the stages in order.
             .process_group(0);
+        if p.name == "vision" {
+            let logs = &self.options.logs;
+            if let Some(record) = &logs.record {
+                command.env(runtime::RECORD_LOG_ENV, absolute(record));
+            }
+            if let Some(replay) = &logs.replay {
+                command
+                    .env(runtime::REPLAY_LOG_ENV, absolute(replay))
+                    .env(runtime::REPLAY_SPEED_ENV, logs.replay_speed.to_string());
+            }
+        }
         match command.spawn() {
             Ok(mut child) => {
                 if let Some(out) = child.stdout.take() {
@@ -502,6 +526,10 @@ fn try_run(options: Options) -> anyhow::Result<ExitCode> {
 
     let mut processes = Vec::new();
     for (name, binary) in binaries {
+        if name == "simulator" && options.logs.replay.is_some() {
+            // A replay is the field: the simulator would be a second one.
+            continue;
+        }
         let config = options
             .config
             .process

@@ -107,8 +107,18 @@ pub struct Stack {
 
 impl Stack {
     pub fn start(name: &str, process_extra: &[(&str, &str)], duration_s: f64) -> Stack {
+        Stack::start_with(name, process_extra, duration_s, &[])
+    }
+
+    /// Starts a stack with extra `supervisor run` arguments (e.g. `--record-log FILE`).
+    pub fn start_with(name: &str, process_extra: &[(&str, &str)], duration_s: f64, run_args: &[&str]) -> Stack {
+        Stack::start_config(name, &config_text(name, process_extra), duration_s, run_args)
+    }
+
+    /// Starts a stack from a whole configuration text (made with [`config_text`] and edited).
+    pub fn start_config(name: &str, text: &str, duration_s: f64, run_args: &[&str]) -> Stack {
         let guard = ONE_STACK.lock().unwrap_or_else(|e| e.into_inner());
-        let config = scratch_file(name, "stack.toml", &config_text(name, process_extra));
+        let config = scratch_file(name, "stack.toml", text);
         let summary = config.with_file_name("summary.json");
         let _ = std::fs::remove_file(&summary);
         let child = supervisor()
@@ -116,6 +126,7 @@ impl Stack {
             .arg(&config)
             .args(["--duration", &duration_s.to_string(), "--summary-json"])
             .arg(&summary)
+            .args(run_args)
             .env("RUST_LOG", "warn")
             .stdout(Stdio::null())
             .spawn()

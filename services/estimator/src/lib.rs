@@ -33,10 +33,14 @@ struct Batch {
 /// What to do after a camera frame was added.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Flush {
-    /// The capture instant is complete: publish now.
+    /// The capture instant is complete: publish [`Estimator::world`] now.
     Now,
     /// Wait for the other cameras until this stack time (s) at the latest.
     At(f64),
+    /// The frame began a new capture instant and so closed the previous one, which is now
+    /// integrated: publish [`Estimator::current_world`] now, then wait for the new instant's
+    /// other cameras until this time (s).
+    Closed { wait_until: f64 },
 }
 
 pub struct Estimator {
@@ -147,7 +151,11 @@ impl Estimator {
                 if let Some(old) = old {
                     self.integrate(old);
                 }
-                return self.flush_state(now, true);
+                return match self.flush_state(now) {
+                    Flush::At(wait_until) => Flush::Closed { wait_until },
+                    // A single known camera completes the new instant at once.
+                    _ => Flush::Now,
+                };
             }
             None => {
                 self.batch = Some(Batch {
@@ -158,13 +166,10 @@ impl Estimator {
                 });
             }
         }
-        self.flush_state(now, false)
+        self.flush_state(now)
     }
 
-    fn flush_state(&self, now: f64, integrated: bool) -> Flush {
-        if integrated {
-            return Flush::Now;
-        }
+    fn flush_state(&self, now: f64) -> Flush {
         let Some(b) = &self.batch else { return Flush::Now };
         let timeout = self.config.camera_timeout_ms * 1e-3;
         let all_reported = self
@@ -184,6 +189,12 @@ impl Estimator {
         if let Some(b) = self.batch.take() {
             self.integrate(b);
         }
+        self.predict_world(now)
+    }
+
+    /// The world predicted to `now` from the instants integrated so far, leaving a pending
+    /// instant waiting for its other cameras.
+    pub fn current_world(&self, now: f64) -> World {
         self.predict_world(now)
     }
 

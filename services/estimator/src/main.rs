@@ -43,6 +43,7 @@ fn run(rt: &Runtime) -> Result<(), RuntimeError> {
         world: rt.publish(Topic::World)?,
         newest_origin_ns: 0,
         vision_silent: false,
+        last_latency_ns: 0,
     };
     let waits = [
         Wait::input(&cameras, Source::Camera).with_deadline(vision_timeout),
@@ -62,11 +63,18 @@ struct EstimatorStage<'a> {
     /// Receive time of the newest camera packet integrated: the origin of the next world.
     newest_origin_ns: u64,
     vision_silent: bool,
+    last_latency_ns: u64,
 }
 
 impl EstimatorStage<'_> {
-    fn publish(&mut self, now_ns: u64) {
-        let world = self.estimator.world(clock::ns_to_s(now_ns));
+    /// Publishes the world; `integrate_pending` closes an instant still waiting for cameras.
+    fn publish(&mut self, now_ns: u64, integrate_pending: bool) {
+        let now = clock::ns_to_s(now_ns);
+        let world = if integrate_pending {
+            self.estimator.world(now)
+        } else {
+            self.estimator.current_world(now)
+        };
         let identity = WorldIdentity {
             our_color: self.estimator.color(),
             our_goal_on_negative_x: self.estimator.our_goal_on_negative_x(),
@@ -82,15 +90,24 @@ impl EstimatorStage<'_> {
         let mut wake_at = None;
         for frame in frames {
             let now = clock::ns_to_s(clock::now_ns());
+            let origin = frame.header.origin_ns;
             match self.estimator.push((&frame).into(), now) {
                 Flush::Now => {
-                    // A frame of a new instant closed the previous one, or this one is complete.
-                    self.publish(clock::now_ns());
+                    self.newest_origin_ns = self.newest_origin_ns.max(origin);
+                    self.publish(clock::now_ns(), true);
                     wake_at = None;
                 }
-                Flush::At(t) => wake_at = Some(clock::s_to_ns(t)),
+                Flush::Closed { wait_until } => {
+                    // The previous instant is complete; this frame starts the next one.
+                    self.publish(clock::now_ns(), false);
+                    self.newest_origin_ns = self.newest_origin_ns.max(origin);
+                    wake_at = Some(clock::s_to_ns(wait_until));
+                }
+                Flush::At(t) => {
+                    self.newest_origin_ns = self.newest_origin_ns.max(origin);
+                    wake_at = Some(clock::s_to_ns(t));
+                }
             }
-            self.newest_origin_ns = self.newest_origin_ns.max(frame.header.origin_ns);
         }
         if self.estimator.pending() && wake_at.is_none() {
             wake_at = Some(now_ns);
@@ -132,7 +149,7 @@ impl Stage for EstimatorStage<'_> {
             Wake::Missed(_) => None,
             Wake::Timer => {
                 if self.estimator.pending() || self.vision_silent {
-                    self.publish(now_ns);
+                    self.publish(now_ns, true);
                 }
                 self.vision_silent.then_some(now_ns + self.frame_period_ns)
             }
@@ -142,6 +159,7 @@ impl Stage for EstimatorStage<'_> {
     fn status(&self, status: &mut StatusFrame) -> StageState {
         status.frames = self.world.published();
         status.rejected = self.estimator.outliers;
+        status.last_latency_ns = self.last_latency_ns;
         match (self.world.published(), self.vision_silent) {
             (0, _) => StageState::Starting,
             (_, true) => StageState::Degraded,

@@ -56,8 +56,12 @@ fn a_missing_camera_delays_the_world_by_the_camera_wait_only() {
         Flush::At(t) => assert!((t - (100.017 + wait)).abs() < 1e-9),
         other => panic!("{other:?}"),
     }
-    // The next instant of camera 0 closes the previous one at once.
-    assert_eq!(est.push(frame(0, 2.0 / 60.0, &[]), 100.034), Flush::Now);
+    // The next instant of camera 0 closes the previous one at once, and waits for camera 1.
+    assert!(matches!(
+        est.push(frame(0, 2.0 / 60.0, &[]), 100.034),
+        Flush::Closed { .. }
+    ));
+    assert!(est.pending(), "the new instant is kept for its other cameras");
 }
 
 #[test]

@@ -4,9 +4,10 @@
 //! new command frame is sent the moment it arrives; with none in time, the newest is repeated at
 //! the configured floor rate while it is fresh, and stop commands are sent once it is stale.
 
+pub mod frame;
 mod wire;
 
-pub use wire::{decode_feedback, encode, Limits};
+pub use wire::{decode_feedback, Encoder, Limits};
 
 use domain::RobotCommand;
 use ipc_types::RadioCounters;

@@ -1,11 +1,13 @@
 //! The radio process: command frames to the robots (or the simulator), on arrival and on a
 //! 60 Hz floor of its own.
 
+mod link;
+
 use ipc_types::{CommandFrame, FeedbackFrame, StageId, StageState, StatusFrame, Topic};
-use radio::{decode_feedback, encode, Limits, Packet, Radio};
+use link::Link;
+use radio::{decode_feedback, Encoder, Packet, Radio};
 use runtime::{clock, Input, Output, Runtime, RuntimeError, Stage, Wait, Wake};
-use stack_config::{RadioBackend, TeamColor};
-use std::net::UdpSocket;
+use stack_config::TeamColor;
 
 fn main() -> std::process::ExitCode {
     runtime::main(StageId::Radio, run)
@@ -19,36 +21,29 @@ enum Source {
 
 fn run(rt: &Runtime) -> Result<(), RuntimeError> {
     let cfg = &rt.config.radio;
-    let socket = UdpSocket::bind(if cfg.target.is_ipv4() { "0.0.0.0:0" } else { "[::]:0" })?;
-    socket
-        .connect(cfg.target)
-        .map_err(|e| std::io::Error::new(e.kind(), format!("radio target {}: {e}", cfg.target)))?;
-    socket.set_nonblocking(true)?;
+    let link = Link::open(cfg)?;
+    tracing::info!("sending by {}", link.describe(cfg));
     let commands = rt.subscribe::<CommandFrame>(Topic::Commands)?;
     let mut stage = RadioStage {
         radio: Radio::new(cfg),
-        backend: cfg.backend,
-        limits: cfg.into(),
-        yellow: rt.config.stack.team_color == TeamColor::Yellow,
-        socket: &socket,
+        encoder: Encoder::new(cfg, rt.config.stack.team_color == TeamColor::Yellow),
+        link: &link,
         commands: &commands,
         feedback: rt.publish(Topic::Feedback)?,
         send_errors: 0,
         buffer: vec![0; 65_536],
     };
-    let waits = [
-        Wait::input(&commands, Source::Commands),
-        Wait::socket(&socket, Source::Feedback),
-    ];
+    let mut waits = vec![Wait::input(&commands, Source::Commands)];
+    if let Some(socket) = link.feedback_socket() {
+        waits.push(Wait::socket(socket, Source::Feedback));
+    }
     rt.run(&waits, &mut stage)
 }
 
 struct RadioStage<'a> {
     radio: Radio,
-    backend: RadioBackend,
-    limits: Limits,
-    yellow: bool,
-    socket: &'a UdpSocket,
+    encoder: Encoder,
+    link: &'a Link,
     commands: &'a Input<CommandFrame>,
     feedback: Output<FeedbackFrame>,
     send_errors: u64,
@@ -57,15 +52,10 @@ struct RadioStage<'a> {
 
 impl RadioStage<'_> {
     fn send(&mut self, packet: &Packet, now_ns: u64) {
-        let bytes = encode(
-            &packet.commands,
-            self.backend,
-            &self.limits,
-            self.yellow,
-            clock::ns_to_s(now_ns),
-        );
-        if let Err(e) = self.socket.send(&bytes) {
-            // The peer may not be up yet (connection refused on loopback): keep streaming.
+        let bytes = self.encoder.encode(&packet.commands, clock::ns_to_s(now_ns));
+        if let Err(e) = self.link.send(&bytes) {
+            // The peer may not be up yet (connection refused on loopback), a serial port's
+            // buffer may be full: keep streaming, the next packet supersedes this one.
             self.send_errors += 1;
             if self.send_errors <= 3 || self.send_errors.is_multiple_of(1000) {
                 tracing::warn!(errors = self.send_errors, "send failed: {e}");
@@ -91,9 +81,11 @@ impl Stage for RadioStage<'_> {
                 }
             }
             Wake::Input(Source::Feedback) => {
-                while let Ok(n) = self.socket.recv(&mut self.buffer) {
-                    if let Some(contacts) = decode_feedback(&self.buffer[..n]) {
-                        self.feedback.publish(now_ns, |h| FeedbackFrame::new(h, &contacts));
+                if let Some(socket) = self.link.feedback_socket() {
+                    while let Ok(n) = socket.recv(&mut self.buffer) {
+                        if let Some(contacts) = decode_feedback(&self.buffer[..n]) {
+                            self.feedback.publish(now_ns, |h| FeedbackFrame::new(h, &contacts));
+                        }
                     }
                 }
             }

@@ -75,7 +75,13 @@ fn commands_are_clamped_to_the_limits_on_the_wire() {
         max_angular_speed: 10.0,
         max_kick_speed: 6.5,
     };
-    let bytes = encode(&[wild], stack_config::RadioBackend::Simulation, &limits, false, 0.0);
+    let mut encoder = Encoder {
+        backend: stack_config::RadioBackend::Simulation,
+        limits,
+        yellow: false,
+        next_sequence: 0,
+    };
+    let bytes = encoder.encode(&[wild], 0.0);
     let decoded = proto::sim::RobotControl::decode(bytes.as_slice()).unwrap();
     let c = &decoded.robot_commands[0];
     assert_eq!(c.id, 3);
@@ -86,4 +92,26 @@ fn commands_are_clamped_to_the_limits_on_the_wire() {
     };
     assert!(((v.forward.powi(2) + v.left.powi(2)).sqrt() - 3.0).abs() < 1e-5);
     assert_eq!(v.angular, 10.0);
+}
+
+#[test]
+fn non_finite_numbers_go_out_as_zero_on_the_simulation_protocol() {
+    let broken = RobotCommand {
+        id: 2,
+        forward: f64::INFINITY,
+        left: f64::NAN,
+        angular: f64::NEG_INFINITY,
+        kick_speed: f64::NAN,
+        ..RobotCommand::default()
+    };
+    let mut encoder = Encoder::new(&RadioConfig::default(), false);
+    let bytes = encoder.encode(&[broken], 0.0);
+    let decoded = proto::sim::RobotControl::decode(bytes.as_slice()).unwrap();
+    let c = &decoded.robot_commands[0];
+    assert_eq!(c.kick_speed, Some(0.0));
+    let Some(proto::sim::robot_move_command::Command::LocalVelocity(v)) = &c.move_command.as_ref().unwrap().command
+    else {
+        panic!("local velocity expected")
+    };
+    assert_eq!((v.forward, v.left, v.angular), (0.0, 0.0, 0.0));
 }

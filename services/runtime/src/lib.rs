@@ -25,6 +25,13 @@ use std::process::ExitCode;
 /// The environment variable naming the stack configuration file, set by the supervisor.
 pub const CONFIG_ENV: &str = "SSL_STACK_CONFIG";
 
+/// Set by `supervisor run --record-log FILE` for the vision stage: record raw packets there.
+pub const RECORD_LOG_ENV: &str = "SSL_STACK_RECORD_LOG";
+/// Set by `supervisor run --replay-log FILE`: vision replays that log instead of the network.
+pub const REPLAY_LOG_ENV: &str = "SSL_STACK_REPLAY_LOG";
+/// Replay speed factor (1 = real time).
+pub const REPLAY_SPEED_ENV: &str = "SSL_STACK_REPLAY_SPEED";
+
 /// Exit code of a process whose configuration is unusable.
 pub const EXIT_CONFIG: u8 = 2;
 

@@ -29,6 +29,10 @@ pub enum Wake<E> {
 /// A stage: a value stepped with the current time and its newest inputs.
 pub trait Stage {
     type Event: Copy;
+    /// Called once before the loop; returns the time (ns) of a first [`Wake::Timer`], if any.
+    fn start(&mut self, _now_ns: u64) -> Option<u64> {
+        None
+    }
     /// Handles a wake-up at monotonic time `now_ns`. Returns the time (ns) at which the stage
     /// wants a [`Wake::Timer`] if nothing else wakes it first; `None` keeps a pending timer.
     fn on_wake(&mut self, wake: Wake<Self::Event>, now_ns: u64) -> Option<u64>;
@@ -140,7 +144,7 @@ impl Runtime {
 
         let mut state = StageState::Starting;
         self.publish_status(state, |_| {});
-        let mut timer: Option<u64> = None;
+        let mut timer: Option<u64> = stage.start(clock::now_ns());
         let mut fired = Vec::with_capacity(waits.len() + 1);
         loop {
             let now = clock::now_ns();

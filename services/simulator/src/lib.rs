@@ -7,7 +7,8 @@
 //! in ([`Simulator::apply_robot_control`], [`Simulator::apply_simulator_command`]) and takes
 //! packets out ([`Simulator::camera_packets`], [`Simulator::referee_packet`]). It never reads a
 //! clock or a global random source, so a seed and a sequence of calls give identical packets.
-//! The `simulator` binary runs it in real time over UDP ([`net`]).
+//! The `simulator` binary runs it over UDP ([`net`]): in real time, or in lockstep with the
+//! commands of our team (`simulator.lockstep`).
 
 pub mod cameras;
 pub mod field;

@@ -1,5 +1,6 @@
-//! The simulator on the network: UDP sockets for the camera, referee and control streams, and
-//! the real-time loop that steps the lockstep [`Simulator`] to a clock the caller provides.
+//! The simulator on the network: UDP sockets for the camera, referee and control streams, the
+//! real-time loop that steps the [`Simulator`] to a clock the caller provides ([`RealTime`]),
+//! and the lockstep loop that steps it once per command of our team ([`Lockstep`]).
 
 use crate::simulator::{Simulator, SimulatorSetup};
 use anyhow::{bail, Context};
@@ -8,12 +9,15 @@ use stack_config::{SimulatorConfig, TeamColor};
 use std::io::ErrorKind;
 use std::net::{Ipv4Addr, SocketAddr, UdpSocket};
 use std::os::fd::AsRawFd;
+use std::time::{Duration, Instant};
 
 /// Largest datagram accepted on the control sockets.
 const MAX_DATAGRAM: usize = 65_536;
 /// The wall clock may run ahead of the simulation by at most this much per loop turn; beyond
 /// it (a stalled machine) the simulation skips time instead of racing to catch up.
 const MAX_CATCH_UP_S: f64 = 0.1;
+/// A lockstep wait returns at least this often, so that the caller can look at its stop flag.
+const MAX_LOCKSTEP_WAIT: Duration = Duration::from_millis(100);
 
 /// Checks that nothing sent to `target` can leave the machine by accident: loopback, or a
 /// multicast group sent on an explicitly configured interface.
@@ -80,11 +84,19 @@ impl Sockets {
 
     /// Reads every waiting control datagram, applies it and answers the sender.
     pub fn serve_control(&self, simulator: &mut Simulator) -> anyhow::Result<()> {
+        self.serve_control_except(simulator, None)
+    }
+
+    /// Like [`Sockets::serve_control`], but leaves the robot control of team `except` waiting.
+    fn serve_control_except(&self, simulator: &mut Simulator, except: Option<TeamColor>) -> anyhow::Result<()> {
         let mut buffer = vec![0u8; MAX_DATAGRAM];
         for (socket, team) in [
             (&self.blue_control, TeamColor::Blue),
             (&self.yellow_control, TeamColor::Yellow),
         ] {
+            if except == Some(team) {
+                continue;
+            }
             while let Some((len, from)) = receive(socket, &mut buffer)? {
                 match proto::sim::RobotControl::decode(&buffer[..len]) {
                     Ok(control) => {
@@ -110,6 +122,51 @@ impl Sockets {
                     Ok(packet) => simulator.apply_grsim_packet(&packet),
                     Err(e) => tracing::debug!(%from, "undecodable grSim packet: {e}"),
                 }
+            }
+        }
+        Ok(())
+    }
+
+    /// The next decodable `RobotControl` waiting on the control socket of `team`, with its
+    /// sender (undecodable datagrams before it are dropped).
+    fn receive_robot_control(&self, team: TeamColor) -> anyhow::Result<Option<(proto::sim::RobotControl, SocketAddr)>> {
+        let socket = self.robot_control(team);
+        let mut buffer = vec![0u8; MAX_DATAGRAM];
+        while let Some((len, from)) = receive(socket, &mut buffer)? {
+            match proto::sim::RobotControl::decode(&buffer[..len]) {
+                Ok(control) => return Ok(Some((control, from))),
+                Err(e) => tracing::debug!(%from, "undecodable RobotControl: {e}"),
+            }
+        }
+        Ok(None)
+    }
+
+    fn robot_control(&self, team: TeamColor) -> &UdpSocket {
+        match team {
+            TeamColor::Blue => &self.blue_control,
+            TeamColor::Yellow => &self.yellow_control,
+        }
+    }
+
+    /// Sleeps until a control socket has a datagram (or an error) waiting, a signal arrives,
+    /// or `timeout` (rounded up to whole milliseconds) has passed.
+    fn wait_readable(&self, timeout: Duration) -> anyhow::Result<()> {
+        let mut fds: Vec<libc::pollfd> = [&self.blue_control, &self.yellow_control, &self.simulator_control]
+            .into_iter()
+            .chain(self.grsim.as_ref())
+            .map(|socket| libc::pollfd {
+                fd: socket.as_raw_fd(),
+                events: libc::POLLIN,
+                revents: 0,
+            })
+            .collect();
+        let timeout_ms = timeout.as_nanos().div_ceil(1_000_000).min(i32::MAX as u128) as libc::c_int;
+        // SAFETY: `fds` is a live array of `fds.len()` pollfd entries for sockets owned by self.
+        let result = unsafe { libc::poll(fds.as_mut_ptr(), fds.len() as libc::nfds_t, timeout_ms) };
+        if result < 0 {
+            let error = std::io::Error::last_os_error();
+            if error.kind() != ErrorKind::Interrupted {
+                return Err(error).context("poll on the control sockets");
             }
         }
         Ok(())
@@ -209,5 +266,154 @@ impl RealTime {
         self.simulator.step(scaled.min(MAX_CATCH_UP_S));
         self.sockets.send_due(&mut self.simulator);
         Ok(())
+    }
+}
+
+/// What the lockstep loop does next.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum LockstepAction {
+    /// A command of our team arrived: apply it, then step one camera period.
+    StepOnCommand,
+    /// No command came within the timeout: step one camera period without one.
+    StepOnTimeout,
+    /// Wait at most this long for a command.
+    Wait(Duration),
+}
+
+/// The lockstep decision, given the wall time since the last step and whether a command of our
+/// team is waiting: a command steps at once, and so does the lapse of `timeout` without one.
+pub fn lockstep_action(since_last_step: Duration, command_arrived: bool, timeout: Duration) -> LockstepAction {
+    if command_arrived {
+        LockstepAction::StepOnCommand
+    } else if since_last_step >= timeout {
+        LockstepAction::StepOnTimeout
+    } else {
+        LockstepAction::Wait(timeout - since_last_step)
+    }
+}
+
+/// The simulator driven by our team (`simulator.lockstep`): every `RobotControl` packet of our
+/// team advances the simulation by one camera period, and so does `lockstep_timeout_ms` of wall
+/// time without one. Camera and referee packets go out as soon as they are due in simulation
+/// time; the requested simulation speed is not used.
+pub struct Lockstep {
+    pub simulator: Simulator,
+    sockets: Sockets,
+    our_team: TeamColor,
+    /// One camera period (s of simulation time).
+    period: f64,
+    timeout: Duration,
+    last_step: Instant,
+    steps_on_command: u64,
+    steps_on_timeout: u64,
+}
+
+impl Lockstep {
+    pub fn open(setup: SimulatorSetup) -> anyhow::Result<Lockstep> {
+        let sockets = Sockets::open(&setup.simulator)?;
+        let config = &setup.simulator;
+        let period = 1.0 / config.camera_rate_hz;
+        let timeout = Duration::try_from_secs_f64(config.lockstep_timeout_ms * 1e-3).unwrap_or(Duration::MAX);
+        let (seed, our_team) = (config.seed, setup.our_team);
+        Ok(Lockstep {
+            simulator: Simulator::new(setup, seed),
+            sockets,
+            our_team,
+            period,
+            timeout,
+            last_step: Instant::now(),
+            steps_on_command: 0,
+            steps_on_timeout: 0,
+        })
+    }
+
+    /// The simulation time of one step (s): one camera period.
+    pub fn period(&self) -> f64 {
+        self.period
+    }
+
+    pub fn timeout(&self) -> Duration {
+        self.timeout
+    }
+
+    /// Steps taken for a command of our team so far.
+    pub fn steps_on_command(&self) -> u64 {
+        self.steps_on_command
+    }
+
+    /// Steps taken because no command came within the timeout so far.
+    pub fn steps_on_timeout(&self) -> u64 {
+        self.steps_on_timeout
+    }
+
+    /// One turn: serves the inputs that do not step (the other team, simulator control,
+    /// grSim), then either takes one command of our team and steps, steps on the timeout, or
+    /// sleeps until input arrives (at most until the timeout, and never long). Returns what it
+    /// did.
+    pub fn turn(&mut self) -> anyhow::Result<LockstepAction> {
+        self.sockets
+            .serve_control_except(&mut self.simulator, Some(self.our_team))?;
+        let command = self.sockets.receive_robot_control(self.our_team)?;
+        let action = lockstep_action(self.last_step.elapsed(), command.is_some(), self.timeout);
+        match action {
+            LockstepAction::Wait(remaining) => self.sockets.wait_readable(remaining.min(MAX_LOCKSTEP_WAIT))?,
+            LockstepAction::StepOnCommand | LockstepAction::StepOnTimeout => {
+                if let Some((control, from)) = command {
+                    let response = self.simulator.apply_robot_control(self.our_team, &control);
+                    reply(
+                        self.sockets.robot_control(self.our_team),
+                        &response.encode_to_vec(),
+                        from,
+                    );
+                    self.steps_on_command += 1;
+                } else {
+                    self.steps_on_timeout += 1;
+                }
+                self.simulator.step(self.period);
+                self.sockets.send_due(&mut self.simulator);
+                self.last_step = Instant::now();
+            }
+        }
+        Ok(action)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const TIMEOUT: Duration = Duration::from_millis(50);
+
+    #[test]
+    fn a_command_steps_at_once_whatever_the_time() {
+        for since in [
+            Duration::ZERO,
+            Duration::from_millis(10),
+            TIMEOUT,
+            Duration::from_secs(100),
+        ] {
+            assert_eq!(lockstep_action(since, true, TIMEOUT), LockstepAction::StepOnCommand);
+        }
+    }
+
+    #[test]
+    fn without_a_command_it_waits_for_the_rest_of_the_timeout() {
+        assert_eq!(
+            lockstep_action(Duration::ZERO, false, TIMEOUT),
+            LockstepAction::Wait(TIMEOUT)
+        );
+        assert_eq!(
+            lockstep_action(Duration::from_millis(20), false, TIMEOUT),
+            LockstepAction::Wait(Duration::from_millis(30))
+        );
+    }
+
+    #[test]
+    fn without_a_command_it_steps_once_the_timeout_has_passed() {
+        assert_eq!(lockstep_action(TIMEOUT, false, TIMEOUT), LockstepAction::StepOnTimeout);
+        assert_eq!(
+            lockstep_action(Duration::from_secs(3), false, TIMEOUT),
+            LockstepAction::StepOnTimeout
+        );
     }
 }

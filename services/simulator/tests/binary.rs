@@ -1,62 +1,11 @@
 //! The `simulator` binary: configuration errors, loopback-only targets, packets on UDP, replies
 //! to control packets, and a clean exit on SIGTERM.
 
+mod common;
+
+use common::process::{config_file, free_port, kill, spawn, wait_with_timeout, TIMEOUT};
 use proto::Message;
 use std::net::UdpSocket;
-use std::path::PathBuf;
-use std::process::{Child, Command, ExitStatus, Stdio};
-use std::sync::mpsc;
-use std::time::Duration;
-
-const BINARY: &str = env!("CARGO_BIN_EXE_simulator");
-const TIMEOUT: Duration = Duration::from_secs(10);
-
-fn config_file(name: &str, simulator_section: &str) -> PathBuf {
-    let stages: String = ["vision", "estimator", "strategy", "motion", "radio"]
-        .iter()
-        .map(|s| format!("[process.{s}]\nbinary = \"{s}\"\n\n"))
-        .collect();
-    let text =
-        format!("[stack]\nname = \"simtest\"\nteam_color = \"blue\"\n\n{stages}[simulator]\n{simulator_section}\n");
-    let path = std::env::temp_dir().join(format!("simulator-test-{}-{name}.toml", std::process::id()));
-    std::fs::write(&path, text).unwrap();
-    path
-}
-
-fn spawn(config: &PathBuf) -> Child {
-    Command::new(BINARY)
-        .env("SSL_STACK_CONFIG", config)
-        .env("RUST_LOG", "warn")
-        .stdout(Stdio::null())
-        .stderr(Stdio::piped())
-        .spawn()
-        .expect("the simulator binary starts")
-}
-
-/// Waits for the child in a thread, so that a hung process fails the test instead of hanging it.
-fn wait_with_timeout(child: Child) -> (ExitStatus, String) {
-    let pid = child.id();
-    let (tx, rx) = mpsc::channel();
-    std::thread::spawn(move || {
-        let output = child.wait_with_output();
-        let _ = tx.send(output);
-    });
-    match rx.recv_timeout(TIMEOUT) {
-        Ok(output) => {
-            let output = output.unwrap();
-            (output.status, String::from_utf8_lossy(&output.stderr).into_owned())
-        }
-        Err(_) => {
-            // SAFETY: signalling our own child by its pid.
-            unsafe { libc::kill(pid as i32, libc::SIGKILL) };
-            panic!("the simulator did not exit within {TIMEOUT:?}");
-        }
-    }
-}
-
-fn free_port() -> u16 {
-    UdpSocket::bind("127.0.0.1:0").unwrap().local_addr().unwrap().port()
-}
 
 #[test]
 fn a_bad_configuration_exits_2_with_one_line_naming_the_key() {
@@ -127,8 +76,7 @@ fn it_sends_vision_and_referee_answers_robot_control_and_exits_0_on_sigterm() {
     assert!(response.errors.is_empty(), "{:?}", response.errors);
     assert_eq!(response.feedback.len(), 6);
 
-    // SAFETY: signalling our own child by its pid.
-    unsafe { libc::kill(child.id() as i32, libc::SIGTERM) };
+    kill(child.id(), libc::SIGTERM);
     let (status, stderr) = wait_with_timeout(child);
     std::fs::remove_file(&config).ok();
     assert_eq!(status.code(), Some(0), "{stderr}");

@@ -81,6 +81,13 @@ pub struct SimulatorConfig {
     /// opponent.
     pub scripted_opponent: bool,
     pub seed: u64,
+    /// Lockstep: instead of following the wall clock, the binary advances the simulation by one
+    /// camera period (1 / `camera_rate_hz`) for every `RobotControl` packet of our team, so
+    /// the game runs as fast as the stack answers (integration tests, statistics).
+    pub lockstep: bool,
+    /// In lockstep, the simulation steps anyway once no command came for this long (ms of wall
+    /// time), so that a missing or restarting team never stalls the game.
+    pub lockstep_timeout_ms: f64,
 }
 
 impl Default for SimulatorConfig {
@@ -127,6 +134,8 @@ impl Default for SimulatorConfig {
             referee_rate_hz: 10.0,
             scripted_opponent: true,
             seed: 1,
+            lockstep: false,
+            lockstep_timeout_ms: 50.0,
         }
     }
 }
@@ -181,6 +190,7 @@ impl SimulatorConfig {
         positive("simulator.stop_duration_s", self.stop_duration_s)?;
         positive("simulator.free_kick_timeout_s", self.free_kick_timeout_s)?;
         positive("simulator.referee_rate_hz", self.referee_rate_hz)?;
+        positive("simulator.lockstep_timeout_ms", self.lockstep_timeout_ms)?;
         for (key, target) in [
             ("simulator.vision_target", self.vision_target),
             ("simulator.referee_target", self.referee_target),

@@ -3,6 +3,7 @@
 use crate::{positive, positive_int, Violation};
 use serde::Deserialize;
 use std::net::{Ipv4Addr, SocketAddr};
+use std::path::PathBuf;
 
 /// `[vision]`: where SSL-Vision (or the simulator) and the game controller are heard.
 #[derive(Debug, Clone, Deserialize)]
@@ -184,6 +185,12 @@ pub enum RadioBackend {
     Simulation,
     /// grSim's legacy `grSim_Packet` (port 20011).
     Grsim,
+    /// Real robots: the compact radio frame (docs/radio-link.md) by UDP to `target`, a base
+    /// station on the field network.
+    Bridge,
+    /// Real robots: the compact radio frame written to `serial_device`, a base station on a
+    /// serial port that `stty` has configured beforehand.
+    Serial,
 }
 
 /// `[radio]`: where commands go and the stream's timing.
@@ -191,7 +198,11 @@ pub enum RadioBackend {
 #[serde(deny_unknown_fields, default)]
 pub struct RadioConfig {
     pub backend: RadioBackend,
+    /// Where UDP backends send (unused by `serial`).
     pub target: SocketAddr,
+    /// The serial port of the `serial` backend, e.g. `/dev/ttyUSB0`; required by it, unused by
+    /// the others. Prefer a `/dev/serial/by-id/...` path: it survives replugging the adapter.
+    pub serial_device: Option<PathBuf>,
     /// The floor: with no new command in time the newest one is repeated at this rate.
     pub rate_hz: f64,
     /// A command older than this is never sent; stop commands are sent instead.
@@ -209,6 +220,7 @@ impl Default for RadioConfig {
         RadioConfig {
             backend: RadioBackend::Simulation,
             target: SocketAddr::from(([127, 0, 0, 1], 10301)),
+            serial_device: None,
             rate_hz: 60.0,
             command_timeout_ms: 100.0,
             max_kick_speed: 6.5,
@@ -238,6 +250,90 @@ impl RadioConfig {
                 format!("robot id {id} is not below 16"),
             ));
         }
+        let has_device = self.serial_device.as_ref().is_some_and(|d| !d.as_os_str().is_empty());
+        if self.backend == RadioBackend::Serial && !has_device {
+            return Err(Violation::new(
+                "radio.serial_device",
+                "must be set with backend = \"serial\" (the serial port's device file, e.g. /dev/ttyUSB0)",
+            ));
+        }
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod radio_config_tests {
+    use super::*;
+    use std::path::Path;
+
+    /// A whole stack file whose `[radio]` section is `radio`.
+    fn stack_with_radio(radio: &str) -> String {
+        let processes: String = ["vision", "estimator", "strategy", "motion", "radio"]
+            .iter()
+            .map(|p| format!("[process.{p}]\nbinary = \"{p}\"\n\n"))
+            .collect();
+        format!("[stack]\nname = \"t\"\nteam_color = \"blue\"\n\n{processes}[radio]\n{radio}\n")
+    }
+
+    fn parse_radio(radio: &str) -> Result<RadioConfig, crate::ConfigError> {
+        crate::parse(&stack_with_radio(radio), Path::new("field.toml")).map(|c| c.radio)
+    }
+
+    #[test]
+    fn serial_without_a_device_is_an_error_naming_radio_serial_device() {
+        let error = parse_radio("backend = \"serial\"").unwrap_err();
+        assert_eq!(error.key(), Some("radio.serial_device"));
+        let line = error.to_string();
+        assert!(
+            line.contains("field.toml") && line.contains("radio.serial_device"),
+            "{line}"
+        );
+    }
+
+    #[test]
+    fn serial_with_an_empty_device_is_an_error_naming_radio_serial_device() {
+        let error = parse_radio("backend = \"serial\"\nserial_device = \"\"").unwrap_err();
+        assert_eq!(error.key(), Some("radio.serial_device"));
+    }
+
+    #[test]
+    fn serial_with_a_device_parses() {
+        let radio = parse_radio("backend = \"serial\"\nserial_device = \"/dev/ttyUSB0\"").unwrap();
+        assert_eq!(radio.backend, RadioBackend::Serial);
+        assert_eq!(radio.serial_device.as_deref(), Some(Path::new("/dev/ttyUSB0")));
+    }
+
+    #[test]
+    fn bridge_parses_and_needs_no_device() {
+        let radio = parse_radio("backend = \"bridge\"\ntarget = \"127.0.0.1:10010\"").unwrap();
+        assert_eq!(radio.backend, RadioBackend::Bridge);
+        assert_eq!(radio.serial_device, None);
+    }
+
+    #[test]
+    fn backend_names_are_kebab_case_and_unknown_ones_are_named() {
+        for (name, backend) in [
+            ("simulation", RadioBackend::Simulation),
+            ("grsim", RadioBackend::Grsim),
+            ("bridge", RadioBackend::Bridge),
+            ("serial", RadioBackend::Serial),
+        ] {
+            let device = if backend == RadioBackend::Serial {
+                "\nserial_device = \"/dev/ttyACM0\""
+            } else {
+                ""
+            };
+            assert_eq!(
+                parse_radio(&format!("backend = \"{name}\"{device}")).unwrap().backend,
+                backend
+            );
+        }
+        let error = parse_radio("backend = \"Serial\"").unwrap_err();
+        assert_eq!(error.key(), Some("radio.backend"));
+    }
+
+    #[test]
+    fn the_default_radio_section_needs_no_device() {
+        assert_eq!(RadioConfig::default().validate(), Ok(()));
     }
 }

@@ -21,6 +21,7 @@ fn run(rt: &Runtime) -> Result<(), RuntimeError> {
         config: rt.config.strategy.clone(),
         world: &world,
         plan: rt.publish(Topic::Plan)?,
+        last_latency_ns: 0,
     };
     rt.run(&[Wait::input(&world, Source::World)], &mut stage)
 }
@@ -29,6 +30,7 @@ struct StrategyStage<'a> {
     config: StrategyConfig,
     world: &'a Input<WorldFrame>,
     plan: Output<PlanFrame>,
+    last_latency_ns: u64,
 }
 
 impl Stage for StrategyStage<'_> {
@@ -41,6 +43,7 @@ impl Stage for StrategyStage<'_> {
                 if let Some(frame) = self.world.latest() {
                     let plan = strategy::plan(&World::from(&frame), &self.config);
                     self.plan.publish(frame.header.origin_ns, |h| PlanFrame::new(h, &plan));
+                    self.last_latency_ns = runtime::clock::now_ns().saturating_sub(frame.header.origin_ns);
                 }
             }
             Wake::Missed(_) | Wake::Timer => {}
@@ -50,6 +53,7 @@ impl Stage for StrategyStage<'_> {
 
     fn status(&self, status: &mut StatusFrame) -> StageState {
         status.frames = self.plan.published();
+        status.last_latency_ns = self.last_latency_ns;
         if self.plan.published() == 0 {
             StageState::Starting
         } else {

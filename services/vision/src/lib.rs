@@ -1,5 +1,6 @@
-//! The vision stage's logic: SSL-Vision and referee packets in, domain values out. Pure: the
-//! process in `main.rs` owns the sockets and the IPC.
+//! The vision stage's logic: SSL-Vision and referee packets in, domain values out. Pure apart
+//! from [`net::open_socket`], which the process in `main.rs` uses to open its sockets; the
+//! process owns them and the IPC.
 //!
 //! **Architecture Invariant:** network input never panics this stage and never poisons the
 //! state: a malformed, truncated, oversized or non-finite packet is rejected and counted.
@@ -8,6 +9,8 @@ use domain::ball::BallModel;
 use domain::vision::{BallDetection, CameraDetections, RobotDetection};
 use domain::{Field, GameState, RefereeCommand, Vec2};
 use prost::Message;
+
+pub mod net;
 
 /// Positions further than this from the field centre (m) are not from any real field.
 const MAX_COORDINATE_M: f64 = 30.0;
@@ -146,7 +149,10 @@ fn geometry(g: &proto::vision::SslGeometryData) -> Result<(Field, Option<BallMod
         .as_ref()
         .and_then(|models| models.straight_two_phase.as_ref())
         .and_then(|s| {
-            let plausible = s.acc_slide < 0.0 && s.acc_roll < 0.0 && s.k_switch > 0.0 && s.k_switch < 1.0;
+            // Negative, finite decelerations: an infinite one passes `< 0.0` but is no model.
+            let deceleration = |a: f64| a.is_finite() && a < 0.0;
+            let plausible =
+                deceleration(s.acc_slide) && deceleration(s.acc_roll) && s.k_switch > 0.0 && s.k_switch < 1.0;
             plausible.then_some(BallModel {
                 acc_slide: s.acc_slide,
                 acc_roll: s.acc_roll,
@@ -198,5 +204,6 @@ impl RefereeTracker {
     }
 }
 
+pub mod log_io;
 #[cfg(test)]
 mod tests;

@@ -1,10 +1,14 @@
-//! The vision process: SSL-Vision and referee packets from UDP to camera, geometry and
-//! game-state frames.
+//! The vision process: SSL-Vision and referee packets from UDP (or a recorded log) to camera,
+//! geometry and game-state frames; optionally recording every packet as it arrives.
 
 use ipc_types::{CameraFrame, GameStateFrame, GeometryFrame, StageId, StageState, StatusFrame, Topic};
 use runtime::{clock, Output, Runtime, RuntimeError, Stage, Wait, Wake};
 use stack_config::VisionConfig;
-use std::net::{Ipv4Addr, SocketAddr, UdpSocket};
+use std::fs::File;
+use std::net::UdpSocket;
+use std::path::PathBuf;
+use vision::log_io::{Recorder, Replay, Stream};
+use vision::net::open_socket;
 use vision::{decode_vision, RefereeTracker};
 
 fn main() -> std::process::ExitCode {
@@ -17,35 +21,49 @@ enum Source {
     Referee,
 }
 
-/// Binds a socket and joins its multicast group on the configured interface, with an error
-/// that names both when the join fails.
-fn open_socket(
-    bind: SocketAddr,
-    group: Option<Ipv4Addr>,
-    interface: Option<Ipv4Addr>,
-) -> Result<UdpSocket, RuntimeError> {
-    let socket =
-        UdpSocket::bind(bind).map_err(|e| std::io::Error::new(e.kind(), format!("cannot bind {bind}: {e}")))?;
-    if let (Some(group), Some(interface)) = (group, interface) {
-        socket.join_multicast_v4(&group, &interface).map_err(|e| {
-            std::io::Error::new(
-                e.kind(),
-                format!("cannot join multicast group {group} on interface {interface}: {e}"),
-            )
-        })?;
-    }
-    socket.set_nonblocking(true)?;
-    Ok(socket)
+fn env_path(name: &str) -> Option<PathBuf> {
+    std::env::var_os(name).map(PathBuf::from)
+}
+
+fn log_error(what: &str, path: &std::path::Path, e: impl std::fmt::Display) -> RuntimeError {
+    RuntimeError::Io(std::io::Error::other(format!("{what} {}: {e}", path.display())))
 }
 
 fn run(rt: &Runtime) -> Result<(), RuntimeError> {
     let cfg = &rt.config.vision;
-    let vision_socket = open_socket(cfg.vision_bind, cfg.vision_group, cfg.multicast_interface)?;
-    let referee_socket = open_socket(cfg.referee_bind, cfg.referee_group, cfg.multicast_interface)?;
+    let replay = match env_path(runtime::REPLAY_LOG_ENV) {
+        Some(path) => {
+            let speed = std::env::var(runtime::REPLAY_SPEED_ENV)
+                .ok()
+                .and_then(|s| s.parse().ok())
+                .unwrap_or(1.0);
+            let file = File::open(&path).map_err(|e| log_error("cannot open the replay log", &path, e))?;
+            tracing::info!(log = %path.display(), speed, "replaying instead of listening to the network");
+            Some(Replay::new(file, speed).map_err(|e| log_error("cannot read the replay log", &path, e))?)
+        }
+        None => None,
+    };
+    let recorder = match env_path(runtime::RECORD_LOG_ENV) {
+        Some(path) => {
+            let file = File::create(&path).map_err(|e| log_error("cannot create the log", &path, e))?;
+            tracing::info!(log = %path.display(), "recording vision and referee packets");
+            Some(Recorder::new(file).map_err(|e| log_error("cannot write the log", &path, e))?)
+        }
+        None => None,
+    };
+    // A replay is the only input: the network stays closed.
+    let sockets = match replay {
+        Some(_) => None,
+        None => Some((
+            open_socket(cfg.vision_bind, cfg.vision_group, cfg.multicast_interface)?,
+            open_socket(cfg.referee_bind, cfg.referee_group, cfg.multicast_interface)?,
+        )),
+    };
     let mut stage = VisionStage {
         config: cfg.clone(),
-        vision_socket: &vision_socket,
-        referee_socket: &referee_socket,
+        sockets: sockets.as_ref(),
+        replay,
+        recorder,
         cameras: rt.publish(Topic::Camera)?,
         geometry: rt.publish(Topic::Geometry)?,
         game_state: rt.publish(Topic::GameState)?,
@@ -54,17 +72,21 @@ fn run(rt: &Runtime) -> Result<(), RuntimeError> {
         rejected: 0,
         last_packet_ns: 0,
     };
-    let waits = [
-        Wait::socket(&vision_socket, Source::Vision),
-        Wait::socket(&referee_socket, Source::Referee),
-    ];
+    let waits: Vec<Wait<'_, Source>> = match &sockets {
+        Some((vision, referee)) => vec![
+            Wait::socket(vision, Source::Vision),
+            Wait::socket(referee, Source::Referee),
+        ],
+        None => vec![],
+    };
     rt.run(&waits, &mut stage)
 }
 
 struct VisionStage<'a> {
     config: VisionConfig,
-    vision_socket: &'a UdpSocket,
-    referee_socket: &'a UdpSocket,
+    sockets: Option<&'a (UdpSocket, UdpSocket)>,
+    replay: Option<Replay<File>>,
+    recorder: Option<Recorder<File>>,
     cameras: Output<CameraFrame>,
     geometry: Output<GeometryFrame>,
     game_state: Output<GameStateFrame>,
@@ -72,6 +94,12 @@ struct VisionStage<'a> {
     buffer: Vec<u8>,
     rejected: u64,
     last_packet_ns: u64,
+}
+
+fn unix_ns() -> i64 {
+    std::time::SystemTime::now()
+        .duration_since(std::time::UNIX_EPOCH)
+        .map_or(0, |d| d.as_nanos() as i64)
 }
 
 impl VisionStage<'_> {
@@ -83,55 +111,91 @@ impl VisionStage<'_> {
         }
     }
 
-    fn read_vision(&mut self) {
-        while let Ok((n, _)) = self.vision_socket.recv_from(&mut self.buffer) {
-            let received_ns = clock::now_ns();
-            self.last_packet_ns = received_ns;
-            match decode_vision(
-                &self.buffer[..n],
-                clock::ns_to_s(received_ns),
-                self.config.max_packet_bytes,
-            ) {
-                Ok(packet) => {
-                    if let Some(d) = &packet.detection {
-                        self.cameras.publish(received_ns, |h| CameraFrame::new(h, d));
-                    }
-                    if let Some((field, model)) = &packet.geometry {
-                        self.geometry
-                            .publish(received_ns, |h| GeometryFrame::new(h, field, model.as_ref()));
-                    }
-                }
-                Err(e) => self.reject("vision", e),
+    /// One packet as it arrived, from the network or a replay.
+    fn handle(&mut self, stream: Stream, bytes: &[u8], received_ns: u64) {
+        if let Some(recorder) = &mut self.recorder {
+            if let Err(e) = recorder.record(unix_ns(), stream, bytes) {
+                tracing::error!("recording stopped: {e}");
             }
+        }
+        match stream {
+            Stream::Vision => self.on_vision(bytes, received_ns),
+            Stream::Referee => self.on_referee(bytes, received_ns),
         }
     }
 
-    fn read_referee(&mut self) {
-        while let Ok((n, _)) = self.referee_socket.recv_from(&mut self.buffer) {
-            let received_ns = clock::now_ns();
-            match self.referee.apply(&self.buffer[..n], self.config.max_packet_bytes) {
-                Ok(changed) => {
-                    if changed {
-                        tracing::info!(command = ?self.referee.state().command, counter = self.referee.state().command_counter, "referee");
-                    }
-                    // Published on every packet: a late subscriber learns the state within 100 ms.
-                    let state = *self.referee.state();
-                    self.game_state.publish(received_ns, |h| GameStateFrame::new(h, &state));
+    fn on_vision(&mut self, bytes: &[u8], received_ns: u64) {
+        self.last_packet_ns = received_ns;
+        match decode_vision(bytes, clock::ns_to_s(received_ns), self.config.max_packet_bytes) {
+            Ok(packet) => {
+                if let Some(d) = &packet.detection {
+                    self.cameras.publish(received_ns, |h| CameraFrame::new(h, d));
                 }
-                Err(e) => self.reject("referee", e),
+                if let Some((field, model)) = &packet.geometry {
+                    self.geometry
+                        .publish(received_ns, |h| GeometryFrame::new(h, field, model.as_ref()));
+                }
             }
+            Err(e) => self.reject("vision", e),
         }
+    }
+
+    fn on_referee(&mut self, bytes: &[u8], received_ns: u64) {
+        match self.referee.apply(bytes, self.config.max_packet_bytes) {
+            Ok(changed) => {
+                if changed {
+                    let s = self.referee.state();
+                    tracing::info!(command = ?s.command, counter = s.command_counter, "referee");
+                }
+                // Published on every packet: a late subscriber learns the state within 100 ms.
+                let state = *self.referee.state();
+                self.game_state.publish(received_ns, |h| GameStateFrame::new(h, &state));
+            }
+            Err(e) => self.reject("referee", e),
+        }
+    }
+
+    fn read(&mut self, stream: Stream) {
+        let Some((vision, referee)) = self.sockets else { return };
+        let socket = match stream {
+            Stream::Vision => vision,
+            Stream::Referee => referee,
+        };
+        let mut buffer = std::mem::take(&mut self.buffer);
+        while let Ok((n, _)) = socket.recv_from(&mut buffer) {
+            self.handle(stream, &buffer[..n], clock::now_ns());
+        }
+        self.buffer = buffer;
+    }
+
+    /// Feeds the replay's due packets; returns when the next one is due.
+    fn replay(&mut self, now_ns: u64) -> Option<u64> {
+        let replay = self.replay.as_mut()?;
+        let due = replay.due(now_ns);
+        let next = replay.next_due_ns(now_ns);
+        if next.is_none() {
+            tracing::info!(errors = replay.errors, "replay finished");
+        }
+        for (stream, bytes) in due {
+            self.handle(stream, &bytes, clock::now_ns());
+        }
+        next
     }
 }
 
 impl Stage for VisionStage<'_> {
     type Event = Source;
 
-    fn on_wake(&mut self, wake: Wake<Source>, _now_ns: u64) -> Option<u64> {
+    fn start(&mut self, now_ns: u64) -> Option<u64> {
+        self.replay.is_some().then_some(now_ns)
+    }
+
+    fn on_wake(&mut self, wake: Wake<Source>, now_ns: u64) -> Option<u64> {
         match wake {
-            Wake::Input(Source::Vision) => self.read_vision(),
-            Wake::Input(Source::Referee) => self.read_referee(),
-            Wake::Missed(_) | Wake::Timer => {}
+            Wake::Input(Source::Vision) => self.read(Stream::Vision),
+            Wake::Input(Source::Referee) => self.read(Stream::Referee),
+            Wake::Timer => return self.replay(now_ns),
+            Wake::Missed(_) => {}
         }
         None
     }
@@ -146,6 +210,16 @@ impl Stage for VisionStage<'_> {
             StageState::Degraded
         } else {
             StageState::Running
+        }
+    }
+
+    fn on_shutdown(&mut self, _now_ns: u64) {
+        if let Some(recorder) = self.recorder.take() {
+            let records = recorder.records;
+            match recorder.finish() {
+                Ok(_) => tracing::info!(records, "log written with its index"),
+                Err(e) => tracing::error!("could not finish the log: {e}"),
+            }
         }
     }
 }

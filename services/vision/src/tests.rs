@@ -125,3 +125,49 @@ fn a_new_command_is_recognised_by_its_counter() {
     );
     assert_eq!(tracker.state().command, RefereeCommand::Unknown(77));
 }
+
+fn geometry_with_model(acc_slide: f64, acc_roll: f64, k_switch: f64) -> Vec<u8> {
+    use proto::vision::{BallModelStraightTwoPhase, SslGeometryData, SslGeometryFieldSize, SslGeometryModels};
+    SslWrapperPacket {
+        detection: None,
+        geometry: Some(SslGeometryData {
+            field: SslGeometryFieldSize {
+                field_length: 9000,
+                field_width: 6000,
+                goal_width: 1000,
+                goal_depth: 180,
+                boundary_width: 300,
+                ..Default::default()
+            },
+            calib: vec![],
+            models: Some(SslGeometryModels {
+                straight_two_phase: Some(BallModelStraightTwoPhase {
+                    acc_slide,
+                    acc_roll,
+                    k_switch,
+                }),
+                chip_fixed_loss: None,
+            }),
+        }),
+        source: None,
+    }
+    .encode_to_vec()
+}
+
+#[test]
+fn a_ball_model_with_an_infinite_deceleration_is_ignored() {
+    let model = |bytes: Vec<u8>| decode_vision(&bytes, 0.0, 65_000).unwrap().geometry.unwrap().1;
+    assert_eq!(
+        model(geometry_with_model(-3.0, -0.26, 0.64)),
+        Some(BallModel {
+            acc_slide: -3.0,
+            acc_roll: -0.26,
+            k_switch: 0.64
+        })
+    );
+    // `-inf < 0.0` holds: found by the fuzz test, the frame carried -inf to every stage.
+    assert_eq!(model(geometry_with_model(f64::NEG_INFINITY, -0.26, 0.64)), None);
+    assert_eq!(model(geometry_with_model(-3.0, f64::NEG_INFINITY, 0.64)), None);
+    assert_eq!(model(geometry_with_model(f64::NAN, -0.26, 0.64)), None);
+    assert_eq!(model(geometry_with_model(-3.0, -0.26, f64::NAN)), None);
+}

@@ -1,6 +1,8 @@
 //! Helpers shared by the simulator's integration tests.
 #![allow(dead_code)]
 
+pub mod process;
+
 use simulator::{Simulator, SimulatorSetup, TeamColor};
 use stack_config::{Division, SimulatorConfig};
 

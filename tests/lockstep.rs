@@ -1,0 +1,95 @@
+//! The stack against the simulator in lockstep: the simulation advances one camera period per
+//! radio packet, so the game runs as fast as the stack computes. An observer subscribed to the
+//! stack's world frames watches the game progress and our robots obey the referee.
+
+use domain::{Situation, World};
+use integration_tests::{config_text, Stack};
+use ipc_types::{Topic, WorldFrame};
+
+/// Worlds of at least 20 simulated seconds: one world per camera period at 60 Hz.
+const WORLDS: usize = 25 * 60;
+
+fn preparing(w: &World) -> bool {
+    matches!(w.game.situation, Situation::PrepareKickoff { .. })
+}
+
+#[test]
+fn a_lockstep_game_progresses_and_the_referee_is_obeyed() {
+    let name = "it_lockstep";
+    let text = config_text(name, &[]).replace("[simulator]\n", "[simulator]\nlockstep = true\n");
+
+    // The observer subscribes before the stack starts, so that it sees the game from the first
+    // world on (in lockstep the first kickoff is over in a fraction of a second).
+    let (ready_tx, ready_rx) = std::sync::mpsc::channel();
+    let observer = std::thread::spawn(move || {
+        let node = runtime::open_node("observer", &format!("ssl_{name}_")).unwrap();
+        let worlds = runtime::subscribe_on::<WorldFrame>(&node, Topic::World).unwrap();
+        ready_tx.send(()).unwrap();
+        let mut seen: Vec<World> = Vec::with_capacity(WORLDS);
+        while seen.len() < WORLDS {
+            worlds.drain(|f| {
+                if f.stale == 0 {
+                    seen.push(World::from(f));
+                }
+            });
+            node.wait(std::time::Duration::from_micros(200))
+                .expect("not interrupted");
+        }
+        seen
+    });
+    ready_rx.recv().unwrap();
+    let stack = Stack::start_config(name, &text, 600.0, &[]);
+    let seen = observer.join().expect("observer");
+    stack.stop();
+
+    // The game moves from a kickoff preparation to play.
+    let prepare = seen.iter().position(preparing).expect("a kickoff is prepared");
+    let started = prepare
+        + seen[prepare..]
+            .iter()
+            .position(|w| matches!(w.game.situation, Situation::Kickoff { .. } | Situation::Play))
+            .expect("the kickoff is taken");
+
+    // During the preparation our robots keep the STOP speed limit; when the kickoff is given,
+    // they stand in our half and off the ball.
+    let mut kickoffs = 0;
+    for pair in seen.windows(2) {
+        let (w, next) = (&pair[0], &pair[1]);
+        if !preparing(w) {
+            continue;
+        }
+        for r in &w.ours {
+            assert!(
+                r.vel.norm() < 1.6,
+                "robot {} faster than the STOP limit: {:?}",
+                r.id,
+                r.vel
+            );
+        }
+        if preparing(next) {
+            continue;
+        }
+        let ball = w.ball.map_or(domain::Vec2::zeros(), |b| b.pos);
+        for r in &w.ours {
+            assert!(
+                r.pos.x < 0.1,
+                "robot {} in their half at the kickoff: {:?}",
+                r.id,
+                r.pos
+            );
+            assert!(
+                (r.pos - ball).norm() > 0.4,
+                "robot {} near the ball at the kickoff",
+                r.id
+            );
+        }
+        kickoffs += 1;
+    }
+    assert!(kickoffs > 0, "a kickoff preparation ended within the run");
+    // In play, someone of ours gets to the ball.
+    let touched = seen[started..].iter().any(|w| {
+        w.ball
+            .is_some_and(|b| w.ours.iter().any(|r| (r.pos - b.pos).norm() < 0.2))
+    });
+    assert!(touched, "our team went for the ball");
+}
