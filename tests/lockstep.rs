@@ -77,12 +77,25 @@ fn a_lockstep_game_progresses_and_the_referee_is_obeyed() {
                 r.id,
                 r.pos
             );
-            assert!(
-                (r.pos - ball).norm() > 0.4,
-                "robot {} near the ball at the kickoff",
-                r.id
-            );
         }
+        // The rules let one robot of the kicking team approach the ball; nobody else, and
+        // nobody of the defending team, comes near it.
+        let near: Vec<u8> = w
+            .ours
+            .iter()
+            .filter(|r| (r.pos - ball).norm() <= 0.4)
+            .map(|r| r.id)
+            .collect();
+        let allowed = if matches!(w.game.situation, Situation::PrepareKickoff { ours: true }) {
+            1
+        } else {
+            0
+        };
+        assert!(
+            near.len() <= allowed,
+            "robots {near:?} near the ball when the kickoff is given ({:?})",
+            w.game.situation
+        );
         kickoffs += 1;
     }
     assert!(kickoffs > 0, "a kickoff preparation ended within the run");

@@ -140,9 +140,14 @@ fn a_joined_vision_group_on_loopback_receives_what_is_sent_to_it() {
     loopback_for_multicast();
     let bind = SocketAddr::from((Ipv4Addr::UNSPECIFIED, PORT));
     let socket = vision::net::open_socket(bind, Some(GROUP), Some(Ipv4Addr::LOCALHOST)).expect("join on loopback");
+    // A second listener on the same group and port (a second stack, a recorder) is allowed.
+    let second =
+        vision::net::open_socket(bind, Some(GROUP), Some(Ipv4Addr::LOCALHOST)).expect("the group port is shared");
     // The process polls a non-blocking socket; here a timeout bounds the wait instead.
-    socket.set_nonblocking(false).unwrap();
-    socket.set_read_timeout(Some(Duration::from_secs(5))).unwrap();
+    for s in [&socket, &second] {
+        s.set_nonblocking(false).unwrap();
+        s.set_read_timeout(Some(Duration::from_secs(5))).unwrap();
+    }
 
     let sender = UdpSocket::bind((Ipv4Addr::LOCALHOST, 0)).unwrap();
     set_multicast_if_v4(&sender, Ipv4Addr::LOCALHOST);
@@ -156,6 +161,11 @@ fn a_joined_vision_group_on_loopback_receives_what_is_sent_to_it() {
         .expect("the packet sent to the group arrives");
     assert_eq!(from, sender.local_addr().unwrap());
     assert_eq!(&buffer[..n], &sent[..]);
+    let mut copy = vec![0; 65_536];
+    let (m, _) = second
+        .recv_from(&mut copy)
+        .expect("the second listener hears the group too");
+    assert_eq!(&copy[..m], &sent[..]);
     let decoded = vision::decode_vision(&buffer[..n], 7.0, 65_000).expect("decodes");
     let d = decoded.detection.expect("detections");
     assert_eq!(

@@ -120,3 +120,29 @@ fn status_restart_kill_and_stop_work_from_a_second_process() {
     assert_eq!(summary["restarts"]["strategy"], 1);
     assert_eq!(summary["restarts"]["estimator"], 1);
 }
+
+#[test]
+fn the_operators_referee_buttons_reach_the_game_and_the_status() {
+    let stack = Stack::start("it_operator", &[], 60.0);
+    for (button, command) in [
+        (&["halt"][..], "Halt"),
+        (&["free-kick", "yellow"][..], "DirectFree(Yellow)"),
+        (&["stop"][..], "Stop"),
+    ] {
+        let mut args = vec!["referee"];
+        args.extend_from_slice(button);
+        let out = stack.cli(&args);
+        assert!(
+            out.status.success(),
+            "referee {button:?}: {}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        stack.wait_for(&format!("the referee to say {command}"), Duration::from_secs(5), |s| {
+            s["referee_command"] == command
+        });
+    }
+    let wrong = stack.cli(&["referee", "goal"]);
+    assert!(!wrong.status.success(), "an unknown button is refused");
+    assert!(String::from_utf8_lossy(&wrong.stderr).contains("unknown operator request"));
+    stack.stop();
+}

@@ -2,6 +2,7 @@
 //! the control protocol, status and summary reports.
 
 pub mod control;
+pub mod operator;
 pub mod policy;
 pub mod report;
 

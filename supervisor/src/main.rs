@@ -60,6 +60,14 @@ enum Command {
         #[arg(long)]
         config: Option<PathBuf>,
     },
+    /// Press a practice operator's button on the built-in simulator's referee:
+    /// halt, stop, force-start, normal-start, free-kick blue|yellow, kickoff blue|yellow.
+    Referee {
+        #[arg(required = true, num_args = 1..=2)]
+        request: Vec<String>,
+        #[arg(long)]
+        config: Option<PathBuf>,
+    },
     /// Stop the running stack.
     Stop {
         #[arg(long)]
@@ -127,6 +135,19 @@ fn main() -> ExitCode {
         Command::Restart { stage, config } => (config, (Request::Restart { stage }, false)),
         Command::Kill { stage, config } => (config, (Request::Kill { stage }, false)),
         Command::Stop { config } => (config, (Request::Stop, false)),
+        Command::Referee { request, config } => {
+            let (_, cfg) = match load(config) {
+                Ok(v) => v,
+                Err(code) => return code,
+            };
+            return match supervisor::operator::press(&cfg, &request.join(" ")) {
+                Ok(()) => ExitCode::SUCCESS,
+                Err(e) => {
+                    eprintln!("error: {e}");
+                    ExitCode::FAILURE
+                }
+            };
+        }
     };
     let (request, json) = request;
     let (_, cfg) = match load(config) {

@@ -25,6 +25,8 @@ pub struct StageStatus {
 pub struct StatusReport {
     pub stack: String,
     pub uptime_s: f64,
+    /// The referee's current command, e.g. `PrepareKickoff(Blue)`; empty before any packet.
+    pub referee_command: String,
     pub stages: Vec<StageStatus>,
     /// Monotonic time (ns) since which radio has been sending stop commands; 0 when it is not.
     pub radio_stopping_since_ns: u64,
@@ -77,8 +79,8 @@ impl StatusReport {
         let mut out = String::new();
         let _ = writeln!(
             out,
-            "stack {}  up {:.0} s  score blue {} : {} yellow",
-            self.stack, self.uptime_s, self.summary.score.blue, self.summary.score.yellow
+            "stack {}  up {:.0} s  score blue {} : {} yellow  referee {}",
+            self.stack, self.uptime_s, self.summary.score.blue, self.summary.score.yellow, self.referee_command
         );
         let _ = writeln!(
             out,
@@ -116,10 +118,11 @@ impl StatusReport {
     pub fn line(&self) -> String {
         let stages: Vec<String> = self.stages.iter().map(|s| format!("{}:{}", s.stage, s.state)).collect();
         format!(
-            "t={:.0}s score {}:{} radio {:.0} Hz gap {:.1} ms p50 {:.0} us | {}",
+            "t={:.0}s score {}:{} {} radio {:.0} Hz gap {:.1} ms p50 {:.0} us | {}",
             self.uptime_s,
             self.summary.score.blue,
             self.summary.score.yellow,
+            self.referee_command,
             self.stages
                 .iter()
                 .find(|s| s.stage == "radio")

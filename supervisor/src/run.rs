@@ -120,6 +120,7 @@ struct Supervisor {
     processes: Vec<Process>,
     game_state: Input<GameStateFrame>,
     score: Score,
+    referee_command: String,
     started: Instant,
     stop_requested: bool,
 }
@@ -365,6 +366,7 @@ impl Supervisor {
         StatusReport {
             stack: self.options.config.stack.name.clone(),
             uptime_s: summary.duration_s,
+            referee_command: self.referee_command.clone(),
             stages,
             radio_stopping_since_ns: stopping_since,
             summary,
@@ -568,6 +570,7 @@ fn try_run(options: Options) -> anyhow::Result<ExitCode> {
         processes,
         game_state,
         score: Score::default(),
+        referee_command: String::new(),
         started: Instant::now(),
         stop_requested: false,
     };
@@ -591,6 +594,7 @@ fn try_run(options: Options) -> anyhow::Result<ExitCode> {
                 blue: g.blue_score,
                 yellow: g.yellow_score,
             };
+            sup.referee_command = format!("{:?}", domain::RefereeCommand::from_wire(g.command));
         }
         sup.serve(&listener);
         if sup.stop_requested {

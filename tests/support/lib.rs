@@ -61,6 +61,7 @@ pub fn now_ns() -> u64 {
 /// appended to the sections (e.g. "[process.motion]\nrestart = 'never'").
 pub fn config_text(name: &str, process_extra: &[(&str, &str)]) -> String {
     let (vision, referee, blue, yellow, control) = (free_port(), free_port(), free_port(), free_port(), free_port());
+    let operator = free_port();
     let process = |stage: &str| {
         let extra = process_extra
             .iter()
@@ -83,7 +84,8 @@ pub fn config_text(name: &str, process_extra: &[(&str, &str)]) -> String {
          [vision]\nvision_bind = \"127.0.0.1:{vision}\"\nreferee_bind = \"127.0.0.1:{referee}\"\n\n\
          [radio]\ntarget = \"127.0.0.1:{blue}\"\n\n\
          [simulator]\nvision_target = \"127.0.0.1:{vision}\"\nreferee_target = \"127.0.0.1:{referee}\"\n\
-         blue_control_bind = \"127.0.0.1:{blue}\"\nyellow_control_bind = \"127.0.0.1:{yellow}\"\ncontrol_bind = \"127.0.0.1:{control}\"\n"
+         blue_control_bind = \"127.0.0.1:{blue}\"\nyellow_control_bind = \"127.0.0.1:{yellow}\"\ncontrol_bind = \"127.0.0.1:{control}\"\n\
+         operator_bind = \"127.0.0.1:{operator}\"\n"
     )
 }
 

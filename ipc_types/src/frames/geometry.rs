@@ -91,7 +91,13 @@ impl GeometryFrame {
 
     /// The vision system's ball model, when it sent a plausible one.
     pub fn ball_model(&self) -> Option<BallModel> {
-        let plausible = self.acc_slide < 0.0 && self.acc_roll < 0.0 && self.k_switch > 0.0 && self.k_switch < 1.0;
+        // Finite too: `-inf < 0.0` holds, and an infinite deceleration makes the model NaN.
+        let plausible = self.acc_slide.is_finite()
+            && self.acc_roll.is_finite()
+            && self.acc_slide < 0.0
+            && self.acc_roll < 0.0
+            && self.k_switch > 0.0
+            && self.k_switch < 1.0;
         (self.has_ball_model != 0 && plausible).then_some(BallModel {
             acc_slide: self.acc_slide,
             acc_roll: self.acc_roll,

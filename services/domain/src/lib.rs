@@ -7,6 +7,7 @@ pub mod calc_motion;
 pub mod field;
 pub mod game;
 pub mod geometry;
+pub mod intercept;
 pub mod kalman;
 pub mod vision;
 pub mod world;

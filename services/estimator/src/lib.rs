@@ -7,19 +7,50 @@
 //! - Every robot and the ball have a Kalman filter; detections of overlapping cameras are fused
 //!   as several measurements of one instant. Outliers are gated; tracks are added after a few
 //!   detections and dropped after a time unseen (hysteresis).
-//! - The world is predicted to the publish time and mirrored so that we always attack +x.
+//! - The ball's filter predicts with the two-phase model in the ball's phase; kicks (sudden
+//!   velocity changes) re-initialise it and give the kick speed that decides when a sliding
+//!   ball rolls (`ball.rs`). [`Estimator::ball_phase`] gives the phase to predict the world's
+//!   ball with, [`Estimator::last_kick`] the newest kick.
+//! - The world is predicted to the publish time and mirrored so that we always attack +x. Our
+//!   robots are predicted over the interval since their last detection with the commands
+//!   already sent ([`Estimator::set_commands`], `commands.rs`).
 
+mod ball;
+mod commands;
 mod tracks;
 
-use domain::ball::BallModel;
+use ball::{BallTrack, NearRobot};
+use commands::CommandHistory;
+use domain::ball::{BallModel, BallPhase};
 use domain::game::{Color, TeamGame};
 use domain::vision::CameraDetections;
-use domain::{Field, GameState, Situation, World};
+use domain::{Field, GameState, RobotCommand, Situation, Vec2, World};
 use stack_config::EstimatorConfig;
 use std::collections::BTreeMap;
-use tracks::{BallTrack, RobotTracks};
+use tracks::{Commanded, RobotTracks};
 
+pub use ball::{AIRBORNE_Z, KICK_ROBOT_DISTANCE, MODEL_ACCEL_NOISE};
+pub use commands::CommandModel;
 pub use tracks::mirror;
+
+/// A kick (or another sudden velocity change of the ball) the estimator detected.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Kick {
+    /// Estimated stack time (s) of the kick.
+    pub time: f64,
+    /// Stack time (s) of the capture instant in which it was detected.
+    pub detected: f64,
+    /// Where the ball was kicked from, team-relative.
+    pub origin: Vec2,
+    /// Estimated kick speed v0 (m/s).
+    pub speed: f64,
+    /// The robot within `KICK_ROBOT_DISTANCE` of the origin, if any: ours or theirs, and id.
+    pub robot: Option<(domain::Team, u8)>,
+    /// A chip: our command asked for one, or the ball was seen in the air after the kick.
+    pub chip: bool,
+    /// The velocity change was confirmed by the following frames (else still tentative).
+    pub confirmed: bool,
+}
 
 /// Detections of one capture instant, collected across cameras.
 #[derive(Debug, Clone)]
@@ -59,6 +90,9 @@ pub struct Estimator {
     blue: RobotTracks,
     yellow: RobotTracks,
     ball: BallTrack,
+    /// Our robots' recent commands, and how they act.
+    commands: CommandHistory,
+    command_model: CommandModel,
     last_capture: f64,
     last_received: f64,
     /// Detections rejected by the gate since start.
@@ -90,10 +124,68 @@ impl Estimator {
             blue: RobotTracks::default(),
             yellow: RobotTracks::default(),
             ball: BallTrack::default(),
+            commands: CommandHistory::default(),
+            command_model: CommandModel::default(),
             last_capture: f64::NEG_INFINITY,
             last_received: f64::NEG_INFINITY,
             outliers: 0,
         }
+    }
+
+    /// How our commands reach the robots (latencies, limits), for the latency compensation.
+    pub fn set_command_model(&mut self, model: CommandModel) {
+        self.command_model = model;
+    }
+
+    /// Velocity commands for our robots (robot-local: forward, left, angular) published at
+    /// stack time `at` (s). Our robots are then predicted with them from their last detection
+    /// to the world's time. Commands for robots we do not see are kept for when we do.
+    pub fn set_commands(&mut self, commands: &[RobotCommand], at: f64) {
+        self.commands.record(commands, at);
+    }
+
+    /// The ball model in use (from the geometry, else the defaults).
+    pub fn ball_model(&self) -> &BallModel {
+        &self.ball_model
+    }
+
+    /// The phase of the ball in the world predicted to `now`, for
+    /// `BallModel::predict(pos, vel, phase, dt)`; `None` without a ball. A flying ball (seen
+    /// above the ground) is reported as sliding at its speed, which is what it does on landing.
+    pub fn ball_phase(&self, now: f64) -> Option<BallPhase> {
+        let t = self.world_capture_time(now);
+        let (ball, phase) = self.ball.state(t, self.config.drop_after_ms * 1e-3, &self.ball_model)?;
+        Some(phase.unwrap_or(BallPhase::Sliding {
+            kick_speed: ball.vel.norm(),
+        }))
+    }
+
+    /// The newest kick detected, team-relative, times on the stack clock.
+    pub fn last_kick(&self) -> Option<Kick> {
+        let k = self.ball.last_kick()?;
+        let offset = self.clock_offset.unwrap_or(0.0);
+        let mirrored = !self.our_goal_on_negative_x();
+        Some(Kick {
+            time: k.time + offset,
+            detected: k.detected + offset,
+            origin: mirror::point(k.origin, mirrored),
+            speed: k.speed,
+            robot: k.robot.map(|(color, id)| {
+                let team = if color == self.us {
+                    domain::Team::Ours
+                } else {
+                    domain::Team::Theirs
+                };
+                (team, id)
+            }),
+            chip: k.chip,
+            confirmed: k.confirmed,
+        })
+    }
+
+    /// Kicks confirmed since start.
+    pub fn kicks(&self) -> u64 {
+        self.ball.kicks
     }
 
     pub fn set_geometry(&mut self, field: Field, model: Option<BallModel>) {
@@ -210,6 +302,7 @@ impl Estimator {
         self.blue = RobotTracks::default();
         self.yellow = RobotTracks::default();
         self.ball = BallTrack::default();
+        self.commands.clear();
     }
 
     fn integrate(&mut self, batch: Batch) {
@@ -222,9 +315,36 @@ impl Estimator {
         outliers += self
             .yellow
             .update(t, batch.frames.iter().flat_map(|f| f.yellow.iter()), cfg);
-        outliers += self
-            .ball
-            .update(t, batch.frames.iter().flat_map(|f| f.balls.iter()), cfg);
+        let (blue, yellow, us) = (&self.blue, &self.yellow, self.us);
+        let (commands, command_model, offset) = (&self.commands, &self.command_model, self.clock_offset);
+        let robot_near = |p: Vec2, since: f64| {
+            let b = blue.nearest(p, KICK_ROBOT_DISTANCE).map(|(id, d)| (Color::Blue, id, d));
+            let y = yellow
+                .nearest(p, KICK_ROBOT_DISTANCE)
+                .map(|(id, d)| (Color::Yellow, id, d));
+            let (color, id, _) = match (b, y) {
+                (Some(b), Some(y)) => Some(if b.2 <= y.2 { b } else { y }),
+                (b, y) => b.or(y),
+            }?;
+            let tracks = if color == Color::Blue { blue } else { yellow };
+            let commanded_kick = match (color == us, offset) {
+                (true, Some(offset)) => commands.kick(id, since, t, offset, command_model),
+                _ => None,
+            };
+            Some(NearRobot {
+                color,
+                id,
+                heading: tracks.orientation(id)?,
+                commanded_kick,
+            })
+        };
+        outliers += self.ball.update(
+            t,
+            batch.frames.iter().flat_map(|f| f.balls.iter()),
+            cfg,
+            &self.ball_model,
+            robot_near,
+        );
         self.outliers += outliers;
         self.last_capture = self.last_capture.max(t);
         self.last_received = self.last_received.max(
@@ -236,18 +356,28 @@ impl Estimator {
         );
     }
 
+    /// The capture instant (vision clock, s) a world for stack time `now` holds at: `now` on
+    /// the capture clock, no earlier than the newest capture and at most 0.2 s past it.
+    pub fn world_capture_time(&self, now: f64) -> f64 {
+        let capture_now = self.clock_offset.map_or(self.last_capture, |o| now - o);
+        let horizon = (capture_now - self.last_capture).clamp(0.0, 0.2);
+        self.last_capture + horizon
+    }
+
     /// The newest state predicted to stack time `now`, team-relative.
     fn predict_world(&self, now: f64) -> World {
-        let capture_now = self.clock_offset.map_or(self.last_capture, |o| now - o);
-        // Predict no further than a short horizon past the last measurement.
-        let horizon = (capture_now - self.last_capture).clamp(0.0, 0.2);
-        let t = self.last_capture + horizon;
+        let t = self.world_capture_time(now);
         let mirrored = !self.our_goal_on_negative_x();
         let drop_after = self.config.drop_after_ms * 1e-3;
         let (ours, theirs) = match self.us {
             Color::Blue => (&self.blue, &self.yellow),
             Color::Yellow => (&self.yellow, &self.blue),
         };
+        let commanded = self.clock_offset.map(|offset| Commanded {
+            history: &self.commands,
+            model: &self.command_model,
+            offset,
+        });
         let situation = Situation::from_referee(&self.game, self.us);
         let (our_gk, their_gk, our_score, their_score) = match self.us {
             Color::Blue => (
@@ -268,13 +398,13 @@ impl Estimator {
             ball: self
                 .ball
                 .state(t, drop_after, &self.ball_model)
-                .map(|b| mirror::ball(b, mirrored)),
+                .map(|(b, _)| mirror::ball(b, mirrored)),
             ours: ours
-                .states(t, drop_after, self.config.confirm_detections)
+                .states(t, drop_after, self.config.confirm_detections, commanded)
                 .map(|r| mirror::robot(r, mirrored))
                 .collect(),
             theirs: theirs
-                .states(t, drop_after, self.config.confirm_detections)
+                .states(t, drop_after, self.config.confirm_detections, None)
                 .map(|r| mirror::robot(r, mirrored))
                 .collect(),
             game: TeamGame {

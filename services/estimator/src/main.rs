@@ -1,9 +1,12 @@
-//! The estimator process: camera frames in, one world frame per capture instant out.
+//! The estimator process: camera frames in, one world frame per capture instant out. It also
+//! reads our own command frames, to predict our robots with the commands already sent.
 
 use domain::game::Color;
-use estimator::{Estimator, Flush, Team};
+use domain::RobotCommand;
+use estimator::{CommandModel, Estimator, Flush, Team};
 use ipc_types::{
-    CameraFrame, GameStateFrame, GeometryFrame, StageId, StageState, StatusFrame, Topic, WorldFrame, WorldIdentity,
+    CameraFrame, CommandFrame, GameStateFrame, GeometryFrame, StageId, StageState, StatusFrame, Topic, WorldFrame,
+    WorldIdentity,
 };
 use runtime::{clock, Input, Output, Runtime, RuntimeError, Stage, Wait, Wake};
 use stack_config::TeamColor;
@@ -18,6 +21,7 @@ enum Source {
     Camera,
     Geometry,
     GameState,
+    Commands,
 }
 
 fn run(rt: &Runtime) -> Result<(), RuntimeError> {
@@ -33,13 +37,24 @@ fn run(rt: &Runtime) -> Result<(), RuntimeError> {
     let cameras = rt.subscribe::<CameraFrame>(Topic::Camera)?;
     let geometry = rt.subscribe::<GeometryFrame>(Topic::Geometry)?;
     let game_state = rt.subscribe::<GameStateFrame>(Topic::GameState)?;
+    let commands = rt.subscribe::<CommandFrame>(Topic::Commands)?;
     let vision_timeout = Duration::from_secs_f64(cfg.estimator.vision_timeout_ms * 1e-3);
+    let mut estimator = Estimator::new(cfg.estimator.clone(), team);
+    // Latencies: the built-in simulator's defaults until the configuration has keys for them.
+    estimator.set_command_model(CommandModel {
+        max_accel: cfg.motion.max_accel,
+        max_angular_accel: cfg.motion.max_angular_accel,
+        timeout: cfg.radio.command_timeout_ms * 1e-3,
+        ..CommandModel::default()
+    });
     let mut stage = EstimatorStage {
-        estimator: Estimator::new(cfg.estimator.clone(), team),
+        estimator,
         frame_period_ns: (1e9 / cfg.stack.frame_rate_hz) as u64,
         cameras: &cameras,
         geometry: &geometry,
         game_state: &game_state,
+        commands: &commands,
+        command_buffer: Vec::with_capacity(ipc_types::MAX_ROBOTS),
         world: rt.publish(Topic::World)?,
         newest_origin_ns: 0,
         vision_silent: false,
@@ -49,6 +64,7 @@ fn run(rt: &Runtime) -> Result<(), RuntimeError> {
         Wait::input(&cameras, Source::Camera).with_deadline(vision_timeout),
         Wait::input(&geometry, Source::Geometry),
         Wait::input(&game_state, Source::GameState),
+        Wait::input(&commands, Source::Commands),
     ];
     rt.run(&waits, &mut stage)
 }
@@ -59,6 +75,8 @@ struct EstimatorStage<'a> {
     cameras: &'a Input<CameraFrame>,
     geometry: &'a Input<GeometryFrame>,
     game_state: &'a Input<GameStateFrame>,
+    commands: &'a Input<CommandFrame>,
+    command_buffer: Vec<RobotCommand>,
     world: Output<WorldFrame>,
     /// Receive time of the newest camera packet integrated: the origin of the next world.
     newest_origin_ns: u64,
@@ -67,8 +85,20 @@ struct EstimatorStage<'a> {
 }
 
 impl EstimatorStage<'_> {
+    /// Hands every pending command frame to the estimator, stamped with its publication time.
+    fn take_commands(&mut self) {
+        let (estimator, buffer) = (&mut self.estimator, &mut self.command_buffer);
+        self.commands.drain(|frame| {
+            buffer.clear();
+            buffer.extend(frame.commands());
+            estimator.set_commands(buffer, clock::ns_to_s(frame.header.publish_ns));
+        });
+    }
+
     /// Publishes the world; `integrate_pending` closes an instant still waiting for cameras.
     fn publish(&mut self, now_ns: u64, integrate_pending: bool) {
+        // The newest commands, even if their wake-up is still to come.
+        self.take_commands();
         let now = clock::ns_to_s(now_ns);
         let world = if integrate_pending {
             self.estimator.world(now)
@@ -135,6 +165,10 @@ impl Stage for EstimatorStage<'_> {
                 if let Some(g) = self.game_state.latest() {
                     self.estimator.set_game_state((&g).into());
                 }
+                None
+            }
+            Wake::Input(Source::Commands) => {
+                self.take_commands();
                 None
             }
             Wake::Missed(Source::Camera) => {

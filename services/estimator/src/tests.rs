@@ -1,6 +1,6 @@
 use super::*;
+use domain::geometry::rotate;
 use domain::vision::RobotDetection;
-use domain::Vec2;
 
 fn team() -> Team {
     Team {
@@ -110,4 +110,455 @@ fn without_cameras_the_world_turns_stale() {
     est.push(frame(0, 0.0, &[(1, 0.0, 0.0)]), 100.0);
     assert!(!est.world(100.0).stale);
     assert!(est.world(100.5).stale);
+}
+
+// --- Ball phase and kicks -----------------------------------------------------------------------
+
+const FRAME_S: f64 = 1.0 / 60.0;
+
+/// A camera frame with blue robots (id, position, orientation) and at most one ball.
+fn scene(t_capture: f64, blue: &[(u8, Vec2, f64)], ball: Option<Vec2>) -> CameraDetections {
+    CameraDetections {
+        camera_id: 0,
+        frame_number: (t_capture * 60.0).round() as u32,
+        t_capture,
+        received: t_capture + 100.0,
+        balls: ball
+            .map(|pos| domain::vision::BallDetection {
+                pos,
+                z: 0.0,
+                confidence: 0.9,
+            })
+            .into_iter()
+            .collect(),
+        blue: blue
+            .iter()
+            .map(|&(id, pos, orientation)| RobotDetection {
+                id,
+                pos,
+                orientation: Some(orientation),
+                confidence: 1.0,
+            })
+            .collect(),
+        yellow: vec![],
+    }
+}
+
+/// Deterministic detection noise: uniform in +-`amplitude` per axis.
+struct Noise(u64);
+
+impl Noise {
+    fn vec(&mut self, amplitude: f64) -> Vec2 {
+        let mut next = || {
+            self.0 = self
+                .0
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            ((self.0 >> 11) as f64 / (1u64 << 53) as f64 - 0.5) * 2.0 * amplitude
+        };
+        Vec2::new(next(), next())
+    }
+}
+
+fn unit(angle: f64) -> Vec2 {
+    Vec2::new(angle.cos(), angle.sin())
+}
+
+/// A kick by our robot 0: the ball lies still in front of it for 0.5 s, then is kicked at
+/// `v0` along the robot's heading, at `phase` (0..1) of a camera period. Returns the worlds
+/// after every frame from the kick on, with the truth (position, velocity) at each world's
+/// capture instant.
+struct KickRun {
+    worlds: Vec<Seen>,
+    t_kick: f64,
+}
+
+/// One world of a kick run and the truth at its capture instant.
+#[derive(Debug, Clone)]
+struct Seen {
+    world: World,
+    pos: Vec2,
+    vel: Vec2,
+    phase: Option<BallPhase>,
+    kick: Option<Kick>,
+}
+
+fn kick_run(v0: f64, heading: f64, phase: f64, frames_after: usize, command_known: bool) -> KickRun {
+    let model = BallModel::default();
+    let mut est = Estimator::new(EstimatorConfig::default(), team());
+    let origin = Vec2::new(1.0, -0.5);
+    let robot = (0u8, origin - unit(heading) * 0.1, heading);
+    let mut noise = Noise(v0.to_bits() ^ heading.to_bits());
+    let settle = 30;
+    let t_kick = (settle as f64 - 1.0 + phase) * FRAME_S;
+    if command_known {
+        // Motion asked for the kick a little before.
+        let kick = RobotCommand {
+            kick_speed: v0,
+            ..RobotCommand::stop(0)
+        };
+        est.set_commands(&[kick], t_kick + 100.0 - 0.03);
+    }
+    let truth = |t: f64| {
+        if t <= t_kick {
+            (origin, Vec2::zeros())
+        } else {
+            model.predict(
+                origin,
+                unit(heading) * v0,
+                BallPhase::Sliding { kick_speed: v0 },
+                t - t_kick,
+            )
+        }
+    };
+    let mut worlds = Vec::new();
+    for k in 0..settle + frames_after {
+        let t = k as f64 * FRAME_S;
+        let ball = truth(t).0 + noise.vec(0.002);
+        est.push(scene(t, &[robot], Some(ball)), t + 100.0);
+        let world = est.world(t + 100.0);
+        if k >= settle {
+            let at = est.world_capture_time(t + 100.0);
+            let (pos, vel) = truth(at);
+            worlds.push(Seen {
+                world,
+                pos,
+                vel,
+                phase: est.ball_phase(t + 100.0),
+                kick: est.last_kick(),
+            });
+        }
+    }
+    KickRun { worlds, t_kick }
+}
+
+#[test]
+fn a_kick_is_detected_within_two_frames_and_its_velocity_converges() {
+    // (kick speed m/s, heading rad, moment of the kick within a camera period, our command known)
+    let cases = [
+        (2.0, 0.0, 0.2, false),
+        (4.0, 1.0, 0.5, false),
+        (6.5, -2.5, 0.8, false),
+        (1.5, 3.0, 0.1, false),
+        (5.0, 2.0, 0.95, false),
+        (3.0, -0.7, 0.4, true),
+        (6.0, 2.8, 0.6, true),
+    ];
+    for (v0, heading, phase, known) in cases {
+        let case = format!("v0 {v0} heading {heading} phase {phase} command known {known}");
+        let run = kick_run(v0, heading, phase, 20, known);
+        assert!(run.t_kick > 0.0);
+        // Detected within two frames after the kick, tentative at first, then confirmed.
+        let detected = run
+            .worlds
+            .iter()
+            .position(|w| w.kick.is_some())
+            .expect("a kick is detected");
+        assert!(detected < 2, "{case}: detected {} frames after the kick", detected + 1);
+        let confirmed = run.worlds.iter().position(|w| w.kick.is_some_and(|k| k.confirmed));
+        assert!(
+            confirmed.is_some_and(|c| c <= detected + 3),
+            "{case}: confirmed {confirmed:?}"
+        );
+        let kick = run.worlds.last().and_then(|w| w.kick).expect("kept");
+        assert_eq!(kick.robot, Some((domain::Team::Ours, 0)), "{case}: the kicker");
+        assert!(kick.confirmed && !kick.chip, "{case}: {kick:?}");
+        // After six frames the velocity is within 0.15 m/s of the truth, after 20 within 0.05.
+        let velocity_error = |frame: usize| {
+            let seen = &run.worlds[frame - 1];
+            (seen.world.ball.expect("a ball").vel - seen.vel).norm()
+        };
+        assert!(
+            velocity_error(6) < 0.15,
+            "{case}: {} m/s after 6 frames",
+            velocity_error(6)
+        );
+        assert!(
+            velocity_error(20) < 0.05,
+            "{case}: {} m/s after 20 frames",
+            velocity_error(20)
+        );
+        // The kick speed is known to a few cm/s, and the ball is said to slide.
+        assert!((kick.speed - v0).abs() < 0.08, "{case}: kick speed {}", kick.speed);
+        let estimated_time = kick.time - 100.0;
+        assert!(
+            (estimated_time - run.t_kick).abs() < 0.01,
+            "{case}: kick at {estimated_time}"
+        );
+        match run.worlds[5].phase {
+            Some(BallPhase::Sliding { kick_speed }) => assert!((kick_speed - v0).abs() < 0.08, "{case}"),
+            other => panic!("{case}: phase {other:?}"),
+        }
+    }
+}
+
+#[test]
+fn our_kick_command_gives_the_velocity_from_the_first_frame() {
+    // The same kicks with and without our command: with it, the first world after the
+    // detection already moves at about the kick speed.
+    for (v0, heading, phase) in [(3.0, 0.5, 0.3), (6.0, -2.0, 0.5), (4.5, 3.0, 0.1)] {
+        let first_error = |known: bool| {
+            let run = kick_run(v0, heading, phase, 3, known);
+            let seen = run.worlds.iter().find(|w| w.kick.is_some()).expect("detected");
+            (seen.world.ball.expect("a ball").vel - seen.vel).norm()
+        };
+        let (with, without) = (first_error(true), first_error(false));
+        assert!(
+            with < 0.6 && with < 0.5 * without,
+            "v0 {v0}: {with} m/s with the command, {without} without"
+        );
+    }
+}
+
+#[test]
+fn a_kicked_ball_slides_then_rolls_from_k_times_the_kick_speed() {
+    let model = BallModel::default();
+    // (kick speed, seconds after the kick, sliding expected); t_sw = 0.12 v0.
+    let cases = [
+        (1.5, 0.12, true),
+        (1.5, 0.3, false),
+        (3.0, 0.3, true),
+        (3.0, 0.45, false),
+        (6.0, 0.65, true),
+        (6.0, 0.8, false),
+    ];
+    for (v0, after, sliding) in cases {
+        let frames = (after / FRAME_S).round() as usize + 2;
+        let run = kick_run(v0, 0.3, 0.5, frames, false);
+        let Seen {
+            world, pos, vel, phase, ..
+        } = run
+            .worlds
+            .iter()
+            .find(|w| w.world.time - 100.0 - run.t_kick >= after)
+            .cloned()
+            .expect("long enough");
+        let case = format!("v0 {v0}, {after} s after the kick");
+        let switch = model.switch_time(v0);
+        assert!(
+            (switch - after).abs() > 0.04,
+            "{case}: too close to the switch at {switch} s"
+        );
+        assert_eq!(
+            matches!(phase, Some(BallPhase::Sliding { .. })),
+            sliding,
+            "{case}: {phase:?}"
+        );
+        // Predicted 0.5 s ahead in that phase, the ball is within 5 cm of the truth.
+        let ball = world.ball.expect("a ball");
+        let (predicted, _) = model.predict(ball.pos, ball.vel, phase.expect("on the ground"), 0.5);
+        let (truth, _) = model.predict(pos, vel, BallPhase::Sliding { kick_speed: v0 }, 0.5);
+        assert!(
+            (predicted - truth).norm() < 0.05,
+            "{case}: {} m off",
+            (predicted - truth).norm()
+        );
+    }
+}
+
+#[test]
+fn a_ball_that_appears_rolling_or_lies_still_is_rolling() {
+    let model = BallModel::default();
+    // (velocity the ball appears with)
+    for vel in [Vec2::zeros(), Vec2::new(1.2, 0.4), Vec2::new(-0.3, -2.0)] {
+        let mut est = Estimator::new(EstimatorConfig::default(), team());
+        let start = Vec2::new(-1.0, 0.5);
+        let mut noise = Noise(7);
+        let mut last = None;
+        for k in 0..40 {
+            let t = k as f64 * FRAME_S;
+            let (pos, _) = model.predict(start, vel, BallPhase::Rolling, t);
+            est.push(scene(t, &[], Some(pos + noise.vec(0.002))), t + 100.0);
+            last = Some((est.world(t + 100.0), est.ball_phase(t + 100.0), t));
+        }
+        let (world, phase, t) = last.expect("worlds");
+        assert_eq!(phase, Some(BallPhase::Rolling), "{vel:?}");
+        assert!(est.last_kick().is_none(), "{vel:?}: {:?}", est.last_kick());
+        let (truth_vel_pos, truth_vel) = model.predict(start, vel, BallPhase::Rolling, t);
+        let ball = world.ball.expect("a ball");
+        assert!((ball.pos - truth_vel_pos).norm() < 0.003, "{vel:?}");
+        assert!((ball.vel - truth_vel).norm() < 0.05, "{vel:?}: {:?}", ball.vel);
+    }
+}
+
+#[test]
+fn one_displaced_detection_next_to_a_robot_is_no_kick() {
+    // (displacement of one detection, m): a glitch, then the ball is seen where it lies.
+    for jump in [0.02, 0.05, 0.2] {
+        let mut est = Estimator::new(EstimatorConfig::default(), team());
+        let ball = Vec2::new(0.5, 0.5);
+        let robot = (3u8, Vec2::new(0.4, 0.5), 0.0);
+        let mut noise = Noise(11);
+        for k in 0..60 {
+            let t = k as f64 * FRAME_S;
+            let seen = if k == 40 { ball + Vec2::new(0.0, jump) } else { ball };
+            est.push(scene(t, &[robot], Some(seen + noise.vec(0.002))), t + 100.0);
+            est.world(t + 100.0);
+        }
+        let t = 59.0 * FRAME_S + 100.0;
+        let world = est.world(t);
+        assert_eq!(est.kicks(), 0, "jump {jump}");
+        assert!(!est.last_kick().is_some_and(|k| k.confirmed), "jump {jump}");
+        assert_eq!(est.ball_phase(t), Some(BallPhase::Rolling), "jump {jump}");
+        let b = world.ball.expect("a ball");
+        assert!(
+            (b.pos - ball).norm() < 0.004 && b.vel.norm() < 0.05,
+            "jump {jump}: {b:?}"
+        );
+    }
+}
+
+#[test]
+fn a_ball_placed_elsewhere_starts_over_at_rest() {
+    // (distance the ball is moved, m): within the gate (0.5 m), but faster than any kick.
+    for jump in [0.25, 0.45] {
+        let mut est = Estimator::new(EstimatorConfig::default(), team());
+        let (before, after) = (Vec2::new(-0.2, 0.0), Vec2::new(-0.2 + jump, 0.0));
+        let robot = (1u8, Vec2::new(-0.35, 0.0), 0.0);
+        let mut noise = Noise(3);
+        for k in 0..40 {
+            let t = k as f64 * FRAME_S;
+            let ball = if k < 20 { before } else { after };
+            est.push(scene(t, &[robot], Some(ball + noise.vec(0.002))), t + 100.0);
+            let world = est.world(t + 100.0);
+            if k >= 20 {
+                let b = world.ball.expect("a ball");
+                assert!((b.pos - after).norm() < 0.01, "jump {jump}, frame {k}: {b:?}");
+                assert!(b.vel.norm() < 0.3, "jump {jump}, frame {k}: {b:?}");
+            }
+        }
+        assert!(est.last_kick().is_none(), "jump {jump}: {:?}", est.last_kick());
+        assert_eq!(est.ball_phase(39.0 * FRAME_S + 100.0), Some(BallPhase::Rolling));
+    }
+}
+
+// --- Latency compensation with our commands -----------------------------------------------------
+
+/// Our robot 2 drives at `before` (robot-local forward, left) with orientation `orientation`;
+/// 20 ms before the last detection motion publishes `after`, which acts 10 ms later (before
+/// the last detection). The world is asked for 0.1 s after the last detection. Returns the
+/// position errors (m) with and without the commands given to the estimator.
+fn latency_case(orientation: f64, before: Vec2, after: Vec2, mirrored: bool) -> (f64, f64) {
+    let model = CommandModel {
+        command_latency: 0.01,
+        vision_latency: 0.0,
+        max_accel: 4.0,
+        max_angular_accel: 50.0,
+        timeout: 0.1,
+    };
+    let frames = 60;
+    let t_last = (frames - 1) as f64 * FRAME_S;
+    let published = t_last - 0.02;
+    let acts = published + model.command_latency;
+    let start = Vec2::new(-1.0, 0.3);
+    // The truth: the robot's velocity ramps to the new command at the acceleration limit.
+    let world_velocity = |local: Vec2| rotate(local, orientation);
+    let truth = |t: f64| {
+        let v0 = world_velocity(before);
+        if t <= acts {
+            return start + v0 * t;
+        }
+        let at_change = start + v0 * acts;
+        let change = world_velocity(after) - v0;
+        let ramp = change.norm() / model.max_accel;
+        let tau = t - acts;
+        if tau <= ramp {
+            at_change + v0 * tau + change / change.norm() * (0.5 * model.max_accel * tau * tau)
+        } else {
+            at_change + v0 * ramp + change * (0.5 * ramp) + world_velocity(after) * (tau - ramp)
+        }
+    };
+    let error = |with_commands: bool| {
+        let mut est = Estimator::new(
+            EstimatorConfig::default(),
+            Team {
+                goal_on_negative_x: !mirrored,
+                ..team()
+            },
+        );
+        est.set_command_model(model);
+        let mut noise = Noise(5);
+        for k in 0..frames {
+            let t = k as f64 * FRAME_S;
+            if with_commands {
+                // Commands at the frame rate, as motion sends them: the old one until the change.
+                let local = if t >= published { after } else { before };
+                let c = RobotCommand {
+                    id: 2,
+                    forward: local.x,
+                    left: local.y,
+                    ..RobotCommand::default()
+                };
+                est.set_commands(&[c], t + 100.0);
+            }
+            if with_commands && t < published && t + FRAME_S >= published {
+                let c = RobotCommand {
+                    id: 2,
+                    forward: after.x,
+                    left: after.y,
+                    ..RobotCommand::default()
+                };
+                est.set_commands(&[c], published + 100.0);
+            }
+            est.push(
+                scene(t, &[(2, truth(t) + noise.vec(0.001), orientation)], None),
+                t + 100.0,
+            );
+            est.world(t + 100.0);
+        }
+        let now = t_last + 100.0 + 0.1;
+        let world = est.current_world(now);
+        let at = est.world_capture_time(now);
+        let robot = world.our_robot(2).expect("our robot");
+        let expected = mirror::point(truth(at), mirrored);
+        (robot.pos - expected).norm()
+    };
+    (error(true), error(false))
+}
+
+#[test]
+fn our_robots_are_predicted_with_the_commands_already_sent() {
+    use std::f64::consts::{FRAC_PI_2, PI};
+    let v = Vec2::new;
+    // (orientation, local velocity before, after, mirrored)
+    let cases = [
+        (0.0, v(1.5, 0.0), v(0.0, 0.0), false),
+        (FRAC_PI_2, v(1.0, 0.0), v(1.0, 1.0), false),
+        (-2.0, v(0.0, 1.2), v(-1.0, 0.0), false),
+        (PI, v(2.0, 0.0), v(0.0, 0.0), true),
+        (0.7, v(0.0, 0.0), v(1.5, -0.5), true),
+    ];
+    for (orientation, before, after, mirrored) in cases {
+        let (with, without) = latency_case(orientation, before, after, mirrored);
+        let case = format!("orientation {orientation}, {before:?} -> {after:?}, mirrored {mirrored}");
+        // What remains is the filter's lag at the last detection (the change acted 10 ms
+        // before it): 2-6 mm here, against 2-2.5 cm without the commands.
+        assert!(with < 0.008, "{case}: {with} m off with the commands");
+        assert!(with < 0.3 * without, "{case}: {with} m with, {without} m without");
+    }
+}
+
+#[test]
+fn without_fresh_commands_our_robots_keep_their_filtered_velocity() {
+    let mut est = Estimator::new(EstimatorConfig::default(), team());
+    // A stop published long ago, and a command for a robot that is not on the field.
+    est.set_commands(&[RobotCommand::stop(1)], 100.0);
+    est.set_commands(
+        &[RobotCommand {
+            id: 9,
+            forward: 2.0,
+            ..RobotCommand::default()
+        }],
+        100.9,
+    );
+    for k in 0..60 {
+        let t = k as f64 * FRAME_S;
+        est.push(scene(t, &[(1, Vec2::new(t, 0.0), 0.0)], None), t + 100.0);
+        est.world(t + 100.0);
+    }
+    let now = 59.0 * FRAME_S + 100.1;
+    let world = est.current_world(now);
+    let at = est.world_capture_time(now);
+    let r = world.our_robot(1).expect("robot 1");
+    assert!((r.pos.x - at).abs() < 0.003 && (r.vel.x - 1.0).abs() < 0.05, "{r:?}");
 }

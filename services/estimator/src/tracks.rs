@@ -1,16 +1,14 @@
-//! Filtered tracks of robots and the ball.
+//! Filtered tracks of robots, and the mirroring into team-relative coordinates.
 
-use domain::ball::{BallModel, BallPhase};
+use crate::commands::{CommandHistory, CommandModel, Kinematics};
 use domain::kalman::{AngleFilter, PositionFilter};
-use domain::vision::{BallDetection, RobotDetection};
+use domain::vision::RobotDetection;
 use domain::{BallState, RobotState, Vec2};
 use stack_config::EstimatorConfig;
 
 /// Orientation measurement noise (rad, one sigma) and angular process noise (rad/s^2).
 const ANGLE_NOISE: f64 = 0.02;
 const ANGULAR_ACCEL_NOISE: f64 = 20.0;
-/// A ball not seen for this long is searched anew among all candidates.
-const BALL_REACQUIRE_S: f64 = 0.1;
 
 #[derive(Debug, Clone)]
 struct RobotTrack {
@@ -68,23 +66,67 @@ impl RobotTracks {
         rejected
     }
 
-    /// Confirmed robots seen within `drop_after` (s), predicted to capture time `t`.
-    pub fn states(&self, t: f64, drop_after: f64, confirm: u32) -> impl Iterator<Item = RobotState> + '_ {
+    /// Confirmed robots seen within `drop_after` (s), predicted to capture time `t`: with
+    /// their commands when given and available, else with their filtered velocities.
+    pub fn states<'a>(
+        &'a self,
+        t: f64,
+        drop_after: f64,
+        confirm: u32,
+        commands: Option<Commanded<'a>>,
+    ) -> impl Iterator<Item = RobotState> + 'a {
         self.tracks.iter().enumerate().filter_map(move |(id, track)| {
             let track = track.as_ref()?;
             if track.detections < confirm || t - track.last_seen > drop_after {
                 return None;
             }
+            let id = id as u8;
             let dt = (t - track.t).max(0.0);
-            Some(RobotState {
-                id: id as u8,
-                pos: track.position.predicted_position(dt),
+            let start = Kinematics {
+                pos: track.position.position(),
                 vel: track.position.velocity(),
-                orientation: domain::geometry::wrap_angle(track.angle.angle() + track.angle.rate() * dt),
+                orientation: track.angle.angle(),
                 angular_vel: track.angle.rate(),
+            };
+            let commanded = commands.and_then(|c| c.history.predict(id, start, track.t, t, c.offset, c.model));
+            let k = commanded.unwrap_or(Kinematics {
+                pos: track.position.predicted_position(dt),
+                orientation: domain::geometry::wrap_angle(start.orientation + start.angular_vel * dt),
+                ..start
+            });
+            Some(RobotState {
+                id,
+                pos: k.pos,
+                vel: k.vel,
+                orientation: k.orientation,
+                angular_vel: k.angular_vel,
             })
         })
     }
+
+    /// The filtered orientation of robot `id` (vision coordinates).
+    pub fn orientation(&self, id: u8) -> Option<f64> {
+        Some(self.tracks.get(usize::from(id))?.as_ref()?.angle.angle())
+    }
+
+    /// The robot nearest to `p` within `within` (m), by id.
+    pub fn nearest(&self, p: Vec2, within: f64) -> Option<(u8, f64)> {
+        self.tracks
+            .iter()
+            .enumerate()
+            .filter_map(|(id, track)| Some((id as u8, (track.as_ref()?.position.position() - p).norm())))
+            .filter(|&(_, d)| d <= within)
+            .min_by(|a, b| a.1.total_cmp(&b.1))
+    }
+}
+
+/// What predicting with commands needs: our robots' commands, how they act, and the clock
+/// offset (stack time = capture time + offset).
+#[derive(Debug, Clone, Copy)]
+pub struct Commanded<'a> {
+    pub history: &'a CommandHistory,
+    pub model: &'a CommandModel,
+    pub offset: f64,
 }
 
 impl RobotTrack {
@@ -96,69 +138,6 @@ impl RobotTrack {
             last_seen: t,
             detections: 1,
         }
-    }
-}
-
-/// The ball: one track, fed by the candidate nearest to its prediction.
-#[derive(Debug, Clone, Default)]
-pub struct BallTrack {
-    filter: Option<PositionFilter>,
-    t: f64,
-    last_seen: f64,
-    z: f64,
-}
-
-impl BallTrack {
-    pub fn update<'a>(
-        &mut self,
-        t: f64,
-        candidates: impl Iterator<Item = &'a BallDetection>,
-        cfg: &EstimatorConfig,
-    ) -> u64 {
-        let candidates: Vec<&BallDetection> = candidates.collect();
-        if candidates.is_empty() {
-            return 0;
-        }
-        let reacquire = self.filter.is_none() || t - self.last_seen > BALL_REACQUIRE_S;
-        if reacquire {
-            let best = candidates
-                .iter()
-                .max_by(|a, b| a.confidence.total_cmp(&b.confidence))
-                .expect("not empty");
-            self.filter = Some(PositionFilter::new(best.pos, cfg.position_noise_m));
-            self.t = t;
-            self.last_seen = t;
-            self.z = best.z;
-            return 0;
-        }
-        let filter = self.filter.as_mut().expect("checked above");
-        if t > self.t {
-            filter.predict(t - self.t, cfg.ball_accel_noise);
-            self.t = t;
-        }
-        let mut rejected = 0;
-        let predicted = filter.position();
-        for c in &candidates {
-            if (c.pos - predicted).norm() <= cfg.gate_m {
-                filter.update(c.pos, cfg.position_noise_m);
-                self.last_seen = t;
-                self.z = c.z;
-            } else {
-                rejected += 1;
-            }
-        }
-        rejected
-    }
-
-    /// The ball predicted to capture time `t` with the two-phase model, if seen lately.
-    pub fn state(&self, t: f64, drop_after: f64, model: &BallModel) -> Option<BallState> {
-        let filter = self.filter.as_ref()?;
-        if t - self.last_seen > drop_after {
-            return None;
-        }
-        let dt = (t - self.t).max(0.0);
-        let (pos, vel) = model.predict(filter.position(), filter.velocity(), BallPhase::Rolling, dt);
-        Some(BallState { pos, vel, z: self.z })
     }
 }
 

@@ -40,6 +40,7 @@ pub struct Sockets {
     yellow_control: UdpSocket,
     simulator_control: UdpSocket,
     grsim: Option<UdpSocket>,
+    operator: Option<UdpSocket>,
     vision_target: SocketAddr,
     referee_target: SocketAddr,
 }
@@ -76,6 +77,10 @@ impl Sockets {
             grsim: config
                 .grsim_bind
                 .map(|address| bind(address, "grSim commands"))
+                .transpose()?,
+            operator: config
+                .operator_bind
+                .map(|address| bind(address, "operator requests"))
                 .transpose()?,
             vision_target: config.vision_target,
             referee_target: config.referee_target,
@@ -124,6 +129,20 @@ impl Sockets {
                 }
             }
         }
+        if let Some(socket) = &self.operator {
+            while let Some((len, from)) = receive(socket, &mut buffer)? {
+                let text = String::from_utf8_lossy(&buffer[..len]);
+                let answer = match crate::OperatorRequest::parse(&text) {
+                    Ok(request) => {
+                        tracing::info!(?request, "operator request");
+                        simulator.operator_request(request);
+                        "ok".to_string()
+                    }
+                    Err(e) => format!("error: {e}"),
+                };
+                reply(socket, answer.as_bytes(), from);
+            }
+        }
         Ok(())
     }
 
@@ -154,6 +173,7 @@ impl Sockets {
         let mut fds: Vec<libc::pollfd> = [&self.blue_control, &self.yellow_control, &self.simulator_control]
             .into_iter()
             .chain(self.grsim.as_ref())
+            .chain(self.operator.as_ref())
             .map(|socket| libc::pollfd {
                 fd: socket.as_raw_fd(),
                 events: libc::POLLIN,

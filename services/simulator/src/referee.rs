@@ -46,6 +46,56 @@ pub enum OperatorRequest {
     Kickoff(TeamColor),
 }
 
+impl OperatorRequest {
+    /// The operator's words, as `supervisor referee` sends them: `halt`, `stop`, `force-start`,
+    /// `normal-start`, `free-kick blue|yellow`, `kickoff blue|yellow`.
+    pub fn parse(text: &str) -> Result<OperatorRequest, String> {
+        let words: Vec<&str> = text.split_whitespace().collect();
+        let team = |word: Option<&&str>| match word.copied() {
+            Some("blue") => Ok(TeamColor::Blue),
+            Some("yellow") => Ok(TeamColor::Yellow),
+            other => Err(format!(
+                "expected a team, blue or yellow, got {:?}",
+                other.unwrap_or("")
+            )),
+        };
+        match words.first().copied() {
+            Some("halt") if words.len() == 1 => Ok(OperatorRequest::Halt),
+            Some("stop") if words.len() == 1 => Ok(OperatorRequest::Stop),
+            Some("force-start") if words.len() == 1 => Ok(OperatorRequest::ForceStart),
+            Some("normal-start") if words.len() == 1 => Ok(OperatorRequest::NormalStart),
+            Some("free-kick") if words.len() == 2 => team(words.get(1)).map(OperatorRequest::FreeKick),
+            Some("kickoff") if words.len() == 2 => team(words.get(1)).map(OperatorRequest::Kickoff),
+            _ => Err(format!(
+                "unknown operator request {text:?}: halt, stop, force-start, normal-start, free-kick TEAM, kickoff TEAM"
+            )),
+        }
+    }
+}
+
+#[cfg(test)]
+mod operator_tests {
+    use super::*;
+
+    #[test]
+    fn the_operators_words_name_each_request() {
+        let cases = [
+            ("halt", Ok(OperatorRequest::Halt)),
+            ("stop", Ok(OperatorRequest::Stop)),
+            ("force-start", Ok(OperatorRequest::ForceStart)),
+            ("normal-start", Ok(OperatorRequest::NormalStart)),
+            ("free-kick yellow", Ok(OperatorRequest::FreeKick(TeamColor::Yellow))),
+            (" kickoff  blue ", Ok(OperatorRequest::Kickoff(TeamColor::Blue))),
+        ];
+        for (text, expect) in cases {
+            assert_eq!(OperatorRequest::parse(text), expect, "{text}");
+        }
+        for bad in ["", "halt now", "free-kick", "free-kick red", "goal"] {
+            assert!(OperatorRequest::parse(bad).is_err(), "{bad}");
+        }
+    }
+}
+
 /// What the controller is waiting for.
 #[derive(Debug, Clone, Copy, PartialEq)]
 enum Phase {

@@ -27,6 +27,8 @@ pub struct SimulatorConfig {
     pub control_bind: SocketAddr,
     /// grSim legacy commands (`grSim_Packet`, usually 127.0.0.1:20011), bound locally if set.
     pub grsim_bind: Option<SocketAddr>,
+    /// The practice operator's buttons (`supervisor referee stop`, ...), bound locally if set.
+    pub operator_bind: Option<SocketAddr>,
     pub division: Division,
     pub robots_per_team: u8,
     pub cameras: u8,
@@ -100,6 +102,7 @@ impl Default for SimulatorConfig {
             yellow_control_bind: SocketAddr::from(([127, 0, 0, 1], 10302)),
             control_bind: SocketAddr::from(([127, 0, 0, 1], 10300)),
             grsim_bind: None,
+            operator_bind: None,
             division: Division::B,
             robots_per_team: 6,
             cameras: 4,

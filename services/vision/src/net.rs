@@ -9,7 +9,8 @@ use std::net::{Ipv4Addr, SocketAddr, UdpSocket};
 /// group the socket is a plain unicast one; a group without an interface is refused, since the
 /// kernel's choice of interface is the usual reason for a silent vision stage.
 pub fn open_socket(bind: SocketAddr, group: Option<Ipv4Addr>, interface: Option<Ipv4Addr>) -> io::Result<UdpSocket> {
-    let socket = UdpSocket::bind(bind).map_err(|e| io::Error::new(e.kind(), format!("cannot bind {bind}: {e}")))?;
+    let socket =
+        bind_socket(bind, group.is_some()).map_err(|e| io::Error::new(e.kind(), format!("cannot bind {bind}: {e}")))?;
     match (group, interface) {
         (Some(group), Some(interface)) => {
             socket.join_multicast_v4(&group, &interface).map_err(|e| {
@@ -29,6 +30,19 @@ pub fn open_socket(bind: SocketAddr, group: Option<Ipv4Addr>, interface: Option<
     }
     socket.set_nonblocking(true)?;
     Ok(socket)
+}
+
+/// A multicast listener shares its port (SO_REUSEADDR): two stacks on one machine, or a stack
+/// and a log recorder, all hear the same group. A unicast port stays exclusive, so that two
+/// processes configured onto one port fail loudly instead of splitting the packets.
+fn bind_socket(bind: SocketAddr, shared: bool) -> io::Result<UdpSocket> {
+    if !shared {
+        return UdpSocket::bind(bind);
+    }
+    let socket = socket2::Socket::new(socket2::Domain::for_address(bind), socket2::Type::DGRAM, None)?;
+    socket.set_reuse_address(true)?;
+    socket.bind(&bind.into())?;
+    Ok(socket.into())
 }
 
 #[cfg(test)]

@@ -171,3 +171,69 @@ fn a_ball_model_with_an_infinite_deceleration_is_ignored() {
     assert_eq!(model(geometry_with_model(f64::NAN, -0.26, 0.64)), None);
     assert_eq!(model(geometry_with_model(-3.0, -0.26, f64::NAN)), None);
 }
+
+fn geometry_field(field: proto::vision::SslGeometryFieldSize) -> Field {
+    let packet = SslWrapperPacket {
+        detection: None,
+        geometry: Some(proto::vision::SslGeometryData {
+            field,
+            calib: vec![],
+            models: None,
+        }),
+        source: None,
+    };
+    decode_vision(&packet.encode_to_vec(), 0.0, 65_000)
+        .unwrap()
+        .geometry
+        .unwrap()
+        .0
+}
+
+fn line(name: &str, p1: (f32, f32), p2: (f32, f32)) -> proto::vision::SslFieldLineSegment {
+    use proto::vision::Vector2f;
+    proto::vision::SslFieldLineSegment {
+        name: name.into(),
+        p1: Vector2f { x: p1.0, y: p1.1 },
+        p2: Vector2f { x: p2.0, y: p2.1 },
+        thickness: 10.0,
+        r#type: None,
+    }
+}
+
+#[test]
+fn the_defense_area_comes_from_the_size_fields_or_else_from_the_named_lines() {
+    use proto::vision::SslGeometryFieldSize;
+    let base = SslGeometryFieldSize {
+        field_length: 12000,
+        field_width: 9000,
+        goal_width: 1800,
+        goal_depth: 180,
+        boundary_width: 300,
+        ..Default::default()
+    };
+    let sized = geometry_field(SslGeometryFieldSize {
+        penalty_area_depth: Some(1800),
+        penalty_area_width: Some(3600),
+        ..base.clone()
+    });
+    assert_eq!(
+        (sized.length, sized.width, sized.defense_depth, sized.defense_width),
+        (12.0, 9.0, 1.8, 3.6)
+    );
+    // grSim omits the size fields: the penalty stretch lies at the area's depth, as wide as it.
+    let lines = SslGeometryFieldSize {
+        field_lines: vec![
+            line("TopTouchLine", (-6000.0, 4500.0), (6000.0, 4500.0)),
+            line("LeftPenaltyStretch", (-4200.0, -1800.0), (-4200.0, 1800.0)),
+        ],
+        ..base.clone()
+    };
+    let derived = geometry_field(lines);
+    assert!(
+        (derived.defense_depth - 1.8).abs() < 1e-9 && (derived.defense_width - 3.6).abs() < 1e-9,
+        "{derived:?}"
+    );
+    // Neither: the Division B default stands in.
+    let none = geometry_field(base);
+    assert_eq!(none.defense_depth, Field::default().defense_depth);
+}

@@ -1,0 +1,1048 @@
+//! Ball interception (algorithms.md section 3; seed section 2, equations 1 and 2).
+//!
+//! For a candidate time t along the ball's predicted path (the two-phase model of `ball`):
+//! - t_ball = t and p_ball = the predicted ball position at t;
+//! - the intercept pose is p_ball offset by the kicker distance against the facing direction:
+//!   a [`InterceptKind::Receive`] faces the incoming ball, a [`InterceptKind::Redirect`] faces
+//!   the kick target;
+//! - t_robot = the CalcMotion2D time from the robot's state to that position (with
+//!   `include_rotation`, the larger of it and the time to turn to the pose's orientation);
+//! - slack = t_ball - t_robot, feasible where slack >= 0.
+//!
+//! The candidates run from now on a grid of `step` (one frame by default) until the ball stops,
+//! leaves the field rectangle or the horizon ends. [`min_time_intercept`] (equation 1) is the
+//! smallest feasible t: the first grid point with slack >= 0, refined by bisection between it
+//! and the infeasible point before. [`max_slack_intercept`] (equation 2) is the largest slack:
+//! the best grid point, refined by a golden-section search around every local maximum of the
+//! grid slack. A feasible window narrower than the grid (the slack grazing zero between two
+//! grid points) shows as a local maximum of the grid slack, so the minimum-time search also
+//! refines every local maximum before moving on.
+//!
+//! A ball that comes to rest inside the field (within the horizon) stays available: when no
+//! point of the moving part is feasible, both searches return the robot's arrival at the rest
+//! point (slack 0, the ball waits). A ball slower than `slow_ball_speed` is treated as at rest
+//! at its stop point: go to the ball (wherever it is). A faster ball outside the field
+//! rectangle has no candidates (`None`). Everything is pure, deterministic and allocation-free;
+//! non-finite input gives `None`, never NaN.
+
+use crate::ball::{BallModel, BallPath, BallPhase};
+use crate::calc_motion::{calc_rotation, time_2d, MotionLimits};
+use crate::field::Field;
+use crate::geometry::{unit_from_angle, Vec2};
+use crate::world::RobotState;
+
+/// Robot centre to ball centre at contact: robot radius 0.09 m + ball radius 0.0215 m
+/// (algorithms.md section 8).
+pub const KICKER_OFFSET: f64 = 0.09 + 0.0215;
+/// One vision frame (s): the default candidate step.
+pub const FRAME: f64 = 1.0 / 60.0;
+/// Below this speed (m/s) the ball is treated as at rest: go to the ball.
+pub const SLOW_BALL_SPEED: f64 = 0.1;
+
+/// Steps are clamped to at least this (s).
+const MIN_STEP: f64 = 1e-4;
+/// At most this many grid intervals; a longer search gets a coarser step.
+const MAX_GRID_INTERVALS: usize = 20_000;
+/// Halvings of a one- or two-step bracket: 2 / 60 s * 2^-18 is about 6e-8 s.
+const BISECTION_ITERATIONS: usize = 18;
+/// Golden-section iterations over a bracket of at most two steps: 0.618^40 * 2 / 60 s is
+/// about 1e-10 s. That many because the slack has a cusp where the robot already stands on the
+/// ball's path (t_robot grows like the square root of the distance to the pose): missing the
+/// cusp by dt costs about 2 sqrt(v_ball dt / A) of slack: 3e-5 s for a 6.5 m/s ball and
+/// A = 3 m/s^2.
+const GOLDEN_ITERATIONS: usize = 40;
+/// Ball decelerations are clamped to at most this (m/s^2): an infinite one stops the ball at
+/// once instead of giving 0 * inf in the path.
+const MAX_BALL_DECELERATION: f64 = 1e6;
+/// Shorter vectors (m) have no usable direction.
+const MIN_DIRECTION: f64 = 1e-9;
+
+/// Which way the robot faces at the touch.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum InterceptKind {
+    /// Face the ball (stop it, dribble, receive a pass).
+    #[default]
+    Receive,
+    /// Face the kick target (one-touch redirect).
+    Redirect,
+}
+
+/// An axis-aligned rectangle (m): the area in which the ball is worth intercepting.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FieldRect {
+    pub min: Vec2,
+    pub max: Vec2,
+}
+
+impl FieldRect {
+    /// The rectangle with corners `a` and `b` (in any order).
+    pub fn new(a: Vec2, b: Vec2) -> Self {
+        Self {
+            min: Vec2::new(a.x.min(b.x), a.y.min(b.y)),
+            max: Vec2::new(a.x.max(b.x), a.y.max(b.y)),
+        }
+    }
+
+    /// The playing area of `field`, grown by `margin` (negative: shrunk).
+    pub fn from_field(field: &Field, margin: f64) -> Self {
+        let half = Vec2::new(field.length / 2.0 + margin, field.width / 2.0 + margin);
+        Self::new(-half, half)
+    }
+
+    /// Inside or on the border.
+    pub fn contains(&self, p: Vec2) -> bool {
+        p.x >= self.min.x && p.x <= self.max.x && p.y >= self.min.y && p.y <= self.max.y
+    }
+
+    /// How far (m) a point moving from `p` along the unit vector `direction` gets before it
+    /// leaves the rectangle: 0 when `p` is outside, infinity when it never leaves.
+    pub fn exit_distance(&self, p: Vec2, direction: Vec2) -> f64 {
+        if !self.contains(p) {
+            return 0.0;
+        }
+        let axis = |from: f64, d: f64, lo: f64, hi: f64| {
+            if d > 0.0 {
+                (hi - from) / d
+            } else if d < 0.0 {
+                (lo - from) / d
+            } else {
+                f64::INFINITY
+            }
+        };
+        let x = axis(p.x, direction.x, self.min.x, self.max.x);
+        let y = axis(p.y, direction.y, self.min.y, self.max.y);
+        x.min(y).max(0.0)
+    }
+}
+
+impl Default for FieldRect {
+    /// The playing area of the default field.
+    fn default() -> Self {
+        Self::from_field(&Field::default(), 0.0)
+    }
+}
+
+/// The ball as the estimator sees it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct MovingBall {
+    pub pos: Vec2,
+    pub vel: Vec2,
+    pub phase: BallPhase,
+}
+
+/// Everything an interception depends on.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct InterceptQuery {
+    /// The robot's state (`pos`, `vel`, `orientation`, `angular_vel`; `id` is ignored).
+    pub robot: RobotState,
+    pub limits: MotionLimits,
+    pub ball: MovingBall,
+    pub ball_model: BallModel,
+    /// Where the ball should go after the touch (the facing direction of a redirect).
+    pub kick_target: Vec2,
+    pub kind: InterceptKind,
+    /// Robot centre to ball centre at contact (m); default [`KICKER_OFFSET`].
+    pub kicker_offset: f64,
+    /// Latest candidate time (s from now); default infinity (until the ball stops or leaves).
+    pub horizon: f64,
+    /// Candidate step (s); default [`FRAME`].
+    pub step: f64,
+    /// The ball is only intercepted inside this rectangle; default the playing area.
+    pub field: FieldRect,
+    /// t_robot = max(translation, rotation) when set (default), the translation alone when not.
+    pub include_rotation: bool,
+    /// Below this ball speed (m/s): go to the ball; default [`SLOW_BALL_SPEED`].
+    pub slow_ball_speed: f64,
+}
+
+impl InterceptQuery {
+    /// A query with the default limits, ball model and search settings.
+    pub fn new(robot: RobotState, ball: MovingBall, kick_target: Vec2, kind: InterceptKind) -> Self {
+        Self {
+            robot,
+            limits: MotionLimits::default(),
+            ball,
+            ball_model: BallModel::default(),
+            kick_target,
+            kind,
+            kicker_offset: KICKER_OFFSET,
+            horizon: f64::INFINITY,
+            step: FRAME,
+            field: FieldRect::default(),
+            include_rotation: true,
+            slow_ball_speed: SLOW_BALL_SPEED,
+        }
+    }
+}
+
+/// An interception: where the robot should be, facing where, when.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Intercept {
+    /// When the ball reaches `ball_position` (s from now), i.e. t_ball.
+    pub time: f64,
+    /// The robot's target position (its centre).
+    pub position: Vec2,
+    /// The robot's target orientation (rad).
+    pub orientation: f64,
+    /// The ball at `time`.
+    pub ball_position: Vec2,
+    /// t_ball - t_robot (s), >= 0.
+    pub slack: f64,
+}
+
+/// Equation 1: the feasible intercept with the smallest ball time, or `None` when the robot
+/// can reach no point of the ball's path in time.
+pub fn min_time_intercept(query: &InterceptQuery) -> Option<Intercept> {
+    match Setup::new(query)? {
+        Setup::Slow(intercept) => Some(intercept),
+        Setup::Moving(search) => search.min_time().or_else(|| search.at_rest()),
+    }
+}
+
+/// Equation 2: the feasible intercept with the largest slack on the moving part of the ball's
+/// path (a ball waiting at its rest point would make the slack unbounded), or `None` when no
+/// point is feasible.
+pub fn max_slack_intercept(query: &InterceptQuery) -> Option<Intercept> {
+    match Setup::new(query)? {
+        Setup::Slow(intercept) => Some(intercept),
+        Setup::Moving(search) => search.max_slack().or_else(|| search.at_rest()),
+    }
+}
+
+/// The candidate at ball time `t` (s from now), feasible or not, with the same poses and times
+/// as the searches. `None` for non-finite input and for a moving ball outside the field
+/// rectangle. A slow ball gives its go-to-the-ball intercept whatever `t`.
+pub fn intercept_at(query: &InterceptQuery, t: f64) -> Option<Intercept> {
+    match Setup::new(query)? {
+        Setup::Slow(intercept) => Some(intercept),
+        Setup::Moving(search) => Some(search.candidate(t.max(0.0))),
+    }
+}
+
+enum Setup<'a> {
+    Slow(Intercept),
+    Moving(Search<'a>),
+}
+
+impl<'a> Setup<'a> {
+    fn new(query: &'a InterceptQuery) -> Option<Self> {
+        let robot = &query.robot;
+        let finite = robot.pos.iter().chain(robot.vel.iter()).all(|v| v.is_finite())
+            && robot.orientation.is_finite()
+            && robot.angular_vel.is_finite()
+            && query
+                .ball
+                .pos
+                .iter()
+                .chain(query.ball.vel.iter())
+                .all(|v| v.is_finite())
+            && query.kick_target.iter().all(|v| v.is_finite());
+        if !finite {
+            return None;
+        }
+        let offset = if query.kicker_offset.is_finite() {
+            query.kicker_offset.max(0.0)
+        } else {
+            KICKER_OFFSET
+        };
+        let horizon = if query.horizon.is_nan() {
+            f64::INFINITY
+        } else {
+            query.horizon.max(0.0)
+        };
+        let slow_speed = if query.slow_ball_speed.is_nan() {
+            SLOW_BALL_SPEED
+        } else {
+            query.slow_ball_speed
+        };
+        let speed = query.ball.vel.norm();
+        if !speed.is_finite() {
+            return None;
+        }
+        if speed < slow_speed || speed <= MIN_DIRECTION {
+            return Some(Setup::Slow(slow_ball(query, offset)));
+        }
+        // A moving ball already out of the field has no candidates.
+        if !query.field.contains(query.ball.pos) {
+            return None;
+        }
+        let direction = query.ball.vel / speed;
+        let path = ball_model(query).path(speed, query.ball.phase);
+        let rest_time = path.rest_time();
+        let exit_distance = query.field.exit_distance(query.ball.pos, direction);
+        let exit_time = path.time_to_distance(exit_distance).unwrap_or(f64::INFINITY);
+        let rests_inside = path.total_distance() <= exit_distance;
+        let end = horizon.min(rest_time).min(exit_time);
+        let mut step = if query.step.is_finite() && query.step > 0.0 {
+            query.step.max(MIN_STEP)
+        } else {
+            FRAME
+        };
+        if end / step > MAX_GRID_INTERVALS as f64 {
+            step = end / MAX_GRID_INTERVALS as f64;
+        }
+        let intervals = if end > 0.0 { (end / step).ceil() as usize } else { 0 };
+        Some(Setup::Moving(Search {
+            query,
+            offset,
+            direction,
+            path,
+            end,
+            step,
+            intervals,
+            horizon,
+            rest: (rests_inside && rest_time <= horizon).then_some(rest_time),
+        }))
+    }
+}
+
+/// The query's ball model with finite decelerations (`BallModel` handles zero and NaN).
+fn ball_model(query: &InterceptQuery) -> BallModel {
+    let clamp = |a: f64| a.clamp(-MAX_BALL_DECELERATION, MAX_BALL_DECELERATION);
+    BallModel {
+        acc_slide: clamp(query.ball_model.acc_slide),
+        acc_roll: clamp(query.ball_model.acc_roll),
+        k_switch: query.ball_model.k_switch,
+    }
+}
+
+/// The robot's time to the pose (position, orientation).
+#[inline]
+fn robot_time(query: &InterceptQuery, position: Vec2, orientation: f64) -> f64 {
+    let robot = &query.robot;
+    let translation = time_2d(robot.pos, robot.vel, position, &query.limits);
+    if query.include_rotation {
+        let rotation = calc_rotation(robot.orientation, robot.angular_vel, orientation, &query.limits).duration();
+        translation.max(rotation)
+    } else {
+        translation
+    }
+}
+
+fn heading_angle(heading: Vec2) -> f64 {
+    heading.y.atan2(heading.x)
+}
+
+/// Go to the ball: at its stop point, facing it from the robot (receive) or facing the kick
+/// target (redirect).
+fn slow_ball(query: &InterceptQuery, offset: f64) -> Intercept {
+    let ball = ball_model(query).stop_point(query.ball.pos, query.ball.vel, query.ball.phase);
+    let to_ball = ball - query.robot.pos;
+    let receive = if to_ball.norm() > MIN_DIRECTION {
+        to_ball.normalize()
+    } else {
+        unit_from_angle(query.robot.orientation)
+    };
+    let heading = match query.kind {
+        InterceptKind::Receive => receive,
+        InterceptKind::Redirect => {
+            let to_target = query.kick_target - ball;
+            if to_target.norm() > MIN_DIRECTION {
+                to_target.normalize()
+            } else {
+                receive
+            }
+        }
+    };
+    let position = ball - heading * offset;
+    let orientation = heading_angle(heading);
+    Intercept {
+        time: robot_time(query, position, orientation),
+        position,
+        orientation,
+        ball_position: ball,
+        slack: 0.0,
+    }
+}
+
+/// A moving ball: the candidate grid and its evaluation.
+struct Search<'a> {
+    query: &'a InterceptQuery,
+    offset: f64,
+    /// Unit vector of the ball's (straight) path.
+    direction: Vec2,
+    path: BallPath,
+    /// The last candidate time: min(horizon, rest, leaving the field).
+    end: f64,
+    step: f64,
+    /// Grid points are `0..=intervals`, the last one at `end`.
+    intervals: usize,
+    horizon: f64,
+    /// The rest time when the ball comes to rest inside the field within the horizon.
+    rest: Option<f64>,
+}
+
+impl Search<'_> {
+    fn grid_time(&self, k: usize) -> f64 {
+        if k >= self.intervals {
+            self.end
+        } else {
+            k as f64 * self.step
+        }
+    }
+
+    /// The pose and slack for ball time `t`.
+    fn candidate(&self, t: f64) -> Intercept {
+        let query = self.query;
+        let ball = query.ball.pos + self.direction * self.path.distance_at(t);
+        let heading = match query.kind {
+            InterceptKind::Receive => -self.direction,
+            InterceptKind::Redirect => {
+                let to_target = query.kick_target - ball;
+                let length = to_target.norm();
+                if length > MIN_DIRECTION {
+                    to_target / length
+                } else {
+                    -self.direction
+                }
+            }
+        };
+        let position = ball - heading * self.offset;
+        let orientation = heading_angle(heading);
+        Intercept {
+            time: t,
+            position,
+            orientation,
+            ball_position: ball,
+            slack: t - robot_time(query, position, orientation),
+        }
+    }
+
+    /// The smallest feasible time in (lo, feasible.time], given that `lo` is infeasible.
+    fn first_feasible(&self, mut lo: f64, mut feasible: Intercept) -> Intercept {
+        for _ in 0..BISECTION_ITERATIONS {
+            let mid = 0.5 * (lo + feasible.time);
+            if mid <= lo || mid >= feasible.time {
+                break;
+            }
+            let candidate = self.candidate(mid);
+            if candidate.slack >= 0.0 {
+                feasible = candidate;
+            } else {
+                lo = mid;
+            }
+        }
+        feasible
+    }
+
+    /// Golden-section search for the largest slack in [lo, hi] (stopping at the first feasible
+    /// point when `until_feasible`); returns the best candidate evaluated, if any.
+    fn golden(&self, mut lo: f64, mut hi: f64, until_feasible: bool) -> Option<Intercept> {
+        if hi <= lo {
+            return None;
+        }
+        const INV_PHI: f64 = 0.618_033_988_749_894_9;
+        let mut c = self.candidate(hi - INV_PHI * (hi - lo));
+        let mut d = self.candidate(lo + INV_PHI * (hi - lo));
+        let mut best = if c.slack >= d.slack { c } else { d };
+        for _ in 0..GOLDEN_ITERATIONS {
+            if until_feasible && best.slack >= 0.0 {
+                break;
+            }
+            if c.slack >= d.slack {
+                hi = d.time;
+                d = c;
+                c = self.candidate(hi - INV_PHI * (hi - lo));
+                if c.slack > best.slack {
+                    best = c;
+                }
+            } else {
+                lo = c.time;
+                c = d;
+                d = self.candidate(lo + INV_PHI * (hi - lo));
+                if d.slack > best.slack {
+                    best = d;
+                }
+            }
+        }
+        Some(best)
+    }
+
+    /// Walks the grid, calling `visit(previous, current)` for each point and
+    /// `local_max(lo, point, hi)` for each local maximum of the grid slack (the ends included,
+    /// with a one-sided bracket). Stops as soon as a callback returns `Some`.
+    fn walk(
+        &self,
+        mut visit: impl FnMut(Option<&Intercept>, &Intercept) -> Option<Intercept>,
+        mut local_max: impl FnMut(f64, &Intercept, f64) -> Option<Intercept>,
+    ) -> Option<Intercept> {
+        let mut before: Option<Intercept> = None;
+        let mut last: Option<Intercept> = None;
+        for k in 0..=self.intervals {
+            let current = self.candidate(self.grid_time(k));
+            if let Some(found) = visit(last.as_ref(), &current) {
+                return Some(found);
+            }
+            if let Some(l) = last {
+                if before.is_none_or(|b| l.slack >= b.slack) && l.slack >= current.slack {
+                    let lo = before.map_or(l.time, |b| b.time);
+                    if let Some(found) = local_max(lo, &l, current.time) {
+                        return Some(found);
+                    }
+                }
+            }
+            before = last;
+            last = Some(current);
+        }
+        let l = last?;
+        if before.is_none_or(|b| l.slack >= b.slack) {
+            let lo = before.map_or(l.time, |b| b.time);
+            return local_max(lo, &l, l.time);
+        }
+        None
+    }
+
+    fn min_time(&self) -> Option<Intercept> {
+        self.walk(
+            |last, current| {
+                (current.slack >= 0.0).then(|| match last {
+                    None => *current,
+                    Some(last) => self.first_feasible(last.time, *current),
+                })
+            },
+            |lo, _, hi| {
+                // Every grid point up to `hi` is infeasible: a feasible point in between is a
+                // window narrower than the grid.
+                let found = self.golden(lo, hi, true)?;
+                (found.slack >= 0.0).then(|| self.first_feasible(lo, found))
+            },
+        )
+    }
+
+    fn max_slack(&self) -> Option<Intercept> {
+        let mut best: Option<Intercept> = None;
+        self.walk(
+            |_, _| None,
+            |lo, point, hi| {
+                let refined = self.golden(lo, hi, false).filter(|r| r.slack > point.slack);
+                let candidate = refined.unwrap_or(*point);
+                if best.is_none_or(|b| candidate.slack > b.slack) {
+                    best = Some(candidate);
+                }
+                None
+            },
+        );
+        best.filter(|b| b.slack >= 0.0)
+    }
+
+    /// The ball waiting at its rest point: reached when the robot gets there.
+    fn at_rest(&self) -> Option<Intercept> {
+        let rest = self.rest?;
+        let at_rest = self.candidate(rest);
+        let robot = robot_time(self.query, at_rest.position, at_rest.orientation);
+        let time = robot.max(rest);
+        (time <= self.horizon).then_some(Intercept {
+            time,
+            slack: time - robot,
+            ..at_rest
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::geometry::from_polar;
+    use std::f64::consts::PI;
+
+    /// xorshift64: a tiny deterministic generator for the random cases.
+    struct XorShift(u64);
+
+    impl XorShift {
+        fn next_u64(&mut self) -> u64 {
+            let mut x = self.0;
+            x ^= x << 13;
+            x ^= x >> 7;
+            x ^= x << 17;
+            self.0 = x;
+            x
+        }
+
+        /// Uniform in [0, 1).
+        fn unit(&mut self) -> f64 {
+            (self.next_u64() >> 11) as f64 / (1u64 << 53) as f64
+        }
+
+        fn range(&mut self, lo: f64, hi: f64) -> f64 {
+            lo + (hi - lo) * self.unit()
+        }
+
+        fn chance(&mut self, p: f64) -> bool {
+            self.unit() < p
+        }
+    }
+
+    /// The ground-truth grid (algorithms.md section 3): 1 ms.
+    const TRUTH_STEP: f64 = 1e-3;
+
+    /// The slack at ball time `t`, from the public primitives only (`BallModel::predict`,
+    /// `time_2d`, `calc_rotation`), independently of the search.
+    fn truth_slack(q: &InterceptQuery, t: f64) -> f64 {
+        let (ball, _) = q.ball_model.predict(q.ball.pos, q.ball.vel, q.ball.phase, t);
+        let incoming = -q.ball.vel.normalize();
+        let heading = match q.kind {
+            InterceptKind::Receive => incoming,
+            InterceptKind::Redirect => {
+                let d = q.kick_target - ball;
+                if d.norm() > 1e-9 {
+                    d.normalize()
+                } else {
+                    incoming
+                }
+            }
+        };
+        let target = ball - heading * q.kicker_offset;
+        let mut t_robot = time_2d(q.robot.pos, q.robot.vel, target, &q.limits);
+        if q.include_rotation {
+            let angle = heading.y.atan2(heading.x);
+            let rotation = calc_rotation(q.robot.orientation, q.robot.angular_vel, angle, &q.limits);
+            t_robot = t_robot.max(rotation.duration());
+        }
+        t - t_robot
+    }
+
+    fn ball_inside(q: &InterceptQuery, t: f64) -> bool {
+        let (ball, _) = q.ball_model.predict(q.ball.pos, q.ball.vel, q.ball.phase, t);
+        q.field.contains(ball)
+    }
+
+    struct Truth {
+        min_time: Option<f64>,
+        max_slack: Option<f64>,
+    }
+
+    /// 1 ms grid until the ball stops, leaves the field (located by bisection) or the horizon
+    /// ends; the minimum time bisected at the first sign change of the slack; the ball at rest
+    /// inside the field reached when the robot gets there.
+    fn truth(q: &InterceptQuery) -> Truth {
+        let rest = q.ball_model.path(q.ball.vel.norm(), q.ball.phase).rest_time();
+        let limit = rest.min(q.horizon);
+        let mut times = Vec::new();
+        let mut left = !ball_inside(q, 0.0);
+        let mut k = 0;
+        while !left {
+            let t = k as f64 * TRUTH_STEP;
+            if t >= limit {
+                if ball_inside(q, limit) {
+                    times.push(limit);
+                } else {
+                    left = true;
+                }
+                break;
+            }
+            if !ball_inside(q, t) {
+                let (mut lo, mut hi) = ((k - 1) as f64 * TRUTH_STEP, t);
+                for _ in 0..60 {
+                    let mid = 0.5 * (lo + hi);
+                    if ball_inside(q, mid) {
+                        lo = mid;
+                    } else {
+                        hi = mid;
+                    }
+                }
+                times.push(lo);
+                left = true;
+                break;
+            }
+            times.push(t);
+            k += 1;
+        }
+        let slacks: Vec<f64> = times.iter().map(|&t| truth_slack(q, t)).collect();
+        let mut min_time = None;
+        for i in 0..times.len() {
+            if slacks[i] >= 0.0 {
+                min_time = Some(if i == 0 {
+                    times[0]
+                } else {
+                    let (mut lo, mut hi) = (times[i - 1], times[i]);
+                    for _ in 0..60 {
+                        let mid = 0.5 * (lo + hi);
+                        if truth_slack(q, mid) >= 0.0 {
+                            hi = mid;
+                        } else {
+                            lo = mid;
+                        }
+                    }
+                    hi
+                });
+                break;
+            }
+        }
+        let grid_max = slacks.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        let mut max_slack = (grid_max >= 0.0).then_some(grid_max);
+        if min_time.is_none() && !left && rest <= q.horizon {
+            let robot = rest - truth_slack(q, rest);
+            let time = robot.max(rest);
+            if time <= q.horizon {
+                min_time = Some(time);
+                max_slack = Some(time - robot);
+            }
+        }
+        Truth { min_time, max_slack }
+    }
+
+    fn random_query(rng: &mut XorShift) -> InterceptQuery {
+        let field = FieldRect::from_field(&Field::division_a(), 0.0);
+        let in_field = |rng: &mut XorShift| Vec2::new(rng.range(-6.0, 6.0), rng.range(-4.5, 4.5));
+        let ball_pos = in_field(rng);
+        let direction = rng.range(-PI, PI);
+        let (speed, phase) = if rng.chance(0.3) {
+            (rng.range(0.1, 3.0), BallPhase::Rolling)
+        } else {
+            let speed = rng.range(0.5, 6.5);
+            let kick_speed = if rng.chance(0.5) {
+                f64::NAN
+            } else {
+                speed * rng.range(1.0, 1.4)
+            };
+            (speed, BallPhase::Sliding { kick_speed })
+        };
+        let ball_vel = from_polar(speed, direction);
+        let robot_pos = if rng.chance(0.5) {
+            // Near the ball's path, ahead of it.
+            ball_pos
+                + from_polar(rng.range(0.2, 4.0), direction)
+                + from_polar(rng.range(-1.5, 1.5), direction + PI / 2.0)
+        } else {
+            in_field(rng)
+        };
+        let robot = RobotState {
+            id: 0,
+            pos: robot_pos,
+            vel: from_polar(rng.range(0.0, 2.0), rng.range(-PI, PI)),
+            orientation: rng.range(-PI, PI),
+            angular_vel: rng.range(-3.0, 3.0),
+        };
+        let kind = if rng.chance(0.5) {
+            InterceptKind::Receive
+        } else {
+            InterceptKind::Redirect
+        };
+        let mut q = InterceptQuery::new(
+            robot,
+            MovingBall {
+                pos: ball_pos,
+                vel: ball_vel,
+                phase,
+            },
+            in_field(rng),
+            kind,
+        );
+        q.field = field;
+        q.limits = MotionLimits {
+            max_speed: rng.range(2.0, 4.0),
+            max_accel: rng.range(2.0, 5.0),
+            ..MotionLimits::default()
+        };
+        q.include_rotation = rng.chance(0.8);
+        if rng.chance(0.1) {
+            q.horizon = rng.range(0.2, 3.0);
+        }
+        q
+    }
+
+    /// The result is a pose against the ball at `time`, with the slack it claims.
+    fn check_consistent(q: &InterceptQuery, i: &Intercept, context: &str) {
+        for v in [
+            i.time,
+            i.orientation,
+            i.slack,
+            i.position.x,
+            i.position.y,
+            i.ball_position.x,
+            i.ball_position.y,
+        ] {
+            assert!(v.is_finite(), "{context}: {i:?}");
+        }
+        assert!(i.slack >= 0.0, "{context}: {i:?}");
+        let (ball, _) = q.ball_model.predict(q.ball.pos, q.ball.vel, q.ball.phase, i.time);
+        assert!((ball - i.ball_position).norm() < 1e-9, "{context}: {i:?}");
+        let contact = i.position + unit_from_angle(i.orientation) * q.kicker_offset;
+        assert!((contact - i.ball_position).norm() < 1e-9, "{context}: {i:?}");
+        let slack = truth_slack(q, i.time);
+        assert!(
+            slack >= -1e-9 && (slack - i.slack).abs() < 1e-9,
+            "{context}: {i:?} vs {slack}"
+        );
+    }
+
+    /// Compares both searches with the ground truth on `cases` random queries searched with
+    /// `step`; returns (feasible cases, worst min-time error, worst slack excess). The maximum
+    /// slack may be below the grid maximum by at most `slack_deficit`.
+    fn compare_with_truth(seed: u64, cases: usize, step: f64, slack_deficit: f64) -> (usize, f64, f64) {
+        let mut rng = XorShift(seed);
+        let (mut feasible, mut worst_time, mut worst_slack) = (0, 0.0f64, 0.0f64);
+        for case in 0..cases {
+            let mut q = random_query(&mut rng);
+            q.step = step;
+            let context = format!("case {case}: {q:?}");
+            let truth = truth(&q);
+            match (min_time_intercept(&q), truth.min_time) {
+                (Some(ours), Some(t)) => {
+                    check_consistent(&q, &ours, &context);
+                    let error = (ours.time - t).abs();
+                    assert!(error <= FRAME, "{context}: {ours:?} vs {t}");
+                    worst_time = worst_time.max(error);
+                    feasible += 1;
+                }
+                (Some(ours), None) => panic!("{context}: false feasible {ours:?}"),
+                (None, Some(t)) => panic!("{context}: false infeasible, truth {t}"),
+                (None, None) => {}
+            }
+            match (max_slack_intercept(&q), truth.max_slack) {
+                (Some(ours), Some(s)) => {
+                    check_consistent(&q, &ours, &context);
+                    // Not below the grid maximum. Above it by what the grid misses: the slack
+                    // has cusps (t_robot ~ sqrt of the distance to the pose) that a 1 ms grid
+                    // can miss by tens of ms in theory; `check_consistent` has verified that
+                    // the slack claimed is real, this only bounds the excess.
+                    let error = ours.slack - s;
+                    assert!(error >= -slack_deficit && error < 1e-2, "{context}: {ours:?} vs {s}");
+                    worst_slack = worst_slack.max(error.abs());
+                }
+                (None, None) => {}
+                (ours, truth) => panic!("{context}: max slack {ours:?} vs {truth:?}"),
+            }
+        }
+        eprintln!("step {step}: {feasible}/{cases} feasible, worst min-time error {worst_time} s, worst slack excess {worst_slack} s");
+        (feasible, worst_time, worst_slack)
+    }
+
+    #[test]
+    fn random_cases_match_the_millisecond_ground_truth() {
+        const CASES: usize = 3000;
+        let (feasible, _, _) = compare_with_truth(0x2014_c0de, CASES, FRAME, 1e-9);
+        // The cases exercise both outcomes.
+        assert!(feasible > CASES / 4 && feasible < CASES * 9 / 10, "{feasible} feasible");
+    }
+
+    /// With a grid much coarser than a frame, feasible windows narrower than the grid are
+    /// common: the refinement around local maxima of the grid slack must find them. (The
+    /// slack is not always unimodal over two such steps, so the maximum slack may be a little
+    /// below the 1 ms grid's here.)
+    #[test]
+    fn a_coarse_grid_still_finds_narrow_windows() {
+        compare_with_truth(0x5eed_ba11, 1000, 0.25, 5e-3);
+    }
+
+    fn robot_at(pos: Vec2, orientation: f64) -> RobotState {
+        RobotState {
+            id: 0,
+            pos,
+            vel: Vec2::zeros(),
+            orientation,
+            angular_vel: 0.0,
+        }
+    }
+
+    fn rolling(pos: Vec2, vel: Vec2) -> MovingBall {
+        MovingBall {
+            pos,
+            vel,
+            phase: BallPhase::Rolling,
+        }
+    }
+
+    #[test]
+    fn ball_at_rest_means_go_to_the_ball() {
+        let ball = rolling(Vec2::new(1.0, 1.0), Vec2::zeros());
+        let robot = robot_at(Vec2::new(-1.0, 1.0), 0.3);
+        for kind in [InterceptKind::Receive, InterceptKind::Redirect] {
+            let q = InterceptQuery::new(robot, ball, Vec2::new(1.0, 3.0), kind);
+            let min = min_time_intercept(&q).unwrap();
+            let max = max_slack_intercept(&q).unwrap();
+            assert_eq!(min, max);
+            assert_eq!(min.ball_position, ball.pos);
+            assert_eq!(min.slack, 0.0);
+            let heading = match kind {
+                InterceptKind::Receive => Vec2::new(1.0, 0.0),
+                InterceptKind::Redirect => Vec2::new(0.0, 1.0),
+            };
+            assert!((min.position - (ball.pos - heading * KICKER_OFFSET)).norm() < 1e-12);
+            let translation = time_2d(robot.pos, robot.vel, min.position, &q.limits);
+            assert!(min.time >= translation && min.time.is_finite());
+        }
+        // A creeping ball: its stop point.
+        let creeping = rolling(Vec2::new(1.0, 1.0), Vec2::new(0.05, 0.0));
+        let q = InterceptQuery::new(robot, creeping, Vec2::zeros(), InterceptKind::Receive);
+        let i = min_time_intercept(&q).unwrap();
+        let stop = q.ball_model.stop_point(creeping.pos, creeping.vel, creeping.phase);
+        assert!((i.ball_position - stop).norm() < 1e-12 && stop.x > 1.0);
+    }
+
+    #[test]
+    fn robot_already_at_the_ball() {
+        // At rest, at the receive pose of a ball rolling at it, facing it.
+        let ball = rolling(Vec2::zeros(), Vec2::new(1.0, 0.0));
+        let robot = robot_at(Vec2::new(KICKER_OFFSET, 0.0), PI);
+        let q = InterceptQuery::new(robot, ball, Vec2::new(-3.0, 0.0), InterceptKind::Receive);
+        let i = min_time_intercept(&q).unwrap();
+        assert_eq!(i.time, 0.0);
+        assert!(i.slack == 0.0 && (i.position - robot.pos).norm() < 1e-15);
+        // A resting ball under the robot's kicker: nothing to do.
+        let still = rolling(Vec2::zeros(), Vec2::zeros());
+        let robot = robot_at(Vec2::new(-KICKER_OFFSET, 0.0), 0.0);
+        let q = InterceptQuery::new(robot, still, Vec2::new(3.0, 0.0), InterceptKind::Redirect);
+        let i = min_time_intercept(&q).unwrap();
+        assert!(i.time.abs() < 1e-12 && (i.position - robot.pos).norm() < 1e-12, "{i:?}");
+        // Even the robot standing on the ball's centre gets a finite answer.
+        let robot = robot_at(Vec2::zeros(), 1.0);
+        let q = InterceptQuery::new(robot, still, Vec2::zeros(), InterceptKind::Redirect);
+        let i = min_time_intercept(&q).unwrap();
+        assert!(i.time.is_finite() && i.position.x.is_finite() && i.orientation.is_finite());
+    }
+
+    #[test]
+    fn receiving_a_ball_rolling_at_the_robot() {
+        // The ball rolls along +x at 2 m/s; the robot waits 2 m down the line, facing it.
+        let ball = rolling(Vec2::zeros(), Vec2::new(2.0, 0.0));
+        let robot = robot_at(Vec2::new(2.0 + KICKER_OFFSET, 0.0), PI);
+        let q = InterceptQuery::new(robot, ball, Vec2::new(-3.0, 0.0), InterceptKind::Receive);
+        let arrival = q
+            .ball_model
+            .path(2.0, BallPhase::Rolling)
+            .time_to_distance(2.0)
+            .unwrap();
+        let min = min_time_intercept(&q).unwrap();
+        // Stepping towards the ball is faster than waiting for it.
+        assert!(min.time > 0.0 && min.time < arrival, "{min:?} vs {arrival}");
+        assert!(min.ball_position.x < 2.0 && min.ball_position.y.abs() < 1e-12);
+        assert!((truth_slack(&q, min.time)).abs() < 1e-4, "{min:?}");
+        let max = max_slack_intercept(&q).unwrap();
+        // The best is to wait where it stands: slack = the ball's arrival time.
+        assert!((max.slack - arrival).abs() < 1e-4, "{max:?}");
+        assert!((max.time - arrival).abs() < 1e-6, "{max:?}");
+        // Facing the ball.
+        assert!((max.orientation.abs() - PI).abs() < 1e-12);
+    }
+
+    #[test]
+    fn ball_moving_away_faster_than_the_robot_gives_none() {
+        let ball = MovingBall {
+            pos: Vec2::new(0.5, 0.0),
+            vel: Vec2::new(6.0, 0.0),
+            phase: BallPhase::Sliding { kick_speed: f64::NAN },
+        };
+        let robot = robot_at(Vec2::zeros(), 0.0);
+        for kind in [InterceptKind::Receive, InterceptKind::Redirect] {
+            let mut q = InterceptQuery::new(robot, ball, Vec2::new(0.0, 2.0), kind);
+            q.field = FieldRect::from_field(&Field::division_a(), 0.0);
+            assert_eq!(min_time_intercept(&q), None);
+            assert_eq!(max_slack_intercept(&q), None);
+            // In a much larger field the slowing ball is caught in the end.
+            q.field = FieldRect::new(Vec2::new(-100.0, -100.0), Vec2::new(100.0, 100.0));
+            let i = min_time_intercept(&q).unwrap();
+            assert!(i.time > 5.0 && i.time.is_finite() && i.slack >= 0.0, "{i:?}");
+            // Unless the horizon ends first.
+            q.horizon = 5.0;
+            assert_eq!(min_time_intercept(&q), None);
+        }
+    }
+
+    #[test]
+    fn degenerate_inputs_never_give_nan() {
+        let base = InterceptQuery::new(
+            robot_at(Vec2::new(1.0, 0.5), 0.0),
+            rolling(Vec2::new(-1.0, 0.0), Vec2::new(2.0, 0.3)),
+            Vec2::new(4.5, 0.0),
+            InterceptKind::Redirect,
+        );
+        let mut queries = Vec::new();
+        for bad in [f64::NAN, f64::INFINITY] {
+            let mut q = base;
+            q.robot.pos.x = bad;
+            queries.push(q);
+            let mut q = base;
+            q.ball.vel.y = bad;
+            queries.push(q);
+            let mut q = base;
+            q.robot.orientation = bad;
+            queries.push(q);
+            let mut q = base;
+            q.kick_target.x = bad;
+            queries.push(q);
+        }
+        for q in &queries {
+            assert_eq!(min_time_intercept(q), None);
+            assert_eq!(max_slack_intercept(q), None);
+            assert_eq!(intercept_at(q, 0.5), None);
+        }
+        // Odd settings and limits: answers, if any, are finite.
+        let mut odd = Vec::new();
+        for value in [0.0, -1.0, f64::NAN, f64::INFINITY, 1e9] {
+            let mut q = base;
+            q.step = value;
+            odd.push(q);
+            let mut q = base;
+            q.horizon = value;
+            odd.push(q);
+            let mut q = base;
+            q.kicker_offset = value;
+            odd.push(q);
+            let mut q = base;
+            q.slow_ball_speed = value;
+            odd.push(q);
+            let mut q = base;
+            q.limits = MotionLimits {
+                max_speed: value,
+                max_accel: value,
+                max_angular_speed: value,
+                max_angular_accel: value,
+            };
+            odd.push(q);
+            let mut q = base;
+            q.ball_model = BallModel {
+                acc_slide: value,
+                acc_roll: value,
+                k_switch: value,
+            };
+            q.ball.phase = BallPhase::Sliding { kick_speed: value };
+            odd.push(q);
+        }
+        // The kick target on the ball's path, the ball on the field border heading out.
+        let mut q = base;
+        q.kick_target = Vec2::new(1.0, 0.45);
+        odd.push(q);
+        let mut q = base;
+        q.ball.pos = Vec2::new(4.5, 0.0);
+        q.ball.vel = Vec2::new(1.0, 0.0);
+        odd.push(q);
+        let mut q = base;
+        q.ball.pos = Vec2::new(8.0, 0.0);
+        assert_eq!(min_time_intercept(&q), None, "a moving ball out of the field");
+        for q in &odd {
+            for i in [min_time_intercept(q), max_slack_intercept(q), intercept_at(q, 0.3)]
+                .into_iter()
+                .flatten()
+            {
+                for v in [
+                    i.time,
+                    i.orientation,
+                    i.slack,
+                    i.position.x,
+                    i.position.y,
+                    i.ball_position.x,
+                ] {
+                    assert!(!v.is_nan(), "{q:?}: {i:?}");
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn horizon_and_step_bound_the_search() {
+        let ball = rolling(Vec2::new(-2.0, 0.0), Vec2::new(1.5, 0.0));
+        let robot = robot_at(Vec2::new(1.0, 1.0), 0.0);
+        let mut q = InterceptQuery::new(robot, ball, Vec2::new(4.5, 0.0), InterceptKind::Redirect);
+        let full = max_slack_intercept(&q).unwrap();
+        q.horizon = 0.8 * full.time;
+        let bounded = max_slack_intercept(&q).unwrap();
+        assert!(bounded.time <= q.horizon && bounded.slack <= full.slack + 1e-9);
+        // A finer step gives the same minimum time (both bisected to well under a frame).
+        q.horizon = f64::INFINITY;
+        let coarse = min_time_intercept(&q).unwrap();
+        q.step = 1e-3;
+        let fine = min_time_intercept(&q).unwrap();
+        assert!((coarse.time - fine.time).abs() < 1e-5, "{coarse:?} vs {fine:?}");
+    }
+}
