@@ -16,6 +16,7 @@
 //! taken out every step, as the real-time loop would deliver them. Seeded and deterministic
 //! (the timings aside). `cargo bench -p benches --bench estimation_quality`.
 
+use benches::{date, machine};
 use domain::ball::{BallModel, BallPhase};
 use domain::game::Color;
 use domain::geometry::rotate;
@@ -809,35 +810,6 @@ fn timing(events: &[Event]) -> (f64, f64, f64, usize) {
     per_update.sort_by(f64::total_cmp);
     let pick = |q: f64| per_update[((per_update.len() - 1) as f64 * q).round() as usize];
     (pick(0.5), pick(0.1), pick(0.9), updates_total)
-}
-
-fn machine() -> String {
-    let cpuinfo = std::fs::read_to_string("/proc/cpuinfo").unwrap_or_default();
-    let model = cpuinfo
-        .lines()
-        .find(|l| l.starts_with("model name"))
-        .and_then(|l| l.split(':').nth(1))
-        .map(|s| s.trim().to_string())
-        .unwrap_or_else(|| "unknown CPU".into());
-    let cpus = cpuinfo.lines().filter(|l| l.starts_with("processor")).count();
-    format!("{model}, {cpus} logical CPUs")
-}
-
-/// Today (UTC) from the system clock, as YYYY-MM-DD (civil-from-days).
-fn date() -> String {
-    let secs = std::time::SystemTime::now()
-        .duration_since(std::time::UNIX_EPOCH)
-        .map_or(0, |d| d.as_secs()) as i64;
-    let z = secs.div_euclid(86_400) + 719_468;
-    let era = z.div_euclid(146_097);
-    let doe = z - era * 146_097;
-    let yoe = (doe - doe / 1460 + doe / 36_524 - doe / 146_096) / 365;
-    let doy = doe - (365 * yoe + yoe / 4 - yoe / 100);
-    let mp = (5 * doy + 2) / 153;
-    let day = doy - (153 * mp + 2) / 5 + 1;
-    let month = if mp < 10 { mp + 3 } else { mp - 9 };
-    let year = yoe + era * 400 + i64::from(month <= 2);
-    format!("{year:04}-{month:02}-{day:02}")
 }
 
 fn horizon_row(name: &str, h: &Horizons) {

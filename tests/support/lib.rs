@@ -1,6 +1,8 @@
 //! Helpers of the integration tests: build the binaries once, write a stack configuration with
 //! its own name (iceoryx2 prefix) and loopback ports, run `supervisor` as users do.
 
+pub mod closed_loop;
+
 use std::net::UdpSocket;
 use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Output, Stdio};

@@ -1,21 +1,52 @@
 //! Motion control: each robot's skill from the plan becomes a velocity command every world
 //! frame, along a CalcMotion2D trajectory re-planned from the robot's current state (which is
-//! the feedback), within the robot's limits and the rules. Pure: no I/O, no clock.
+//! the feedback), within the robot's limits and the rules. The target is first made legal
+//! (`rules`), then the way there avoids the other robots, the ball when the rules ask, the
+//! defense areas and the walls (`avoidance`: sampled intermediate destinations, the fastest
+//! collision-free one wins, the direct trajectory whenever it is free), and a last safeguard
+//! takes any imminent collision course out of the command. Pure and deterministic:
+//! no I/O, no clock, no global random source; what carries over between frames is in
+//! `MotionState`.
 
-use domain::calc_motion::{calc_motion_2d, calc_rotation, MotionLimits};
+use domain::calc_motion::{calc_rotation, MotionLimits};
 use domain::geometry::wrap_angle;
 use domain::{Plan, RobotCommand, RobotPlan, RobotState, Skill, Vec2, World};
 use stack_config::MotionConfig;
 
-/// STOP rule: at most 1.5 m/s; a margin keeps noisy estimates under the limit.
-const STOP_SPEED: f64 = 1.3;
-const STOP_BALL_DISTANCE: f64 = 0.55;
+pub mod avoidance;
+pub mod rules;
+
+use avoidance::{choose, Disc, Obstacles, Request};
+use rules::{Rules, SetPieceWatch, BALL_KEEP_OFF, ROBOT_RADIUS};
+
+pub use rules::legal_target;
+
 /// Robot radius plus ball radius.
 const CONTACT: f64 = 0.09 + 0.0215;
 /// Below this distance the trajectory is replaced by a proportional approach (no chatter).
 const SETTLE_DISTANCE: f64 = 0.03;
-/// Two robots' centres closer than this collide (two radii plus a margin).
-const CLEARANCE: f64 = 0.25;
+/// Two robots' centres closer than this collide.
+pub const ROBOT_CONTACT: f64 = 2.0 * ROBOT_RADIUS;
+/// The trajectories keep other robots' centres this far (two radii plus a margin for
+/// prediction and tracking errors).
+pub const ROBOT_CLEARANCE: f64 = ROBOT_CONTACT + 0.05;
+/// ... and, further ahead, up to this much more: the other robot may not keep its velocity
+/// (see `avoidance::UNCERTAIN_ACCEL`).
+pub const PREDICTION_GROWTH: f64 = 0.06;
+/// The trajectories keep the ball's centre this far while the rules ask to keep off it.
+pub const BALL_CLEARANCE: f64 = BALL_KEEP_OFF + 0.02;
+/// The command's safeguard keeps other robots' centres this far (contact plus a margin).
+pub const REACTIVE_FLOOR: f64 = ROBOT_CONTACT + 0.02;
+/// A command acts this long after the world it was computed from was true (radio and robot
+/// firmware; the simulator's default command latency).
+pub const ACTUATION_DELAY: f64 = 0.005;
+/// The command asks for the velocity the trajectory has this long after the control period:
+/// a robot ramps to a commanded velocity only after the actuation delay, and without the lead
+/// it falls behind its trajectory (about 2.8 instead of 3 m/s^2 in the simulator) and
+/// overshoots the target. Tuned so that the simulated robot accelerates as planned.
+pub const VELOCITY_LEAD: f64 = 0.002;
+/// The seed of `MotionState::default()`.
+pub const DEFAULT_SEED: u64 = 0x5EED_2014;
 
 /// What motion knows besides the world: the newest plan and whether it is still usable.
 #[derive(Debug, Clone, Copy)]
@@ -27,34 +58,128 @@ pub struct Inputs<'a> {
     pub dt: f64,
 }
 
-/// Commands for every robot we see; robots without a usable plan brake.
-pub fn control(inputs: Inputs<'_>, config: &MotionConfig) -> Vec<RobotCommand> {
+/// What motion remembers from one frame to the next: each robot's last detour (so the choice
+/// does not flip between frames), where the ball lay when their set piece began (so it is
+/// known when the ball has moved), and the frame count that seeds the sampled waypoints.
+#[derive(Debug, Clone, PartialEq)]
+pub struct MotionState {
+    seed: u64,
+    frame: u64,
+    /// (robot id, waypoint, switch time from the frame it was chosen in).
+    detours: Vec<(u8, Vec2, f64)>,
+    set_piece: SetPieceWatch,
+}
+
+impl Default for MotionState {
+    fn default() -> Self {
+        MotionState::new(DEFAULT_SEED)
+    }
+}
+
+impl MotionState {
+    pub fn new(seed: u64) -> MotionState {
+        MotionState {
+            seed,
+            frame: 0,
+            detours: Vec::new(),
+            set_piece: SetPieceWatch::default(),
+        }
+    }
+
+    /// Whether their set piece of the last frame `control` saw has been taken (the ball moved).
+    pub fn set_piece_taken(&self) -> bool {
+        self.set_piece.taken()
+    }
+
+    fn detour(&self, id: u8) -> Option<(Vec2, f64)> {
+        self.detours.iter().find(|d| d.0 == id).map(|d| (d.1, d.2))
+    }
+
+    fn robot_seed(&self, id: u8) -> u64 {
+        let mut mix = avoidance::SplitMix(self.seed ^ self.frame.wrapping_mul(0x100_0000_01B3) ^ u64::from(id) << 56);
+        mix.next_u64()
+    }
+}
+
+/// Commands for every robot we see; robots without a usable plan brake. Deterministic: the
+/// same state and inputs give the same commands and the same next state.
+pub fn control(state: &mut MotionState, inputs: Inputs<'_>, config: &MotionConfig) -> Vec<RobotCommand> {
     let world = inputs.world;
-    let halt = world.stale || world.game.situation == domain::Situation::Halt;
-    world
+    state.set_piece.update(world);
+    let rules = Rules::new(world, &state.set_piece);
+    let mut detours = Vec::with_capacity(world.ours.len());
+    let commands = world
         .ours
         .iter()
         .map(|robot| {
             let plan = inputs.plan.and_then(|p| p.robots.iter().find(|r| r.id == robot.id));
             match plan {
-                Some(p) if !halt && p.skill != Skill::Stop => drive(robot, p, world, config, inputs.dt),
+                Some(p) if !rules.halt && p.skill != Skill::Stop && finite(robot) => {
+                    let (command, detour) = drive(robot, p, world, &rules, config, inputs.dt, state);
+                    if let Some((waypoint, switch)) = detour {
+                        detours.push((robot.id, waypoint, switch));
+                    }
+                    command
+                }
                 _ => RobotCommand::stop(robot.id),
             }
         })
-        .collect()
+        .collect();
+    state.detours = detours;
+    state.frame = state.frame.wrapping_add(1);
+    commands
 }
 
-fn limits(config: &MotionConfig, world: &World) -> MotionLimits {
-    let stop = world.game.situation.stop_rules_apply();
+fn finite(robot: &RobotState) -> bool {
+    [
+        robot.pos.x,
+        robot.pos.y,
+        robot.vel.x,
+        robot.vel.y,
+        robot.orientation,
+        robot.angular_vel,
+    ]
+    .iter()
+    .all(|v| v.is_finite())
+}
+
+fn limits(config: &MotionConfig, rules: &Rules) -> MotionLimits {
     MotionLimits {
-        max_speed: if stop {
-            config.max_speed.min(STOP_SPEED)
-        } else {
-            config.max_speed
-        },
+        max_speed: rules.max_speed(config.max_speed),
         max_accel: config.max_accel,
         max_angular_speed: config.max_angular_speed,
         max_angular_accel: config.max_angular_accel,
+    }
+}
+
+/// What the robot's trajectory must keep clear of: the other robots (keeping their velocity,
+/// and braking), the ball while the rules keep us off it, the defense areas it may not enter,
+/// the walls.
+fn obstacles(robot: &RobotState, world: &World, rules: &Rules) -> Obstacles {
+    let others = world
+        .ours
+        .iter()
+        .filter(|o| o.id != robot.id)
+        .chain(world.theirs.iter())
+        .filter(|o| finite(o));
+    let mut discs: Vec<Disc> = others
+        .flat_map(|o| Disc::robot(o.pos, o.vel, ROBOT_CLEARANCE, PREDICTION_GROWTH))
+        .collect();
+    if let Some(ball) = rules.keep_off_ball {
+        discs.push(Disc {
+            pos: ball.pos,
+            vel: ball.vel,
+            radius: BALL_CLEARANCE,
+            growth: 0.0,
+            rule: true,
+            brake: None,
+            until: f64::INFINITY,
+        });
+    }
+    Obstacles {
+        discs,
+        boxes: rules::forbidden_areas(robot, world).collect(),
+        region: Some(rules::allowed_region(world)),
     }
 }
 
@@ -86,71 +211,39 @@ fn goal_of(robot: &RobotState, plan: &RobotPlan, world: &World) -> (Vec2, f64) {
     }
 }
 
-/// Keeps the target legal: outside the defense areas (ours only for the goalkeeper), inside the
-/// field, away from the ball while the STOP rules apply.
-fn legal_target(target: Vec2, robot: &RobotState, world: &World) -> Vec2 {
-    let field = &world.field;
-    let mut t = field.clamp(target, -field.boundary_width + 0.1);
-    let goalkeeper = robot.id == world.game.our_goalkeeper;
-    if !goalkeeper || !field.in_our_defense_area(t, 0.0) {
-        t = field.outside_defense_areas(t, 0.1);
-    }
-    if world.game.situation.keep_off_ball() {
-        if let Some(ball) = world.ball {
-            let away = t - ball.pos;
-            if away.norm() < STOP_BALL_DISTANCE {
-                t = ball.pos + away.try_normalize(1e-9).unwrap_or(Vec2::new(-1.0, 0.0)) * STOP_BALL_DISTANCE;
-            }
-        }
-    }
-    t
-}
-
-/// A detour around the first robot in the way: a point beside it, on the side of the target.
-fn avoid(robot: &RobotState, target: Vec2, world: &World) -> Vec2 {
-    let path = target - robot.pos;
-    let length = path.norm();
-    if length < 1e-6 {
-        return target;
-    }
-    let dir = path / length;
-    let blocker = world
-        .ours
-        .iter()
-        .chain(world.theirs.iter())
-        .filter(|o| !std::ptr::eq(*o, robot))
-        .filter_map(|o| {
-            let along = (o.pos - robot.pos).dot(&dir);
-            let lateral = ((o.pos - robot.pos) - dir * along).norm();
-            (along > 0.0 && along < length && lateral < CLEARANCE).then_some((along, o.pos, lateral))
-        })
-        .min_by(|a, b| a.0.total_cmp(&b.0));
-    match blocker {
-        Some((_, pos, _)) => {
-            let normal = Vec2::new(-dir.y, dir.x);
-            let side = if (robot.pos - pos).dot(&normal) >= 0.0 {
-                1.0
-            } else {
-                -1.0
-            };
-            pos + normal * side * (CLEARANCE + 0.1)
-        }
-        None => target,
-    }
-}
-
-fn drive(robot: &RobotState, plan: &RobotPlan, world: &World, config: &MotionConfig, dt: f64) -> RobotCommand {
-    let limits = limits(config, world);
+/// The command of one robot, and the detour it chose (to try first next frame).
+fn drive(
+    robot: &RobotState,
+    plan: &RobotPlan,
+    world: &World,
+    rules: &Rules,
+    config: &MotionConfig,
+    dt: f64,
+    state: &MotionState,
+) -> (RobotCommand, Option<(Vec2, f64)>) {
+    let limits = limits(config, rules);
     let (goal, kick) = goal_of(robot, plan, world);
-    let target = legal_target(goal, robot, world);
-    let waypoint = avoid(robot, target, world);
-    let velocity = if (waypoint - robot.pos).norm() < SETTLE_DISTANCE {
-        (waypoint - robot.pos) * config.position_gain
+    let target = legal_target(goal, robot, world, rules);
+    let mut obstacles = obstacles(robot, world, rules);
+    obstacles.relax(robot.pos, target, ROBOT_CONTACT + 0.005);
+    let choice = choose(&Request {
+        pos: robot.pos,
+        vel: robot.vel,
+        target,
+        limits: &limits,
+        obstacles: &obstacles,
+        dt,
+        lead: dt + VELOCITY_LEAD,
+        previous: state.detour(robot.id),
+        seed: state.robot_seed(robot.id),
+    });
+    let velocity = if choice.waypoint.is_none() && (target - robot.pos).norm() < SETTLE_DISTANCE {
+        (target - robot.pos) * config.position_gain
     } else {
-        let trajectory = calc_motion_2d(robot.pos, robot.vel, waypoint, &limits);
-        // The command holds for one period: ask for the velocity the trajectory reaches then.
-        trajectory.velocity_at(dt)
+        choice.velocity
     };
+    // The last safeguard: no imminent collision course with a robot (or into the ball's zone).
+    let velocity = avoidance::keep_clear(robot.pos, velocity, &obstacles.discs, REACTIVE_FLOOR);
     let velocity = if velocity.norm() > limits.max_speed {
         velocity.normalize() * limits.max_speed
     } else {
@@ -160,8 +253,12 @@ fn drive(robot: &RobotState, plan: &RobotPlan, world: &World, config: &MotionCon
     let angular = rotation
         .velocity_at(dt)
         .clamp(-limits.max_angular_speed, limits.max_angular_speed);
-    let (sin, cos) = robot.orientation.sin_cos();
-    RobotCommand {
+    // The command is in the robot's frame while the robot turns: convert it with the heading
+    // the robot has halfway through the period in which the command acts (turning at up to
+    // 4 pi rad/s, the heading now is up to 0.2 rad off by then).
+    let heading = robot.orientation + robot.angular_vel * ACTUATION_DELAY + angular * (dt / 2.0);
+    let (sin, cos) = heading.sin_cos();
+    let command = RobotCommand {
         id: robot.id,
         forward: velocity.x * cos + velocity.y * sin,
         left: -velocity.x * sin + velocity.y * cos,
@@ -169,7 +266,12 @@ fn drive(robot: &RobotState, plan: &RobotPlan, world: &World, config: &MotionCon
         kick_speed: kick,
         chip_speed: 0.0,
         dribbler: plan.dribbler,
-    }
+    };
+    let detour = choice
+        .waypoint
+        .filter(|_| choice.switch_time > dt)
+        .map(|w| (w, choice.switch_time));
+    (command, detour)
 }
 
 #[cfg(test)]

@@ -2,7 +2,7 @@
 
 use domain::{Plan, World};
 use ipc_types::{CommandFrame, PlanFrame, StageId, StageState, StatusFrame, Topic, WorldFrame};
-use motion::{control, Inputs};
+use motion::{control, Inputs, MotionState};
 use runtime::{clock, Input, Output, Runtime, RuntimeError, Stage, Wait, Wake};
 use stack_config::MotionConfig;
 
@@ -27,6 +27,7 @@ fn run(rt: &Runtime) -> Result<(), RuntimeError> {
         commands: rt.publish(Topic::Commands)?,
         plan_stale: false,
         last_latency_ns: 0,
+        state: MotionState::default(),
     };
     // Motion wakes on worlds only: strategy is off the latency-critical path.
     rt.run(&[Wait::input(&world, Source::World)], &mut stage)
@@ -42,6 +43,7 @@ struct MotionStage<'a> {
     commands: Output<CommandFrame>,
     plan_stale: bool,
     last_latency_ns: u64,
+    state: MotionState,
 }
 
 impl Stage for MotionStage<'_> {
@@ -66,6 +68,7 @@ impl Stage for MotionStage<'_> {
         self.plan_stale = stale;
         let world = World::from(&frame);
         let commands = control(
+            &mut self.state,
             Inputs {
                 world: &world,
                 plan: fresh_plan,

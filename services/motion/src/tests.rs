@@ -35,6 +35,7 @@ fn go_to(target: Vec2) -> Plan {
 
 fn command(world: &World, plan: Option<&Plan>) -> RobotCommand {
     control(
+        &mut MotionState::default(),
         Inputs {
             world,
             plan,
@@ -59,21 +60,35 @@ fn a_robot_at_rest_accelerates_toward_its_target_within_the_limit() {
     assert!(c.left > 0.0 && c.forward.abs() < 1e-6, "{c:?}");
     let speed = (c.forward.powi(2) + c.left.powi(2)).sqrt();
     assert!(
-        speed <= 3.0 / 60.0 + 1e-9,
-        "one period of acceleration at most: {speed}"
+        speed <= 3.0 * (1.0 / 60.0 + VELOCITY_LEAD) + 1e-9,
+        "one period (and the lead) of acceleration at most: {speed}"
     );
 }
 
 #[test]
 fn velocities_are_in_the_robots_own_frame() {
+    use std::f64::consts::FRAC_PI_2;
     let robot = RobotState {
-        orientation: std::f64::consts::FRAC_PI_2,
+        orientation: FRAC_PI_2,
         ..robot_at(-2.0, 0.0)
     };
-    let c = command(&world(Situation::Play, robot), Some(&go_to(Vec2::new(-2.0, 2.0))));
+    let mut plan = go_to(Vec2::new(-2.0, 2.0));
+    plan.robots[0].orientation = FRAC_PI_2;
+    let c = command(&world(Situation::Play, robot), Some(&plan));
     assert!(
-        c.forward > 0.0 && c.left.abs() < 1e-6,
+        c.forward > 0.0 && c.left.abs() < 1e-9,
         "facing +y, so +y is forward: {c:?}"
+    );
+    // Turning (toward 0 here), the command is in the frame of the heading halfway through the
+    // period in which it acts.
+    plan.robots[0].orientation = 0.0;
+    let c = command(&world(Situation::Play, robot), Some(&plan));
+    let heading = FRAC_PI_2 + c.angular * (1.0 / 120.0);
+    let (sin, cos) = heading.sin_cos();
+    let field = Vec2::new(c.forward * cos - c.left * sin, c.forward * sin + c.left * cos);
+    assert!(
+        c.angular < 0.0 && field.x.abs() < 1e-9 && field.y > 0.0,
+        "{c:?} -> {field:?}"
     );
 }
 
@@ -95,22 +110,587 @@ fn without_a_plan_or_in_halt_the_robots_brake() {
     assert!(command(&halted, Some(&go_to(Vec2::new(2.0, 0.0)))).is_stop());
 }
 
-#[test]
-fn a_field_player_never_heads_into_the_defense_area() {
-    let w = world(Situation::Play, robot_at(-2.0, 0.0));
-    let inside = Vec2::new(-4.3, 0.0);
-    let target = legal_target(inside, &w.ours[0], &w);
-    assert!(!w.field.in_our_defense_area(target, 0.05), "{target:?}");
+fn robot(id: u8, x: f64, y: f64) -> RobotState {
+    RobotState {
+        id,
+        pos: Vec2::new(x, y),
+        ..RobotState::default()
+    }
+}
+
+fn rules_of(w: &World) -> Rules {
+    let mut watch = SetPieceWatch::default();
+    watch.update(w);
+    Rules::new(w, &watch)
+}
+
+fn with_ball(mut w: World, x: f64, y: f64) -> World {
+    w.ball = Some(BallState {
+        pos: Vec2::new(x, y),
+        ..BallState::default()
+    });
+    w
+}
+
+/// The trajectory a robot at `from` takes toward `plan` over `seconds`, integrating its own
+/// commands perfectly (no simulator): the positions at every control period.
+fn closed_loop(mut w: World, plan: &Plan, seconds: f64) -> Vec<Vec2> {
+    let dt = 1.0 / 60.0;
+    let mut state = MotionState::default();
+    let mut path = vec![w.ours[0].pos];
+    for _ in 0..(seconds / dt) as usize {
+        let c = control(
+            &mut state,
+            Inputs {
+                world: &w,
+                plan: Some(plan),
+                dt,
+            },
+            &MotionConfig::default(),
+        )[0];
+        let r = &mut w.ours[0];
+        let (sin, cos) = r.orientation.sin_cos();
+        let v = Vec2::new(c.forward * cos - c.left * sin, c.forward * sin + c.left * cos);
+        r.pos += (r.vel + v) * (dt / 2.0);
+        r.vel = v;
+        r.orientation = wrap_angle(r.orientation + c.angular * dt);
+        r.angular_vel = c.angular;
+        for o in w.theirs.iter_mut() {
+            o.pos += o.vel * dt;
+        }
+        w.time += dt;
+        path.push(w.ours[0].pos);
+    }
+    path
 }
 
 #[test]
-fn a_robot_in_the_way_is_passed_beside() {
+fn targets_are_made_legal_by_the_rules() {
+    use Situation::*;
+    let f = Field::division_b();
+    let gk = 9;
+    type Check = fn(&Field, Vec2, Vec2) -> bool;
+    let unchanged: Check = |_, wanted, got| (got - wanted).norm() < 1e-12;
+    let off_ball: Check = |_, _, got| (got - Vec2::new(1.0, 0.0)).norm() >= rules::BALL_TARGET_DISTANCE - 1e-9;
+    let outside_areas: Check =
+        |f, _, got| !f.in_our_defense_area(got, ROBOT_RADIUS) && !f.in_their_defense_area(got, ROBOT_RADIUS);
+    let inside_walls: Check = |f, _, got| f.contains(got, -(f.boundary_width - ROBOT_RADIUS));
+    // (what, situation, robot id, wanted target, check)
+    let cases: [(&str, Situation, u8, Vec2, Check); 12] = [
+        (
+            "field player into our area",
+            Play,
+            1,
+            Vec2::new(-4.3, 0.0),
+            outside_areas,
+        ),
+        (
+            "field player into their area",
+            Play,
+            1,
+            Vec2::new(4.0, 0.5),
+            outside_areas,
+        ),
+        ("goalkeeper in our area", Play, gk, Vec2::new(-4.3, 0.2), unchanged),
+        (
+            "goalkeeper into their area",
+            Play,
+            gk,
+            Vec2::new(4.3, 0.0),
+            outside_areas,
+        ),
+        ("beyond the touch line wall", Play, 1, Vec2::new(0.0, 3.6), inside_walls),
+        ("beyond the goal line wall", Play, 1, Vec2::new(-5.0, 2.5), inside_walls),
+        ("onto the ball in play", Play, 1, Vec2::new(1.0, 0.0), unchanged),
+        ("onto the ball in STOP", Stop, 1, Vec2::new(1.0, 0.05), off_ball),
+        (
+            "onto the ball in their free kick",
+            FreeKick { ours: false },
+            1,
+            Vec2::new(1.1, 0.0),
+            off_ball,
+        ),
+        (
+            "onto the ball in our free kick",
+            FreeKick { ours: true },
+            1,
+            Vec2::new(1.1, 0.0),
+            unchanged,
+        ),
+        (
+            "onto the ball in their kickoff",
+            Kickoff { ours: false },
+            1,
+            Vec2::new(1.0, -0.2),
+            off_ball,
+        ),
+        (
+            "onto the ball in ball placement",
+            BallPlacement { ours: false },
+            1,
+            Vec2::new(0.9, 0.0),
+            off_ball,
+        ),
+    ];
+    for (what, situation, id, wanted, check) in cases {
+        let w = world(situation, robot(id, -1.0, 1.0));
+        let got = legal_target(wanted, &w.ours[0], &w, &rules_of(&w));
+        assert!(check(&f, wanted, got), "{what}: {wanted:?} -> {got:?}");
+        for check in [outside_areas, inside_walls] {
+            if id != gk {
+                assert!(check(&f, wanted, got), "{what}: every target is legal: {got:?}");
+            }
+        }
+    }
+}
+
+#[test]
+fn a_ball_next_to_an_area_corner_still_gives_a_legal_target() {
+    // The ball 0.2 m off the corner of their area, in STOP: pushing the target straight away
+    // from the ball would land in the area; a point on the circle around the ball is taken.
+    let corners = [(3.3, 1.2), (3.3, -1.2), (-3.3, 0.0), (4.4, 2.9), (0.0, -2.95)];
+    for (x, y) in corners {
+        for wanted in [Vec2::new(x, y), Vec2::new(x + 0.1, y - 0.1), Vec2::new(4.0, 0.0)] {
+            let w = with_ball(world(Situation::Stop, robot(1, 0.0, 0.0)), x, y);
+            let got = legal_target(wanted, &w.ours[0], &w, &rules_of(&w));
+            let f = &w.field;
+            assert!(
+                (got - Vec2::new(x, y)).norm() >= rules::BALL_TARGET_DISTANCE - 1e-9,
+                "{got:?}"
+            );
+            assert!(!f.in_our_defense_area(got, ROBOT_RADIUS) && !f.in_their_defense_area(got, ROBOT_RADIUS));
+            assert!(f.contains(got, -(f.boundary_width - ROBOT_RADIUS)), "{got:?}");
+        }
+    }
+    let w = world(Situation::Play, robot(1, 0.5, 0.5));
+    let nan = legal_target(Vec2::new(f64::NAN, 0.0), &w.ours[0], &w, &rules_of(&w));
+    assert_eq!(nan, Vec2::new(0.5, 0.5), "a NaN target holds the position");
+}
+
+#[test]
+fn each_situation_sets_its_rules() {
+    use Situation::*;
+    // (situation, halt, speed cap, keep off the ball)
+    let cases = [
+        (Halt, true, None, false),
+        (Stop, false, Some(rules::STOP_SPEED), true),
+        (Play, false, None, false),
+        (PrepareKickoff { ours: true }, false, Some(rules::STOP_SPEED), true),
+        (Kickoff { ours: true }, false, None, false),
+        (Kickoff { ours: false }, false, None, true),
+        (FreeKick { ours: true }, false, None, false),
+        (FreeKick { ours: false }, false, None, true),
+        (Penalty { ours: false }, false, None, true),
+        (BallPlacement { ours: true }, false, Some(rules::STOP_SPEED), true),
+        (Timeout, false, Some(rules::STOP_SPEED), true),
+    ];
+    for (situation, halt, cap, keep_off) in cases {
+        let r = rules_of(&world(situation, robot_at(0.0, 0.0)));
+        assert_eq!(
+            (r.halt, r.speed_cap, r.keep_off_ball.is_some()),
+            (halt, cap, keep_off),
+            "{situation:?}"
+        );
+        assert!(rules::STOP_SPEED < 1.5 && r.max_speed(3.0) <= 3.0);
+    }
+    let mut stale = world(Situation::Play, robot_at(0.0, 0.0));
+    stale.stale = true;
+    assert!(rules_of(&stale).halt, "a stale world brakes");
+}
+
+#[test]
+fn their_free_kick_keeps_us_off_the_ball_until_it_moves() {
+    // (ball x, command counter, situation, still kept off)
+    use Situation::*;
+    let theirs = FreeKick { ours: false };
+    let steps = [
+        (1.0, 4, theirs, true),
+        (1.03, 4, theirs, true),
+        (1.049, 4, theirs, true),
+        (1.06, 4, theirs, false),
+        (1.0, 4, theirs, false), // taken stays taken, even if the ball rolls back
+        (1.5, 5, theirs, true),  // a new free kick (new command) from where the ball is now
+        (1.5, 6, Play, false),
+        (1.5, 7, Kickoff { ours: false }, true),
+        (1.5, 7, Kickoff { ours: false }, true),
+        (1.5, 8, Stop, true),
+    ];
+    let mut watch = SetPieceWatch::default();
+    for (i, &(x, counter, situation, kept)) in steps.iter().enumerate() {
+        let mut w = with_ball(world(situation, robot_at(0.0, 0.0)), x, 0.0);
+        w.game.command_counter = counter;
+        watch.update(&w);
+        let rules = Rules::new(&w, &watch);
+        assert_eq!(
+            rules.keep_off_ball.is_some(),
+            kept,
+            "step {i}: {situation:?} ball at {x}"
+        );
+    }
+    // An unseen ball at the start is taken as the spot when it is first seen.
+    let mut w = world(theirs, robot_at(0.0, 0.0));
+    w.ball = None;
+    let mut watch = SetPieceWatch::default();
+    watch.update(&w);
+    for x in [2.0, 2.04, 2.1] {
+        let w = with_ball(world(theirs, robot_at(0.0, 0.0)), x, 0.0);
+        watch.update(&w);
+    }
+    assert!(watch.taken());
+}
+
+#[test]
+fn during_stop_no_command_exceeds_the_rule_from_any_start() {
+    for (vx, vy) in [(0.0, 0.0), (3.0, 0.0), (-2.0, 2.0), (0.5, -1.4), (0.0, 3.5)] {
+        for target in [Vec2::new(3.0, 2.0), Vec2::new(-3.0, -2.0), Vec2::new(1.0, 0.0)] {
+            let r = RobotState {
+                vel: Vec2::new(vx, vy),
+                ..robot_at(-1.0, -1.0)
+            };
+            let c = command(&world(Situation::Stop, r), Some(&go_to(target)));
+            assert!(
+                c.forward.hypot(c.left) <= rules::STOP_SPEED + 1e-9,
+                "{vx},{vy} -> {target:?}: {c:?}"
+            );
+        }
+    }
+}
+
+#[test]
+fn the_direct_trajectory_wins_when_it_is_free() {
+    use domain::calc_motion::calc_motion_2d;
+    // (our robot, target, other robot): none of them is in the way.
+    let cases = [
+        ((-2.0, 0.0), (2.0, 0.0), (0.0, 1.0)),
+        ((-2.0, 0.0), (2.0, 0.0), (3.0, 0.0)),
+        ((0.0, -2.0), (0.0, 2.0), (0.6, 0.0)),
+        ((1.0, 1.0), (1.0, 1.0), (2.0, 2.0)),
+    ];
+    for ((x, y), (tx, ty), (ox, oy)) in cases {
+        let mut w = world(Situation::Play, robot_at(x, y));
+        w.theirs.push(robot(3, ox, oy));
+        let target = Vec2::new(tx, ty);
+        let c = command(&w, Some(&go_to(target)));
+        let limits = limits(&MotionConfig::default(), &rules_of(&w));
+        let expected = if (target - Vec2::new(x, y)).norm() < SETTLE_DISTANCE {
+            Vec2::zeros()
+        } else {
+            calc_motion_2d(Vec2::new(x, y), Vec2::zeros(), target, &limits).velocity_at(1.0 / 60.0 + VELOCITY_LEAD)
+        };
+        assert!(
+            (Vec2::new(c.forward, c.left) - expected).norm() < 1e-12,
+            "{c:?} vs {expected:?}"
+        );
+    }
+}
+
+#[test]
+fn blocked_paths_are_detoured_and_the_detour_is_clear() {
+    use avoidance::{choose, Request};
+    // (what, start, target, obstacle position, obstacle velocity)
+    let cases = [
+        ("standing robot", (-2.0, 0.0), (2.0, 0.0), (0.0, 0.0), (0.0, 0.0)),
+        (
+            "robot slightly off the line",
+            (-2.0, 0.0),
+            (2.0, 0.0),
+            (0.0, 0.1),
+            (0.0, 0.0),
+        ),
+        ("crossing robot", (-2.0, 0.0), (2.0, 0.0), (-0.5, -1.0), (0.0, 1.0)),
+        ("oncoming robot", (-2.0, 0.5), (2.0, 0.5), (1.5, 0.5), (-1.0, 0.0)),
+        (
+            "robot coming at a robot at its target",
+            (1.0, 1.0),
+            (1.0, 1.0),
+            (0.4, 1.0),
+            (1.0, 0.0),
+        ),
+    ];
+    for (what, (x, y), (tx, ty), (ox, oy), (vx, vy)) in cases {
+        let mut w = world(Situation::Play, robot_at(x, y));
+        w.theirs.push(RobotState {
+            vel: Vec2::new(vx, vy),
+            ..robot(3, ox, oy)
+        });
+        let rules = rules_of(&w);
+        let limits = limits(&MotionConfig::default(), &rules);
+        let mut obstacles = obstacles(&w.ours[0], &w, &rules);
+        let (start, target) = (Vec2::new(x, y), Vec2::new(tx, ty));
+        obstacles.relax(start, target, ROBOT_CONTACT + 0.005);
+        let request = Request {
+            pos: start,
+            vel: Vec2::zeros(),
+            target,
+            limits: &limits,
+            obstacles: &obstacles,
+            dt: 1.0 / 60.0,
+            lead: 1.0 / 60.0,
+            previous: None,
+            seed: 7,
+        };
+        let choice = choose(&request);
+        assert!(choice.free && choice.waypoint.is_some(), "{what}: {choice:?}");
+        assert_eq!(choose(&request), choice, "{what}: deterministic");
+        let direct = domain::calc_motion::time_2d(start, Vec2::zeros(), target, &limits);
+        assert!(
+            choice.total_time >= direct - 1e-3,
+            "{what}: {} < {direct}",
+            choice.total_time
+        );
+        if direct > 1.0 {
+            assert!(
+                choice.total_time < direct * 1.35,
+                "{what}: {} vs {direct}",
+                choice.total_time
+            );
+        }
+    }
+}
+
+#[test]
+fn a_robot_drives_around_a_standing_robot_in_closed_loop() {
+    // A perfect robot executing its own commands passes a blocker on its straight line and
+    // arrives; it never comes within contact of it.
+    for (ox, oy) in [(0.0, 0.0), (0.0, 0.08), (-0.5, -0.05)] {
+        let mut w = world(Situation::Play, robot_at(-2.0, 0.0));
+        w.theirs.push(robot(3, ox, oy));
+        let path = closed_loop(w, &go_to(Vec2::new(2.0, 0.0)), 4.0);
+        let closest = path
+            .iter()
+            .map(|p| (p - Vec2::new(ox, oy)).norm())
+            .fold(f64::INFINITY, f64::min);
+        assert!(closest > ROBOT_CONTACT + 0.02, "closest {closest}");
+        assert!((path.last().unwrap() - Vec2::new(2.0, 0.0)).norm() < 0.02);
+    }
+}
+
+#[test]
+fn paths_keep_off_the_ball_and_out_of_the_defense_areas() {
+    // (what, situation, robot id, start, target, ball, clearance check)
+    type Check = fn(&World, Vec2) -> bool;
+    type Case = (&'static str, Situation, u8, (f64, f64), (f64, f64), (f64, f64), Check);
+    let off_ball: Check = |w, p| (p - w.ball.unwrap().pos).norm() >= rules::BALL_KEEP_OFF;
+    let out_of_ours: Check = |w, p| !w.field.in_our_defense_area(p, ROBOT_RADIUS);
+    let out_of_theirs: Check = |w, p| !w.field.in_their_defense_area(p, ROBOT_RADIUS);
+    let cases: [Case; 5] = [
+        (
+            "through the ball in STOP",
+            Situation::Stop,
+            1,
+            (-1.5, 0.0),
+            (2.5, 0.1),
+            (0.5, 0.0),
+            off_ball,
+        ),
+        (
+            "through the ball in their free kick",
+            Situation::FreeKick { ours: false },
+            1,
+            (-1.0, 1.0),
+            (2.0, -1.0),
+            (0.5, 0.0),
+            off_ball,
+        ),
+        (
+            "across our area",
+            Situation::Play,
+            1,
+            (-4.2, -1.5),
+            (-4.2, 1.5),
+            (0.0, 0.0),
+            out_of_ours,
+        ),
+        (
+            "across their area",
+            Situation::Play,
+            1,
+            (4.2, 1.5),
+            (4.2, -1.5),
+            (0.0, 0.0),
+            out_of_theirs,
+        ),
+        (
+            "goalkeeper across their area",
+            Situation::Play,
+            9,
+            (4.2, 1.5),
+            (4.2, -1.5),
+            (0.0, 0.0),
+            out_of_theirs,
+        ),
+    ];
+    for (what, situation, id, (x, y), (tx, ty), (bx, by), check) in cases {
+        let w = with_ball(world(situation, robot(id, x, y)), bx, by);
+        let plan = Plan {
+            time: 0.0,
+            robots: vec![RobotPlan {
+                id,
+                skill: Skill::GoTo,
+                target: Vec2::new(tx, ty),
+                ..RobotPlan::default()
+            }],
+        };
+        let path = closed_loop(w.clone(), &plan, 6.0);
+        for p in &path {
+            assert!(check(&w, *p), "{what}: {p:?}");
+        }
+        let end = *path.last().unwrap();
+        let legal = legal_target(Vec2::new(tx, ty), &w.ours[0], &w, &rules_of(&w));
+        assert!((end - legal).norm() < 0.03, "{what}: ends at {end:?}, not {legal:?}");
+    }
+}
+
+#[test]
+fn a_robot_caught_near_the_ball_when_stop_begins_moves_away() {
+    for (x, y) in [(0.8, 0.0), (1.0, 0.3), (1.2, -0.3)] {
+        let w = world(Situation::Stop, robot_at(x, y));
+        // The plan asks for the ball's spot; the robot must back off, not close in.
+        let path = closed_loop(w.clone(), &go_to(Vec2::new(1.0, 0.0)), 2.0);
+        let ball = Vec2::new(1.0, 0.0);
+        let mut d = (path[0] - ball).norm();
+        for p in &path[1..] {
+            let now = (p - ball).norm();
+            assert!(now >= d - 1e-6, "never closer: {now} < {d}");
+            d = now;
+        }
+        assert!(d >= rules::BALL_TARGET_DISTANCE - 0.03, "ends {d} away");
+    }
+}
+
+#[test]
+fn control_is_deterministic_for_the_same_state_and_inputs() {
     let mut w = world(Situation::Play, robot_at(-2.0, 0.0));
-    w.theirs.push(RobotState {
-        id: 1,
-        pos: Vec2::new(-1.0, 0.0),
-        ..RobotState::default()
-    });
-    let waypoint = avoid(&w.ours[0], Vec2::new(0.0, 0.0), &w);
-    assert!((waypoint - Vec2::new(-1.0, 0.0)).norm() >= CLEARANCE, "{waypoint:?}");
+    w.theirs = (0..6)
+        .map(|i| robot(i, -1.0 + 0.5 * f64::from(i), 0.1 * f64::from(i) - 0.3))
+        .collect();
+    let plan = go_to(Vec2::new(2.0, 0.2));
+    let run = || {
+        let mut state = MotionState::new(11);
+        (0..30)
+            .map(|_| {
+                control(
+                    &mut state,
+                    Inputs {
+                        world: &w,
+                        plan: Some(&plan),
+                        dt: 1.0 / 60.0,
+                    },
+                    &MotionConfig::default(),
+                )[0]
+            })
+            .collect::<Vec<_>>()
+    };
+    assert_eq!(run(), run());
+}
+
+#[test]
+fn the_safeguard_takes_out_imminent_collision_courses_only() {
+    use avoidance::{keep_clear, Disc, REACTIVE_TIME};
+    let floor = REACTIVE_FLOOR;
+    // (what, our velocity, other robot's position and velocity, whether the command changes)
+    let cases = [
+        ("head-on, 0.3 s away", (2.0, 0.0), (0.9, 0.0), (-1.0, 0.0), true),
+        ("crossing our way", (2.0, 0.0), (0.6, -0.5), (0.0, 1.0), true),
+        ("head-on but far", (1.0, 0.0), (3.0, 0.0), (0.0, 0.0), false),
+        ("passing beside", (2.0, 0.0), (0.6, 0.3), (0.0, 0.0), false),
+        ("moving apart", (-1.0, 0.0), (0.4, 0.0), (0.5, 0.0), false),
+    ];
+    for (what, (vx, vy), (ox, oy), (ovx, ovy), changes) in cases {
+        let discs: Vec<Disc> = Disc::robot(
+            Vec2::new(ox, oy),
+            Vec2::new(ovx, ovy),
+            ROBOT_CLEARANCE,
+            PREDICTION_GROWTH,
+        )
+        .collect();
+        let v = Vec2::new(vx, vy);
+        let out = keep_clear(Vec2::zeros(), v, &discs, floor);
+        assert_eq!((out - v).norm() > 1e-9, changes, "{what}: {v:?} -> {out:?}");
+        // Whatever it does, the straight relative motion then stays at the floor or outside.
+        let relative = out - Vec2::new(ovx, ovy);
+        let closest = (0..=100)
+            .map(|k| (Vec2::new(ox, oy) - relative * (k as f64 * REACTIVE_TIME / 100.0)).norm())
+            .fold(f64::INFINITY, f64::min);
+        assert!(closest >= floor - 1e-6, "{what}: closest {closest}");
+    }
+    // Already closer than the floor: the command moves out, whatever was asked.
+    let discs: Vec<Disc> = Disc::robot(Vec2::new(0.19, 0.0), Vec2::zeros(), ROBOT_CLEARANCE, 0.0).collect();
+    let out = keep_clear(Vec2::zeros(), Vec2::new(0.5, 0.0), &discs, floor);
+    assert!(out.x < 0.0, "{out:?}");
+}
+
+#[test]
+fn moving_robots_are_also_predicted_braking_and_less_sure_further_ahead() {
+    use avoidance::{Disc, Margin, Obstacles, BRAKING_HORIZON, UNCERTAIN_ACCEL};
+    use domain::calc_motion::calc_motion_2d;
+    let standing: Vec<Disc> = Disc::robot(Vec2::zeros(), Vec2::zeros(), 0.23, 0.06).collect();
+    assert_eq!(standing.len(), 1);
+    let moving: Vec<Disc> = Disc::robot(Vec2::zeros(), Vec2::new(1.0, 0.0), 0.23, 0.06).collect();
+    assert_eq!(moving.len(), 2);
+    assert_eq!(
+        (moving[1].brake, moving[1].until),
+        (Some(UNCERTAIN_ACCEL), BRAKING_HORIZON)
+    );
+    // Crossing the other's lane just behind it, about 0.3 s from now: keeping its velocity it
+    // has gone on by then (free), braking it has stopped 0.125 m ahead and is in the way.
+    let limits = MotionLimits::default();
+    let crossing = calc_motion_2d(
+        Vec2::new(-0.05, -1.0),
+        Vec2::new(0.0, 3.0),
+        Vec2::new(-0.05, 1.0),
+        &limits,
+    );
+    let only_keeps = Obstacles {
+        discs: vec![moving[0]],
+        ..Obstacles::default()
+    };
+    let both = Obstacles {
+        discs: moving.clone(),
+        ..Obstacles::default()
+    };
+    assert!(only_keeps.first_hit(&crossing, 0.0, 1.0, Margin::Base).is_none());
+    assert!(both.first_hit(&crossing, 0.0, 1.0, Margin::Base).is_some());
+    // A pass 0.26 m from a standing robot 0.5 s ahead keeps the base clearance, not the grown.
+    let pass = calc_motion_2d(
+        Vec2::new(-1.5, 0.26),
+        Vec2::new(3.0, 0.0),
+        Vec2::new(1.5, 0.26),
+        &limits,
+    );
+    let one = Obstacles {
+        discs: standing,
+        ..Obstacles::default()
+    };
+    assert!(one.first_hit(&pass, 0.0, 1.0, Margin::Base).is_none());
+    assert!(one.first_hit(&pass, 0.0, 1.0, Margin::Grown).is_some());
+}
+
+#[test]
+fn the_work_per_robot_and_frame_is_bounded() {
+    use avoidance::{Request, MAX_CANDIDATES, MAX_WAYPOINTS, SWITCH_TIMES};
+    let w = world(Situation::Play, robot_at(0.0, 0.0));
+    let rules = rules_of(&w);
+    let limits = limits(&MotionConfig::default(), &rules);
+    let obstacles = obstacles(&w.ours[0], &w, &rules);
+    for previous in [None, Some((Vec2::new(1.0, 1.0), 0.5))] {
+        for target in [Vec2::new(3.0, 0.0), Vec2::zeros()] {
+            let request = Request {
+                pos: Vec2::zeros(),
+                vel: Vec2::new(1.0, 0.0),
+                target,
+                limits: &limits,
+                obstacles: &obstacles,
+                dt: 1.0 / 60.0,
+                lead: 1.0 / 60.0,
+                previous,
+                seed: 3,
+            };
+            let points = avoidance::waypoints(&request);
+            assert!(points.len() <= MAX_WAYPOINTS);
+            let candidates = 1 + points.len() * (SWITCH_TIMES.len() + 1) + 1;
+            assert!(candidates <= MAX_CANDIDATES, "{candidates}");
+            assert_eq!(points, avoidance::waypoints(&request), "seeded, so the same every time");
+        }
+    }
 }

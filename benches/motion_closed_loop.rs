@@ -1,0 +1,75 @@
+//! Motion driving simulated robots, over many seeds (the acceptance runs of
+//! `tests/motion_sim.rs` with more statistics): random poses among six moving robots, and passes
+//! intercepted. Prints markdown tables; quality figures are deterministic for the seeds, the
+//! timings are not.
+//!
+//! `cargo bench -p benches --bench motion_closed_loop [-- SEEDS]` (default 8 seeds).
+
+use benches::{date, machine};
+use integration_tests::closed_loop::{drive_to_random_poses, percentile};
+
+const GOALS: usize = 100;
+
+fn seeds() -> u64 {
+    std::env::args()
+        .skip(1)
+        .filter(|a| !a.starts_with('-'))
+        .find_map(|a| a.parse().ok())
+        .unwrap_or(8)
+}
+
+fn main() {
+    let seeds = seeds();
+    println!("# Motion in closed loop with the simulator\n");
+    println!("- machine: {}", machine());
+    println!("- date: {} (UTC)\n", date());
+    println!("## Random poses among six robots moving at 1 m/s ({GOALS} poses a seed)\n");
+    println!(
+        "`free`: goals whose straight CalcMotion2D path keeps clear of the movers; `ratio`: time taken / \
+         `time_2d` from the start state; `within 10%` counts free goals.\n"
+    );
+    println!("| seed | arrived | contacts | closest (m) | free | within 10% | ratio p50 | ratio p90 | blocked p50 | control (us) |");
+    println!("|---|---|---|---|---|---|---|---|---|---|");
+    let (mut all_free, mut all_blocked) = (Vec::new(), Vec::new());
+    let (mut arrived, mut total, mut contacts, mut closest) = (0, 0, 0, f64::INFINITY);
+    let mut control_us = Vec::new();
+    for seed in 1..=seeds {
+        let report = drive_to_random_poses(seed, GOALS);
+        let free = report.ratios(true);
+        let blocked = report.ratios(false);
+        let reached = report.arrivals.iter().filter(|a| a.actual.is_some()).count();
+        let within = free.iter().filter(|r| **r <= 1.1).count();
+        let us = report.control_time.as_secs_f64() * 1e6 / f64::from(report.control_calls.max(1));
+        println!(
+            "| {seed} | {reached}/{} | {} | {:.3} | {} | {within} ({:.1}%) | {:.3} | {:.3} | {:.3} | {us:.1} |",
+            report.arrivals.len(),
+            report.collisions,
+            report.min_clearance,
+            free.len(),
+            100.0 * within as f64 / free.len().max(1) as f64,
+            percentile(&free, 0.5),
+            percentile(&free, 0.9),
+            percentile(&blocked, 0.5),
+        );
+        arrived += reached;
+        total += report.arrivals.len();
+        contacts += report.collisions;
+        closest = closest.min(report.min_clearance);
+        control_us.push(us);
+        all_free.extend(free);
+        all_blocked.extend(blocked);
+    }
+    all_free.sort_by(f64::total_cmp);
+    all_blocked.sort_by(f64::total_cmp);
+    control_us.sort_by(f64::total_cmp);
+    let within = all_free.iter().filter(|r| **r <= 1.1).count();
+    println!(
+        "| all | {arrived}/{total} | {contacts} | {closest:.3} | {} | {within} ({:.1}%) | {:.3} | {:.3} | {:.3} | {:.1} |\n",
+        all_free.len(),
+        100.0 * within as f64 / all_free.len().max(1) as f64,
+        percentile(&all_free, 0.5),
+        percentile(&all_free, 0.9),
+        percentile(&all_blocked, 0.5),
+        percentile(&control_us, 0.5),
+    );
+}

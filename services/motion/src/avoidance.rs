@@ -1,0 +1,768 @@
+//! Obstacle avoidance by sampled intermediate destinations, after the CMDragons and TIGERs
+//! planners: a candidate heads for a waypoint W along the CalcMotion2D trajectory from the
+//! robot's state, and at a switch time `ts` re-targets the real destination from the state it
+//! has reached then (it never stops at W unless `ts` is the time to reach it). Its total time is
+//! `ts` + the CalcMotion2D time from there.
+//!
+//! Every candidate is checked over `HORIZON` (at rest at the target for `REST_CHECK` only)
+//! against discs (other robots predicted at constant velocity and, over `BRAKING_HORIZON`, also
+//! braking to rest; the ball when the rules ask), forbidden rectangles (the defense areas) and
+//! the walls. A robot's disc grows with the time ahead (`UNCERTAIN_ACCEL`, up to its `growth`):
+//! the prediction is less sure further ahead. The fastest candidate that keeps the grown
+//! clearances wins, the direct trajectory whenever it does; else the fastest that keeps the
+//! base clearances; else the one that overlaps least (the rules first). `keep_clear` is the last
+//! safeguard on the command itself: no collision course with a disc within `REACTIVE_TIME`.
+//!
+//! Bounded and deterministic: at most `MAX_WAYPOINTS` waypoints (the previous frame's choice
+//! and its neighbours, the braking point, a fixed grid around the straight path, a few seeded
+//! random ones) times `SWITCH_TIMES.len() + 1` switch times (`MAX_CANDIDATES` in all), each
+//! checked at `HORIZON / CHECK_STEP` intervals. No clock, no global random source: the random
+//! waypoints come from a seed the caller passes.
+
+use domain::calc_motion::{calc_motion_2d, MotionLimits, Trajectory2D};
+use domain::geometry::distance_to_segment;
+use domain::Vec2;
+
+/// Trajectories are checked this far into the future (s); further collisions are left to the
+/// re-planning of later frames (constant-velocity predictions fade).
+pub const HORIZON: f64 = 1.5;
+/// Interval between two checked states (s); between them the motion relative to each obstacle
+/// is taken as a straight segment (exact for the obstacle, within about a millimetre for us).
+pub const CHECK_STEP: f64 = 0.05;
+/// After arriving, the rest at the target is checked this long (s).
+pub const REST_CHECK: f64 = 0.6;
+/// Switch times tried on every waypoint (s), besides the time to reach it.
+pub const SWITCH_TIMES: [f64; 6] = [0.1, 0.2, 0.35, 0.5, 0.75, 1.0];
+/// Fixed waypoints in the path's frame: fractions of the way along, metres to each side.
+const GRID_ALONG: [f64; 2] = [0.3, 0.7];
+const GRID_LATERAL: [f64; 3] = [0.35, 0.7, 1.2];
+/// Seeded random waypoints per robot and frame.
+pub const RANDOM_WAYPOINTS: usize = 10;
+/// Offsets (along, lateral; m) of the waypoints tried around the previous frame's choice.
+const NEIGHBOURS: [(f64, f64); 4] = [(0.0, 0.2), (0.0, -0.2), (0.3, 0.0), (-0.3, 0.0)];
+pub const MAX_WAYPOINTS: usize = 2 + 2 * GRID_ALONG.len() * GRID_LATERAL.len() + NEIGHBOURS.len() + RANDOM_WAYPOINTS;
+/// Upper bound on the candidates evaluated per robot and frame: the direct trajectory, every
+/// waypoint with its switch times and the time to reach it, and the previous choice's switch
+/// time.
+pub const MAX_CANDIDATES: usize = 1 + MAX_WAYPOINTS * (SWITCH_TIMES.len() + 1) + 1;
+/// When no candidate keeps the grown clearances, this many of the fastest (and those by the
+/// braking point) are swept for the base clearances and the overlaps.
+pub const FALLBACK_CANDIDATES: usize = 64;
+/// The path frame of a (nearly) zero-length move still spreads waypoints this far.
+const MIN_PATH_LENGTH: f64 = 0.5;
+/// The previous frame's choice keeps winning unless another is faster by this much (s):
+/// no flipping between two nearly equal detours.
+const HYSTERESIS: f64 = 0.02;
+
+/// A disc moving at constant velocity: the robot's centre must stay `radius` from its centre.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Disc {
+    pub pos: Vec2,
+    pub vel: Vec2,
+    pub radius: f64,
+    /// How much the radius grows with the prediction's uncertainty, at most (m): a robot may
+    /// change its velocity by up to `UNCERTAIN_ACCEL`, so `t` s ahead the radius is larger by
+    /// `UNCERTAIN_ACCEL t^2 / 2`, up to this.
+    pub growth: f64,
+    /// A rule (the ball in STOP) rather than a prediction (a robot): when nothing is free,
+    /// overlapping it counts before any overlap with a prediction.
+    pub rule: bool,
+    /// Instead of keeping its velocity, the disc brakes to rest at this deceleration (m/s^2):
+    /// the second prediction of a moving robot, which may stop (or turn back) in our way.
+    pub brake: Option<f64>,
+    /// The prediction is checked up to this time (s from now).
+    pub until: f64,
+}
+
+/// The acceleration by which another robot may deviate from its constant-velocity prediction
+/// (m/s^2): typical SSL robots brake or reverse at 3-4 m/s^2.
+pub const UNCERTAIN_ACCEL: f64 = 4.0;
+/// Robots faster than this (m/s) are also predicted braking.
+pub const BRAKING_PREDICTION_SPEED: f64 = 0.2;
+/// ... over this much of the horizon (s): whether a robot stops further ahead is seen in time.
+pub const BRAKING_HORIZON: f64 = 0.6;
+
+impl Disc {
+    /// A moving robot's two predictions: keeping its velocity, and braking to rest.
+    pub fn robot(pos: Vec2, vel: Vec2, radius: f64, growth: f64) -> impl Iterator<Item = Disc> {
+        let keeps = Disc {
+            pos,
+            vel,
+            radius,
+            growth,
+            rule: false,
+            brake: None,
+            until: f64::INFINITY,
+        };
+        let brakes = (vel.norm() > BRAKING_PREDICTION_SPEED).then_some(Disc {
+            brake: Some(UNCERTAIN_ACCEL),
+            until: BRAKING_HORIZON,
+            ..keeps
+        });
+        std::iter::once(keeps).chain(brakes)
+    }
+
+    fn at(&self, t: f64) -> Vec2 {
+        match self.brake {
+            None => self.pos + self.vel * t,
+            Some(decel) => {
+                let speed = self.vel.norm();
+                let t = t.min(speed / decel);
+                self.pos + self.vel * (t - 0.5 * decel * t * t / speed.max(1e-9))
+            }
+        }
+    }
+
+    /// Whether the disc may come within its (grown) radius of the box at all over the horizon.
+    fn may_meet(&self, min: Vec2, max: Vec2) -> bool {
+        let reach = self.radius + self.growth;
+        let end = self.at(self.until.min(HORIZON));
+        let (lo, hi) = (self.pos.inf(&end), self.pos.sup(&end));
+        lo.x - reach <= max.x && hi.x + reach >= min.x && lo.y - reach <= max.y && hi.y + reach >= min.y
+    }
+
+    fn radius_at(&self, t: f64, margin: Margin) -> f64 {
+        match margin {
+            Margin::Grown => self.radius + (0.5 * UNCERTAIN_ACCEL * t * t).min(self.growth),
+            Margin::Base => self.radius,
+        }
+    }
+}
+
+/// Which radius the discs have in a check: grown with the predictions' uncertainty (what the
+/// robot should keep), or the base clearance (what it must keep).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Margin {
+    Grown,
+    Base,
+}
+
+/// Everything a trajectory must keep clear of, with times counted from now.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Obstacles {
+    pub discs: Vec<Disc>,
+    /// Rectangles (min, max) the centre must not enter.
+    pub boxes: Vec<(Vec2, Vec2)>,
+    /// The rectangle (min, max) the centre must stay in.
+    pub region: Option<(Vec2, Vec2)>,
+}
+
+/// The states of a trajectory at the checked times (at most `MAX_SAMPLES`), and their bounding
+/// box.
+struct Samples {
+    points: [(f64, Vec2); MAX_SAMPLES],
+    len: usize,
+    min: Vec2,
+    max: Vec2,
+}
+
+/// `HORIZON / CHECK_STEP` intervals and their ends, plus one for rounding.
+const MAX_SAMPLES: usize = (HORIZON / CHECK_STEP) as usize + 2;
+
+impl Samples {
+    /// The positions of `trajectory` at its own times 0, `CHECK_STEP`, ... up to `until`
+    /// (clamped to `HORIZON`), with times counted from now (`offset` added).
+    fn of(trajectory: &Trajectory2D, offset: f64, until: f64) -> Samples {
+        let until = until.min(HORIZON);
+        let start = trajectory.position_at(0.0);
+        let mut samples = Samples {
+            points: [(0.0, Vec2::zeros()); MAX_SAMPLES],
+            len: 1,
+            min: start,
+            max: start,
+        };
+        samples.points[0] = (offset, start);
+        let mut t = 0.0;
+        while t < until && samples.len < MAX_SAMPLES {
+            t = (t + CHECK_STEP).min(until);
+            let p = trajectory.position_at(t);
+            samples.points[samples.len] = (offset + t, p);
+            samples.len += 1;
+            samples.min = samples.min.inf(&p);
+            samples.max = samples.max.sup(&p);
+        }
+        samples
+    }
+
+    fn segments(&self) -> impl Iterator<Item = ((f64, Vec2), (f64, Vec2))> + '_ {
+        self.points[..self.len].windows(2).map(|w| (w[0], w[1]))
+    }
+}
+
+impl Obstacles {
+    /// Relaxes what the robot cannot help: a disc it is already inside of only forbids getting
+    /// closer, an area or wall it already violates is dropped (the legal target leads out), and
+    /// a disc next to the target shrinks (and grows less) so that the target stays reachable,
+    /// down to `contact`.
+    pub fn relax(&mut self, start: Vec2, target: Vec2, contact: f64) {
+        for d in &mut self.discs {
+            let now = (start - d.pos).norm();
+            if now < d.radius {
+                d.radius = (now - 0.005).max(0.0);
+                d.growth = 0.0;
+            }
+            let at_target = (target - d.pos).norm();
+            if at_target < d.radius {
+                d.radius = d.radius.min((at_target - 0.005).max(contact.min(d.radius)));
+            }
+            d.growth = d.growth.min((at_target - d.radius - 0.005).max(0.0));
+        }
+        self.boxes.retain(|b| !inside(start, *b));
+        if self.region.is_some_and(|r| !inside(start, r)) {
+            self.region = None;
+        }
+    }
+
+    /// The start (s from now) of the first checked interval in which `trajectory`, begun
+    /// `offset` s from now, touches an obstacle, over its own times `[0, until]`.
+    pub fn first_hit(&self, trajectory: &Trajectory2D, offset: f64, until: f64, margin: Margin) -> Option<f64> {
+        let samples = Samples::of(trajectory, offset, until);
+        let start = samples.points[0].1;
+        if self.region.is_some_and(|r| !inside(start, r)) || self.boxes.iter().any(|b| inside(start, *b)) {
+            return Some(offset);
+        }
+        let near = self.near(&samples);
+        let hit = samples
+            .segments()
+            .find(|&((ta, a), (tb, b))| self.segment_hits(a, b, ta, tb, margin, &near))
+            .map(|((ta, _), _)| ta);
+        hit
+    }
+
+    /// How deep `trajectory` (begun `offset` s from now) gets into the obstacles over its own
+    /// times `[0, until]`: per checked interval (its start time and overlap), each weighted by
+    /// its urgency (full within `URGENT` s from now, a quarter at the horizon: later frames can
+    /// still fix a late one).
+    pub fn assess(&self, trajectory: &Trajectory2D, offset: f64, until: f64) -> Vec<(f64, Overlap)> {
+        let mut parts = Vec::with_capacity(MAX_SAMPLES);
+        self.assess_into(trajectory, offset, until, None, |t, o| parts.push((t, o)));
+        parts
+    }
+
+    /// The overlap of `trajectory` over its whole checked time (see `assess`), or `None` as
+    /// soon as it is known to miss the base clearances and be worse than `bound`.
+    pub fn total_overlap(
+        &self,
+        trajectory: &Trajectory2D,
+        offset: f64,
+        until: f64,
+        bound: Option<Overlap>,
+    ) -> Option<Overlap> {
+        let mut total = Overlap::default();
+        let complete = self.assess_into(trajectory, offset, until, bound, |_, o| total = total.and(o));
+        complete.then_some(total)
+    }
+
+    /// Feeds the weighted overlap of every checked interval to `sink`; stops (returning false)
+    /// once the running total misses the base clearances and is worse than `bound`.
+    fn assess_into(
+        &self,
+        trajectory: &Trajectory2D,
+        offset: f64,
+        until: f64,
+        bound: Option<Overlap>,
+        mut sink: impl FnMut(f64, Overlap),
+    ) -> bool {
+        let samples = Samples::of(trajectory, offset, until);
+        let near = self.near(&samples);
+        let mut running = Overlap::default();
+        for ((ta, a), (tb, b)) in samples.segments() {
+            let o = self.segment_overlap(a, b, ta, tb, &near);
+            let urgency = urgency(ta);
+            let weighted = Overlap {
+                rules: o.rules * urgency,
+                predictions: o.predictions * urgency,
+                ..o
+            };
+            sink(ta, weighted);
+            running = running.and(weighted);
+            if bound.is_some_and(|b| !running.base_clear && running.compare(b) == std::cmp::Ordering::Greater) {
+                return false;
+            }
+        }
+        true
+    }
+
+    /// The discs that may come near the samples at all (a bit per disc; discs past the 64th
+    /// are always checked).
+    fn near(&self, samples: &Samples) -> Near {
+        let mut mask = 0u64;
+        for (k, d) in self.discs.iter().enumerate().take(64) {
+            if d.may_meet(samples.min, samples.max) {
+                mask |= 1 << k;
+            }
+        }
+        Near(mask)
+    }
+
+    fn near_discs<'a>(&'a self, near: &'a Near) -> impl Iterator<Item = &'a Disc> + 'a {
+        self.discs
+            .iter()
+            .enumerate()
+            .filter(move |(k, _)| *k >= 64 || near.0 & (1 << k) != 0)
+            .map(|(_, d)| d)
+    }
+
+    /// How deep the motion from `a` (at `ta`) to `b` (at `tb`) gets into the obstacles (m;
+    /// the robots' grown clearances), and whether it keeps the base ones.
+    fn segment_overlap(&self, a: Vec2, b: Vec2, ta: f64, tb: f64, near: &Near) -> Overlap {
+        let mut o = Overlap::default();
+        if let Some((min, max)) = self.region {
+            let outside = (min.x - b.x).max(b.x - max.x).max(min.y - b.y).max(b.y - max.y);
+            o.rules = o.rules.max(outside);
+        }
+        for &(min, max) in &self.boxes {
+            if segment_meets_box(a, b, min, max) {
+                let depth = (b.x - min.x).min(max.x - b.x).min(b.y - min.y).min(max.y - b.y);
+                o.rules = o.rules.max(depth.max(1e-3));
+            }
+        }
+        let step = (b - a).norm();
+        for d in self.near_discs(near).filter(|d| ta <= d.until) {
+            let ra = a - d.at(ta);
+            let grown = d.radius_at(0.5 * (ta + tb), Margin::Grown);
+            // Every point of the relative segment lies within its length of its start.
+            let reach = grown + step + d.vel.norm() * (tb - ta);
+            if ra.norm_squared() > reach * reach {
+                continue;
+            }
+            let distance = distance_to_segment(Vec2::zeros(), ra, b - d.at(tb));
+            if distance < d.radius {
+                o.base_clear = false;
+            }
+            let depth = grown - distance;
+            if d.rule {
+                o.rules = o.rules.max(depth);
+            } else {
+                o.predictions = o.predictions.max(depth);
+            }
+        }
+        o.base_clear &= o.rules <= 0.0;
+        o
+    }
+
+    /// Whether the motion from `a` (at time `ta`) to `b` (at `tb`) touches an obstacle.
+    fn segment_hits(&self, a: Vec2, b: Vec2, ta: f64, tb: f64, margin: Margin, near: &Near) -> bool {
+        if self.region.is_some_and(|r| !inside(b, r)) {
+            return true;
+        }
+        if self.boxes.iter().any(|&(min, max)| segment_meets_box(a, b, min, max)) {
+            return true;
+        }
+        let step = (b - a).norm();
+        self.near_discs(near).filter(|d| ta <= d.until).any(|d| {
+            let ra = a - d.at(ta);
+            let radius = d.radius_at(0.5 * (ta + tb), margin);
+            // Every point of the relative segment lies within its length of its start.
+            let reach = radius + step + d.vel.norm() * (tb - ta);
+            if ra.norm_squared() > reach * reach {
+                return false;
+            }
+            distance_to_segment(Vec2::zeros(), ra, b - d.at(tb)) < radius
+        })
+    }
+}
+
+/// Which discs a check looks at (see `Obstacles::near`).
+struct Near(u64);
+
+/// How deep a trajectory gets into what the rules forbid and into the predicted robots' grown
+/// clearances (m, weighted by urgency, 0 when clear; compared rules first), and whether it
+/// keeps the base clearances.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Overlap {
+    pub rules: f64,
+    pub predictions: f64,
+    pub base_clear: bool,
+}
+
+impl Default for Overlap {
+    fn default() -> Self {
+        Overlap {
+            rules: 0.0,
+            predictions: 0.0,
+            base_clear: true,
+        }
+    }
+}
+
+impl Overlap {
+    fn and(self, other: Overlap) -> Overlap {
+        Overlap {
+            rules: self.rules.max(other.rules),
+            predictions: self.predictions.max(other.predictions),
+            base_clear: self.base_clear && other.base_clear,
+        }
+    }
+
+    /// Less when `self` is better than `other` (1 mm resolution, the rules first).
+    fn compare(self, other: Overlap) -> std::cmp::Ordering {
+        let key = |o: Overlap| ((o.rules * 1e3).round() as i64, (o.predictions * 1e3).round() as i64);
+        key(self).cmp(&key(other))
+    }
+}
+
+/// Overlaps this soon count fully when nothing is free.
+const URGENT: f64 = 0.5;
+
+fn urgency(t: f64) -> f64 {
+    if t <= URGENT {
+        1.0
+    } else {
+        1.0 - 0.75 * ((t - URGENT) / (HORIZON - URGENT)).min(1.0)
+    }
+}
+
+fn inside(p: Vec2, (min, max): (Vec2, Vec2)) -> bool {
+    p.x >= min.x && p.x <= max.x && p.y >= min.y && p.y <= max.y
+}
+
+/// Whether the segment [a, b] meets the closed box (Liang-Barsky clipping).
+fn segment_meets_box(a: Vec2, b: Vec2, min: Vec2, max: Vec2) -> bool {
+    let d = b - a;
+    let (mut lo, mut hi) = (0.0_f64, 1.0_f64);
+    for (p, q) in [
+        (-d.x, a.x - min.x),
+        (d.x, max.x - a.x),
+        (-d.y, a.y - min.y),
+        (d.y, max.y - a.y),
+    ] {
+        if p == 0.0 {
+            if q < 0.0 {
+                return false;
+            }
+        } else {
+            let r = q / p;
+            if p < 0.0 {
+                lo = lo.max(r);
+            } else {
+                hi = hi.min(r);
+            }
+            if lo > hi {
+                return false;
+            }
+        }
+    }
+    true
+}
+
+/// The last safeguard on a command (a velocity-obstacle step): if, both keeping their
+/// velocities, the robot would come within a disc's floor (`contact` for a robot, the radius
+/// for a rule) in less than `REACTIVE_TIME`, the relative velocity is turned onto the nearer
+/// edge of the collision cone (the smallest change that passes the disc at the floor). Discs
+/// are taken in order, once each.
+pub fn keep_clear(pos: Vec2, velocity: Vec2, discs: &[Disc], contact: f64) -> Vec2 {
+    let mut v = velocity;
+    for d in discs.iter().filter(|d| d.brake.is_none()) {
+        let to_disc = d.pos - pos;
+        let distance = to_disc.norm();
+        let floor = if d.rule { d.radius } else { contact };
+        let relative = v - d.vel;
+        let closing = relative.dot(&to_disc) / distance.max(1e-9);
+        if distance <= floor {
+            // Inside the floor: get out, at the floor's depth per `REACTIVE_TIME / 4`.
+            let away = -to_disc / distance.max(1e-9);
+            let needed = (floor - distance) * 4.0 / REACTIVE_TIME;
+            if -closing < needed {
+                v += away * (needed + closing);
+            }
+            continue;
+        }
+        if closing <= 0.0 {
+            continue;
+        }
+        // First time the distance reaches the floor, on straight relative motion; the floor
+        // grows with the time it takes, as a robot may not keep its velocity (once, from the
+        // time at the base floor).
+        let contact_time = |floor: f64| {
+            let (a, b, c) = (
+                relative.norm_squared(),
+                -2.0 * relative.dot(&to_disc),
+                distance * distance - floor * floor,
+            );
+            let discriminant = b * b - 4.0 * a * c;
+            (discriminant >= 0.0).then(|| (-b - discriminant.sqrt()) / (2.0 * a))
+        };
+        let grow = |t: f64| {
+            if d.rule {
+                0.0
+            } else {
+                (0.5 * UNCERTAIN_ACCEL * t * t).min(REACTIVE_GROWTH)
+            }
+        };
+        let Some(first) = contact_time(floor) else {
+            continue;
+        };
+        let floor = (floor + grow(first.max(0.0))).min(distance - 1e-6);
+        let Some(t) = contact_time(floor) else {
+            continue;
+        };
+        if !(0.0..=REACTIVE_TIME).contains(&t) {
+            continue;
+        }
+        // Onto the nearer cone edge: the direction at half-angle asin(floor / distance) from
+        // the disc, on the side of the relative velocity.
+        let axis = to_disc / distance;
+        let half = (floor / distance).asin();
+        let side = if axis.perp(&relative) >= 0.0 { 1.0 } else { -1.0 };
+        let (sin, cos) = (half * side).sin_cos();
+        let edge = Vec2::new(axis.x * cos - axis.y * sin, axis.x * sin + axis.y * cos);
+        let projected = edge * relative.dot(&edge).max(0.0);
+        v = d.vel + projected;
+    }
+    v
+}
+
+/// The safeguard acts on collisions predicted within this time (s) ...
+pub const REACTIVE_TIME: f64 = 0.5;
+/// ... with the floor grown by at most this for the other robot's acceleration (m).
+pub const REACTIVE_GROWTH: f64 = 0.04;
+
+/// A chosen way to the target.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Choice {
+    /// `None`: the direct trajectory.
+    pub waypoint: Option<Vec2>,
+    /// When the robot re-targets the destination (s from now); 0 for the direct trajectory.
+    pub switch_time: f64,
+    /// Predicted time to the destination (s).
+    pub total_time: f64,
+    /// Whether the choice keeps (at least) the base clearances over the checked time (else it
+    /// is the one that overlaps least).
+    pub free: bool,
+    /// The velocity the choice asks for `lead` from now.
+    pub velocity: Vec2,
+}
+
+/// A small deterministic generator (SplitMix64): the waypoints of one robot in one frame come
+/// from `seed`, nothing else.
+#[derive(Debug, Clone, Copy)]
+pub struct SplitMix(pub u64);
+
+impl SplitMix {
+    pub fn next_u64(&mut self) -> u64 {
+        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^ (z >> 31)
+    }
+
+    /// Uniform in [lo, hi).
+    pub fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
+        let unit = (self.next_u64() >> 11) as f64 / (1u64 << 53) as f64;
+        lo + (hi - lo) * unit
+    }
+}
+
+/// The problem of one robot in one frame.
+#[derive(Debug, Clone, Copy)]
+pub struct Request<'a> {
+    pub pos: Vec2,
+    pub vel: Vec2,
+    pub target: Vec2,
+    pub limits: &'a MotionLimits,
+    pub obstacles: &'a Obstacles,
+    /// The control period: last frame's switch time is this much nearer now.
+    pub dt: f64,
+    /// The command asks for the velocity the trajectory has this far ahead (s).
+    pub lead: f64,
+    /// Last frame's choice for this robot, if it was a detour.
+    pub previous: Option<(Vec2, f64)>,
+    pub seed: u64,
+}
+
+/// Chooses the fastest collision-free way to the target (the direct trajectory whenever it is
+/// free), or, when every candidate touches something, the one that overlaps least.
+pub fn choose(request: &Request<'_>) -> Choice {
+    let Request {
+        pos,
+        vel,
+        target,
+        limits,
+        obstacles,
+        dt,
+        lead,
+        ..
+    } = *request;
+    let direct = calc_motion_2d(pos, vel, target, limits);
+    let direct_choice = |free| Choice {
+        waypoint: None,
+        switch_time: 0.0,
+        total_time: direct.duration(),
+        free,
+        velocity: direct.velocity_at(lead),
+    };
+    let direct_until = checked_time(0.0, &direct);
+    if obstacles.first_hit(&direct, 0.0, direct_until, Margin::Grown).is_none() {
+        return direct_choice(true);
+    }
+    // Waypoints and their first legs (the trajectory from the robot's state to rest at W).
+    let waypoints = waypoints(request);
+    let legs: Vec<Trajectory2D> = waypoints.iter().map(|&w| calc_motion_2d(pos, vel, w, limits)).collect();
+    // Candidates: (total time for ranking, waypoint index, switch time, the second leg).
+    let mut candidates: Vec<(f64, usize, f64, Trajectory2D)> = Vec::with_capacity(MAX_CANDIDATES);
+    for (i, leg) in legs.iter().enumerate() {
+        let reach = leg.duration();
+        let previous_switch = request
+            .previous
+            .filter(|_| i == 0)
+            .map(|(_, ts)| ts - dt)
+            .filter(|ts| *ts > 0.0);
+        let switches = SWITCH_TIMES
+            .iter()
+            .copied()
+            .filter(|&ts| ts < reach)
+            .chain(std::iter::once(reach))
+            .chain(previous_switch);
+        for ts in switches {
+            let (p, v) = leg.state_at(ts);
+            let second = calc_motion_2d(p, v, target, limits);
+            let mut total = ts + second.duration();
+            if Some(ts) == previous_switch {
+                total -= HYSTERESIS;
+            }
+            candidates.push((total, i, ts, second));
+        }
+    }
+    let mut order: Vec<usize> = (0..candidates.len()).collect();
+    order.sort_by(|&a, &b| {
+        let (a, b) = (&candidates[a], &candidates[b]);
+        a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)).then(a.2.total_cmp(&b.2))
+    });
+    let candidates: Vec<&(f64, usize, f64, Trajectory2D)> = order.iter().map(|&k| &candidates[k]).collect();
+
+    let choice_of = |i: usize, ts: f64, second: &Trajectory2D| Choice {
+        waypoint: Some(waypoints[i]),
+        switch_time: ts,
+        total_time: ts + second.duration(),
+        free: false,
+        velocity: if ts > lead {
+            legs[i].velocity_at(lead)
+        } else {
+            second.velocity_at(lead - ts)
+        },
+    };
+    // Whether a candidate keeps the grown clearances; the first legs' first hits are computed
+    // once per waypoint.
+    let mut leg_hits: Vec<Option<Option<f64>>> = vec![None; legs.len()];
+    let mut first_hit = |i: usize, ts: f64, second: &Trajectory2D| {
+        let leg = &legs[i];
+        let leg_hit = *leg_hits[i]
+            .get_or_insert_with(|| obstacles.first_hit(leg, 0.0, leg.duration().min(HORIZON), Margin::Grown));
+        match leg_hit {
+            Some(h) if h < ts => false,
+            _ if ts >= HORIZON => true,
+            _ => obstacles
+                .first_hit(second, ts, checked_time(ts, second), Margin::Grown)
+                .is_none(),
+        }
+    };
+    // The fastest candidate that keeps the grown clearances wins.
+    for &&(_, i, ts, ref second) in &candidates {
+        if first_hit(i, ts, second) {
+            return Choice {
+                free: true,
+                ..choice_of(i, ts, second)
+            };
+        }
+    }
+
+    // Else the fastest that keeps the base clearances (the direct trajectory first); else,
+    // nothing being free (an execution error left no margin, or a robot does not keep its
+    // velocity), the way that gets least into what the rules forbid, then least into the
+    // predicted robots' grown clearances, an overlap soon weighing more than a late one; ties
+    // go to the faster. The command's safeguard (`keep_clear`) then takes out an imminent
+    // collision course. One sweep per candidate; the first legs once per waypoint.
+    let direct_overlap = obstacles
+        .total_overlap(&direct, 0.0, direct_until, None)
+        .unwrap_or_default();
+    if direct_overlap.base_clear {
+        return direct_choice(true);
+    }
+    let mut leg_parts: Vec<Option<Vec<(f64, Overlap)>>> = vec![None; legs.len()];
+    let mut best = (direct_overlap, direct_choice(false));
+    // The fastest `FALLBACK_CANDIDATES`, and every way by the braking point (waypoint 1).
+    let fallback = candidates
+        .iter()
+        .enumerate()
+        .filter(|(rank, c)| *rank < FALLBACK_CANDIDATES || c.1 == 1)
+        .map(|(_, c)| *c);
+    for &(_, i, ts, ref second) in fallback {
+        let leg = &legs[i];
+        let parts = leg_parts[i].get_or_insert_with(|| obstacles.assess(leg, 0.0, leg.duration().min(HORIZON)));
+        let choice = choice_of(i, ts, second);
+        let mut overlap = parts
+            .iter()
+            .take_while(|(start, _)| *start < ts)
+            .fold(Overlap::default(), |o, (_, p)| o.and(*p));
+        if !overlap.base_clear && overlap.compare(best.0) == std::cmp::Ordering::Greater {
+            continue;
+        }
+        if ts < HORIZON {
+            // Only while it can still be clear or beat the best: a bounded sweep.
+            match obstacles.total_overlap(second, ts, checked_time(ts, second), Some(best.0)) {
+                Some(o) => overlap = overlap.and(o),
+                None => continue,
+            }
+        }
+        if overlap.base_clear {
+            return Choice { free: true, ..choice };
+        }
+        let better = overlap
+            .compare(best.0)
+            .then(choice.total_time.total_cmp(&best.1.total_time));
+        if better == std::cmp::Ordering::Less {
+            best = (overlap, choice);
+        }
+    }
+    best.1
+}
+
+/// How long a trajectory begun `offset` s from now is checked: to the horizon, but at rest at
+/// the target only for `REST_CHECK` (long enough to step aside from a robot coming at it; a
+/// later prediction would only delay the arrival for a collision no way to the target avoids).
+fn checked_time(offset: f64, trajectory: &Trajectory2D) -> f64 {
+    (HORIZON - offset).min(trajectory.duration() + REST_CHECK).max(0.0)
+}
+
+/// The waypoints of one request: the previous choice first, then a fixed grid around the
+/// straight path, then seeded random ones.
+pub(crate) fn waypoints(request: &Request<'_>) -> Vec<Vec2> {
+    let path = request.target - request.pos;
+    let length = path.norm();
+    let dir = if length > 1e-6 {
+        path / length
+    } else {
+        Vec2::new(1.0, 0.0)
+    };
+    let normal = Vec2::new(-dir.y, dir.x);
+    let span = length.max(MIN_PATH_LENGTH);
+    let at = |along: f64, lateral: f64| request.pos + dir * (along * span) + normal * lateral;
+    let mut points = Vec::with_capacity(MAX_WAYPOINTS);
+    // Index 0 is the previous choice (or, without one, the grid's first point twice: the
+    // slot keeps the indices stable and a duplicate costs only a cheap, identical check).
+    points.push(request.previous.map_or(at(GRID_ALONG[0], GRID_LATERAL[0]), |(w, _)| w));
+    // Where braking now ends: the way out when everything ahead is blocked.
+    let accel = request.limits.max_accel.max(1e-6);
+    points.push(request.pos + request.vel * (request.vel.norm() / (2.0 * accel)));
+    for &along in &GRID_ALONG {
+        for &lateral in &GRID_LATERAL {
+            points.push(at(along, lateral));
+            points.push(at(along, -lateral));
+        }
+    }
+    // Around the previous choice, to refine it from frame to frame.
+    if let Some((w, _)) = request.previous {
+        for (along, lateral) in NEIGHBOURS {
+            points.push(w + dir * along + normal * lateral);
+        }
+    }
+    let mut rng = SplitMix(request.seed);
+    for _ in 0..RANDOM_WAYPOINTS {
+        let along = rng.uniform(-0.2, 1.2);
+        let lateral = rng.uniform(-2.0, 2.0);
+        points.push(at(along, lateral));
+    }
+    points
+}

@@ -1,0 +1,180 @@
+//! The rules as constraints on motion (ssl-protocols.md "Field dimensions", algorithms.md
+//! section 8): HALT stops, STOP caps the speed and keeps the ball at a distance, their set
+//! pieces keep the ball at a distance until it moves, the defense areas and the field walls
+//! bound where a robot may go. `Rules` is what one frame asks; `legal_target` moves a target
+//! where it is allowed; the avoidance checks the way there against the same rules.
+
+use domain::{BallState, RobotState, Situation, Vec2, World};
+
+pub const ROBOT_RADIUS: f64 = 0.09;
+pub const BALL_RADIUS: f64 = 0.0215;
+/// STOP rule: at most 1.5 m/s; the margin keeps noisy estimates and tracking under the limit.
+pub const STOP_SPEED: f64 = 1.3;
+/// STOP and their free kicks: 0.5 m between the robot and the ball, read strictly (from the
+/// robot's hull to the ball's surface), as a distance between centres.
+pub const BALL_KEEP_OFF: f64 = 0.5 + ROBOT_RADIUS + BALL_RADIUS;
+/// Targets keep a little more than that (strategy places robots 0.65 m away).
+pub const BALL_TARGET_DISTANCE: f64 = BALL_KEEP_OFF + 0.04;
+/// A set piece is taken once the ball has moved this far from its spot (rules: 0.05 m).
+pub const BALL_MOVED_DISTANCE: f64 = 0.05;
+/// Defense areas: a robot that may not enter keeps its whole hull outside; targets keep this
+/// much more (centre outside the area grown by it).
+pub const DEFENSE_TARGET_MARGIN: f64 = ROBOT_RADIUS + 0.03;
+/// ... and trajectories keep the centre outside the area grown by this.
+pub const DEFENSE_PATH_MARGIN: f64 = ROBOT_RADIUS + 0.01;
+/// Targets keep the centre this far inside the walls (the run-off area is allowed).
+pub const WALL_TARGET_MARGIN: f64 = ROBOT_RADIUS + 0.05;
+/// ... and trajectories this far.
+pub const WALL_PATH_MARGIN: f64 = ROBOT_RADIUS + 0.01;
+
+/// What the rules ask of our robots in one frame.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Rules {
+    /// HALT (or a stale world): no robot moves.
+    pub halt: bool,
+    /// The speed cap of the STOP rules, if they apply.
+    pub speed_cap: Option<f64>,
+    /// The ball every robot keeps `BALL_KEEP_OFF` from (STOP, or their set piece not yet
+    /// taken).
+    pub keep_off_ball: Option<BallState>,
+}
+
+impl Rules {
+    pub fn new(world: &World, set_piece: &SetPieceWatch) -> Rules {
+        let situation = world.game.situation;
+        let keep_off = situation.stop_rules_apply() || (their_set_piece(situation) && !set_piece.taken());
+        Rules {
+            halt: world.stale || situation == Situation::Halt,
+            speed_cap: situation.stop_rules_apply().then_some(STOP_SPEED),
+            keep_off_ball: if keep_off { world.ball } else { None },
+        }
+    }
+
+    pub fn max_speed(&self, configured: f64) -> f64 {
+        self.speed_cap.map_or(configured, |cap| configured.min(cap))
+    }
+}
+
+/// Their kickoff, free kick or penalty: we keep off the ball until it has moved.
+fn their_set_piece(situation: Situation) -> bool {
+    matches!(
+        situation,
+        Situation::FreeKick { ours: false } | Situation::Kickoff { ours: false } | Situation::Penalty { ours: false }
+    )
+}
+
+/// Remembers where the ball lay when their set piece began, to see when it is taken. The
+/// referee's command stays (e.g. DIRECT_FREE) after the kick, so motion must watch the ball.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct SetPieceWatch {
+    /// The set piece (command counter, situation) and the ball's spot, once seen.
+    current: Option<(u32, Situation, Option<Vec2>)>,
+    taken: bool,
+}
+
+impl SetPieceWatch {
+    /// Follows the world of one frame.
+    pub fn update(&mut self, world: &World) {
+        let situation = world.game.situation;
+        if !their_set_piece(situation) {
+            *self = SetPieceWatch::default();
+            return;
+        }
+        let key = (world.game.command_counter, situation);
+        let ball = world.ball.map(|b| b.pos).filter(|p| p.x.is_finite() && p.y.is_finite());
+        match &mut self.current {
+            Some((counter, s, spot)) if (*counter, *s) == key => match (*spot, ball) {
+                (None, Some(b)) => *spot = Some(b),
+                (Some(at), Some(b)) if (b - at).norm() > BALL_MOVED_DISTANCE => self.taken = true,
+                _ => {}
+            },
+            _ => {
+                self.current = Some((key.0, key.1, ball));
+                self.taken = false;
+            }
+        }
+    }
+
+    /// Whether the ball has moved since their set piece began (it is in play).
+    pub fn taken(&self) -> bool {
+        self.taken
+    }
+}
+
+/// Whether the robot may be inside our defense area (the goalkeeper only; theirs never).
+fn may_enter_our_area(robot: &RobotState, world: &World) -> bool {
+    robot.id == world.game.our_goalkeeper
+}
+
+/// Keeps the target legal: inside the walls, outside the defense areas (ours only for the
+/// goalkeeper, theirs always), and `BALL_TARGET_DISTANCE` from the ball while it must be kept
+/// off. When the constraints conflict (a ball near an area corner), the legal point nearest to
+/// the target on the circle around the ball is taken.
+pub fn legal_target(target: Vec2, robot: &RobotState, world: &World, rules: &Rules) -> Vec2 {
+    let field = &world.field;
+    let target = if target.x.is_finite() && target.y.is_finite() {
+        target
+    } else {
+        robot.pos
+    };
+    let keeper = may_enter_our_area(robot, world);
+    let bounded = |p: Vec2| {
+        let p = field.clamp(p, -field.boundary_width + WALL_TARGET_MARGIN);
+        if keeper && field.in_our_defense_area(p, 0.0) {
+            // The goalkeeper keeps its place in our area (never in theirs).
+            p
+        } else {
+            field.outside_defense_areas(p, DEFENSE_TARGET_MARGIN)
+        }
+    };
+    let t = bounded(target);
+    let Some(ball) = rules.keep_off_ball else {
+        return t;
+    };
+    let ball = ball.pos;
+    let far_enough = |p: Vec2| (p - ball).norm() >= BALL_TARGET_DISTANCE - 1e-9;
+    if far_enough(t) {
+        return t;
+    }
+    let away = (t - ball)
+        .try_normalize(1e-9)
+        .or_else(|| (robot.pos - ball).try_normalize(1e-9))
+        .unwrap_or(Vec2::new(-1.0, 0.0));
+    let pushed = bounded(ball + away * BALL_TARGET_DISTANCE);
+    if far_enough(pushed) {
+        return pushed;
+    }
+    // Around the ball, the legal point nearest to the wanted target.
+    const DIRECTIONS: usize = 32;
+    (0..DIRECTIONS)
+        .map(|k| {
+            let angle = k as f64 * std::f64::consts::TAU / DIRECTIONS as f64;
+            bounded(ball + Vec2::new(angle.cos(), angle.sin()) * BALL_TARGET_DISTANCE)
+        })
+        .filter(|p| far_enough(*p))
+        .min_by(|a, b| (a - target).norm().total_cmp(&(b - target).norm()))
+        .unwrap_or(pushed)
+}
+
+/// The defense areas the robot's trajectory must stay out of, as rectangles for its centre
+/// (`min`, `max`), grown by `DEFENSE_PATH_MARGIN`.
+pub fn forbidden_areas(robot: &RobotState, world: &World) -> impl Iterator<Item = (Vec2, Vec2)> {
+    let field = world.field;
+    let m = DEFENSE_PATH_MARGIN;
+    let half_y = field.defense_width / 2.0 + m;
+    let front = field.length / 2.0 - field.defense_depth - m;
+    // Unbounded behind the goal line: the goal and the run-off behind the area belong to it.
+    let far = field.length;
+    let ours = (Vec2::new(-far, -half_y), Vec2::new(-front, half_y));
+    let theirs = (Vec2::new(front, -half_y), Vec2::new(far, half_y));
+    let keeper = may_enter_our_area(robot, world);
+    (!keeper).then_some(ours).into_iter().chain(std::iter::once(theirs))
+}
+
+/// The rectangle the robot's centre must stay in (the walls).
+pub fn allowed_region(world: &World) -> (Vec2, Vec2) {
+    let field = &world.field;
+    let hx = field.length / 2.0 + field.boundary_width - WALL_PATH_MARGIN;
+    let hy = field.width / 2.0 + field.boundary_width - WALL_PATH_MARGIN;
+    (Vec2::new(-hx, -hy), Vec2::new(hx, hy))
+}

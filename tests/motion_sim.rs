@@ -1,0 +1,200 @@
+//! Motion in closed loop with the built-in simulator (`integration_tests::closed_loop`): the
+//! acceptance runs of random poses among moving robots, STOP and their free kick.
+
+use domain::game::Color;
+use domain::{Plan, RobotPlan, Situation, Skill, Vec2, World};
+use integration_tests::closed_loop::*;
+use motion::rules::{Rules, SetPieceWatch, BALL_KEEP_OFF};
+use motion::{legal_target, MotionState, ROBOT_CONTACT};
+use simulator::{OperatorRequest, Robot, Simulator, TeamColor};
+
+/// The STOP speed limit (rules).
+const STOP_SPEED_RULE: f64 = 1.5;
+
+/// 100 random poses among six robots moving at 1 m/s (`drive_to_random_poses`). Asserted: the
+/// driver never touches another robot (centre distance above 0.18 m at every physics step),
+/// every pose is reached, and of the goals whose straight path is free (`straight_path_free`:
+/// the CalcMotion2D trajectory from the start state keeps `ROBOT_CLEARANCE` from the movers as
+/// they will really move) at least 90% are reached within 1.1 times `time_2d` from the start
+/// state. More seeds: `cargo bench -p benches --bench motion_closed_loop`.
+#[test]
+fn a_robot_reaches_random_poses_among_moving_robots_without_collision_near_the_calc_motion_time() {
+    const GOALS: usize = 100;
+    let report = drive_to_random_poses(2014, GOALS);
+    println!("{}", report.summary());
+    assert_eq!(report.collisions, 0, "closest centre distance {}", report.min_clearance);
+    assert!(report.min_clearance > ROBOT_CONTACT);
+    assert!(
+        report.arrivals.iter().all(|a| a.actual.is_some()),
+        "every goal is reached"
+    );
+    let counted = report.ratios(true);
+    let within = counted.iter().filter(|r| **r <= 1.1).count();
+    assert!(
+        counted.len() >= 30,
+        "enough goals with a free straight path: {}",
+        counted.len()
+    );
+    assert!(
+        within * 10 >= counted.len() * 9,
+        "at least 90% within 10% of time_2d: {within}/{}",
+        counted.len()
+    );
+}
+
+/// Six robots 2.2 m around the ball, each driving at it at 2.5 m/s; their plans go through the
+/// ball to its far side (one robot is told to kick it).
+fn around_the_ball(sim: &mut Simulator, ball: Vec2) -> Vec<(u32, Vec2)> {
+    keep_only(sim, &[0, 1, 2, 3, 4, 5], &[]);
+    sim.teleport_ball(ball, Vec2::zeros());
+    (0..6u32)
+        .map(|id| {
+            let angle = f64::from(id) * std::f64::consts::FRAC_PI_3 + 0.3;
+            let out = Vec2::new(angle.cos(), angle.sin());
+            teleport(
+                sim,
+                TeamColor::Blue,
+                id,
+                ball + out * 2.2,
+                angle + std::f64::consts::PI,
+                -out * 2.5,
+            );
+            (id, ball - out * 1.2)
+        })
+        .collect()
+}
+
+fn plans_through(targets: &[(u32, Vec2)], world: &World) -> Plan {
+    let ball = world.ball.unwrap().pos;
+    Plan {
+        time: world.time,
+        robots: targets
+            .iter()
+            .map(|&(id, target)| RobotPlan {
+                id: id as u8,
+                skill: if id == 5 { Skill::Kick } else { Skill::GoTo },
+                target: if id == 4 { ball } else { target },
+                orientation: 0.0,
+                kick_target: Vec2::new(4.5, 0.0),
+                kick_speed: 4.0,
+                ..RobotPlan::default()
+            })
+            .collect(),
+    }
+}
+
+/// STOP from the simulator's referee: six robots 2.2 m from the ball, driving at it at 2.5 m/s,
+/// with plans through the ball (one told to kick it). From the first second on, at every
+/// physics step: no robot faster than 1.5 m/s, no hull within 0.5 m of the ball; in the end
+/// every robot is at its legal target (it went around, it did not just stop).
+#[test]
+fn during_stop_no_robot_exceeds_the_speed_limit_or_comes_near_the_ball() {
+    let mut sim = simulator(11);
+    let ball = Vec2::new(0.5, 0.3);
+    let targets = around_the_ball(&mut sim, ball);
+    sim.operator_request(OperatorRequest::Stop);
+    let mut state = MotionState::default();
+    let (mut max_speed, mut min_ball, mut min_robots) = (0.0_f64, f64::INFINITY, f64::INFINITY);
+    let mut max_speed_first_second = 0.0_f64;
+    run_ours(
+        &mut sim,
+        &mut state,
+        8.0,
+        None,
+        &|w| plans_through(&targets, w),
+        &mut |sim, _| {
+            let ours: Vec<&Robot> = sim.robots().iter().filter(|r| r.present).collect();
+            let speed = ours.iter().map(|r| r.vel.norm()).fold(0.0, f64::max);
+            if sim.time() < 1.0 {
+                max_speed_first_second = max_speed_first_second.max(speed);
+                return;
+            }
+            max_speed = max_speed.max(speed);
+            let ball = sim.ball().pos;
+            for (i, r) in ours.iter().enumerate() {
+                min_ball = min_ball.min((r.pos - ball).norm());
+                for o in &ours[i + 1..] {
+                    min_robots = min_robots.min((r.pos - o.pos).norm());
+                }
+            }
+        },
+    );
+    println!(
+        "STOP: max speed {max_speed:.3} m/s after 1 s ({max_speed_first_second:.3} before); closest centre to the \
+         ball {min_ball:.3} m (hull to ball {:.3} m); closest robots {min_robots:.3} m",
+        min_ball - 0.09 - 0.0215
+    );
+    assert!(max_speed <= STOP_SPEED_RULE, "{max_speed}");
+    assert!(min_ball >= BALL_KEEP_OFF, "hull within 0.5 m of the ball: {min_ball}");
+    assert!(min_robots > ROBOT_CONTACT, "{min_robots}");
+    // They went around the ball, not just stopped: every robot is at its legal target.
+    let world = world_of(&sim, Situation::Stop);
+    let rules = Rules::new(&world, &SetPieceWatch::default());
+    let plan = plans_through(&targets, &world);
+    for p in &plan.robots {
+        let r = world.our_robot(p.id).unwrap();
+        let wanted = if p.skill == Skill::Kick { ball } else { p.target };
+        let legal = legal_target(wanted, r, &world, &rules);
+        if p.skill != Skill::Kick {
+            assert!(
+                (r.pos - legal).norm() < 0.05,
+                "robot {} at {:?}, not {legal:?}",
+                p.id,
+                r.pos
+            );
+        }
+    }
+}
+
+/// Their direct free kick from the simulator's referee, the same robots and plans: no hull
+/// within 0.5 m of the ball until it moves; once it has rolled off (the command stays
+/// DIRECT_FREE), the robot told to go to the ball gets to it.
+#[test]
+fn during_their_free_kick_our_robots_keep_off_the_ball_until_it_moves() {
+    let mut sim = simulator(13);
+    let ball = Vec2::new(0.5, 0.3);
+    let targets = around_the_ball(&mut sim, ball);
+    sim.operator_request(OperatorRequest::FreeKick(TeamColor::Yellow));
+    let mut state = MotionState::default();
+    let mut min_ball_before = f64::INFINITY;
+    run_ours(
+        &mut sim,
+        &mut state,
+        4.0,
+        None,
+        &|w| plans_through(&targets, w),
+        &mut |sim, _| {
+            let ball = sim.ball().pos;
+            let closest = sim.robots().iter().filter(|r| r.present).map(|r| (r.pos - ball).norm());
+            min_ball_before = min_ball_before.min(closest.fold(f64::INFINITY, f64::min));
+        },
+    );
+    assert!(!state.set_piece_taken());
+    // The kick: the ball rolls off; the command stays DIRECT_FREE, motion sees the ball move.
+    sim.teleport_ball(sim.ball().pos, Vec2::new(-0.6, 0.0));
+    let mut min_ball_after = f64::INFINITY;
+    run_ours(
+        &mut sim,
+        &mut state,
+        3.0,
+        None,
+        &|w| plans_through(&targets, w),
+        &mut |sim, _| {
+            let ball = sim.ball().pos;
+            let r = sim.robot(TeamColor::Blue, 4).unwrap();
+            min_ball_after = min_ball_after.min((r.pos - ball).norm());
+        },
+    );
+    let situation = Situation::from_referee(&sim.referee_state(), Color::Blue);
+    println!(
+        "their free kick: closest centre to the ball {min_ball_before:.3} m before the kick, robot 4 (told to go to \
+         the ball) {min_ball_after:.3} m after; situation still {situation:?}"
+    );
+    assert_eq!(situation, Situation::FreeKick { ours: false });
+    assert!(state.set_piece_taken());
+    assert!(min_ball_before >= BALL_KEEP_OFF, "{min_ball_before}");
+    assert!(
+        min_ball_after < 0.3,
+        "after the kick the ball is free: {min_ball_after}"
+    );
+}

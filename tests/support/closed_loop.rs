@@ -1,0 +1,524 @@
+//! A closed loop of `motion` and the built-in simulator, in process and deterministic: the
+//! simulator's true robot and ball states are the world (no vision or estimator in the loop:
+//! this measures motion), `motion::control` runs at 60 Hz, its commands go to the simulator as
+//! `RobotControl` local velocities (as radio encodes them), and the physics is observed at
+//! every 1 ms step. The scripted opponent is off; the "other robots" are driven by the caller.
+//! Used by `tests/motion_sim.rs` (the acceptance runs) and `benches/motion_closed_loop.rs`
+//! (the same runs over many seeds).
+
+use domain::calc_motion::{calc_motion_2d, calc_rotation, time_2d, MotionLimits};
+use domain::game::{Color, TeamGame};
+use domain::geometry::wrap_angle;
+use domain::{BallState, Field, Plan, RobotCommand, RobotPlan, RobotState, Situation, Skill, Vec2, World};
+use motion::{control, Inputs, MotionState, ROBOT_CLEARANCE, ROBOT_CONTACT};
+use proto::sim::robot_move_command::Command as Move;
+use proto::sim::{
+    MoveGlobalVelocity, MoveLocalVelocity, RobotControl, RobotId, RobotMoveCommand, SimulatorCommand, SimulatorControl,
+    Team, TeleportRobot,
+};
+use simulator::{OperatorRequest, Robot, Simulator, SimulatorSetup, TeamColor};
+use stack_config::{MotionConfig, SimulatorConfig};
+
+pub const CONTROL_DT: f64 = 1.0 / 60.0;
+/// One physics step of the simulator: every state is observed.
+pub const PHYSICS_DT: f64 = 0.001;
+
+pub fn simulator(seed: u64) -> Simulator {
+    let config = SimulatorConfig {
+        scripted_opponent: false,
+        ..SimulatorConfig::default()
+    };
+    let mut sim = Simulator::new(SimulatorSetup::new(config, TeamColor::Blue), seed);
+    // The referee holds still (no automatic kickoff, placement or restarts) unless a test asks.
+    sim.operator_request(OperatorRequest::Halt);
+    sim
+}
+
+pub fn robot_state(r: &Robot) -> RobotState {
+    RobotState {
+        id: r.id as u8,
+        pos: r.pos,
+        vel: r.vel,
+        orientation: r.orientation,
+        angular_vel: r.angular_vel,
+    }
+}
+
+/// The simulator's truth as motion's world. We play blue on the negative half, so the
+/// team-relative frame is the simulator's.
+pub fn world_of(sim: &Simulator, situation: Situation) -> World {
+    let team = |t: TeamColor| {
+        sim.robots()
+            .iter()
+            .filter(|r| r.present && r.team == t)
+            .map(robot_state)
+            .collect()
+    };
+    let ball = sim.ball();
+    let referee = sim.referee_state();
+    World {
+        time: sim.time(),
+        ball: Some(BallState {
+            pos: ball.pos,
+            vel: ball.vel,
+            z: ball.z,
+        }),
+        ours: team(TeamColor::Blue),
+        theirs: team(TeamColor::Yellow),
+        game: TeamGame {
+            situation,
+            command_counter: referee.command_counter,
+            our_goalkeeper: referee.blue_goalkeeper,
+            their_goalkeeper: referee.yellow_goalkeeper,
+            ..TeamGame::default()
+        },
+        field: Field::division_b(),
+        stale: false,
+    }
+}
+
+pub fn local(c: &RobotCommand) -> proto::sim::RobotCommand {
+    proto::sim::RobotCommand {
+        id: u32::from(c.id),
+        move_command: Some(RobotMoveCommand {
+            command: Some(Move::LocalVelocity(MoveLocalVelocity {
+                forward: c.forward as f32,
+                left: c.left as f32,
+                angular: c.angular as f32,
+            })),
+        }),
+        kick_speed: Some(c.kick_speed as f32),
+        kick_angle: Some(0.0),
+        dribbler_speed: Some((c.dribbler * 1000.0) as f32),
+    }
+}
+
+pub fn global(id: u32, v: Vec2) -> proto::sim::RobotCommand {
+    proto::sim::RobotCommand {
+        id,
+        move_command: Some(RobotMoveCommand {
+            command: Some(Move::GlobalVelocity(MoveGlobalVelocity {
+                x: v.x as f32,
+                y: v.y as f32,
+                angular: 0.0,
+            })),
+        }),
+        kick_speed: None,
+        kick_angle: None,
+        dribbler_speed: None,
+    }
+}
+
+/// Places a robot with a velocity.
+pub fn teleport(sim: &mut Simulator, team: TeamColor, id: u32, pos: Vec2, orientation: f64, vel: Vec2) {
+    let team = match team {
+        TeamColor::Blue => Team::Blue,
+        TeamColor::Yellow => Team::Yellow,
+    };
+    let response = sim.apply_simulator_command(&SimulatorCommand {
+        control: Some(SimulatorControl {
+            teleport_ball: None,
+            teleport_robot: vec![TeleportRobot {
+                id: RobotId {
+                    id: Some(id),
+                    team: Some(team as i32),
+                },
+                x: Some(pos.x as f32),
+                y: Some(pos.y as f32),
+                orientation: Some(orientation as f32),
+                v_x: Some(vel.x as f32),
+                v_y: Some(vel.y as f32),
+                v_angular: Some(0.0),
+                present: Some(true),
+                by_force: None,
+            }],
+            simulation_speed: None,
+        }),
+        config: None,
+    });
+    assert!(response.errors.is_empty(), "{:?}", response.errors);
+}
+
+pub fn keep_only(sim: &mut Simulator, blue: &[u32], yellow: &[u32]) {
+    let all: Vec<(TeamColor, u32)> = sim.robots().iter().map(|r| (r.team, r.id)).collect();
+    for (team, id) in all {
+        let keep = match team {
+            TeamColor::Blue => blue.contains(&id),
+            TeamColor::Yellow => yellow.contains(&id),
+        };
+        sim.set_robot_present(team, id, keep);
+    }
+}
+
+pub fn limits(config: &MotionConfig) -> MotionLimits {
+    MotionLimits {
+        max_speed: config.max_speed,
+        max_accel: config.max_accel,
+        max_angular_speed: config.max_angular_speed,
+        max_angular_accel: config.max_angular_accel,
+    }
+}
+
+/// A small seeded generator for the test's own choices (SplitMix64).
+pub struct Rng(pub u64);
+
+impl Rng {
+    pub fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
+        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^= z >> 31;
+        lo + (hi - lo) * ((z >> 11) as f64 / (1u64 << 53) as f64)
+    }
+}
+
+/// A robot driven back and forth between `a` and `b` at 1 m/s by the test.
+#[derive(Clone)]
+pub struct Mover {
+    pub team: TeamColor,
+    pub id: u32,
+    pub a: Vec2,
+    pub b: Vec2,
+    pub toward_b: bool,
+}
+
+impl Mover {
+    const SPEED: f64 = 1.0;
+
+    pub fn velocity(&mut self, pos: Vec2) -> Vec2 {
+        let dir = (self.b - self.a).normalize();
+        let along = (pos - self.a).dot(&dir);
+        if self.toward_b && along >= (self.b - self.a).norm() {
+            self.toward_b = false;
+        } else if !self.toward_b && along <= 0.0 {
+            self.toward_b = true;
+        }
+        dir * if self.toward_b { Self::SPEED } else { -Self::SPEED }
+    }
+}
+
+/// Sends the movers' commands (and `blue`, our own) to the simulator.
+pub fn command_movers(sim: &mut Simulator, movers: &mut [Mover], mut blue: Vec<proto::sim::RobotCommand>) {
+    let mut yellow = Vec::new();
+    for m in movers {
+        let pos = sim.robot(m.team, m.id).unwrap().pos;
+        let command = global(m.id, m.velocity(pos));
+        match m.team {
+            TeamColor::Blue => blue.push(command),
+            TeamColor::Yellow => yellow.push(command),
+        }
+    }
+    for (team, robot_commands) in [(TeamColor::Blue, blue), (TeamColor::Yellow, yellow)] {
+        let response = sim.apply_robot_control(team, &RobotControl { robot_commands });
+        assert!(response.errors.is_empty(), "{:?}", response.errors);
+    }
+}
+
+pub fn percentile(sorted: &[f64], p: f64) -> f64 {
+    if sorted.is_empty() {
+        return f64::NAN;
+    }
+    let i = ((sorted.len() - 1) as f64 * p).round() as usize;
+    sorted[i]
+}
+
+/// Whether the straight CalcMotion2D trajectory from the driver's state to `goal` is free:
+/// run from now along it, the driver would keep `ROBOT_CLEARANCE` from every mover as they
+/// will really move (a copy of the simulation run forward without the driver, checked every
+/// physics step) and its centre would stay 0.1 m outside both defense areas.
+pub fn straight_path_free(sim: &Simulator, movers: &[Mover], driver: u32, goal: Vec2, limits: &MotionLimits) -> bool {
+    let field = Field::division_b();
+    let me = sim.robot(TeamColor::Blue, driver).unwrap();
+    let trajectory = calc_motion_2d(me.pos, me.vel, goal, limits);
+    let mut future = sim.clone();
+    let mut movers = movers.to_vec();
+    future.set_robot_present(TeamColor::Blue, driver, false);
+    let start = future.time();
+    let mut next_control = start;
+    loop {
+        let t = future.time() - start;
+        let p = trajectory.position_at(t);
+        if field.in_our_defense_area(p, 0.1) || field.in_their_defense_area(p, 0.1) {
+            return false;
+        }
+        if future
+            .robots()
+            .iter()
+            .filter(|r| r.present)
+            .any(|r| (r.pos - p).norm() < ROBOT_CLEARANCE)
+        {
+            return false;
+        }
+        if t > trajectory.duration() {
+            return true;
+        }
+        if future.time() >= next_control - 1e-9 {
+            next_control += CONTROL_DT;
+            command_movers(&mut future, &mut movers, Vec::new());
+        }
+        future.step(PHYSICS_DT);
+    }
+}
+
+pub struct Arrival {
+    pub predicted: f64,
+    pub rotation: f64,
+    pub actual: Option<f64>,
+    pub free_at_start: bool,
+}
+
+/// What one run of the random-pose drive measured.
+pub struct PosesReport {
+    pub arrivals: Vec<Arrival>,
+    pub min_clearance: f64,
+    /// Physics steps in which the driver touched another robot.
+    pub collisions: usize,
+    pub control_calls: u32,
+    pub control_time: std::time::Duration,
+}
+
+impl PosesReport {
+    pub fn ratios(&self, free_at_start: bool) -> Vec<f64> {
+        let mut r: Vec<f64> = self
+            .arrivals
+            .iter()
+            .filter(|a| a.free_at_start == free_at_start)
+            .map(|a| a.actual.map_or(f64::INFINITY, |t| t / a.predicted))
+            .collect();
+        r.sort_by(f64::total_cmp);
+        r
+    }
+
+    pub fn summary(&self) -> String {
+        let describe = |v: &[f64]| {
+            format!(
+                "n {} min {:.3} p10 {:.3} p50 {:.3} p90 {:.3} p95 {:.3} max {:.3}",
+                v.len(),
+                percentile(v, 0.0),
+                percentile(v, 0.1),
+                percentile(v, 0.5),
+                percentile(v, 0.9),
+                percentile(v, 0.95),
+                percentile(v, 1.0)
+            )
+        };
+        let counted = self.ratios(true);
+        let within = counted.iter().filter(|r| **r <= 1.1).count();
+        let turn_bound = self
+            .arrivals
+            .iter()
+            .filter(|a| a.free_at_start && a.rotation > a.predicted)
+            .count();
+        let arrived = self.arrivals.iter().filter(|a| a.actual.is_some()).count();
+        format!(
+            "arrived {arrived}/{}; closest centre distance {:.4} m; physics steps in contact {}\n\
+             time / time_2d, straight path free: {}\n  within 10%: {within}/{}; turn longer than \
+             the move: {turn_bound}\ntime / time_2d, straight path blocked: {}\ncontrol: {} calls, mean \
+             {:.1} us",
+            self.arrivals.len(),
+            self.min_clearance,
+            self.collisions,
+            describe(&counted),
+            counted.len(),
+            describe(&self.ratios(false)),
+            self.control_calls,
+            self.control_time.as_secs_f64() * 1e6 / f64::from(self.control_calls.max(1))
+        )
+    }
+}
+
+/// The driver (blue 1) goes to `goals` random poses (in the field, 0.2 m clear of the defense
+/// areas, off the movers' lanes, at least 0.5 m from the previous one, any heading) among six
+/// robots that move back and forth at 1 m/s; `seed` chooses the poses and where the movers
+/// start on their lines. A pose is reached within 5 cm and 0.1 rad, below 0.1 m/s.
+pub fn drive_to_random_poses(seed: u64, goals: usize) -> PosesReport {
+    const DRIVER: u32 = 1;
+    const LANE_CLEARANCE: f64 = 0.35;
+    let config = MotionConfig::default();
+    let limits = limits(&config);
+    let mut rng = Rng(seed);
+    let mut sim = simulator(seed);
+    keep_only(&mut sim, &[DRIVER, 2], &[0, 1, 2, 3, 4]);
+    // Ball out of the way, in the run-off area beyond a corner.
+    sim.teleport_ball(Vec2::new(4.65, -3.15), Vec2::zeros());
+    // Six robots on straight lines that do not cross each other (1 m/s, reversing at the
+    // ends with the simulator's 4 m/s^2, so about 0.125 m beyond them).
+    let line = |team, id, a: (f64, f64), b: (f64, f64), start: f64| {
+        let (a, b) = (Vec2::new(a.0, a.1), Vec2::new(b.0, b.1));
+        (
+            Mover {
+                team,
+                id,
+                a,
+                b,
+                toward_b: true,
+            },
+            a + (b - a) * start,
+        )
+    };
+    let mut movers = vec![
+        line(TeamColor::Yellow, 0, (-2.5, 2.0), (2.5, 2.0), rng.uniform(0.0, 1.0)),
+        line(TeamColor::Yellow, 1, (2.5, -2.0), (-2.5, -2.0), rng.uniform(0.0, 1.0)),
+        line(TeamColor::Yellow, 2, (-1.5, -1.3), (-1.5, 1.3), rng.uniform(0.0, 1.0)),
+        line(TeamColor::Yellow, 3, (1.5, 1.3), (1.5, -1.3), rng.uniform(0.0, 1.0)),
+        line(TeamColor::Yellow, 4, (-0.8, 0.0), (0.8, 0.0), rng.uniform(0.0, 1.0)),
+        line(TeamColor::Blue, 2, (-3.0, 2.6), (-3.0, -2.6), rng.uniform(0.0, 1.0)),
+    ];
+    for (m, start) in &mut movers {
+        let dir = (m.b - m.a).normalize();
+        teleport(&mut sim, m.team, m.id, *start, 0.0, dir * Mover::SPEED);
+    }
+    let mut movers: Vec<Mover> = movers.into_iter().map(|(m, _)| m).collect();
+    teleport(
+        &mut sim,
+        TeamColor::Blue,
+        DRIVER,
+        Vec2::new(-4.0, 2.6),
+        0.0,
+        Vec2::zeros(),
+    );
+
+    let field = Field::division_b();
+    let mut state = MotionState::default();
+    let mut arrivals: Vec<Arrival> = Vec::new();
+    let mut min_clearance = f64::INFINITY;
+    let mut collisions = 0usize;
+    let mut control_time = std::time::Duration::ZERO;
+    let mut control_calls = 0u32;
+    for _ in 0..goals {
+        let driver = sim.robot(TeamColor::Blue, DRIVER).unwrap().pos;
+        // A pose in the field, outside the defense areas (0.2 m clear, so the legal target is
+        // the goal itself), at least 0.5 m away, and where a robot can stay: off the movers'
+        // lanes (0.35 m from their lines, which they overrun by 0.125 m when reversing).
+        let goal = loop {
+            let p = Vec2::new(rng.uniform(-4.3, 4.3), rng.uniform(-2.8, 2.8));
+            let off_lanes = movers.iter().all(|m| {
+                let dir = (m.b - m.a).normalize();
+                let (a, b) = (m.a - dir * 0.125, m.b + dir * 0.125);
+                domain::geometry::distance_to_segment(p, a, b) >= LANE_CLEARANCE
+            });
+            if !field.in_our_defense_area(p, 0.2)
+                && !field.in_their_defense_area(p, 0.2)
+                && (p - driver).norm() >= 0.5
+                && off_lanes
+            {
+                break p;
+            }
+        };
+        let heading = rng.uniform(-std::f64::consts::PI, std::f64::consts::PI);
+        let start = sim.time();
+        let world = world_of(&sim, Situation::Play);
+        let me = world.our_robot(DRIVER as u8).copied().unwrap();
+        let predicted = time_2d(me.pos, me.vel, goal, &limits);
+        let rotation = calc_rotation(me.orientation, me.angular_vel, heading, &limits).duration();
+        let free_at_start = straight_path_free(&sim, &movers, DRIVER, goal, &limits);
+        let plan = Plan {
+            time: start,
+            robots: vec![RobotPlan {
+                id: DRIVER as u8,
+                skill: Skill::GoTo,
+                target: goal,
+                orientation: heading,
+                ..RobotPlan::default()
+            }],
+        };
+        let deadline = start + (3.0 * predicted).max(predicted + 5.0);
+        let mut next_control = start;
+        let mut actual = None;
+        while sim.time() < deadline && actual.is_none() {
+            if sim.time() >= next_control - 1e-9 {
+                next_control += CONTROL_DT;
+                let world = world_of(&sim, Situation::Play);
+                let began = std::time::Instant::now();
+                let commands = control(
+                    &mut state,
+                    Inputs {
+                        world: &world,
+                        plan: Some(&plan),
+                        dt: CONTROL_DT,
+                    },
+                    &config,
+                );
+                control_time += began.elapsed();
+                control_calls += 1;
+                let blue = commands
+                    .iter()
+                    .filter(|c| u32::from(c.id) == DRIVER)
+                    .map(local)
+                    .collect();
+                command_movers(&mut sim, &mut movers, blue);
+            }
+            sim.step(PHYSICS_DT);
+            let me = sim.robot(TeamColor::Blue, DRIVER).unwrap();
+            for other in sim
+                .robots()
+                .iter()
+                .filter(|r| r.present && !(r.team == TeamColor::Blue && r.id == DRIVER))
+            {
+                let d = (other.pos - me.pos).norm();
+                min_clearance = min_clearance.min(d);
+                if d <= ROBOT_CONTACT + 1e-6 {
+                    collisions += 1;
+                }
+            }
+            let arrived = (me.pos - goal).norm() < 0.05
+                && wrap_angle(me.orientation - heading).abs() < 0.1
+                && me.vel.norm() < 0.1;
+            if arrived {
+                actual = Some(sim.time() - start);
+            }
+        }
+        arrivals.push(Arrival {
+            predicted,
+            rotation,
+            actual,
+            free_at_start,
+        });
+    }
+
+    PosesReport {
+        arrivals,
+        min_clearance,
+        collisions,
+        control_calls,
+        control_time,
+    }
+}
+
+/// Runs our blue robots under `motion` with `plans` (given the world each frame) for
+/// `seconds`, in `situation` (`None`: the referee's), observing every physics step with `observe(sim, state)`.
+pub fn run_ours(
+    sim: &mut Simulator,
+    state: &mut MotionState,
+    seconds: f64,
+    situation: Option<Situation>,
+    plans: &dyn Fn(&World) -> Plan,
+    observe: &mut dyn FnMut(&Simulator, &MotionState),
+) {
+    let config = MotionConfig::default();
+    let end = sim.time() + seconds;
+    let mut next_control = sim.time();
+    while sim.time() < end - 1e-9 {
+        if sim.time() >= next_control - 1e-9 {
+            next_control += CONTROL_DT;
+            let situation = situation.unwrap_or_else(|| Situation::from_referee(&sim.referee_state(), Color::Blue));
+            let world = world_of(sim, situation);
+            let plan = plans(&world);
+            let commands = control(
+                state,
+                Inputs {
+                    world: &world,
+                    plan: Some(&plan),
+                    dt: CONTROL_DT,
+                },
+                &config,
+            );
+            let robot_commands = commands.iter().map(local).collect();
+            let response = sim.apply_robot_control(TeamColor::Blue, &RobotControl { robot_commands });
+            assert!(response.errors.is_empty(), "{:?}", response.errors);
+        }
+        sim.step(PHYSICS_DT);
+        observe(sim, state);
+    }
+}
