@@ -6,9 +6,12 @@
 //! `cargo bench -p benches --bench motion_closed_loop [-- SEEDS]` (default 8 seeds).
 
 use benches::{date, machine};
-use integration_tests::closed_loop::{drive_to_random_poses, percentile};
+use domain::Skill;
+use integration_tests::closed_loop::{drive_to_random_poses, percentile, receive_passes, PASS_SLACK};
+use simulator::TouchKind;
 
 const GOALS: usize = 100;
+const PASSES: usize = 50;
 
 fn seeds() -> u64 {
     std::env::args()
@@ -72,4 +75,33 @@ fn main() {
         percentile(&all_blocked, 0.5),
         percentile(&control_us, 0.5),
     );
+
+    println!("## Passes intercepted ({PASSES} passes a seed and skill)\n");
+    println!(
+        "Random speed (2-6 m/s) and direction; the receiver starts at rest 0.3-1.5 m off the path with at least \
+         {PASS_SLACK} s of slack. Receive: facing the ball, dribbler on; Intercept: facing their goal, kicker armed. \
+         `caught`: held by the dribbler; `kicked`: redirected.\n"
+    );
+    println!("| skill | seeds | intercepted | caught | kicked | bounced | control (us) |");
+    println!("|---|---|---|---|---|---|---|");
+    for skill in [Skill::Receive, Skill::Intercept] {
+        let (mut played, mut intercepted, mut caught, mut kicked, mut bounced) = (0, 0, 0, 0, 0);
+        let mut control_us = Vec::new();
+        for seed in 1..=seeds {
+            let report = receive_passes(seed, PASSES, skill);
+            let count = |kind| report.outcomes.iter().filter(|o| o.touch == Some(kind)).count();
+            played += report.outcomes.len();
+            intercepted += report.intercepted();
+            caught += count(TouchKind::Dribble);
+            kicked += count(TouchKind::Kick);
+            bounced += count(TouchKind::Bounce);
+            control_us.push(report.control_time.as_secs_f64() * 1e6 / f64::from(report.control_calls.max(1)));
+        }
+        control_us.sort_by(f64::total_cmp);
+        println!(
+            "| {skill:?} | {seeds} | {intercepted}/{played} ({:.1}%) | {caught} | {kicked} | {bounced} | {:.1} |",
+            100.0 * intercepted as f64 / played.max(1) as f64,
+            percentile(&control_us, 0.5)
+        );
+    }
 }

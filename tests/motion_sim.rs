@@ -198,3 +198,17 @@ fn during_their_free_kick_our_robots_keep_off_the_ball_until_it_moves() {
         "after the kick the ball is free: {min_ball_after}"
     );
 }
+
+/// 50 passes of random speed and direction, each to a receiver standing off the ball's path
+/// with time to get there (`receive_passes`): at least 95% are intercepted, with the receive
+/// skill (facing the ball, dribbler on) and with the intercept skill (facing their goal, kicker
+/// armed).
+#[test]
+fn passes_of_random_speed_and_direction_are_intercepted() {
+    for (skill, seed) in [(Skill::Receive, 50), (Skill::Intercept, 51)] {
+        let report = receive_passes(seed, 50, skill);
+        println!("{skill:?}: {}", report.summary());
+        assert_eq!(report.outcomes.len(), 50);
+        assert!(report.intercepted() * 100 >= 95 * 50, "{skill:?}: {}", report.summary());
+    }
+}

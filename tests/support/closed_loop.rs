@@ -6,9 +6,11 @@
 //! Used by `tests/motion_sim.rs` (the acceptance runs) and `benches/motion_closed_loop.rs`
 //! (the same runs over many seeds).
 
+use domain::ball::{BallModel, BallPhase};
 use domain::calc_motion::{calc_motion_2d, calc_rotation, time_2d, MotionLimits};
 use domain::game::{Color, TeamGame};
 use domain::geometry::wrap_angle;
+use domain::intercept::{max_slack_intercept, FieldRect, InterceptKind, InterceptQuery, MovingBall};
 use domain::{BallState, Field, Plan, RobotCommand, RobotPlan, RobotState, Situation, Skill, Vec2, World};
 use motion::{control, Inputs, MotionState, ROBOT_CLEARANCE, ROBOT_CONTACT};
 use proto::sim::robot_move_command::Command as Move;
@@ -16,7 +18,7 @@ use proto::sim::{
     MoveGlobalVelocity, MoveLocalVelocity, RobotControl, RobotId, RobotMoveCommand, SimulatorCommand, SimulatorControl,
     Team, TeleportRobot,
 };
-use simulator::{OperatorRequest, Robot, Simulator, SimulatorSetup, TeamColor};
+use simulator::{BallMotion, OperatorRequest, Robot, Simulator, SimulatorSetup, TeamColor, TouchKind};
 use stack_config::{MotionConfig, SimulatorConfig};
 
 pub const CONTROL_DT: f64 = 1.0 / 60.0;
@@ -44,6 +46,28 @@ pub fn robot_state(r: &Robot) -> RobotState {
     }
 }
 
+/// The simulator's two-phase ball parameters (the harness runs the default configuration).
+pub fn ball_model() -> BallModel {
+    let config = SimulatorConfig::default();
+    BallModel {
+        acc_slide: config.ball_acc_slide,
+        acc_roll: config.ball_acc_roll,
+        k_switch: config.ball_k_switch,
+    }
+}
+
+/// The true phase: a sliding ball's kick speed from its switch speed; a flying or held ball
+/// as sliding at its speed (what the estimator reports).
+fn ball_phase(motion: &BallMotion, speed: f64) -> BallPhase {
+    match *motion {
+        BallMotion::Sliding { switch_speed } => BallPhase::Sliding {
+            kick_speed: switch_speed / ball_model().k_switch,
+        },
+        BallMotion::Rolling => BallPhase::Rolling,
+        BallMotion::Flying { .. } | BallMotion::Held { .. } => BallPhase::Sliding { kick_speed: speed },
+    }
+}
+
 /// The simulator's truth as motion's world. We play blue on the negative half, so the
 /// team-relative frame is the simulator's.
 pub fn world_of(sim: &Simulator, situation: Situation) -> World {
@@ -62,6 +86,7 @@ pub fn world_of(sim: &Simulator, situation: Situation) -> World {
             pos: ball.pos,
             vel: ball.vel,
             z: ball.z,
+            phase: ball_phase(&ball.motion, ball.vel.norm()),
         }),
         ours: team(TeamColor::Blue),
         theirs: team(TeamColor::Yellow),
@@ -73,6 +98,7 @@ pub fn world_of(sim: &Simulator, situation: Situation) -> World {
             ..TeamGame::default()
         },
         field: Field::division_b(),
+        ball_model: ball_model(),
         stale: false,
     }
 }
@@ -521,4 +547,196 @@ pub fn run_ours(
         sim.step(PHYSICS_DT);
         observe(sim, state);
     }
+}
+
+/// How one pass ended.
+#[derive(Debug, Clone, Copy)]
+pub struct PassOutcome {
+    /// Initial ball speed (m/s).
+    pub speed: f64,
+    /// The maximum slack (s) the receiver had at the start (`max_slack_intercept`).
+    pub slack: f64,
+    /// When the receiver touched the ball (s after the pass), if it did before the ball left
+    /// the field.
+    pub touched: Option<f64>,
+    /// The ball's speed (m/s) at the touch.
+    pub touch_speed: f64,
+    /// How the receiver touched it.
+    pub touch: Option<TouchKind>,
+}
+
+/// What a run of passes measured.
+pub struct PassReport {
+    pub outcomes: Vec<PassOutcome>,
+    /// Placements drawn but not played: the receiver off the field or without enough slack.
+    pub rejected: usize,
+    pub control_calls: u32,
+    pub control_time: std::time::Duration,
+}
+
+impl PassReport {
+    pub fn intercepted(&self) -> usize {
+        self.outcomes.iter().filter(|o| o.touched.is_some()).count()
+    }
+
+    pub fn summary(&self) -> String {
+        let count = |kind| self.outcomes.iter().filter(|o| o.touch == Some(kind)).count();
+        let failed: Vec<String> = self
+            .outcomes
+            .iter()
+            .enumerate()
+            .filter(|(_, o)| o.touched.is_none())
+            .map(|(i, o)| format!("#{i} {:.1} m/s slack {:.2} s", o.speed, o.slack))
+            .collect();
+        let mut speeds: Vec<f64> = self.outcomes.iter().map(|o| o.speed).collect();
+        speeds.sort_by(f64::total_cmp);
+        format!(
+            "intercepted {}/{} (caught by the dribbler {}, kicked {}, bounced {}); pass speed min {:.1} p50 {:.1} max \
+             {:.1} m/s; rejected placements {}; missed: [{}]",
+            self.intercepted(),
+            self.outcomes.len(),
+            count(TouchKind::Dribble),
+            count(TouchKind::Kick),
+            count(TouchKind::Bounce),
+            percentile(&speeds, 0.0),
+            percentile(&speeds, 0.5),
+            percentile(&speeds, 1.0),
+            self.rejected,
+            failed.join(", ")
+        )
+    }
+}
+
+/// The slack a receiver must have on a pass for it to be played: strategy passes only where
+/// the receiver gets there first.
+pub const PASS_SLACK: f64 = 0.3;
+
+/// `passes` passes of random speed (2-6 m/s, sliding from the kick) and direction, each from a
+/// random spot in the field, to blue 1 standing at rest 0.3-1.5 m off the ball's path with any
+/// heading, and with at least `PASS_SLACK` to get on the path (`max_slack_intercept`). The
+/// receiver runs `skill` (`Receive`, or `Intercept` toward their goal at 4 m/s). A pass is
+/// intercepted when the receiver touches the ball before it leaves the field (or 8 s pass).
+pub fn receive_passes(seed: u64, passes: usize, skill: Skill) -> PassReport {
+    const RECEIVER: u32 = 1;
+    let config = MotionConfig::default();
+    let limits = limits(&config);
+    let field = Field::division_b();
+    let area = FieldRect::from_field(&field, 0.0);
+    let model = ball_model();
+    let mut rng = Rng(seed);
+    let mut sim = simulator(seed);
+    keep_only(&mut sim, &[RECEIVER], &[]);
+    let mut state = MotionState::default();
+    let mut report = PassReport {
+        outcomes: Vec::new(),
+        rejected: 0,
+        control_calls: 0,
+        control_time: std::time::Duration::ZERO,
+    };
+    let kind = if skill == Skill::Intercept {
+        InterceptKind::Redirect
+    } else {
+        InterceptKind::Receive
+    };
+    while report.outcomes.len() < passes {
+        // The speed first, then placements until one is playable: the played speeds stay
+        // uniform (fast passes need the receiver nearer the path).
+        let speed = rng.uniform(2.0, 6.0);
+        let (origin, direction, receiver, heading, slack) = loop {
+            let origin = Vec2::new(rng.uniform(-4.0, 4.0), rng.uniform(-2.7, 2.7));
+            let angle = rng.uniform(-std::f64::consts::PI, std::f64::consts::PI);
+            let (along, lateral, heading) = (
+                rng.uniform(0.3, 0.8),
+                rng.uniform(0.3, 1.5) * if rng.uniform(0.0, 1.0) < 0.5 { -1.0 } else { 1.0 },
+                rng.uniform(-std::f64::consts::PI, std::f64::consts::PI),
+            );
+            let direction = Vec2::new(angle.cos(), angle.sin());
+            let reach = area.exit_distance(origin, direction).min(model.total_distance(speed));
+            let receiver = origin + direction * (along * reach) + Vec2::new(-direction.y, direction.x) * lateral;
+            let placeable = reach >= 2.0
+                && FieldRect::from_field(&field, -0.2).contains(receiver)
+                && !field.in_our_defense_area(receiver, 0.2)
+                && !field.in_their_defense_area(receiver, 0.2)
+                && !field.in_our_defense_area(origin, 0.1)
+                && !field.in_their_defense_area(origin, 0.1);
+            let start = RobotState {
+                id: RECEIVER as u8,
+                pos: receiver,
+                orientation: heading,
+                ..RobotState::default()
+            };
+            let ball = MovingBall {
+                pos: origin,
+                vel: direction * speed,
+                phase: BallPhase::Sliding { kick_speed: speed },
+            };
+            let query = InterceptQuery {
+                limits,
+                ball_model: model,
+                ..InterceptQuery::new(start, ball, Vec2::new(4.5, 0.0), kind)
+            };
+            let slack = max_slack_intercept(&query).map_or(f64::NEG_INFINITY, |i| i.slack);
+            if placeable && slack >= PASS_SLACK {
+                break (origin, direction, receiver, heading, slack);
+            }
+            report.rejected += 1;
+        };
+        teleport(&mut sim, TeamColor::Blue, RECEIVER, receiver, heading, Vec2::zeros());
+        sim.teleport_ball(origin, direction * speed);
+        let plan = Plan {
+            time: sim.time(),
+            robots: vec![RobotPlan {
+                id: RECEIVER as u8,
+                skill,
+                target: receiver,
+                orientation: heading,
+                kick_target: Vec2::new(4.5, 0.0),
+                kick_speed: 4.0,
+                dribbler: 1.0,
+                ..RobotPlan::default()
+            }],
+        };
+        let kicked = sim.time();
+        let mut next_control = kicked;
+        let mut outcome = PassOutcome {
+            speed,
+            slack,
+            touched: None,
+            touch_speed: 0.0,
+            touch: None,
+        };
+        while sim.time() < kicked + 8.0 && area.contains(sim.ball().pos) {
+            if sim.time() >= next_control - 1e-9 {
+                next_control += CONTROL_DT;
+                let world = world_of(&sim, Situation::Play);
+                let began = std::time::Instant::now();
+                let commands = control(
+                    &mut state,
+                    Inputs {
+                        world: &world,
+                        plan: Some(&plan),
+                        dt: CONTROL_DT,
+                    },
+                    &config,
+                );
+                report.control_time += began.elapsed();
+                report.control_calls += 1;
+                let robot_commands = commands.iter().map(local).collect();
+                let response = sim.apply_robot_control(TeamColor::Blue, &RobotControl { robot_commands });
+                assert!(response.errors.is_empty(), "{:?}", response.errors);
+            }
+            let ball_speed = sim.ball().vel.norm();
+            sim.step(PHYSICS_DT);
+            if let Some((touch, at)) = sim.last_touch() {
+                if at > kicked && touch.team == TeamColor::Blue && touch.id == RECEIVER {
+                    outcome.touched = Some(at - kicked);
+                    outcome.touch_speed = ball_speed;
+                    outcome.touch = Some(touch.kind);
+                    break;
+                }
+            }
+        }
+        report.outcomes.push(outcome);
+    }
+    report
 }

@@ -91,17 +91,22 @@ impl GeometryFrame {
 
     /// The vision system's ball model, when it sent a plausible one.
     pub fn ball_model(&self) -> Option<BallModel> {
-        // Finite too: `-inf < 0.0` holds, and an infinite deceleration makes the model NaN.
-        let plausible = self.acc_slide.is_finite()
-            && self.acc_roll.is_finite()
-            && self.acc_slide < 0.0
-            && self.acc_roll < 0.0
-            && self.k_switch > 0.0
-            && self.k_switch < 1.0;
-        (self.has_ball_model != 0 && plausible).then_some(BallModel {
+        let model = BallModel {
             acc_slide: self.acc_slide,
             acc_roll: self.acc_roll,
             k_switch: self.k_switch,
-        })
+        };
+        (self.has_ball_model != 0 && plausible(&model)).then_some(model)
     }
+}
+
+/// Decelerations negative and finite (`-inf < 0.0` holds, and an infinite deceleration makes
+/// the model NaN), the switch ratio within (0, 1).
+pub(crate) fn plausible(model: &BallModel) -> bool {
+    model.acc_slide.is_finite()
+        && model.acc_roll.is_finite()
+        && model.acc_slide < 0.0
+        && model.acc_roll < 0.0
+        && model.k_switch > 0.0
+        && model.k_switch < 1.0
 }

@@ -14,7 +14,7 @@ pub use game_state::GameStateFrame;
 pub use geometry::{FieldFrame, GeometryFrame};
 pub use plan::{PlanFrame, RobotPlanFrame};
 pub use status::{LatencyHistogram, RadioCounters, StageState, StatusFrame, LATENCY_BUCKETS};
-pub use world::{BallFrame, RobotFrame, TeamGameFrame, WorldFrame, WorldIdentity};
+pub use world::{BallFrame, BallModelFrame, RobotFrame, TeamGameFrame, WorldFrame, WorldIdentity};
 
 use iceoryx2::prelude::ZeroCopySend;
 

@@ -1,5 +1,7 @@
+use super::geometry::plausible;
 use super::{fill, finite, flag, valid, FieldFrame, FrameHeader};
 use crate::MAX_ROBOTS;
+use domain::ball::{BallModel, BallPhase};
 use domain::game::TeamGame;
 use domain::{BallState, RobotState, Situation, Vec2, World};
 use iceoryx2::prelude::ZeroCopySend;
@@ -21,12 +23,50 @@ pub struct RobotFrame {
 #[repr(C)]
 pub struct BallFrame {
     pub visible: u32,
-    pub _reserved: u32,
+    /// 0 rolling, 1 sliding after a kick of `kick_speed`.
+    pub sliding: u32,
     pub x: f64,
     pub y: f64,
     pub z: f64,
     pub vx: f64,
     pub vy: f64,
+    /// The initial speed of the kick a sliding ball is slowing down from (m/s).
+    pub kick_speed: f64,
+}
+
+/// The two-phase ball model in use (accelerations negative, as in the geometry message).
+#[derive(Debug, Clone, Copy, Default, PartialEq, ZeroCopySend)]
+#[repr(C)]
+pub struct BallModelFrame {
+    pub acc_slide: f64,
+    pub acc_roll: f64,
+    pub k_switch: f64,
+}
+
+impl From<&BallModel> for BallModelFrame {
+    fn from(m: &BallModel) -> Self {
+        BallModelFrame {
+            acc_slide: m.acc_slide,
+            acc_roll: m.acc_roll,
+            k_switch: m.k_switch,
+        }
+    }
+}
+
+impl From<&BallModelFrame> for BallModel {
+    /// An implausible model (a zeroed or corrupt frame) reads as the defaults.
+    fn from(f: &BallModelFrame) -> Self {
+        let model = BallModel {
+            acc_slide: f.acc_slide,
+            acc_roll: f.acc_roll,
+            k_switch: f.k_switch,
+        };
+        if plausible(&model) {
+            model
+        } else {
+            BallModel::default()
+        }
+    }
 }
 
 /// The game from our side; `situation` numbers [`Situation`] variants, `ours` their team flag.
@@ -49,7 +89,7 @@ pub struct TeamGameFrame {
 /// The estimated world (estimator -> strategy, motion), team-relative: we attack +x.
 #[derive(Debug, Clone, Copy, Default, PartialEq, ZeroCopySend)]
 #[repr(C)]
-#[type_name("ssl.WorldFrame.v1")]
+#[type_name("ssl.WorldFrame.v2")]
 pub struct WorldFrame {
     pub header: FrameHeader,
     /// Stack time (s) at which the state holds.
@@ -64,6 +104,7 @@ pub struct WorldFrame {
     pub their_count: u32,
     pub _reserved2: u32,
     pub ball: BallFrame,
+    pub ball_model: BallModelFrame,
     pub game: TeamGameFrame,
     pub field: FieldFrame,
     pub ours: [RobotFrame; MAX_ROBOTS],
@@ -72,7 +113,9 @@ pub struct WorldFrame {
 
 const _: () = assert!(core::mem::size_of::<RobotFrame>() == 56);
 const _: () = assert!(core::mem::size_of::<TeamGameFrame>() == 40);
-const _: () = assert!(core::mem::size_of::<WorldFrame>() == 24 + 8 + 16 + 48 + 40 + 64 + 2 * 56 * MAX_ROBOTS);
+const _: () = assert!(core::mem::size_of::<BallFrame>() == 56);
+const _: () = assert!(core::mem::size_of::<BallModelFrame>() == 24);
+const _: () = assert!(core::mem::size_of::<WorldFrame>() == 24 + 8 + 16 + 56 + 24 + 40 + 64 + 2 * 56 * MAX_ROBOTS);
 
 fn situation_code(s: Situation) -> (u8, u8) {
     use Situation::*;
@@ -162,17 +205,23 @@ impl WorldFrame {
                 designated_y: g.designated_position.map_or(0.0, |p| p.y),
             },
             field: (&world.field).into(),
+            ball_model: (&world.ball_model).into(),
             ..Default::default()
         };
         if let Some(b) = &world.ball {
+            let (sliding, kick_speed) = match b.phase {
+                BallPhase::Sliding { kick_speed } => (1, kick_speed),
+                BallPhase::Rolling => (0, 0.0),
+            };
             f.ball = BallFrame {
                 visible: 1,
-                _reserved: 0,
+                sliding,
                 x: b.pos.x,
                 y: b.pos.y,
                 z: b.z,
                 vx: b.vel.x,
                 vy: b.vel.y,
+                kick_speed,
             };
         }
         f.our_count = fill(&mut f.ours, &world.ours, robot_frame);
@@ -201,6 +250,14 @@ impl From<&WorldFrame> for World {
                 pos: Vec2::new(finite(f.ball.x), finite(f.ball.y)),
                 vel: Vec2::new(finite(f.ball.vx), finite(f.ball.vy)),
                 z: finite(f.ball.z),
+                phase: if f.ball.sliding != 0 {
+                    // A non-finite kick speed reads as "just kicked" (see `BallPhase`).
+                    BallPhase::Sliding {
+                        kick_speed: finite(f.ball.kick_speed),
+                    }
+                } else {
+                    BallPhase::Rolling
+                },
             }),
             ours: valid(&f.ours, f.our_count).iter().map(robot_state).collect(),
             theirs: valid(&f.theirs, f.their_count).iter().map(robot_state).collect(),
@@ -215,6 +272,7 @@ impl From<&WorldFrame> for World {
                     .then(|| Vec2::new(finite(g.designated_x), finite(g.designated_y))),
             },
             field: (&f.field).into(),
+            ball_model: (&f.ball_model).into(),
             stale: f.stale != 0,
         }
     }
@@ -243,5 +301,64 @@ mod tests {
             let (code, ours) = situation_code(s);
             assert_eq!(situation_from_code(code, ours), s);
         }
+    }
+
+    fn through_the_frame(ball: BallState, model: BallModel) -> World {
+        let world = World {
+            ball: Some(ball),
+            ball_model: model,
+            ..World::default()
+        };
+        World::from(&WorldFrame::new(
+            FrameHeader::default(),
+            &world,
+            WorldIdentity {
+                our_color: domain::game::Color::Blue,
+                our_goal_on_negative_x: true,
+            },
+        ))
+    }
+
+    #[test]
+    fn the_ball_phase_and_model_survive_the_frame() {
+        let model = BallModel {
+            acc_slide: -2.5,
+            acc_roll: -0.3,
+            k_switch: 0.7,
+        };
+        for phase in [BallPhase::Rolling, BallPhase::Sliding { kick_speed: 5.5 }] {
+            let ball = BallState {
+                pos: Vec2::new(1.0, -2.0),
+                vel: Vec2::new(3.0, 0.5),
+                z: 0.0,
+                phase,
+            };
+            let world = through_the_frame(ball, model);
+            assert_eq!(world.ball, Some(ball));
+            assert_eq!(world.ball_model, model);
+        }
+    }
+
+    #[test]
+    fn a_corrupt_ball_model_reads_as_the_defaults() {
+        let ball = BallState::default();
+        for bad in [f64::NAN, f64::NEG_INFINITY, 0.0, 1.5] {
+            let model = BallModel {
+                acc_slide: bad,
+                acc_roll: -0.3,
+                k_switch: bad,
+            };
+            assert_eq!(through_the_frame(ball, model).ball_model, BallModel::default());
+        }
+        let sliding = BallState {
+            phase: BallPhase::Sliding { kick_speed: f64::NAN },
+            ..ball
+        };
+        let read = through_the_frame(sliding, BallModel::default()).ball.unwrap();
+        assert_eq!(
+            read.phase,
+            BallPhase::Sliding { kick_speed: 0.0 },
+            "NaN reads as just kicked"
+        );
     }
 }

@@ -40,13 +40,14 @@ impl Default for BallModel {
 }
 
 /// What the estimator knows about a moving ball.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, Default)]
 pub enum BallPhase {
     /// Still sliding after a kick of this initial speed (m/s): it starts rolling at
     /// `k_switch * kick_speed`. A non-positive or NaN kick speed means "just kicked": the
     /// current speed is taken as the kick speed.
     Sliding { kick_speed: f64 },
-    /// Rolling: only the rolling deceleration applies.
+    /// Rolling: only the rolling deceleration applies (a ball seen without a kick).
+    #[default]
     Rolling,
 }
 

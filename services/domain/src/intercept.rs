@@ -29,7 +29,7 @@ use crate::ball::{BallModel, BallPath, BallPhase};
 use crate::calc_motion::{calc_rotation, time_2d, MotionLimits};
 use crate::field::Field;
 use crate::geometry::{unit_from_angle, Vec2};
-use crate::world::RobotState;
+use crate::world::{BallState, RobotState};
 
 /// Robot centre to ball centre at contact: robot radius 0.09 m + ball radius 0.0215 m
 /// (algorithms.md section 8).
@@ -128,6 +128,16 @@ pub struct MovingBall {
     pub pos: Vec2,
     pub vel: Vec2,
     pub phase: BallPhase,
+}
+
+impl From<&BallState> for MovingBall {
+    fn from(b: &BallState) -> Self {
+        MovingBall {
+            pos: b.pos,
+            vel: b.vel,
+            phase: b.phase,
+        }
+    }
 }
 
 /// Everything an interception depends on.

@@ -1,6 +1,7 @@
 //! The estimated world and the plans and commands derived from it. Team-relative coordinates:
 //! we always attack +x, so strategy never cares about colour or side.
 
+use crate::ball::{BallModel, BallPhase};
 use crate::field::Field;
 use crate::game::TeamGame;
 use crate::Vec2;
@@ -26,6 +27,9 @@ pub struct BallState {
     pub vel: Vec2,
     /// Height above the carpet (m); 0 for a ball on the ground.
     pub z: f64,
+    /// Sliding after a kick or rolling: how `BallModel` predicts it (a flying ball is reported
+    /// sliding at its speed, which is what it does on landing).
+    pub phase: BallPhase,
 }
 
 /// Everything strategy and motion know at one instant.
@@ -38,6 +42,8 @@ pub struct World {
     pub theirs: Vec<RobotState>,
     pub game: TeamGame,
     pub field: Field,
+    /// The two-phase ball model in use (the geometry's `straight_two_phase`, else defaults).
+    pub ball_model: BallModel,
     /// True when no camera has been heard from for longer than the vision timeout: positions
     /// are predictions, and motion brakes.
     pub stale: bool,

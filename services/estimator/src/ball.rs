@@ -433,7 +433,13 @@ impl BallTrack {
         let dt = (t - self.t).max(0.0);
         let (pos, vel) = motion.predict(model, filter.pos, filter.vel, dt);
         let phase = motion.at_speed(vel.norm(), model).phase();
-        Some((BallState { pos, vel, z: self.z }, phase))
+        let ball = BallState {
+            pos,
+            vel,
+            z: self.z,
+            phase: phase.unwrap_or(BallPhase::Sliding { kick_speed: vel.norm() }),
+        };
+        Some((ball, phase))
     }
 
     /// The newest kick detected (tentative ones included).

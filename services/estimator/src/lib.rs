@@ -154,10 +154,8 @@ impl Estimator {
     /// above the ground) is reported as sliding at its speed, which is what it does on landing.
     pub fn ball_phase(&self, now: f64) -> Option<BallPhase> {
         let t = self.world_capture_time(now);
-        let (ball, phase) = self.ball.state(t, self.config.drop_after_ms * 1e-3, &self.ball_model)?;
-        Some(phase.unwrap_or(BallPhase::Sliding {
-            kick_speed: ball.vel.norm(),
-        }))
+        let (ball, _) = self.ball.state(t, self.config.drop_after_ms * 1e-3, &self.ball_model)?;
+        Some(ball.phase)
     }
 
     /// The newest kick detected, team-relative, times on the stack clock.
@@ -417,6 +415,7 @@ impl Estimator {
                 designated_position: self.game.designated_position.map(|p| mirror::point(p, mirrored)),
             },
             field: self.field,
+            ball_model: self.ball_model,
             stale: now - self.last_received > self.config.vision_timeout_ms * 1e-3,
         }
     }

@@ -14,15 +14,21 @@ use domain::{Plan, RobotCommand, RobotPlan, RobotState, Skill, Vec2, World};
 use stack_config::MotionConfig;
 
 pub mod avoidance;
+pub mod ball_skills;
 pub mod rules;
 
 use avoidance::{choose, Disc, Obstacles, Request};
+use ball_skills::{comes_toward, meet, MeetingRequest};
+use domain::intercept::InterceptKind;
 use rules::{Rules, SetPieceWatch, BALL_KEEP_OFF, ROBOT_RADIUS};
 
 pub use rules::legal_target;
 
 /// Robot radius plus ball radius.
 const CONTACT: f64 = 0.09 + 0.0215;
+/// A ball at rest is collected with the robot's centre this far from it: the front (0.075 m
+/// from the centre) presses on the ball (radius 0.0215 m) for the dribbler.
+const COLLECT_DISTANCE: f64 = 0.09;
 /// Below this distance the trajectory is replaced by a proportional approach (no chatter).
 const SETTLE_DISTANCE: f64 = 0.03;
 /// Two robots' centres closer than this collide.
@@ -67,6 +73,8 @@ pub struct MotionState {
     frame: u64,
     /// (robot id, waypoint, switch time from the frame it was chosen in).
     detours: Vec<(u8, Vec2, f64)>,
+    /// (robot id, where it meets the ball) of the robots intercepting or receiving.
+    meetings: Vec<(u8, Vec2)>,
     set_piece: SetPieceWatch,
 }
 
@@ -82,6 +90,7 @@ impl MotionState {
             seed,
             frame: 0,
             detours: Vec::new(),
+            meetings: Vec::new(),
             set_piece: SetPieceWatch::default(),
         }
     }
@@ -93,6 +102,10 @@ impl MotionState {
 
     fn detour(&self, id: u8) -> Option<(Vec2, f64)> {
         self.detours.iter().find(|d| d.0 == id).map(|d| (d.1, d.2))
+    }
+
+    fn meeting(&self, id: u8) -> Option<Vec2> {
+        self.meetings.iter().find(|m| m.0 == id).map(|m| m.1)
     }
 
     fn robot_seed(&self, id: u8) -> u64 {
@@ -108,6 +121,7 @@ pub fn control(state: &mut MotionState, inputs: Inputs<'_>, config: &MotionConfi
     state.set_piece.update(world);
     let rules = Rules::new(world, &state.set_piece);
     let mut detours = Vec::with_capacity(world.ours.len());
+    let mut meetings = Vec::new();
     let commands = world
         .ours
         .iter()
@@ -115,7 +129,12 @@ pub fn control(state: &mut MotionState, inputs: Inputs<'_>, config: &MotionConfi
             let plan = inputs.plan.and_then(|p| p.robots.iter().find(|r| r.id == robot.id));
             match plan {
                 Some(p) if !rules.halt && p.skill != Skill::Stop && finite(robot) => {
-                    let (command, detour) = drive(robot, p, world, &rules, config, inputs.dt, state);
+                    let limits = limits(config, &rules);
+                    let aim = aim(robot, p, world, &limits, state.meeting(robot.id));
+                    if let Some(point) = aim.meeting {
+                        meetings.push((robot.id, point));
+                    }
+                    let (command, detour) = drive(robot, &aim, world, &rules, config, inputs.dt, state);
                     if let Some((waypoint, switch)) = detour {
                         detours.push((robot.id, waypoint, switch));
                     }
@@ -126,6 +145,7 @@ pub fn control(state: &mut MotionState, inputs: Inputs<'_>, config: &MotionConfi
         })
         .collect();
     state.detours = detours;
+    state.meetings = meetings;
     state.frame = state.frame.wrapping_add(1);
     commands
 }
@@ -183,10 +203,91 @@ fn obstacles(robot: &RobotState, world: &World, rules: &Rules) -> Obstacles {
     }
 }
 
+/// Where the robot heads for this frame, facing where, with what armed.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Aim {
+    target: Vec2,
+    orientation: f64,
+    kick: f64,
+    dribbler: f64,
+    /// Where it meets the moving ball (intercept, receive).
+    meeting: Option<Vec2>,
+}
+
+/// The plan's skill made concrete for this frame (`ball_skills` for moving balls).
+fn aim(robot: &RobotState, plan: &RobotPlan, world: &World, limits: &MotionLimits, meeting: Option<Vec2>) -> Aim {
+    let plain = |(target, kick): (Vec2, f64)| Aim {
+        target,
+        orientation: plan.orientation,
+        kick,
+        dribbler: plan.dribbler,
+        meeting: None,
+    };
+    let Some(ball) = world.ball else {
+        return plain((plan.target, 0.0));
+    };
+    let request = |kind| MeetingRequest {
+        robot,
+        ball: &ball,
+        model: world.ball_model,
+        field: &world.field,
+        limits,
+        kind,
+        kick_target: plan.kick_target,
+        kick_speed: plan.kick_speed,
+        previous: meeting,
+    };
+    let to_ball = ball.pos - robot.pos;
+    let facing_ball = to_ball.y.atan2(to_ball.x);
+    match plan.skill {
+        Skill::Intercept => match meet(&request(InterceptKind::Redirect)) {
+            Some(m) => Aim {
+                target: m.target,
+                orientation: m.orientation,
+                kick: m.kick,
+                dribbler: plan.dribbler,
+                meeting: Some(m.ball_point),
+            },
+            // A slow ball: take it like a kick (or, without a kick, collect it).
+            None if plan.kick_speed > 0.0 => plain(goal_of(robot, Skill::Kick, plan, world)),
+            None => Aim {
+                orientation: facing_ball,
+                ..plain((
+                    ball.pos - to_ball.try_normalize(1e-9).unwrap_or(Vec2::x()) * COLLECT_DISTANCE,
+                    0.0,
+                ))
+            },
+        },
+        Skill::Receive => {
+            let dribbler = if plan.dribbler > 0.0 { plan.dribbler } else { 1.0 };
+            let coming = comes_toward(&ball, robot.pos) || comes_toward(&ball, plan.target);
+            match meet(&request(InterceptKind::Receive)).filter(|_| coming) {
+                Some(m) => Aim {
+                    target: m.target,
+                    orientation: m.orientation,
+                    kick: 0.0,
+                    dribbler,
+                    meeting: Some(m.ball_point),
+                },
+                // Not passed yet: wait at the pass target, facing the ball.
+                None => {
+                    let from_target = ball.pos - plan.target;
+                    Aim {
+                        orientation: from_target.y.atan2(from_target.x),
+                        dribbler,
+                        ..plain((plan.target, 0.0))
+                    }
+                }
+            }
+        }
+        skill => plain(goal_of(robot, skill, plan, world)),
+    }
+}
+
 /// Where the robot should head for now, and the kick it arms on the way.
-fn goal_of(robot: &RobotState, plan: &RobotPlan, world: &World) -> (Vec2, f64) {
+fn goal_of(robot: &RobotState, skill: Skill, plan: &RobotPlan, world: &World) -> (Vec2, f64) {
     let ball = world.ball.map(|b| b.pos);
-    match (plan.skill, ball) {
+    match (skill, ball) {
         (Skill::Kick, Some(ball)) => {
             let aim = (plan.kick_target - ball)
                 .try_normalize(1e-9)
@@ -214,7 +315,7 @@ fn goal_of(robot: &RobotState, plan: &RobotPlan, world: &World) -> (Vec2, f64) {
 /// The command of one robot, and the detour it chose (to try first next frame).
 fn drive(
     robot: &RobotState,
-    plan: &RobotPlan,
+    aim: &Aim,
     world: &World,
     rules: &Rules,
     config: &MotionConfig,
@@ -222,8 +323,7 @@ fn drive(
     state: &MotionState,
 ) -> (RobotCommand, Option<(Vec2, f64)>) {
     let limits = limits(config, rules);
-    let (goal, kick) = goal_of(robot, plan, world);
-    let target = legal_target(goal, robot, world, rules);
+    let target = legal_target(aim.target, robot, world, rules);
     let mut obstacles = obstacles(robot, world, rules);
     obstacles.relax(robot.pos, target, ROBOT_CONTACT + 0.005);
     let choice = choose(&Request {
@@ -249,7 +349,7 @@ fn drive(
     } else {
         velocity
     };
-    let rotation = calc_rotation(robot.orientation, robot.angular_vel, plan.orientation, &limits);
+    let rotation = calc_rotation(robot.orientation, robot.angular_vel, aim.orientation, &limits);
     let angular = rotation
         .velocity_at(dt)
         .clamp(-limits.max_angular_speed, limits.max_angular_speed);
@@ -263,9 +363,9 @@ fn drive(
         forward: velocity.x * cos + velocity.y * sin,
         left: -velocity.x * sin + velocity.y * cos,
         angular,
-        kick_speed: kick,
+        kick_speed: aim.kick,
         chip_speed: 0.0,
-        dribbler: plan.dribbler,
+        dribbler: aim.dribbler,
     };
     let detour = choice
         .waypoint

@@ -18,6 +18,7 @@ fn world(situation: Situation, robot: RobotState) -> World {
         },
         field: Field::division_b(),
         stale: false,
+        ..World::default()
     }
 }
 

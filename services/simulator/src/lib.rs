@@ -21,7 +21,7 @@ pub mod wire;
 
 pub use field::FieldGeometry;
 pub use opponent::Tactic;
-pub use physics::{ActuatorCommand, Ball, BallMotion, MotionRequest, Robot};
+pub use physics::{ActuatorCommand, Ball, BallMotion, BallTouch, MotionRequest, Robot, TouchKind};
 pub use referee::{GameEvent, OperatorRequest};
 pub use simulator::{Simulator, SimulatorSetup};
 pub use stack_config::TeamColor;

@@ -5,7 +5,9 @@
 use crate::cameras::{CameraSettings, CameraSystem, Scene, SceneRobot};
 use crate::field::FieldGeometry;
 use crate::opponent::{OpponentInputs, RefereeView, ScriptedOpponent, Tactic, DECISION_PERIOD};
-use crate::physics::{ActuatorCommand, Ball, BallParams, Physics, PhysicsParams, Robot, RobotParams, STEP_US};
+use crate::physics::{
+    ActuatorCommand, Ball, BallParams, BallTouch, Physics, PhysicsParams, Robot, RobotParams, STEP_US,
+};
 use crate::referee::{GameController, GameEvent, OperatorRequest, RefereeAction, RefereeSettings};
 use crate::wire;
 use domain::game::GameState;
@@ -78,6 +80,8 @@ pub struct Simulator {
     previous_scene: Scene,
     unix_origin_us: u64,
     simulation_speed: f64,
+    /// The newest robot touch of the ball and when it happened (s).
+    last_touch: Option<(BallTouch, f64)>,
 }
 
 impl Simulator {
@@ -135,6 +139,7 @@ impl Simulator {
             },
             unix_origin_us: 0,
             simulation_speed: 1.0,
+            last_touch: None,
             setup,
         };
         simulator.previous_scene = simulator.scene();
@@ -162,6 +167,7 @@ impl Simulator {
         }
         for touch in self.physics.step() {
             self.referee.ball_touched(touch.team);
+            self.last_touch = Some((touch, seconds(self.physics.time_us())));
         }
         let (from, to) = (seconds(start_us), self.time());
         let scene = self.scene();
@@ -279,6 +285,11 @@ impl Simulator {
     /// The true tactic of each scripted robot (by id) at its last decision.
     pub fn opponent_tactics(&self) -> Vec<(u32, Tactic)> {
         self.opponent.as_ref().map(|o| o.tactics()).unwrap_or_default()
+    }
+
+    /// The newest robot touch of the ball (kick, chip, dribbler catch or bounce) and its time.
+    pub fn last_touch(&self) -> Option<(BallTouch, f64)> {
+        self.last_touch
     }
 
     /// Whether the ball touches the dribbler of the robot.

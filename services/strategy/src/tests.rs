@@ -24,6 +24,7 @@ fn scene(situation: Situation, ball: Vec2, ours: &[(u8, f64, f64)]) -> World {
         },
         field: Field::division_b(),
         stale: false,
+        ..World::default()
     }
 }
 
