@@ -85,3 +85,19 @@ fn the_test_configurations_stay_on_loopback() {
         assert!(addr.ip().is_loopback(), "{key} = {addr}");
     }
 }
+
+#[test]
+fn negative_latencies_are_refused() {
+    check(
+        "negative_latency",
+        |t| format!("{t}\n[estimator]\ncommand_latency_ms = -5.0\n"),
+        "estimator.command_latency_ms",
+    );
+}
+
+#[test]
+fn the_field_configuration_loads_with_its_latencies() {
+    let path = workspace().join("config/field.toml");
+    let config = stack_config::load(&path).expect("config/field.toml loads");
+    assert!(config.estimator.command_latency_ms > 0.0 && config.estimator.vision_latency_ms > 0.0);
+}

@@ -28,10 +28,6 @@ use stack_config::EstimatorConfig;
 /// A ball not seen for this long is searched anew among all candidates, unless a detection
 /// fits the prediction.
 const BALL_REACQUIRE_S: f64 = 0.1;
-/// What the two-phase model does not explain (m/s^2, one sigma): carpet, spin, a ball pushed
-/// by a robot. Replaces `EstimatorConfig::ball_accel_noise`, which was sized for a
-/// constant-velocity filter that treats the model's deceleration as noise.
-pub const MODEL_ACCEL_NOISE: f64 = 1.0;
 /// Velocity uncertainty of a ball newly seen (m/s, one sigma).
 const INITIAL_VELOCITY_STD: f64 = 5.0;
 /// A detection this many standard deviations (squared, 2D) from the prediction is a velocity
@@ -244,11 +240,11 @@ impl BallTrack {
         };
         let mut motion = self.motion.unwrap_or(Motion::Ground(BallPhase::Rolling));
         if t > self.t {
-            filter.predict(t - self.t, motion, model, MODEL_ACCEL_NOISE);
+            filter.predict(t - self.t, motion, model, cfg.ball_accel_noise);
             if let Some(before) = &mut self.before_kick {
                 before
                     .filter
-                    .predict(t - self.t, before.motion, model, MODEL_ACCEL_NOISE);
+                    .predict(t - self.t, before.motion, model, cfg.ball_accel_noise);
             }
             motion = motion.at_speed(filter.vel.norm(), model);
         }
@@ -437,7 +433,13 @@ impl BallTrack {
             pos,
             vel,
             z: self.z,
-            phase: phase.unwrap_or(BallPhase::Sliding { kick_speed: vel.norm() }),
+            // A flying ball slides on landing; "just kicked" (no kick speed yet) is stated as
+            // the current speed, which is what it means, so the world holds no NaN.
+            phase: match phase {
+                Some(BallPhase::Sliding { kick_speed }) if kick_speed > 0.0 => BallPhase::Sliding { kick_speed },
+                Some(BallPhase::Rolling) => BallPhase::Rolling,
+                _ => BallPhase::Sliding { kick_speed: vel.norm() },
+            },
         };
         Some((ball, phase))
     }

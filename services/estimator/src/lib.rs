@@ -29,7 +29,7 @@ use stack_config::EstimatorConfig;
 use std::collections::BTreeMap;
 use tracks::{Commanded, RobotTracks};
 
-pub use ball::{AIRBORNE_Z, KICK_ROBOT_DISTANCE, MODEL_ACCEL_NOISE};
+pub use ball::{AIRBORNE_Z, KICK_ROBOT_DISTANCE};
 pub use commands::CommandModel;
 pub use tracks::mirror;
 

@@ -40,12 +40,12 @@ fn run(rt: &Runtime) -> Result<(), RuntimeError> {
     let commands = rt.subscribe::<CommandFrame>(Topic::Commands)?;
     let vision_timeout = Duration::from_secs_f64(cfg.estimator.vision_timeout_ms * 1e-3);
     let mut estimator = Estimator::new(cfg.estimator.clone(), team);
-    // Latencies: the built-in simulator's defaults until the configuration has keys for them.
     estimator.set_command_model(CommandModel {
+        command_latency: cfg.estimator.command_latency_ms * 1e-3,
+        vision_latency: cfg.estimator.vision_latency_ms * 1e-3,
         max_accel: cfg.motion.max_accel,
         max_angular_accel: cfg.motion.max_angular_accel,
         timeout: cfg.radio.command_timeout_ms * 1e-3,
-        ..CommandModel::default()
     });
     let mut stage = EstimatorStage {
         estimator,

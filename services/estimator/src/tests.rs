@@ -220,11 +220,14 @@ fn kick_run(v0: f64, heading: f64, phase: f64, frames_after: usize, command_know
         if k >= settle {
             let at = est.world_capture_time(t + 100.0);
             let (pos, vel) = truth(at);
+            // The world carries the phase the estimator predicts with.
+            let phase = world.ball.map(|b| b.phase);
+            assert_eq!(phase, est.ball_phase(t + 100.0));
             worlds.push(Seen {
                 world,
                 pos,
                 vel,
-                phase: est.ball_phase(t + 100.0),
+                phase,
                 kick: est.last_kick(),
             });
         }

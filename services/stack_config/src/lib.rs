@@ -234,6 +234,14 @@ pub(crate) fn positive(key: &str, value: f64) -> Result<(), Violation> {
     }
 }
 
+pub(crate) fn non_negative(key: &str, value: f64) -> Result<(), Violation> {
+    if value.is_finite() && value >= 0.0 {
+        Ok(())
+    } else {
+        Err(Violation::new(key, format!("must not be negative, got {value}")))
+    }
+}
+
 pub(crate) fn positive_int(key: &str, value: u64) -> Result<(), Violation> {
     if value > 0 {
         Ok(())

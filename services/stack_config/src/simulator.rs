@@ -1,6 +1,6 @@
 //! `[simulator]`: the built-in simulator (owned by the simulator crate's authors; add fields here).
 
-use crate::{positive, TeamColor, Violation};
+use crate::{non_negative, positive, TeamColor, Violation};
 use serde::Deserialize;
 use std::net::{Ipv4Addr, SocketAddr};
 
@@ -225,14 +225,6 @@ impl SimulatorConfig {
             key,
             format!("{target} is neither loopback nor multicast"),
         ))
-    }
-}
-
-fn non_negative(key: &str, value: f64) -> Result<(), Violation> {
-    if value.is_finite() && value >= 0.0 {
-        Ok(())
-    } else {
-        Err(Violation::new(key, format!("must not be negative, got {value}")))
     }
 }
 

@@ -1,6 +1,6 @@
 //! One section per pipeline stage.
 
-use crate::{positive, positive_int, Violation};
+use crate::{non_negative, positive, positive_int, Violation};
 use serde::Deserialize;
 use std::net::{Ipv4Addr, SocketAddr};
 use std::path::PathBuf;
@@ -73,8 +73,15 @@ pub struct EstimatorConfig {
     pub position_noise_m: f64,
     /// Process noise: unmodelled acceleration of robots (m/s^2, one sigma).
     pub robot_accel_noise: f64,
-    /// Process noise of the ball.
+    /// Process noise of the ball: what the two-phase model does not explain (carpet, spin, a
+    /// ball pushed by a robot; m/s^2, one sigma).
     pub ball_accel_noise: f64,
+    /// From the publication of a command to the robot acting on it: radio and firmware (ms).
+    /// Our robots are predicted with the commands sent, this much later.
+    pub command_latency_ms: f64,
+    /// From the capture of a camera frame to its reception, at the least (ms): SSL-Vision's
+    /// processing and the network.
+    pub vision_latency_ms: f64,
     /// Detections further than this from the prediction start a new track instead.
     pub gate_m: f64,
     /// A track is published after this many detections, and dropped after this long unseen.
@@ -90,7 +97,10 @@ impl Default for EstimatorConfig {
             vision_timeout_ms: 100.0,
             position_noise_m: 0.003,
             robot_accel_noise: 6.0,
-            ball_accel_noise: 12.0,
+            ball_accel_noise: 1.0,
+            // The built-in simulator's `command_latency_ms` and `vision_latency_ms`.
+            command_latency_ms: 5.0,
+            vision_latency_ms: 4.0,
             gate_m: 0.5,
             confirm_detections: 3,
             drop_after_ms: 300.0,
@@ -106,6 +116,8 @@ impl EstimatorConfig {
         positive("estimator.position_noise_m", self.position_noise_m)?;
         positive("estimator.robot_accel_noise", self.robot_accel_noise)?;
         positive("estimator.ball_accel_noise", self.ball_accel_noise)?;
+        non_negative("estimator.command_latency_ms", self.command_latency_ms)?;
+        non_negative("estimator.vision_latency_ms", self.vision_latency_ms)?;
         positive("estimator.gate_m", self.gate_m)?;
         positive("estimator.drop_after_ms", self.drop_after_ms)
     }
