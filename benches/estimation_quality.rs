@@ -303,6 +303,20 @@ struct Horizons {
     rolling: [Rms; 3],
 }
 
+impl Horizons {
+    fn merge(&mut self, other: &Horizons) {
+        for (a, b) in [(&mut self.now, other.now)]
+            .into_iter()
+            .chain(self.phase.iter_mut().zip(other.phase))
+            .chain(self.rolling.iter_mut().zip(other.rolling))
+        {
+            a.n += b.n;
+            a.sum_sq += b.sum_sq;
+            a.max = a.max.max(b.max);
+        }
+    }
+}
+
 #[derive(Default)]
 struct BallStats {
     rolling: Horizons,
@@ -310,6 +324,8 @@ struct BallStats {
     kicked: [Horizons; 2],
     /// Kicked balls by time since the kick: < 50 ms, 50-150 ms, >= 150 ms; [unknown, known].
     kicked_by_age: [[Horizons; 3]; 2],
+    /// Kicked balls in worlds that have / have not detected the kick yet, both kinds.
+    kicked_seen: [Horizons; 2],
     kicks: usize,
     detected: usize,
     frames_to_detect: Vec<usize>,
@@ -499,6 +515,10 @@ fn ball_trial(rig: &mut Rig, rng: &mut Rng, kicked: bool, commanded: bool, stats
                 2
             };
             add(&mut stats.kicked_by_age[usize::from(commanded)][bucket]);
+            let seen = p
+                .kick
+                .is_some_and(|k| kick_before.is_none_or(|before| (k.detected - before).abs() > 0.005));
+            add(&mut stats.kicked_seen[usize::from(seen)]);
             if age >= 0.05 {
                 if let Some((_, vel, sliding)) = rig.ball_at(p.at) {
                     if vel.norm() > 0.05 {
@@ -868,38 +888,29 @@ fn main() {
             );
         }
     }
-    let mut all = ball.rolling;
-    let mut merge = |h: &Horizons| {
-        for (a, b) in [(&mut all.now, h.now)]
-            .into_iter()
-            .chain(all.phase.iter_mut().zip(h.phase))
-            .chain(all.rolling.iter_mut().zip(h.rolling))
-        {
-            a.n += b.n;
-            a.sum_sq += b.sum_sq;
-            a.max = a.max.max(b.max);
+    let merged = |parts: &[&Horizons]| {
+        let mut all = ball.rolling;
+        for part in parts {
+            all.merge(part);
         }
+        all
     };
-    merge(&ball.kicked[0]);
-    merge(&ball.kicked[1]);
-    horizon_row("all", &all);
-    let mut settled = ball.rolling;
-    let mut merge_settled = |h: &Horizons| {
-        for (a, b) in [(&mut settled.now, h.now)]
-            .into_iter()
-            .chain(settled.phase.iter_mut().zip(h.phase))
-            .chain(settled.rolling.iter_mut().zip(h.rolling))
-        {
-            a.n += b.n;
-            a.sum_sq += b.sum_sq;
-            a.max = a.max.max(b.max);
-        }
-    };
-    for known in 0..2 {
-        merge_settled(&ball.kicked_by_age[known][1]);
-        merge_settled(&ball.kicked_by_age[known][2]);
-    }
-    horizon_row("all, kicked balls from 50 ms after the kick", &settled);
+    horizon_row("all", &merged(&[&ball.kicked[0], &ball.kicked[1]]));
+    horizon_row(
+        "all, kicked balls from 50 ms after the kick",
+        &merged(&[
+            &ball.kicked_by_age[0][1],
+            &ball.kicked_by_age[0][2],
+            &ball.kicked_by_age[1][1],
+            &ball.kicked_by_age[1][2],
+        ]),
+    );
+    horizon_row("kicked, worlds before the kick's detection", &ball.kicked_seen[0]);
+    horizon_row("kicked, worlds from the kick's detection on", &ball.kicked_seen[1]);
+    horizon_row(
+        "all, kicked balls from the kick's detection on",
+        &merged(&[&ball.kicked_seen[1]]),
+    );
     println!();
     println!("## Kicks\n");
     println!("| metric | value |");
