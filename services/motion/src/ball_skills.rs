@@ -6,6 +6,10 @@
 //! - Receive: until the ball comes its way, stand at the pass target facing the ball; then meet
 //!   the ball facing it, dribbler on.
 //!
+//! A receiver gives way to a fast ball (`give_way`): in the last moments it moves back along
+//! the ball's path so that the ball meets the dribbler at `CATCH_RELATIVE_SPEED`, slow enough
+//! to be held instead of bouncing off.
+//!
 //! The meeting point is the earliest point of the ball's path the robot reaches with
 //! `MEETING_SLACK` to spare (from the minimum-time intercept on), else the maximum-slack one.
 //! Once chosen it is kept from frame to frame, moved onto the ball's newest path, while the
@@ -18,7 +22,7 @@ use domain::calc_motion::MotionLimits;
 use domain::geometry::wrap_angle;
 use domain::intercept::{
     intercept_at, max_slack_intercept, min_time_intercept, FieldRect, Intercept, InterceptKind, InterceptQuery,
-    MovingBall, FRAME,
+    MovingBall, FRAME, KICKER_OFFSET,
 };
 use domain::{BallState, Field, RobotState, Vec2};
 
@@ -38,6 +42,23 @@ const PATH_DEVIATION: f64 = 0.25;
 pub const RECEIVE_CORRIDOR: f64 = 2.0;
 /// The kicker is armed once the robot's heading is this close (rad) to the meeting pose's.
 const KICK_HEADING_TOLERANCE: f64 = 0.25;
+/// The speed (m/s) of the ball relative to the receiver it aims for at the touch: a dribbler
+/// holds slower balls (the built-in simulator's below 2 m/s).
+pub const CATCH_RELATIVE_SPEED: f64 = 1.0;
+/// A receiver gives way when the ball's path passes this close (m) to its centre.
+const GIVE_WAY_CORRIDOR: f64 = 0.06;
+/// ... and it faces the ball within this (rad).
+const GIVE_WAY_HEADING: f64 = 0.35;
+/// It starts this much (s) before it would need to, for the control period and the latency.
+const GIVE_WAY_LEAD: f64 = 0.05;
+/// ... expecting this share of the acceleration limit (robots ramp a little slower).
+const GIVE_WAY_ACCEL_SHARE: f64 = 0.8;
+/// ... once it moves across the path slower than this (m/s).
+const GIVE_WAY_CROSSING_SPEED: f64 = 0.3;
+/// A receiver giving way keeps this far (m) from the field line behind it.
+const GIVE_WAY_ROOM_MARGIN: f64 = 0.3;
+/// A receiver moving away along the ball's path at least this fast (m/s) is giving way.
+const GIVING_WAY_SPEED: f64 = 0.2;
 /// The candidates scanned after the minimum-time intercept for one with `MEETING_SLACK`.
 const SLACK_SCAN_STEPS: usize = 240;
 
@@ -53,7 +74,7 @@ pub struct Meeting {
 }
 
 /// One robot's interception request.
-#[derive(Debug, Clone, Copy)]
+#[derive(Clone, Copy)]
 pub struct MeetingRequest<'a> {
     pub robot: &'a RobotState,
     pub ball: &'a BallState,
@@ -65,6 +86,8 @@ pub struct MeetingRequest<'a> {
     pub kick_speed: f64,
     /// The meeting point of the previous frame.
     pub previous: Option<Vec2>,
+    /// Whether the robot may stand at a point (the rules: no defense area).
+    pub allowed: &'a dyn Fn(Vec2) -> bool,
 }
 
 /// Where and how to meet a moving ball; `None` for a ball too slow to intercept or one the
@@ -90,7 +113,8 @@ pub fn meet(request: &MeetingRequest<'_>) -> Option<Meeting> {
     let chosen = request
         .previous
         .and_then(|p| kept(&query, ball, speed, p))
-        .or_else(|| earliest_with_slack(&query))?;
+        .filter(|c| (request.allowed)(c.position))
+        .or_else(|| earliest_with_slack(&query, request.allowed))?;
     let facing = wrap_angle(chosen.orientation - request.robot.orientation).abs() < KICK_HEADING_TOLERANCE;
     let kick = match request.kind {
         InterceptKind::Redirect if facing => request.kick_speed,
@@ -121,18 +145,120 @@ fn kept(query: &InterceptQuery, ball: &BallState, speed: f64, previous: Vec2) ->
 
 /// The earliest candidate with `MEETING_SLACK` to spare, scanning from the minimum-time
 /// intercept on; else the maximum-slack intercept.
-fn earliest_with_slack(query: &InterceptQuery) -> Option<Intercept> {
+/// A receiver also needs the time to ramp up to its give-way speed (`give_way`). Only points
+/// where the robot may stand count.
+fn earliest_with_slack(query: &InterceptQuery, allowed: &dyn Fn(Vec2) -> bool) -> Option<Intercept> {
+    let speed = query.ball.vel.norm();
+    let path = query.ball_model.path(speed, query.ball.phase);
+    let enough = |c: &Intercept| {
+        let ramp = match query.kind {
+            InterceptKind::Receive => {
+                let room = query.field.exit_distance(c.position, query.ball.vel / speed);
+                give_way_speed(path.speed_at(c.time), room, &query.limits) / give_way_accel(&query.limits)
+            }
+            InterceptKind::Redirect => 0.0,
+        };
+        c.slack >= MEETING_SLACK + ramp
+    };
     let first = min_time_intercept(query)?;
-    if first.slack >= MEETING_SLACK {
+    if enough(&first) && allowed(first.position) {
         return Some(first);
     }
-    (1..=SLACK_SCAN_STEPS)
-        .map(|k| intercept_at(query, first.time + k as f64 * FRAME))
-        .take_while(|c| c.is_some_and(|c| query.field.contains(c.ball_position)))
-        .flatten()
-        .find(|c| c.slack >= MEETING_SLACK)
-        .or_else(|| max_slack_intercept(query))
-        .or(Some(first))
+    let scan = || {
+        (1..=SLACK_SCAN_STEPS)
+            .map(|k| intercept_at(query, first.time + k as f64 * FRAME))
+            .take_while(|c| c.is_some_and(|c| query.field.contains(c.ball_position)))
+            .flatten()
+            .filter(|c| allowed(c.position))
+    };
+    scan()
+        .find(enough)
+        .or_else(|| max_slack_intercept(query).filter(|c| allowed(c.position)))
+        .or_else(|| Some(first).filter(|c| allowed(c.position)))
+        .or_else(|| scan().find(|c| c.slack >= 0.0))
+}
+
+/// How a receiver on the ball's path gives way to the ball.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct GiveWay {
+    /// The ball's direction of travel.
+    pub direction: Vec2,
+    /// The robot's speed along `direction` (m/s); across it, the robot keeps closing on the
+    /// path.
+    pub speed: f64,
+}
+
+/// How a receiver standing on the ball's path and facing it gives way, so that the ball
+/// arrives at `CATCH_RELATIVE_SPEED`; `None` while it need not move yet (the ball is slow,
+/// far, or not coming at its front). The robot ramps to the speed at `max_accel`; the touch
+/// then comes a little later than without giving way, at a lower relative speed.
+pub fn give_way(
+    robot: &RobotState,
+    ball: &BallState,
+    world: (&BallModel, &Field),
+    limits: &MotionLimits,
+) -> Option<GiveWay> {
+    let (model, field) = world;
+    let speed = ball.vel.norm();
+    if speed.is_nan() || speed < MOVING_BALL_SPEED {
+        return None;
+    }
+    let direction = ball.vel / speed;
+    let offset = robot.pos - ball.pos;
+    let along = offset.dot(&direction);
+    let lateral = (offset - direction * along).norm();
+    let toward_ball = (-direction.y).atan2(-direction.x);
+    let facing = wrap_angle(robot.orientation - toward_ball).abs() < GIVE_WAY_HEADING;
+    // Touching already (the dribbler has it, or it bounced): nothing to give way to.
+    let gap = along - KICKER_OFFSET;
+    if gap <= 0.0 || lateral > GIVE_WAY_CORRIDOR || !facing {
+        return None;
+    }
+    let path = model.path(speed, ball.phase);
+    let t_touch = path.time_to_distance(gap)?;
+    let accel = give_way_accel(limits);
+    let room = FieldRect::from_field(field, 0.0).exit_distance(robot.pos, direction);
+    let wanted = give_way_speed(path.speed_at(t_touch), room, limits);
+    if wanted <= 0.0 {
+        return None;
+    }
+    // Signed: a robot still closing on the ball must first brake.
+    let current = robot.vel.dot(&direction);
+    // Still crossing the path: get onto it first.
+    if (robot.vel - direction * current).norm() > GIVE_WAY_CROSSING_SPEED {
+        return None;
+    }
+    if current >= GIVING_WAY_SPEED {
+        // Giving way already (or running ahead of the ball): keep the speed until the touch.
+        return Some(GiveWay {
+            direction,
+            speed: wanted,
+        });
+    }
+    // Start when ramping up from now ends at the touch: the ball then covers the gap plus
+    // the robot's way during the ramp.
+    let ramp = (wanted - current) / accel;
+    let robot_way = current * ramp + 0.5 * accel * ramp * ramp;
+    let closing = path.distance_at(ramp) - robot_way;
+    (gap <= closing + speed * GIVE_WAY_LEAD).then_some(GiveWay {
+        direction,
+        speed: wanted,
+    })
+}
+
+/// The acceleration a receiver giving way counts on.
+fn give_way_accel(limits: &MotionLimits) -> f64 {
+    limits.max_accel * GIVE_WAY_ACCEL_SHARE
+}
+
+/// The speed at which a receiver gives way to a ball arriving at `arrival_speed`, with `room`
+/// (m) to the field line behind it: no faster than the room allows, for it must not carry the
+/// ball out of the field (ramping to the speed takes speed^2 / 2a of it).
+pub fn give_way_speed(arrival_speed: f64, room: f64, limits: &MotionLimits) -> f64 {
+    let room = (room - GIVE_WAY_ROOM_MARGIN).max(0.0);
+    (arrival_speed - CATCH_RELATIVE_SPEED)
+        .min((2.0 * give_way_accel(limits) * room).sqrt())
+        .clamp(0.0, limits.max_speed)
 }
 
 /// Whether the ball's path (ahead of it) passes within `RECEIVE_CORRIDOR` of `point`.
@@ -153,7 +279,6 @@ mod tests {
     use super::*;
     use domain::ball::BallPhase;
     use domain::calc_motion::time_2d;
-    use domain::intercept::KICKER_OFFSET;
 
     fn robot_at(x: f64, y: f64, orientation: f64) -> RobotState {
         RobotState {
@@ -184,6 +309,7 @@ mod tests {
             kick_target: Vec2::new(4.5, 0.0),
             kick_speed: 4.0,
             previous,
+            allowed: &|p: Vec2| !Field::division_b().in_their_defense_area(p, 0.1),
         })
     }
 
@@ -198,17 +324,20 @@ mod tests {
         assert!((m.orientation.abs() - std::f64::consts::PI).abs() < 1e-9);
         let path = BallModel::default().path(3.0, ball.phase);
         let t_ball = path.time_to_distance(m.ball_point.x).unwrap();
-        let t_robot = time_2d(robot.pos, robot.vel, m.target, &MotionLimits::default());
-        assert!(t_ball - t_robot >= MEETING_SLACK - 1e-6, "{t_ball} {t_robot}");
-        // The earliest such point: one frame earlier has less slack.
-        let earlier = path.distance_at(t_ball - FRAME);
-        let t_earlier = time_2d(
-            robot.pos,
-            robot.vel,
-            Vec2::new(earlier + KICKER_OFFSET, 0.0),
-            &MotionLimits::default(),
+        let limits = MotionLimits::default();
+        // The slack it needs: the margin, and the time to ramp up to its give-way speed.
+        let needed = |t: f64, x: f64| {
+            MEETING_SLACK + give_way_speed(path.speed_at(t), 4.5 - x, &limits) / give_way_accel(&limits)
+        };
+        let t_robot = time_2d(robot.pos, robot.vel, m.target, &limits);
+        assert!(
+            t_ball - t_robot >= needed(t_ball, m.target.x) - 1e-6,
+            "{t_ball} {t_robot}"
         );
-        assert!(t_ball - FRAME - t_earlier < MEETING_SLACK);
+        // The earliest such point: one frame earlier has less slack than it needs there.
+        let earlier = Vec2::new(path.distance_at(t_ball - FRAME) + KICKER_OFFSET, 0.0);
+        let t_earlier = time_2d(robot.pos, robot.vel, earlier, &limits);
+        assert!(t_ball - FRAME - t_earlier < needed(t_ball - FRAME, earlier.x));
     }
 
     #[test]
@@ -245,6 +374,44 @@ mod tests {
             meet_with(&facing, &ball, InterceptKind::Receive, None).unwrap().kick,
             0.0
         );
+    }
+
+    #[test]
+    fn a_receiver_on_the_path_gives_way_to_a_fast_ball_just_in_time() {
+        let limits = MotionLimits::default();
+        let field = Field::division_b();
+        let receiver = |x: f64| robot_at(x, 0.0, std::f64::consts::PI);
+        let ball = pass(4.0);
+        let at = |x: f64| give_way(&receiver(x), &ball, (&BallModel::default(), &field), &limits);
+        // Far from the ball: not yet; close: back along the path, at the arrival speed less
+        // the catch speed.
+        assert_eq!(at(3.0), None);
+        let near = at(0.8).expect("gives way");
+        assert_eq!(near.direction, Vec2::new(1.0, 0.0));
+        let path = BallModel::default().path(4.0, ball.phase);
+        let arrival = path.speed_at(path.time_to_distance(0.8 - KICKER_OFFSET).unwrap());
+        assert!((near.speed - (arrival - CATCH_RELATIVE_SPEED)).abs() < 1e-9, "{near:?}");
+        // The first distance at which it gives way leaves just the ramp's time.
+        let first = (0..300)
+            .map(|k| 3.0 - k as f64 * 0.01)
+            .find(|x| at(*x).is_some())
+            .unwrap();
+        assert!(first > 1.0 && first < 2.5, "{first}");
+        // No room behind it (at their goal line): no faster than it can stop in.
+        let edge = robot_at(4.3, 0.0, std::f64::consts::PI);
+        let ball_near = BallState {
+            pos: Vec2::new(3.8, 0.0),
+            ..pass(4.0)
+        };
+        assert_eq!(
+            give_way(&edge, &ball_near, (&BallModel::default(), &field), &limits),
+            None
+        );
+        // Not facing the ball, or off its path: it does not.
+        let turned = robot_at(0.8, 0.0, 0.0);
+        assert_eq!(give_way(&turned, &ball, (&BallModel::default(), &field), &limits), None);
+        let aside = robot_at(0.8, 0.2, std::f64::consts::PI);
+        assert_eq!(give_way(&aside, &ball, (&BallModel::default(), &field), &limits), None);
     }
 
     #[test]

@@ -18,7 +18,7 @@ pub mod ball_skills;
 pub mod rules;
 
 use avoidance::{choose, Disc, Obstacles, Request};
-use ball_skills::{comes_toward, meet, MeetingRequest};
+use ball_skills::{comes_toward, give_way, meet, GiveWay, MeetingRequest};
 use domain::intercept::InterceptKind;
 use rules::{Rules, SetPieceWatch, BALL_KEEP_OFF, ROBOT_RADIUS};
 
@@ -212,6 +212,8 @@ struct Aim {
     dribbler: f64,
     /// Where it meets the moving ball (intercept, receive).
     meeting: Option<Vec2>,
+    /// A receiver giving way to a fast ball: replaces the trajectory's velocity along the path.
+    give_way: Option<GiveWay>,
 }
 
 /// The plan's skill made concrete for this frame (`ball_skills` for moving balls).
@@ -222,10 +224,12 @@ fn aim(robot: &RobotState, plan: &RobotPlan, world: &World, limits: &MotionLimit
         kick,
         dribbler: plan.dribbler,
         meeting: None,
+        give_way: None,
     };
     let Some(ball) = world.ball else {
         return plain((plan.target, 0.0));
     };
+    let allowed = |p: Vec2| rules::may_stand(p, robot, world);
     let request = |kind| MeetingRequest {
         robot,
         ball: &ball,
@@ -236,6 +240,7 @@ fn aim(robot: &RobotState, plan: &RobotPlan, world: &World, limits: &MotionLimit
         kick_target: plan.kick_target,
         kick_speed: plan.kick_speed,
         previous: meeting,
+        allowed: &allowed,
     };
     let to_ball = ball.pos - robot.pos;
     let facing_ball = to_ball.y.atan2(to_ball.x);
@@ -247,6 +252,7 @@ fn aim(robot: &RobotState, plan: &RobotPlan, world: &World, limits: &MotionLimit
                 kick: m.kick,
                 dribbler: plan.dribbler,
                 meeting: Some(m.ball_point),
+                give_way: None,
             },
             // A slow ball: take it like a kick (or, without a kick, collect it).
             None if plan.kick_speed > 0.0 => plain(goal_of(robot, Skill::Kick, plan, world)),
@@ -261,6 +267,18 @@ fn aim(robot: &RobotState, plan: &RobotPlan, world: &World, limits: &MotionLimit
         Skill::Receive => {
             let dribbler = if plan.dribbler > 0.0 { plan.dribbler } else { 1.0 };
             let coming = comes_toward(&ball, robot.pos) || comes_toward(&ball, plan.target);
+            if let Some(g) = give_way(robot, &ball, (&world.ball_model, &world.field), limits) {
+                // On the path and facing the ball: keep to the path, move back along it.
+                let along = (robot.pos - ball.pos).dot(&g.direction);
+                return Aim {
+                    target: ball.pos + g.direction * along,
+                    orientation: (-g.direction.y).atan2(-g.direction.x),
+                    kick: 0.0,
+                    dribbler,
+                    meeting: meeting.map(|_| ball.pos + g.direction * (along - domain::intercept::KICKER_OFFSET)),
+                    give_way: Some(g),
+                };
+            }
             match meet(&request(InterceptKind::Receive)).filter(|_| coming) {
                 Some(m) => Aim {
                     target: m.target,
@@ -268,6 +286,7 @@ fn aim(robot: &RobotState, plan: &RobotPlan, world: &World, limits: &MotionLimit
                     kick: 0.0,
                     dribbler,
                     meeting: Some(m.ball_point),
+                    give_way: None,
                 },
                 // Not passed yet: wait at the pass target, facing the ball.
                 None => {
@@ -341,6 +360,10 @@ fn drive(
         (target - robot.pos) * config.position_gain
     } else {
         choice.velocity
+    };
+    let velocity = match aim.give_way {
+        Some(GiveWay { direction, speed }) => velocity - direction * velocity.dot(&direction) + direction * speed,
+        None => velocity,
     };
     // The last safeguard: no imminent collision course with a robot (or into the ball's zone).
     let velocity = avoidance::keep_clear(robot.pos, velocity, &obstacles.discs, REACTIVE_FLOOR);

@@ -156,6 +156,17 @@ pub fn legal_target(target: Vec2, robot: &RobotState, world: &World, rules: &Rul
         .unwrap_or(pushed)
 }
 
+/// Whether the robot may stand at `p`: `legal_target` leaves it where it is (walls, defense
+/// areas; the ball is not considered).
+pub fn may_stand(p: Vec2, robot: &RobotState, world: &World) -> bool {
+    let open = Rules {
+        halt: false,
+        speed_cap: None,
+        keep_off_ball: None,
+    };
+    (legal_target(p, robot, world, &open) - p).norm() < 1e-6
+}
+
 /// The defense areas the robot's trajectory must stay out of, as rectangles for its centre
 /// (`min`, `max`), grown by `DEFENSE_PATH_MARGIN`.
 pub fn forbidden_areas(robot: &RobotState, world: &World) -> impl Iterator<Item = (Vec2, Vec2)> {
