@@ -6,7 +6,7 @@ use domain::{Plan, RobotPlan, Situation, Skill, Vec2, World};
 use integration_tests::closed_loop::*;
 use motion::rules::{Rules, SetPieceWatch, BALL_KEEP_OFF};
 use motion::{legal_target, MotionState, ROBOT_CONTACT};
-use simulator::{OperatorRequest, Robot, Simulator, TeamColor};
+use simulator::{BallMotion, OperatorRequest, Robot, Simulator, TeamColor};
 
 /// The STOP speed limit (rules).
 const STOP_SPEED_RULE: f64 = 1.5;
@@ -210,5 +210,73 @@ fn passes_of_random_speed_and_direction_are_intercepted() {
         println!("{skill:?}: {}", report.summary());
         assert_eq!(report.outcomes.len(), 50);
         assert!(report.intercepted() * 100 >= 95 * 50, "{skill:?}: {}", report.summary());
+    }
+}
+
+/// The dribble skill collects a ball lying in the field (facing it first) and carries it to
+/// the target: in the end the dribbler holds it within 5 cm of the target, and from the first catch on the ball
+/// never leaves the robot's front by more than a few centimetres. Three starts: behind the
+/// ball, beside it, and facing away from it.
+#[test]
+fn a_robot_collects_the_ball_and_carries_it_to_the_target() {
+    let target = Vec2::new(2.5, -1.0);
+    for (seed, start, heading) in [
+        (21, Vec2::new(-1.0, -0.5), 0.0),
+        (22, Vec2::new(1.0, 2.0), -1.0),
+        (23, Vec2::new(2.0, 1.5), 0.5),
+    ] {
+        let mut sim = simulator(seed);
+        keep_only(&mut sim, &[1], &[]);
+        teleport(&mut sim, TeamColor::Blue, 1, start, heading, Vec2::zeros());
+        sim.teleport_ball(Vec2::new(1.0, 1.0), Vec2::zeros());
+        let mut state = MotionState::default();
+        let plan = move |w: &World| Plan {
+            time: w.time,
+            robots: vec![RobotPlan {
+                id: 1,
+                skill: Skill::Dribble,
+                target,
+                orientation: -0.5,
+                dribbler: 1.0,
+                ..RobotPlan::default()
+            }],
+        };
+        let (mut caught_at, mut farthest_after_catch) = (None, 0.0_f64);
+        run_ours(
+            &mut sim,
+            &mut state,
+            10.0,
+            Some(Situation::Play),
+            &plan,
+            &mut |sim, _| {
+                let held = matches!(sim.ball().motion, BallMotion::Held { id: 1, .. });
+                if held && caught_at.is_none() {
+                    caught_at = Some(sim.time());
+                }
+                if caught_at.is_some() {
+                    let r = sim.robot(TeamColor::Blue, 1).unwrap();
+                    farthest_after_catch = farthest_after_catch.max((sim.ball().pos - r.pos).norm());
+                }
+            },
+        );
+        let robot = sim.robot(TeamColor::Blue, 1).unwrap();
+        let ball = sim.ball();
+        println!(
+            "start {start:?}: caught at {caught_at:?} s, ball {:.3?} (target {target:?}), farthest from the robot after \
+             the catch {farthest_after_catch:.3} m",
+            ball.pos
+        );
+        assert!(caught_at.is_some(), "{start:?}: never caught");
+        assert!(
+            matches!(ball.motion, BallMotion::Held { id: 1, .. }),
+            "{start:?}: held at the end"
+        );
+        assert!((ball.pos - target).norm() < 0.05, "{start:?}: ball at {:?}", ball.pos);
+        assert!(
+            (robot.orientation + 0.5).abs() < 0.1,
+            "{start:?}: facing {}",
+            robot.orientation
+        );
+        assert!(farthest_after_catch < 0.13, "{start:?}: {farthest_after_catch}");
     }
 }

@@ -69,7 +69,8 @@ pub enum Skill {
     Intercept,
     /// Be at the target pose at `arrival_time`, facing the ball, dribbler on.
     Receive,
-    /// Take the ball with the dribbler and carry it to the target.
+    /// Take the ball with the dribbler and carry it until the ball lies at the target, the
+    /// robot facing `orientation`.
     Dribble,
 }
 

@@ -10,6 +10,9 @@
 //! the ball's path so that the ball meets the dribbler at `CATCH_RELATIVE_SPEED`, slow enough
 //! to be held instead of bouncing off.
 //!
+//! - Dribble (`dribble`): collect the ball facing it, then carry it to the target with gentle
+//!   limits (`carry_limits`), so that the dribbler keeps it.
+//!
 //! The meeting point is the earliest point of the ball's path the robot reaches with
 //! `MEETING_SLACK` to spare (from the minimum-time intercept on), else the maximum-slack one.
 //! Once chosen it is kept from frame to frame, moved onto the ball's newest path, while the
@@ -246,6 +249,83 @@ pub fn give_way(
     })
 }
 
+/// The ball is on the dribbler when its centre is this far ahead of the robot's centre (m):
+/// the front is 0.075 m out and the ball's radius 0.0215 m ...
+const HOLD_AHEAD: (f64, f64) = (0.07, 0.13);
+/// ... and at most this far to the side.
+const HOLD_SIDE: f64 = 0.04;
+/// A robot collects a ball when facing it within this (rad); before, it waits this far (m)
+/// short of it.
+const COLLECT_HEADING: f64 = 0.2;
+const COLLECT_STANDOFF: f64 = 0.25;
+/// Carrying the ball: speed (m/s), acceleration (m/s^2) and turn rate (rad/s) that the
+/// dribbler holds it through.
+pub const CARRY_SPEED: f64 = 1.0;
+pub const CARRY_ACCEL: f64 = 1.5;
+pub const CARRY_ANGULAR_SPEED: f64 = 2.0;
+
+/// Whether the ball sits on the robot's dribbler.
+pub fn holding(robot: &RobotState, ball: &BallState) -> bool {
+    let local = domain::geometry::rotate(ball.pos - robot.pos, -robot.orientation);
+    local.x >= HOLD_AHEAD.0 && local.x <= HOLD_AHEAD.1 && local.y.abs() <= HOLD_SIDE
+}
+
+/// One frame of a dribble.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DribbleStep {
+    pub target: Vec2,
+    pub orientation: f64,
+    /// The ball is held: drive with `carry_limits`.
+    pub carrying: bool,
+}
+
+/// Toward the ball until it is on the dribbler (facing it from `COLLECT_STANDOFF` first, then
+/// pressing the front onto it at `collect_distance`), then carrying it so that the ball ends
+/// at `ball_target` with the robot facing `final_orientation`.
+pub fn dribble(
+    robot: &RobotState,
+    ball: &BallState,
+    ball_target: Vec2,
+    final_orientation: f64,
+    collect_distance: f64,
+) -> DribbleStep {
+    if holding(robot, ball) {
+        // Where the held ball sits: the middle of the front.
+        let held = 0.5 * (HOLD_AHEAD.0 + HOLD_AHEAD.1);
+        return DribbleStep {
+            target: ball_target - domain::geometry::unit_from_angle(final_orientation) * held,
+            orientation: final_orientation,
+            carrying: true,
+        };
+    }
+    let to_ball = ball.pos - robot.pos;
+    let direction = to_ball
+        .try_normalize(1e-9)
+        .unwrap_or_else(|| domain::geometry::unit_from_angle(robot.orientation));
+    let facing = direction.y.atan2(direction.x);
+    let ready = wrap_angle(robot.orientation - facing).abs() < COLLECT_HEADING;
+    let distance = if ready {
+        collect_distance
+    } else {
+        COLLECT_STANDOFF.min(to_ball.norm())
+    };
+    DribbleStep {
+        target: ball.pos - direction * distance,
+        orientation: facing,
+        carrying: false,
+    }
+}
+
+/// The limits while carrying the ball: the robot's, capped at the carry values.
+pub fn carry_limits(limits: &MotionLimits) -> MotionLimits {
+    MotionLimits {
+        max_speed: limits.max_speed.min(CARRY_SPEED),
+        max_accel: limits.max_accel.min(CARRY_ACCEL),
+        max_angular_speed: limits.max_angular_speed.min(CARRY_ANGULAR_SPEED),
+        max_angular_accel: limits.max_angular_accel,
+    }
+}
+
 /// The acceleration a receiver giving way counts on.
 fn give_way_accel(limits: &MotionLimits) -> f64 {
     limits.max_accel * GIVE_WAY_ACCEL_SHARE
@@ -412,6 +492,34 @@ mod tests {
         assert_eq!(give_way(&turned, &ball, (&BallModel::default(), &field), &limits), None);
         let aside = robot_at(0.8, 0.2, std::f64::consts::PI);
         assert_eq!(give_way(&aside, &ball, (&BallModel::default(), &field), &limits), None);
+    }
+
+    #[test]
+    fn a_dribble_faces_the_ball_before_pressing_onto_it_then_carries_it_gently() {
+        let ball = BallState {
+            pos: Vec2::new(1.0, 0.0),
+            ..BallState::default()
+        };
+        let target = Vec2::new(2.0, 1.0);
+        // Facing away: wait short of the ball, turning to it.
+        let away = dribble(&robot_at(0.0, 0.0, 2.0), &ball, target, 0.5, 0.09);
+        assert!((away.target - Vec2::new(0.75, 0.0)).norm() < 1e-9 && away.orientation.abs() < 1e-9);
+        assert!(!away.carrying);
+        // Facing it: press the front onto it.
+        let facing = dribble(&robot_at(0.0, 0.0, 0.05), &ball, target, 0.5, 0.09);
+        assert!((facing.target - Vec2::new(0.91, 0.0)).norm() < 1e-9);
+        // On the dribbler: the robot goes where the ball lands on the target, gently.
+        let holder = robot_at(0.9, 0.0, 0.0);
+        assert!(holding(&holder, &ball));
+        let carry = dribble(&holder, &ball, target, 0.5, 0.09);
+        assert!(carry.carrying && carry.orientation == 0.5);
+        let ahead = domain::geometry::rotate(target - carry.target, -0.5);
+        assert!(ahead.y.abs() < 1e-9 && ahead.x > 0.07 && ahead.x < 0.13, "{ahead:?}");
+        let gentle = carry_limits(&MotionLimits::default());
+        assert!(gentle.max_speed <= CARRY_SPEED && gentle.max_accel <= CARRY_ACCEL);
+        // Beside the front or too far ahead, the ball is not held.
+        assert!(!holding(&robot_at(0.9, 0.06, 0.0), &ball));
+        assert!(!holding(&robot_at(0.8, 0.0, 0.0), &ball));
     }
 
     #[test]

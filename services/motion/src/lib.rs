@@ -18,7 +18,7 @@ pub mod ball_skills;
 pub mod rules;
 
 use avoidance::{choose, Disc, Obstacles, Request};
-use ball_skills::{comes_toward, give_way, meet, GiveWay, MeetingRequest};
+use ball_skills::{carry_limits, comes_toward, dribble, give_way, holding, meet, GiveWay, MeetingRequest};
 use domain::intercept::InterceptKind;
 use rules::{Rules, SetPieceWatch, BALL_KEEP_OFF, ROBOT_RADIUS};
 
@@ -214,6 +214,8 @@ struct Aim {
     meeting: Option<Vec2>,
     /// A receiver giving way to a fast ball: replaces the trajectory's velocity along the path.
     give_way: Option<GiveWay>,
+    /// The ball is on the dribbler: drive gently (`ball_skills::carry_limits`).
+    carrying: bool,
 }
 
 /// The plan's skill made concrete for this frame (`ball_skills` for moving balls).
@@ -225,6 +227,7 @@ fn aim(robot: &RobotState, plan: &RobotPlan, world: &World, limits: &MotionLimit
         dribbler: plan.dribbler,
         meeting: None,
         give_way: None,
+        carrying: false,
     };
     let Some(ball) = world.ball else {
         return plain((plan.target, 0.0));
@@ -253,6 +256,7 @@ fn aim(robot: &RobotState, plan: &RobotPlan, world: &World, limits: &MotionLimit
                 dribbler: plan.dribbler,
                 meeting: Some(m.ball_point),
                 give_way: None,
+                carrying: false,
             },
             // A slow ball: take it like a kick (or, without a kick, collect it).
             None if plan.kick_speed > 0.0 => plain(goal_of(robot, Skill::Kick, plan, world)),
@@ -277,6 +281,7 @@ fn aim(robot: &RobotState, plan: &RobotPlan, world: &World, limits: &MotionLimit
                     dribbler,
                     meeting: meeting.map(|_| ball.pos + g.direction * (along - domain::intercept::KICKER_OFFSET)),
                     give_way: Some(g),
+                    carrying: false,
                 };
             }
             match meet(&request(InterceptKind::Receive)).filter(|_| coming) {
@@ -287,6 +292,7 @@ fn aim(robot: &RobotState, plan: &RobotPlan, world: &World, limits: &MotionLimit
                     dribbler,
                     meeting: Some(m.ball_point),
                     give_way: None,
+                    carrying: false,
                 },
                 // Not passed yet: wait at the pass target, facing the ball.
                 None => {
@@ -297,6 +303,28 @@ fn aim(robot: &RobotState, plan: &RobotPlan, world: &World, limits: &MotionLimit
                         ..plain((plan.target, 0.0))
                     }
                 }
+            }
+        }
+        Skill::Dribble => {
+            let dribbler = if plan.dribbler > 0.0 { plan.dribbler } else { 1.0 };
+            // A moving ball is received first (it is collected where it comes to rest).
+            if !holding(robot, &ball) {
+                if let Some(m) = meet(&request(InterceptKind::Receive)) {
+                    return Aim {
+                        target: m.target,
+                        orientation: m.orientation,
+                        dribbler,
+                        meeting: Some(m.ball_point),
+                        ..plain((m.target, 0.0))
+                    };
+                }
+            }
+            let step = dribble(robot, &ball, plan.target, plan.orientation, COLLECT_DISTANCE);
+            Aim {
+                orientation: step.orientation,
+                dribbler,
+                carrying: step.carrying,
+                ..plain((step.target, 0.0))
             }
         }
         skill => plain(goal_of(robot, skill, plan, world)),
@@ -341,7 +369,11 @@ fn drive(
     dt: f64,
     state: &MotionState,
 ) -> (RobotCommand, Option<(Vec2, f64)>) {
-    let limits = limits(config, rules);
+    let limits = if aim.carrying {
+        carry_limits(&limits(config, rules))
+    } else {
+        limits(config, rules)
+    };
     let target = legal_target(aim.target, robot, world, rules);
     let mut obstacles = obstacles(robot, world, rules);
     obstacles.relax(robot.pos, target, ROBOT_CONTACT + 0.005);
