@@ -6,7 +6,7 @@ use domain::{Plan, RobotPlan, Situation, Skill, Vec2, World};
 use integration_tests::closed_loop::*;
 use motion::rules::{Rules, SetPieceWatch, BALL_KEEP_OFF};
 use motion::{legal_target, MotionState, ROBOT_CONTACT};
-use simulator::{BallMotion, OperatorRequest, Robot, Simulator, TeamColor};
+use simulator::{BallMotion, OperatorRequest, Robot, Simulator, TeamColor, TouchKind};
 
 /// The STOP speed limit (rules).
 const STOP_SPEED_RULE: f64 = 1.5;
@@ -278,5 +278,72 @@ fn a_robot_collects_the_ball_and_carries_it_to_the_target() {
             robot.orientation
         );
         assert!(farthest_after_catch < 0.13, "{start:?}: {farthest_after_catch}");
+    }
+}
+
+/// The kick skill, from starts all around the ball (in front of it too, where the robot must
+/// go around it): the robot kicks it, toward the target within 3 degrees and near the asked
+/// speed, without pushing it away first (it is still within 5 cm of its spot at the kick).
+#[test]
+fn a_robot_kicks_the_ball_toward_the_target_from_any_side() {
+    let spot = Vec2::new(0.5, -0.5);
+    let goal = Vec2::new(4.5, 0.0);
+    let aim = (goal - spot).normalize();
+    for k in 0..8 {
+        let angle = f64::from(k) * std::f64::consts::FRAC_PI_4;
+        let start = spot + Vec2::new(angle.cos(), angle.sin()) * 1.0;
+        let mut sim = simulator(30 + k as u64);
+        keep_only(&mut sim, &[1], &[]);
+        teleport(&mut sim, TeamColor::Blue, 1, start, angle, Vec2::zeros());
+        sim.teleport_ball(spot, Vec2::zeros());
+        let mut state = MotionState::default();
+        let plan = move |w: &World| Plan {
+            time: w.time,
+            robots: vec![RobotPlan {
+                id: 1,
+                skill: Skill::Kick,
+                kick_target: goal,
+                kick_speed: 4.0,
+                ..RobotPlan::default()
+            }],
+        };
+        let mut kick = None;
+        let mut moved_before = 0.0_f64;
+        run_ours(
+            &mut sim,
+            &mut state,
+            6.0,
+            Some(Situation::Play),
+            &plan,
+            &mut |sim, _| {
+                if kick.is_some() {
+                    return;
+                }
+                match sim.last_touch() {
+                    Some((touch, _)) if touch.kind == TouchKind::Kick => kick = Some(sim.ball().vel),
+                    _ => moved_before = moved_before.max((sim.ball().pos - spot).norm()),
+                }
+            },
+        );
+        let r = sim.robot(TeamColor::Blue, 1).unwrap();
+        let vel = kick.unwrap_or_else(|| {
+            panic!(
+                "start {start:?}: no kick; robot at {:?} facing {:.2}, ball at {:?}",
+                r.pos,
+                r.orientation,
+                sim.ball().pos
+            )
+        });
+        let error = (vel.normalize().dot(&aim)).clamp(-1.0, 1.0).acos().to_degrees();
+        println!(
+            "start {k}: kick {:.2} m/s, {error:.2} degrees off, ball moved {moved_before:.3} m before",
+            vel.norm()
+        );
+        assert!(error < 3.0, "start {k}: {error} degrees off");
+        assert!((vel.norm() - 4.0).abs() < 0.4, "start {k}: {} m/s", vel.norm());
+        assert!(
+            moved_before < 0.05,
+            "start {k}: pushed {moved_before} m before the kick"
+        );
     }
 }

@@ -10,6 +10,8 @@
 //! the ball's path so that the ball meets the dribbler at `CATCH_RELATIVE_SPEED`, slow enough
 //! to be held instead of bouncing off.
 //!
+//! - Kick (`kick`): go around the ball (it is an obstacle until the robot is lined up) to a
+//!   point behind it, turn to the target, then drive through it with the kicker armed.
 //! - Dribble (`dribble`): collect the ball facing it, then carry it to the target with gentle
 //!   limits (`carry_limits`), so that the dribbler keeps it.
 //!
@@ -323,6 +325,63 @@ pub fn carry_limits(limits: &MotionLimits) -> MotionLimits {
         max_accel: limits.max_accel.min(CARRY_ACCEL),
         max_angular_speed: limits.max_angular_speed.min(CARRY_ANGULAR_SPEED),
         max_angular_accel: limits.max_angular_accel,
+    }
+}
+
+/// Kick: the approach point is this far behind the ball's contact point (m) ...
+const KICK_APPROACH: f64 = 0.15;
+/// ... lined up means within this of the kick line (m) and heading (rad), hardly moving
+/// across the line (m/s) ...
+const KICK_LINE_TOLERANCE: f64 = 0.04;
+const KICK_HEADING_LINED_UP: f64 = 0.2;
+const KICK_CROSSING_SPEED: f64 = 0.15;
+/// ... and a robot already driving at the ball (this fast, m/s) stays committed within this of
+/// the line (m): the ball's half-width on the kicker.
+const KICK_COMMITTED_SPEED: f64 = 0.2;
+const KICK_COMMITTED_TOLERANCE: f64 = 0.06;
+/// ... and the robot then drives to this far beyond the ball (m).
+const KICK_FOLLOW_THROUGH: f64 = 0.1;
+/// Going around the ball, the robot's centre keeps this far from the ball's (m).
+pub const BALL_AVOID_DISTANCE: f64 = KICKER_OFFSET + 0.06;
+
+/// One frame of a kick.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct KickStep {
+    pub target: Vec2,
+    pub orientation: f64,
+    /// Kick speed to arm (m/s).
+    pub kick: f64,
+    /// Not lined up yet: the ball is an obstacle (`BALL_AVOID_DISTANCE`).
+    pub avoid_ball: bool,
+}
+
+/// Behind the ball on the line to `kick_target`, facing along it; once lined up, through the
+/// ball with the kicker armed at `kick_speed`.
+pub fn kick(robot: &RobotState, ball: Vec2, kick_target: Vec2, kick_speed: f64) -> KickStep {
+    let aim = (kick_target - ball).try_normalize(1e-9).unwrap_or(Vec2::new(1.0, 0.0));
+    let orientation = aim.y.atan2(aim.x);
+    let offset = robot.pos - ball;
+    let along = offset.dot(&aim); // negative: behind the ball
+    let lateral = (offset - aim * along).norm();
+    let facing = wrap_angle(orientation - robot.orientation).abs() < KICK_HEADING_LINED_UP;
+    let toward = robot.vel.dot(&aim);
+    let crossing = (robot.vel - aim * toward).norm();
+    let lined_up = lateral < KICK_LINE_TOLERANCE && crossing < KICK_CROSSING_SPEED;
+    let committed = toward > KICK_COMMITTED_SPEED && lateral < KICK_COMMITTED_TOLERANCE;
+    if along < 0.0 && facing && (lined_up || committed) {
+        KickStep {
+            target: ball + aim * KICK_FOLLOW_THROUGH,
+            orientation,
+            kick: kick_speed,
+            avoid_ball: false,
+        }
+    } else {
+        KickStep {
+            target: ball - aim * (KICKER_OFFSET + KICK_APPROACH),
+            orientation,
+            kick: 0.0,
+            avoid_ball: true,
+        }
     }
 }
 

@@ -9,8 +9,7 @@
 //! `MotionState`.
 
 use domain::calc_motion::{calc_rotation, MotionLimits};
-use domain::geometry::wrap_angle;
-use domain::{Plan, RobotCommand, RobotPlan, RobotState, Skill, Vec2, World};
+use domain::{BallState, Plan, RobotCommand, RobotPlan, RobotState, Skill, Vec2, World};
 use stack_config::MotionConfig;
 
 pub mod avoidance;
@@ -18,14 +17,12 @@ pub mod ball_skills;
 pub mod rules;
 
 use avoidance::{choose, Disc, Obstacles, Request};
-use ball_skills::{carry_limits, comes_toward, dribble, give_way, holding, meet, GiveWay, MeetingRequest};
+use ball_skills::{carry_limits, comes_toward, dribble, give_way, holding, kick, meet, GiveWay, MeetingRequest};
 use domain::intercept::InterceptKind;
 use rules::{Rules, SetPieceWatch, BALL_KEEP_OFF, ROBOT_RADIUS};
 
 pub use rules::legal_target;
 
-/// Robot radius plus ball radius.
-const CONTACT: f64 = 0.09 + 0.0215;
 /// A ball at rest is collected with the robot's centre this far from it: the front (0.075 m
 /// from the centre) presses on the ball (radius 0.0215 m) for the dribbler.
 const COLLECT_DISTANCE: f64 = 0.09;
@@ -173,9 +170,9 @@ fn limits(config: &MotionConfig, rules: &Rules) -> MotionLimits {
 }
 
 /// What the robot's trajectory must keep clear of: the other robots (keeping their velocity,
-/// and braking), the ball while the rules keep us off it, the defense areas it may not enter,
-/// the walls.
-fn obstacles(robot: &RobotState, world: &World, rules: &Rules) -> Obstacles {
+/// and braking), the ball while the rules keep us off it (or, with `avoid_ball`, while the
+/// robot goes around it), the defense areas it may not enter, the walls.
+fn obstacles(robot: &RobotState, world: &World, rules: &Rules, avoid_ball: bool) -> Obstacles {
     let others = world
         .ours
         .iter()
@@ -192,6 +189,16 @@ fn obstacles(robot: &RobotState, world: &World, rules: &Rules) -> Obstacles {
             radius: BALL_CLEARANCE,
             growth: 0.0,
             rule: true,
+            brake: None,
+            until: f64::INFINITY,
+        });
+    } else if let Some(ball) = world.ball.filter(|_| avoid_ball) {
+        discs.push(Disc {
+            pos: ball.pos,
+            vel: ball.vel,
+            radius: ball_skills::BALL_AVOID_DISTANCE,
+            growth: 0.0,
+            rule: false,
             brake: None,
             until: f64::INFINITY,
         });
@@ -216,6 +223,8 @@ struct Aim {
     give_way: Option<GiveWay>,
     /// The ball is on the dribbler: drive gently (`ball_skills::carry_limits`).
     carrying: bool,
+    /// Keep off the ball on the way (a kicker going around it).
+    avoid_ball: bool,
 }
 
 /// The plan's skill made concrete for this frame (`ball_skills` for moving balls).
@@ -228,6 +237,7 @@ fn aim(robot: &RobotState, plan: &RobotPlan, world: &World, limits: &MotionLimit
         meeting: None,
         give_way: None,
         carrying: false,
+        avoid_ball: false,
     };
     let Some(ball) = world.ball else {
         return plain((plan.target, 0.0));
@@ -257,9 +267,10 @@ fn aim(robot: &RobotState, plan: &RobotPlan, world: &World, limits: &MotionLimit
                 meeting: Some(m.ball_point),
                 give_way: None,
                 carrying: false,
+                avoid_ball: false,
             },
             // A slow ball: take it like a kick (or, without a kick, collect it).
-            None if plan.kick_speed > 0.0 => plain(goal_of(robot, Skill::Kick, plan, world)),
+            None if plan.kick_speed > 0.0 => kick_aim(robot, plan, &ball),
             None => Aim {
                 orientation: facing_ball,
                 ..plain((
@@ -282,6 +293,7 @@ fn aim(robot: &RobotState, plan: &RobotPlan, world: &World, limits: &MotionLimit
                     meeting: meeting.map(|_| ball.pos + g.direction * (along - domain::intercept::KICKER_OFFSET)),
                     give_way: Some(g),
                     carrying: false,
+                    avoid_ball: false,
                 };
             }
             match meet(&request(InterceptKind::Receive)).filter(|_| coming) {
@@ -293,6 +305,7 @@ fn aim(robot: &RobotState, plan: &RobotPlan, world: &World, limits: &MotionLimit
                     meeting: Some(m.ball_point),
                     give_way: None,
                     carrying: false,
+                    avoid_ball: false,
                 },
                 // Not passed yet: wait at the pass target, facing the ball.
                 None => {
@@ -327,35 +340,22 @@ fn aim(robot: &RobotState, plan: &RobotPlan, world: &World, limits: &MotionLimit
                 ..plain((step.target, 0.0))
             }
         }
-        skill => plain(goal_of(robot, skill, plan, world)),
+        Skill::Kick => kick_aim(robot, plan, &ball),
+        Skill::GoTo | Skill::Stop => plain((plan.target, 0.0)),
     }
 }
 
-/// Where the robot should head for now, and the kick it arms on the way.
-fn goal_of(robot: &RobotState, skill: Skill, plan: &RobotPlan, world: &World) -> (Vec2, f64) {
-    let ball = world.ball.map(|b| b.pos);
-    match (skill, ball) {
-        (Skill::Kick, Some(ball)) => {
-            let aim = (plan.kick_target - ball)
-                .try_normalize(1e-9)
-                .unwrap_or(Vec2::new(1.0, 0.0));
-            let behind = ball - aim * CONTACT;
-            let offset = robot.pos - ball;
-            let along = offset.dot(&aim); // negative: behind the ball
-            let lateral = (offset - aim * along).norm();
-            let facing = wrap_angle(aim.y.atan2(aim.x) - robot.orientation).abs() < 0.2;
-            if along < 0.0 && lateral < 0.04 && facing {
-                // Lined up: drive through the ball with the kicker armed.
-                (ball + aim * 0.1, plan.kick_speed)
-            } else {
-                // Approach a point behind the ball, out of its way.
-                (behind - aim * 0.15, 0.0)
-            }
-        }
-        (Skill::Intercept | Skill::Receive | Skill::Dribble, _)
-        | (Skill::GoTo, _)
-        | (Skill::Kick, None)
-        | (Skill::Stop, _) => (plan.target, 0.0),
+fn kick_aim(robot: &RobotState, plan: &RobotPlan, ball: &BallState) -> Aim {
+    let step = kick(robot, ball.pos, plan.kick_target, plan.kick_speed);
+    Aim {
+        target: step.target,
+        orientation: step.orientation,
+        kick: step.kick,
+        dribbler: plan.dribbler,
+        meeting: None,
+        give_way: None,
+        carrying: false,
+        avoid_ball: step.avoid_ball,
     }
 }
 
@@ -375,7 +375,7 @@ fn drive(
         limits(config, rules)
     };
     let target = legal_target(aim.target, robot, world, rules);
-    let mut obstacles = obstacles(robot, world, rules);
+    let mut obstacles = obstacles(robot, world, rules, aim.avoid_ball);
     obstacles.relax(robot.pos, target, ROBOT_CONTACT + 0.005);
     let choice = choose(&Request {
         pos: robot.pos,

@@ -1,5 +1,6 @@
 use super::*;
 use domain::game::TeamGame;
+use domain::geometry::wrap_angle;
 use domain::{BallState, Field, Situation};
 
 fn world(situation: Situation, robot: RobotState) -> World {
@@ -416,7 +417,7 @@ fn blocked_paths_are_detoured_and_the_detour_is_clear() {
         });
         let rules = rules_of(&w);
         let limits = limits(&MotionConfig::default(), &rules);
-        let mut obstacles = obstacles(&w.ours[0], &w, &rules);
+        let mut obstacles = obstacles(&w.ours[0], &w, &rules, false);
         let (start, target) = (Vec2::new(x, y), Vec2::new(tx, ty));
         obstacles.relax(start, target, ROBOT_CONTACT + 0.005);
         let request = Request {
@@ -673,7 +674,7 @@ fn the_work_per_robot_and_frame_is_bounded() {
     let w = world(Situation::Play, robot_at(0.0, 0.0));
     let rules = rules_of(&w);
     let limits = limits(&MotionConfig::default(), &rules);
-    let obstacles = obstacles(&w.ours[0], &w, &rules);
+    let obstacles = obstacles(&w.ours[0], &w, &rules, false);
     for previous in [None, Some((Vec2::new(1.0, 1.0), 0.5))] {
         for target in [Vec2::new(3.0, 0.0), Vec2::zeros()] {
             let request = Request {
