@@ -8,7 +8,7 @@
 //! no I/O, no clock, no global random source; what carries over between frames is in
 //! `MotionState`.
 
-use domain::calc_motion::{calc_rotation, MotionLimits};
+use domain::calc_motion::{calc_rotation, time_2d, MotionLimits};
 use domain::{BallState, Plan, RobotCommand, RobotPlan, RobotState, Skill, Vec2, World};
 use stack_config::MotionConfig;
 
@@ -48,6 +48,8 @@ pub const ACTUATION_DELAY: f64 = 0.005;
 /// it falls behind its trajectory (about 2.8 instead of 3 m/s^2 in the simulator) and
 /// overshoots the target. Tuned so that the simulated robot accelerates as planned.
 pub const VELOCITY_LEAD: f64 = 0.002;
+/// A receiver with a pass time sets off so as to be at the pass target this long (s) before it.
+pub const RECEIVE_EARLY: f64 = 0.3;
 /// The seed of `MotionState::default()`.
 pub const DEFAULT_SEED: u64 = 0x5EED_2014;
 
@@ -307,13 +309,17 @@ fn aim(robot: &RobotState, plan: &RobotPlan, world: &World, limits: &MotionLimit
                     carrying: false,
                     avoid_ball: false,
                 },
-                // Not passed yet: wait at the pass target, facing the ball.
+                // Not passed yet: be at the pass target by its time (not much earlier: an early
+                // receiver shows the defense where the pass goes), facing the ball.
                 None => {
                     let from_target = ball.pos - plan.target;
+                    let needed = time_2d(robot.pos, robot.vel, plan.target, limits);
+                    let early = plan.arrival_time > 0.0 && world.time + needed + RECEIVE_EARLY < plan.arrival_time;
+                    let target = if early { robot.pos } else { plan.target };
                     Aim {
                         orientation: from_target.y.atan2(from_target.x),
                         dribbler,
-                        ..plain((plan.target, 0.0))
+                        ..plain((target, 0.0))
                     }
                 }
             }

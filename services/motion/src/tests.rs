@@ -696,3 +696,29 @@ fn the_work_per_robot_and_frame_is_bounded() {
         }
     }
 }
+
+#[test]
+fn a_receiver_sets_off_so_as_to_be_at_the_pass_target_by_its_time() {
+    // The ball lies still at (1, 0): not passed yet. About 1.6 s from the robot to the target.
+    let w = world(Situation::Play, robot_at(-1.0, -1.0));
+    let receive = |arrival_time: f64| Plan {
+        time: 0.0,
+        robots: vec![RobotPlan {
+            id: 1,
+            skill: Skill::Receive,
+            target: Vec2::new(-1.0, 1.0),
+            arrival_time,
+            ..RobotPlan::default()
+        }],
+    };
+    let speed = |c: RobotCommand| Vec2::new(c.forward, c.left).norm();
+    // Far ahead of its time: it waits (and turns to the ball).
+    let waiting = command(&w, Some(&receive(10.0)));
+    assert!(speed(waiting) < 1e-6, "{waiting:?}");
+    assert!(waiting.dribbler > 0.0);
+    // Its time is near, past, or not given: it goes.
+    for arrival in [1.8, 1.0, 0.0] {
+        let going = command(&w, Some(&receive(arrival)));
+        assert!(speed(going) > 0.01, "arrival {arrival}: {going:?}");
+    }
+}
