@@ -17,7 +17,9 @@ pub mod ball_skills;
 pub mod rules;
 
 use avoidance::{choose, Disc, Obstacles, Request};
-use ball_skills::{carry_limits, comes_toward, dribble, give_way, holding, kick, meet, GiveWay, MeetingRequest};
+use ball_skills::{
+    carry_limits, comes_toward, dribble, give_way, holding, kick, meet, GiveWay, Meeting, MeetingRequest,
+};
 use domain::intercept::InterceptKind;
 use rules::{Rules, SetPieceWatch, BALL_KEEP_OFF, ROBOT_RADIUS};
 
@@ -229,86 +231,80 @@ struct Aim {
     avoid_ball: bool,
 }
 
-/// The plan's skill made concrete for this frame (`ball_skills` for moving balls).
+impl Aim {
+    /// To `target` facing `orientation`, nothing else asked.
+    fn at(target: Vec2, orientation: f64, dribbler: f64) -> Aim {
+        Aim {
+            target,
+            orientation,
+            kick: 0.0,
+            dribbler,
+            meeting: None,
+            give_way: None,
+            carrying: false,
+            avoid_ball: false,
+        }
+    }
+
+    /// To a meeting with the moving ball.
+    fn meeting(m: &Meeting, dribbler: f64) -> Aim {
+        Aim {
+            kick: m.kick,
+            meeting: Some(m.ball_point),
+            ..Aim::at(m.target, m.orientation, dribbler)
+        }
+    }
+}
+
+/// The plan's skill made concrete for this frame (`ball_skills` for the ball).
 fn aim(robot: &RobotState, plan: &RobotPlan, world: &World, limits: &MotionLimits, meeting: Option<Vec2>) -> Aim {
-    let plain = |(target, kick): (Vec2, f64)| Aim {
-        target,
-        orientation: plan.orientation,
-        kick,
-        dribbler: plan.dribbler,
-        meeting: None,
-        give_way: None,
-        carrying: false,
-        avoid_ball: false,
-    };
     let Some(ball) = world.ball else {
-        return plain((plan.target, 0.0));
+        return Aim::at(plan.target, plan.orientation, plan.dribbler);
     };
     let allowed = |p: Vec2| rules::may_stand(p, robot, world);
-    let request = |kind| MeetingRequest {
-        robot,
-        ball: &ball,
-        model: world.ball_model,
-        field: &world.field,
-        limits,
-        kind,
-        kick_target: plan.kick_target,
-        kick_speed: plan.kick_speed,
-        previous: meeting,
-        allowed: &allowed,
+    let meet_ball = |kind| {
+        meet(&MeetingRequest {
+            robot,
+            ball: &ball,
+            model: world.ball_model,
+            field: &world.field,
+            limits,
+            kind,
+            kick_target: plan.kick_target,
+            kick_speed: plan.kick_speed,
+            previous: meeting,
+            allowed: &allowed,
+        })
     };
-    let to_ball = ball.pos - robot.pos;
-    let facing_ball = to_ball.y.atan2(to_ball.x);
+    // Receiving and dribbling need the dribbler whatever the plan says.
+    let dribbler = if plan.dribbler > 0.0 { plan.dribbler } else { 1.0 };
     match plan.skill {
-        Skill::Intercept => match meet(&request(InterceptKind::Redirect)) {
-            Some(m) => Aim {
-                target: m.target,
-                orientation: m.orientation,
-                kick: m.kick,
-                dribbler: plan.dribbler,
-                meeting: Some(m.ball_point),
-                give_way: None,
-                carrying: false,
-                avoid_ball: false,
-            },
+        Skill::Intercept => match meet_ball(InterceptKind::Redirect) {
+            Some(m) => Aim::meeting(&m, plan.dribbler),
             // A slow ball: take it like a kick (or, without a kick, collect it).
             None if plan.kick_speed > 0.0 => kick_aim(robot, plan, &ball),
-            None => Aim {
-                orientation: facing_ball,
-                ..plain((
-                    ball.pos - to_ball.try_normalize(1e-9).unwrap_or(Vec2::x()) * COLLECT_DISTANCE,
-                    0.0,
-                ))
-            },
+            None => {
+                let step = dribble(robot, &ball, ball.pos, plan.orientation, COLLECT_DISTANCE);
+                Aim::at(step.target, step.orientation, dribbler)
+            }
         },
         Skill::Receive => {
-            let dribbler = if plan.dribbler > 0.0 { plan.dribbler } else { 1.0 };
-            let coming = comes_toward(&ball, robot.pos) || comes_toward(&ball, plan.target);
             if let Some(g) = give_way(robot, &ball, (&world.ball_model, &world.field), limits) {
                 // On the path and facing the ball: keep to the path, move back along it.
                 let along = (robot.pos - ball.pos).dot(&g.direction);
                 return Aim {
-                    target: ball.pos + g.direction * along,
-                    orientation: (-g.direction.y).atan2(-g.direction.x),
-                    kick: 0.0,
-                    dribbler,
                     meeting: meeting.map(|_| ball.pos + g.direction * (along - domain::intercept::KICKER_OFFSET)),
                     give_way: Some(g),
-                    carrying: false,
-                    avoid_ball: false,
+                    ..Aim::at(
+                        ball.pos + g.direction * along,
+                        (-g.direction.y).atan2(-g.direction.x),
+                        dribbler,
+                    )
                 };
             }
-            match meet(&request(InterceptKind::Receive)).filter(|_| coming) {
-                Some(m) => Aim {
-                    target: m.target,
-                    orientation: m.orientation,
-                    kick: 0.0,
-                    dribbler,
-                    meeting: Some(m.ball_point),
-                    give_way: None,
-                    carrying: false,
-                    avoid_ball: false,
-                },
+            let coming = comes_toward(&ball, robot.pos) || comes_toward(&ball, plan.target);
+            match meet_ball(InterceptKind::Receive).filter(|_| coming) {
+                Some(m) => Aim::meeting(&m, dribbler),
                 // Not passed yet: be at the pass target by its time (not much earlier: an early
                 // receiver shows the defense where the pass goes), facing the ball.
                 None => {
@@ -316,52 +312,35 @@ fn aim(robot: &RobotState, plan: &RobotPlan, world: &World, limits: &MotionLimit
                     let needed = time_2d(robot.pos, robot.vel, plan.target, limits);
                     let early = plan.arrival_time > 0.0 && world.time + needed + RECEIVE_EARLY < plan.arrival_time;
                     let target = if early { robot.pos } else { plan.target };
-                    Aim {
-                        orientation: from_target.y.atan2(from_target.x),
-                        dribbler,
-                        ..plain((target, 0.0))
-                    }
+                    Aim::at(target, from_target.y.atan2(from_target.x), dribbler)
                 }
             }
         }
         Skill::Dribble => {
-            let dribbler = if plan.dribbler > 0.0 { plan.dribbler } else { 1.0 };
             // A moving ball is received first (it is collected where it comes to rest).
-            if !holding(robot, &ball) {
-                if let Some(m) = meet(&request(InterceptKind::Receive)) {
-                    return Aim {
-                        target: m.target,
-                        orientation: m.orientation,
-                        dribbler,
-                        meeting: Some(m.ball_point),
-                        ..plain((m.target, 0.0))
-                    };
-                }
+            let moving = (!holding(robot, &ball))
+                .then(|| meet_ball(InterceptKind::Receive))
+                .flatten();
+            if let Some(m) = moving {
+                return Aim::meeting(&m, dribbler);
             }
             let step = dribble(robot, &ball, plan.target, plan.orientation, COLLECT_DISTANCE);
             Aim {
-                orientation: step.orientation,
-                dribbler,
                 carrying: step.carrying,
-                ..plain((step.target, 0.0))
+                ..Aim::at(step.target, step.orientation, dribbler)
             }
         }
         Skill::Kick => kick_aim(robot, plan, &ball),
-        Skill::GoTo | Skill::Stop => plain((plan.target, 0.0)),
+        Skill::GoTo | Skill::Stop => Aim::at(plan.target, plan.orientation, plan.dribbler),
     }
 }
 
 fn kick_aim(robot: &RobotState, plan: &RobotPlan, ball: &BallState) -> Aim {
     let step = kick(robot, ball.pos, plan.kick_target, plan.kick_speed);
     Aim {
-        target: step.target,
-        orientation: step.orientation,
         kick: step.kick,
-        dribbler: plan.dribbler,
-        meeting: None,
-        give_way: None,
-        carrying: false,
         avoid_ball: step.avoid_ball,
+        ..Aim::at(step.target, step.orientation, plan.dribbler)
     }
 }
 
