@@ -42,7 +42,7 @@ fn main() {
         let blocked = report.ratios(false);
         let reached = report.arrivals.iter().filter(|a| a.actual.is_some()).count();
         let within = free.iter().filter(|r| **r <= 1.1).count();
-        let us = report.control_time.as_secs_f64() * 1e6 / f64::from(report.control_calls.max(1));
+        let us = report.control.mean_us();
         println!(
             "| {seed} | {reached}/{} | {} | {:.3} | {} | {within} ({:.1}%) | {:.3} | {:.3} | {:.3} | {us:.1} |",
             report.arrivals.len(),
@@ -95,7 +95,7 @@ fn main() {
             caught += count(TouchKind::Dribble);
             kicked += count(TouchKind::Kick);
             bounced += count(TouchKind::Bounce);
-            control_us.push(report.control_time.as_secs_f64() * 1e6 / f64::from(report.control_calls.max(1)));
+            control_us.push(report.control.mean_us());
         }
         control_us.sort_by(f64::total_cmp);
         println!(

@@ -99,9 +99,11 @@ fn during_stop_no_robot_exceeds_the_speed_limit_or_comes_near_the_ball() {
     run_ours(
         &mut sim,
         &mut state,
-        8.0,
-        None,
-        &|w| plans_through(&targets, w),
+        Run {
+            seconds: 8.0,
+            situation: None,
+            plans: &|w| plans_through(&targets, w),
+        },
         &mut |sim, _| {
             let ours: Vec<&Robot> = sim.robots().iter().filter(|r| r.present).collect();
             let speed = ours.iter().map(|r| r.vel.norm()).fold(0.0, f64::max);
@@ -160,9 +162,11 @@ fn during_their_free_kick_our_robots_keep_off_the_ball_until_it_moves() {
     run_ours(
         &mut sim,
         &mut state,
-        4.0,
-        None,
-        &|w| plans_through(&targets, w),
+        Run {
+            seconds: 4.0,
+            situation: None,
+            plans: &|w| plans_through(&targets, w),
+        },
         &mut |sim, _| {
             let ball = sim.ball().pos;
             let closest = sim.robots().iter().filter(|r| r.present).map(|r| (r.pos - ball).norm());
@@ -176,9 +180,11 @@ fn during_their_free_kick_our_robots_keep_off_the_ball_until_it_moves() {
     run_ours(
         &mut sim,
         &mut state,
-        3.0,
-        None,
-        &|w| plans_through(&targets, w),
+        Run {
+            seconds: 3.0,
+            situation: None,
+            plans: &|w| plans_through(&targets, w),
+        },
         &mut |sim, _| {
             let ball = sim.ball().pos;
             let r = sim.robot(TeamColor::Blue, 4).unwrap();
@@ -245,9 +251,11 @@ fn a_robot_collects_the_ball_and_carries_it_to_the_target() {
         run_ours(
             &mut sim,
             &mut state,
-            10.0,
-            Some(Situation::Play),
-            &plan,
+            Run {
+                seconds: 10.0,
+                situation: Some(Situation::Play),
+                plans: &plan,
+            },
             &mut |sim, _| {
                 let held = matches!(sim.ball().motion, BallMotion::Held { id: 1, .. });
                 if held && caught_at.is_none() {
@@ -312,9 +320,11 @@ fn a_robot_kicks_the_ball_toward_the_target_from_any_side() {
         run_ours(
             &mut sim,
             &mut state,
-            6.0,
-            Some(Situation::Play),
-            &plan,
+            Run {
+                seconds: 6.0,
+                situation: Some(Situation::Play),
+                plans: &plan,
+            },
             &mut |sim, _| {
                 if kick.is_some() {
                     return;

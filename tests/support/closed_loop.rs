@@ -185,6 +185,42 @@ pub fn limits(config: &MotionConfig) -> MotionLimits {
     }
 }
 
+/// `motion::control` at the control rate, and the time it took (measured, never asserted).
+#[derive(Debug, Default, Clone, Copy)]
+pub struct ControlTimer {
+    pub calls: u32,
+    pub time: std::time::Duration,
+}
+
+impl ControlTimer {
+    pub fn run(
+        &mut self,
+        state: &mut MotionState,
+        world: &World,
+        plan: &Plan,
+        config: &MotionConfig,
+    ) -> Vec<RobotCommand> {
+        let began = std::time::Instant::now();
+        let commands = control(
+            state,
+            Inputs {
+                world,
+                plan: Some(plan),
+                dt: CONTROL_DT,
+            },
+            config,
+        );
+        self.time += began.elapsed();
+        self.calls += 1;
+        commands
+    }
+
+    /// Mean time per call (us).
+    pub fn mean_us(&self) -> f64 {
+        self.time.as_secs_f64() * 1e6 / f64::from(self.calls.max(1))
+    }
+}
+
 /// A small seeded generator for the test's own choices (SplitMix64).
 pub struct Rng(pub u64);
 
@@ -300,8 +336,7 @@ pub struct PosesReport {
     pub min_clearance: f64,
     /// Physics steps in which the driver touched another robot.
     pub collisions: usize,
-    pub control_calls: u32,
-    pub control_time: std::time::Duration,
+    pub control: ControlTimer,
 }
 
 impl PosesReport {
@@ -348,8 +383,8 @@ impl PosesReport {
             describe(&counted),
             counted.len(),
             describe(&self.ratios(false)),
-            self.control_calls,
-            self.control_time.as_secs_f64() * 1e6 / f64::from(self.control_calls.max(1))
+            self.control.calls,
+            self.control.mean_us()
         )
     }
 }
@@ -410,8 +445,7 @@ pub fn drive_to_random_poses(seed: u64, goals: usize) -> PosesReport {
     let mut arrivals: Vec<Arrival> = Vec::new();
     let mut min_clearance = f64::INFINITY;
     let mut collisions = 0usize;
-    let mut control_time = std::time::Duration::ZERO;
-    let mut control_calls = 0u32;
+    let mut control = ControlTimer::default();
     for _ in 0..goals {
         let driver = sim.robot(TeamColor::Blue, DRIVER).unwrap().pos;
         // A pose in the field, outside the defense areas (0.2 m clear, so the legal target is
@@ -456,18 +490,7 @@ pub fn drive_to_random_poses(seed: u64, goals: usize) -> PosesReport {
             if sim.time() >= next_control - 1e-9 {
                 next_control += CONTROL_DT;
                 let world = world_of(&sim, Situation::Play);
-                let began = std::time::Instant::now();
-                let commands = control(
-                    &mut state,
-                    Inputs {
-                        world: &world,
-                        plan: Some(&plan),
-                        dt: CONTROL_DT,
-                    },
-                    &config,
-                );
-                control_time += began.elapsed();
-                control_calls += 1;
+                let commands = control.run(&mut state, &world, &plan, &config);
                 let blue = commands
                     .iter()
                     .filter(|c| u32::from(c.id) == DRIVER)
@@ -507,46 +530,51 @@ pub fn drive_to_random_poses(seed: u64, goals: usize) -> PosesReport {
         arrivals,
         min_clearance,
         collisions,
-        control_calls,
-        control_time,
+        control,
     }
 }
 
-/// Runs our blue robots under `motion` with `plans` (given the world each frame) for
-/// `seconds`, in `situation` (`None`: the referee's), observing every physics step with `observe(sim, state)`.
+/// What `run_ours` runs.
+pub struct Run<'a> {
+    pub seconds: f64,
+    /// The situation motion sees; `None`: the simulator referee's.
+    pub situation: Option<Situation>,
+    /// The plan for the world of each frame.
+    pub plans: &'a dyn Fn(&World) -> Plan,
+}
+
+/// Runs our blue robots under `motion`, observing every physics step with
+/// `observe(sim, state)`.
 pub fn run_ours(
     sim: &mut Simulator,
     state: &mut MotionState,
-    seconds: f64,
-    situation: Option<Situation>,
-    plans: &dyn Fn(&World) -> Plan,
+    run: Run<'_>,
     observe: &mut dyn FnMut(&Simulator, &MotionState),
 ) {
     let config = MotionConfig::default();
-    let end = sim.time() + seconds;
+    let mut timer = ControlTimer::default();
+    let end = sim.time() + run.seconds;
     let mut next_control = sim.time();
     while sim.time() < end - 1e-9 {
         if sim.time() >= next_control - 1e-9 {
             next_control += CONTROL_DT;
-            let situation = situation.unwrap_or_else(|| Situation::from_referee(&sim.referee_state(), Color::Blue));
+            let situation = run
+                .situation
+                .unwrap_or_else(|| Situation::from_referee(&sim.referee_state(), Color::Blue));
             let world = world_of(sim, situation);
-            let plan = plans(&world);
-            let commands = control(
-                state,
-                Inputs {
-                    world: &world,
-                    plan: Some(&plan),
-                    dt: CONTROL_DT,
-                },
-                &config,
-            );
-            let robot_commands = commands.iter().map(local).collect();
-            let response = sim.apply_robot_control(TeamColor::Blue, &RobotControl { robot_commands });
-            assert!(response.errors.is_empty(), "{:?}", response.errors);
+            let commands = timer.run(state, &world, &(run.plans)(&world), &config);
+            send_ours(sim, &commands);
         }
         sim.step(PHYSICS_DT);
         observe(sim, state);
     }
+}
+
+/// Our commands to the simulator as the radio sends them (robot-local velocities).
+pub fn send_ours(sim: &mut Simulator, commands: &[RobotCommand]) {
+    let robot_commands = commands.iter().map(local).collect();
+    let response = sim.apply_robot_control(TeamColor::Blue, &RobotControl { robot_commands });
+    assert!(response.errors.is_empty(), "{:?}", response.errors);
 }
 
 /// How one pass ended.
@@ -570,8 +598,7 @@ pub struct PassReport {
     pub outcomes: Vec<PassOutcome>,
     /// Placements drawn but not played: the receiver off the field or without enough slack.
     pub rejected: usize,
-    pub control_calls: u32,
-    pub control_time: std::time::Duration,
+    pub control: ControlTimer,
 }
 
 impl PassReport {
@@ -630,8 +657,7 @@ pub fn receive_passes(seed: u64, passes: usize, skill: Skill) -> PassReport {
     let mut report = PassReport {
         outcomes: Vec::new(),
         rejected: 0,
-        control_calls: 0,
-        control_time: std::time::Duration::ZERO,
+        control: ControlTimer::default(),
     };
     let kind = if skill == Skill::Intercept {
         InterceptKind::Redirect
@@ -709,21 +735,8 @@ pub fn receive_passes(seed: u64, passes: usize, skill: Skill) -> PassReport {
             if sim.time() >= next_control - 1e-9 {
                 next_control += CONTROL_DT;
                 let world = world_of(&sim, Situation::Play);
-                let began = std::time::Instant::now();
-                let commands = control(
-                    &mut state,
-                    Inputs {
-                        world: &world,
-                        plan: Some(&plan),
-                        dt: CONTROL_DT,
-                    },
-                    &config,
-                );
-                report.control_time += began.elapsed();
-                report.control_calls += 1;
-                let robot_commands = commands.iter().map(local).collect();
-                let response = sim.apply_robot_control(TeamColor::Blue, &RobotControl { robot_commands });
-                assert!(response.errors.is_empty(), "{:?}", response.errors);
+                let commands = report.control.run(&mut state, &world, &plan, &config);
+                send_ours(&mut sim, &commands);
             }
             let ball_speed = sim.ball().vel.norm();
             sim.step(PHYSICS_DT);
