@@ -20,6 +20,7 @@ use benches::{date, machine};
 use domain::ball::{BallModel, BallPhase};
 use domain::game::Color;
 use domain::geometry::rotate;
+use domain::random::SplitMix64;
 use domain::vision::CameraDetections;
 use domain::{RobotCommand, Vec2, World};
 use estimator::{CommandModel, Estimator, Flush, Kick, Team};
@@ -41,24 +42,6 @@ const ROBOT_WARM_UP_S: f64 = 1.0;
 const FOLLOW_GAIN: f64 = 3.0;
 const TIMING_BATCH: usize = 50;
 const TIMING_PASSES: usize = 12;
-
-/// SplitMix64: deterministic trial parameters.
-struct Rng(u64);
-
-impl Rng {
-    fn unit(&mut self) -> f64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^= z >> 31;
-        (z >> 11) as f64 / (1u64 << 53) as f64
-    }
-
-    fn range(&mut self, lo: f64, hi: f64) -> f64 {
-        lo + (hi - lo) * self.unit()
-    }
-}
 
 #[derive(Debug, Default, Clone, Copy)]
 struct Rms {
@@ -341,7 +324,7 @@ struct BallStats {
 /// A kicked or rolling ball: judged from `judge_from` until it nears a wall or changes
 /// direction (a bounce), at most `duration` after the start.
 /// A kicked ball is kicked by our robot 0; with `commanded` the estimator gets the command.
-fn ball_trial(rig: &mut Rig, rng: &mut Rng, kicked: bool, commanded: bool, stats: &mut BallStats) {
+fn ball_trial(rig: &mut Rig, rng: &mut SplitMix64, kicked: bool, commanded: bool, stats: &mut BallStats) {
     let model = *rig.estimators[0].ball_model();
     let old_ball = rig.sim.ball().pos;
     let (wall_x, wall_y) = (rig.sim.field().wall_x(), rig.sim.field().wall_y());
@@ -350,18 +333,18 @@ fn ball_trial(rig: &mut Rig, rng: &mut Rng, kicked: bool, commanded: bool, stats
     // A start at least 1 m from the previous ball (a nearer jump would look like a kick),
     // heading roughly toward the middle of the field.
     let start = loop {
-        let p = Vec2::new(rng.range(-4.5, 4.5), rng.range(-3.2, 3.2));
+        let p = Vec2::new(rng.uniform(-4.5, 4.5), rng.uniform(-3.2, 3.2));
         if (p - old_ball).norm() > 1.0 {
             break p;
         }
     };
     let toward_centre = (-start.y).atan2(-start.x);
-    let heading = toward_centre + rng.range(-1.0, 1.0);
+    let heading = toward_centre + rng.uniform(-1.0, 1.0);
     let direction = Vec2::new(heading.cos(), heading.sin());
     let speed = if kicked {
-        rng.range(1.5, 6.5)
+        rng.uniform(1.5, 6.5)
     } else {
-        rng.range(0.5, 3.0)
+        rng.uniform(0.5, 3.0)
     };
     let kick_before = rig.estimators[0].last_kick().map(|k| k.detected);
     let kicks_before = rig.estimators[0].kicks();
@@ -373,7 +356,7 @@ fn ball_trial(rig: &mut Rig, rng: &mut Rng, kicked: bool, commanded: bool, stats
         rig.sim.teleport_ball(start, Vec2::zeros());
         // The ball lies still in front of the kicker while the estimator finds it again; the
         // kick comes at any moment of a camera period.
-        rig.run_for(0.4 + rng.range(0.0, 1.0 / 60.0));
+        rig.run_for(0.4 + rng.uniform(0.0, 1.0 / 60.0));
         let kick = ActuatorCommand {
             kick_speed: speed,
             ..ActuatorCommand::stop()
@@ -539,7 +522,7 @@ fn ball_prediction() -> BallStats {
     let mut rig = Rig::new(ball_config(), vec![estimator], false);
     rig.sim.set_robot_present(TeamColor::Yellow, 0, false);
     rig.run_for(0.5);
-    let mut rng = Rng(SEED);
+    let mut rng = SplitMix64::new(SEED);
     let mut stats = BallStats::default();
     for i in 0..KICKED_TRIALS + ROLLING_TRIALS {
         // Alternate, so that all kinds see the same range of states of the estimator.

@@ -11,6 +11,7 @@ use domain::calc_motion::{calc_motion_2d, calc_rotation, time_2d, MotionLimits};
 use domain::game::{Color, TeamGame};
 use domain::geometry::wrap_angle;
 use domain::intercept::{max_slack_intercept, FieldRect, InterceptKind, InterceptQuery, MovingBall};
+use domain::random::SplitMix64;
 use domain::{BallState, Field, Plan, RobotCommand, RobotPlan, RobotState, Situation, Skill, Vec2, World};
 use motion::{control, Inputs, MotionState, ROBOT_CLEARANCE, ROBOT_CONTACT};
 use proto::sim::robot_move_command::Command as Move;
@@ -221,20 +222,6 @@ impl ControlTimer {
     }
 }
 
-/// A small seeded generator for the test's own choices (SplitMix64).
-pub struct Rng(pub u64);
-
-impl Rng {
-    pub fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^= z >> 31;
-        lo + (hi - lo) * ((z >> 11) as f64 / (1u64 << 53) as f64)
-    }
-}
-
 /// A robot driven back and forth between `a` and `b` at 1 m/s by the test.
 #[derive(Clone)]
 pub struct Mover {
@@ -398,7 +385,7 @@ pub fn drive_to_random_poses(seed: u64, goals: usize) -> PosesReport {
     const LANE_CLEARANCE: f64 = 0.35;
     let config = MotionConfig::default();
     let limits = limits(&config);
-    let mut rng = Rng(seed);
+    let mut rng = SplitMix64::new(seed);
     let mut sim = simulator(seed);
     keep_only(&mut sim, &[DRIVER, 2], &[0, 1, 2, 3, 4]);
     // Ball out of the way, in the run-off area beyond a corner.
@@ -650,7 +637,7 @@ pub fn receive_passes(seed: u64, passes: usize, skill: Skill) -> PassReport {
     let field = Field::division_b();
     let area = FieldRect::from_field(&field, 0.0);
     let model = ball_model();
-    let mut rng = Rng(seed);
+    let mut rng = SplitMix64::new(seed);
     let mut sim = simulator(seed);
     keep_only(&mut sim, &[RECEIVER], &[]);
     let mut state = MotionState::default();

@@ -9,6 +9,7 @@ pub mod game;
 pub mod geometry;
 pub mod intercept;
 pub mod kalman;
+pub mod random;
 pub mod vision;
 pub mod world;
 

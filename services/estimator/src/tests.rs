@@ -1,5 +1,6 @@
 use super::*;
 use domain::geometry::rotate;
+use domain::random::SplitMix64;
 use domain::vision::RobotDetection;
 
 fn team() -> Team {
@@ -145,18 +146,18 @@ fn scene(t_capture: f64, blue: &[(u8, Vec2, f64)], ball: Option<Vec2>) -> Camera
 }
 
 /// Deterministic detection noise: uniform in +-`amplitude` per axis.
-struct Noise(u64);
+struct Noise(SplitMix64);
 
 impl Noise {
+    fn new(seed: u64) -> Noise {
+        Noise(SplitMix64::new(seed))
+    }
+
     fn vec(&mut self, amplitude: f64) -> Vec2 {
-        let mut next = || {
-            self.0 = self
-                .0
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            ((self.0 >> 11) as f64 / (1u64 << 53) as f64 - 0.5) * 2.0 * amplitude
-        };
-        Vec2::new(next(), next())
+        Vec2::new(
+            self.0.uniform(-amplitude, amplitude),
+            self.0.uniform(-amplitude, amplitude),
+        )
     }
 }
 
@@ -188,7 +189,7 @@ fn kick_run(v0: f64, heading: f64, phase: f64, frames_after: usize, command_know
     let mut est = Estimator::new(EstimatorConfig::default(), team());
     let origin = Vec2::new(1.0, -0.5);
     let robot = (0u8, origin - unit(heading) * 0.1, heading);
-    let mut noise = Noise(v0.to_bits() ^ heading.to_bits());
+    let mut noise = Noise::new(v0.to_bits() ^ heading.to_bits());
     let settle = 30;
     let t_kick = (settle as f64 - 1.0 + phase) * FRAME_S;
     if command_known {
@@ -366,7 +367,7 @@ fn a_ball_that_appears_rolling_or_lies_still_is_rolling() {
     for vel in [Vec2::zeros(), Vec2::new(1.2, 0.4), Vec2::new(-0.3, -2.0)] {
         let mut est = Estimator::new(EstimatorConfig::default(), team());
         let start = Vec2::new(-1.0, 0.5);
-        let mut noise = Noise(7);
+        let mut noise = Noise::new(7);
         let mut last = None;
         for k in 0..40 {
             let t = k as f64 * FRAME_S;
@@ -391,7 +392,7 @@ fn one_displaced_detection_next_to_a_robot_is_no_kick() {
         let mut est = Estimator::new(EstimatorConfig::default(), team());
         let ball = Vec2::new(0.5, 0.5);
         let robot = (3u8, Vec2::new(0.4, 0.5), 0.0);
-        let mut noise = Noise(11);
+        let mut noise = Noise::new(11);
         for k in 0..60 {
             let t = k as f64 * FRAME_S;
             let seen = if k == 40 { ball + Vec2::new(0.0, jump) } else { ball };
@@ -418,7 +419,7 @@ fn a_ball_placed_elsewhere_starts_over_at_rest() {
         let mut est = Estimator::new(EstimatorConfig::default(), team());
         let (before, after) = (Vec2::new(-0.2, 0.0), Vec2::new(-0.2 + jump, 0.0));
         let robot = (1u8, Vec2::new(-0.35, 0.0), 0.0);
-        let mut noise = Noise(3);
+        let mut noise = Noise::new(3);
         for k in 0..40 {
             let t = k as f64 * FRAME_S;
             let ball = if k < 20 { before } else { after };
@@ -480,7 +481,7 @@ fn latency_case(orientation: f64, before: Vec2, after: Vec2, mirrored: bool) -> 
             },
         );
         est.set_command_model(model);
-        let mut noise = Noise(5);
+        let mut noise = Noise::new(5);
         for k in 0..frames {
             let t = k as f64 * FRAME_S;
             if with_commands {

@@ -21,6 +21,7 @@
 
 use domain::calc_motion::{calc_motion_2d, MotionLimits, Trajectory2D};
 use domain::geometry::distance_to_segment;
+use domain::random::SplitMix64;
 use domain::Vec2;
 
 /// Trajectories are checked this far into the future (s); further collisions are left to the
@@ -534,27 +535,6 @@ pub struct Choice {
     pub velocity: Vec2,
 }
 
-/// A small deterministic generator (SplitMix64): the waypoints of one robot in one frame come
-/// from `seed`, nothing else.
-#[derive(Debug, Clone, Copy)]
-pub struct SplitMix(pub u64);
-
-impl SplitMix {
-    pub fn next_u64(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^ (z >> 31)
-    }
-
-    /// Uniform in [lo, hi).
-    pub fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
-        let unit = (self.next_u64() >> 11) as f64 / (1u64 << 53) as f64;
-        lo + (hi - lo) * unit
-    }
-}
-
 /// The problem of one robot in one frame.
 #[derive(Debug, Clone, Copy)]
 pub struct Request<'a> {
@@ -758,7 +738,7 @@ pub(crate) fn waypoints(request: &Request<'_>) -> Vec<Vec2> {
             points.push(w + dir * along + normal * lateral);
         }
     }
-    let mut rng = SplitMix(request.seed);
+    let mut rng = SplitMix64::new(request.seed);
     for _ in 0..RANDOM_WAYPOINTS {
         let along = rng.uniform(-0.2, 1.2);
         let lateral = rng.uniform(-2.0, 2.0);

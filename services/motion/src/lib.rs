@@ -110,7 +110,8 @@ impl MotionState {
     }
 
     fn robot_seed(&self, id: u8) -> u64 {
-        let mut mix = avoidance::SplitMix(self.seed ^ self.frame.wrapping_mul(0x100_0000_01B3) ^ u64::from(id) << 56);
+        let mut mix =
+            domain::random::SplitMix64::new(self.seed ^ self.frame.wrapping_mul(0x100_0000_01B3) ^ u64::from(id) << 56);
         mix.next_u64()
     }
 }

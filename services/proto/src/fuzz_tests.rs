@@ -6,30 +6,11 @@ use crate::sim::{robot_move_command, MoveLocalVelocity, RobotCommand, RobotContr
 use crate::sim::{RobotMoveCommand, SimulationSyncRequest};
 use crate::tracked::TrackerWrapperPacket;
 use crate::vision::{SslDetectionBall, SslDetectionFrame, SslDetectionRobot, SslWrapperPacket};
+use domain::random::SplitMix64;
 use prost::Message;
 use std::io::Cursor;
 
 const CASES: usize = 100_000;
-
-/// xorshift64*: tiny, deterministic, good enough to drive mutations.
-struct XorShift(u64);
-
-impl XorShift {
-    fn next(&mut self) -> u64 {
-        self.0 ^= self.0 >> 12;
-        self.0 ^= self.0 << 25;
-        self.0 ^= self.0 >> 27;
-        self.0.wrapping_mul(0x2545_f491_4f6c_dd1d)
-    }
-
-    fn below(&mut self, n: usize) -> usize {
-        (self.next() % n as u64) as usize
-    }
-
-    fn byte(&mut self) -> u8 {
-        self.next() as u8
-    }
-}
 
 fn seed_wrapper() -> Vec<u8> {
     let robot = SslDetectionRobot {
@@ -117,7 +98,7 @@ fn seed_log(wrapper: &[u8], referee: &[u8]) -> Vec<u8> {
 
 /// Applies 1..=4 random edits: bit flips, random bytes, varint-ish bytes, inserts, deletes,
 /// truncation and duplicated slices (to create plausible but wrong lengths and tags).
-fn mutate(rng: &mut XorShift, data: &mut Vec<u8>) {
+fn mutate(rng: &mut SplitMix64, data: &mut Vec<u8>) {
     for _ in 0..1 + rng.below(4) {
         let len = data.len();
         match rng.below(7) {
@@ -201,7 +182,7 @@ fn random_and_mutated_inputs_never_panic() {
     assert_eq!(read_whole_log(&log).unwrap(), 4);
 
     let seeds = [&wrapper, &referee, &control, &log];
-    let mut rng = XorShift(0x9e37_79b9_7f4a_7c15);
+    let mut rng = SplitMix64(0x9e37_79b9_7f4a_7c15);
     let mut wrapper_outcomes = Outcomes::default();
     let mut referee_outcomes = Outcomes::default();
     let mut control_outcomes = Outcomes::default();

@@ -4,6 +4,7 @@
 //! float must be finite (the invariant: non-finite network input is counted and dropped).
 
 use domain::ball::BallModel;
+use domain::random::SplitMix64;
 use domain::vision::CameraDetections;
 use domain::{Field, GameState};
 use ipc_types::{
@@ -21,26 +22,6 @@ use vision::{decode_vision, RefereeTracker, Rejected};
 const CASES: usize = 100_000;
 /// The process's default `max_packet_bytes`.
 const MAX_BYTES: usize = 65_000;
-
-/// xorshift64*: tiny and deterministic.
-struct XorShift(u64);
-
-impl XorShift {
-    fn next(&mut self) -> u64 {
-        self.0 ^= self.0 >> 12;
-        self.0 ^= self.0 << 25;
-        self.0 ^= self.0 >> 27;
-        self.0.wrapping_mul(0x2545_f491_4f6c_dd1d)
-    }
-
-    fn below(&mut self, n: usize) -> usize {
-        (self.next() % n.max(1) as u64) as usize
-    }
-
-    fn byte(&mut self) -> u8 {
-        self.next() as u8
-    }
-}
 
 // --- Valid seeds ---------------------------------------------------------------------------
 
@@ -310,7 +291,7 @@ const F64_SPECIALS: [u64; 8] = [
 ];
 
 /// Overwrites one float or double of a well-formed message with a special bit pattern.
-fn poison_float(rng: &mut XorShift, data: &mut [u8]) -> bool {
+fn poison_float(rng: &mut SplitMix64, data: &mut [u8]) -> bool {
     let mut positions = Vec::new();
     if fixed_width_values(data, 0, 0, &mut positions).is_none() || positions.is_empty() {
         return false;
@@ -329,7 +310,7 @@ fn poison_float(rng: &mut XorShift, data: &mut [u8]) -> bool {
 /// Applies 1..=3 edits: bit flips, random bytes, overlong varint bytes, inserts, deletes,
 /// truncation, duplicated slices, splices with another seed, and special floats at the
 /// positions of floats.
-fn mutate(rng: &mut XorShift, data: &mut Vec<u8>, seeds: &[Vec<u8>]) {
+fn mutate(rng: &mut SplitMix64, data: &mut Vec<u8>, seeds: &[Vec<u8>]) {
     for _ in 0..1 + rng.below(3) {
         let len = data.len();
         match rng.below(10) {
@@ -380,7 +361,7 @@ fn mutate(rng: &mut XorShift, data: &mut Vec<u8>, seeds: &[Vec<u8>]) {
 
 /// One input: pure noise now and then, otherwise a mutated seed (sometimes only poisoned
 /// floats, which keeps the message well-formed).
-fn input(rng: &mut XorShift, seeds: &[Vec<u8>]) -> Vec<u8> {
+fn input(rng: &mut SplitMix64, seeds: &[Vec<u8>]) -> Vec<u8> {
     match rng.below(20) {
         0 => (0..rng.below(200)).map(|_| rng.byte()).collect(),
         1..=5 => {
@@ -588,7 +569,7 @@ fn the_seeds_decode_into_finite_frames() {
 #[test]
 fn random_and_mutated_vision_packets_never_publish_a_non_finite_number() {
     let seeds = wrapper_seeds();
-    let mut rng = XorShift(0x5eed_0f15_1000_0001);
+    let mut rng = SplitMix64(0x5eed_0f15_1000_0001);
     let mut tally = Tally::default();
     let (mut detections, mut geometries, mut models) = (0, 0, 0);
     for case in 0..CASES {
@@ -630,7 +611,7 @@ fn random_and_mutated_vision_packets_never_publish_a_non_finite_number() {
 #[test]
 fn random_and_mutated_referee_packets_never_publish_a_non_finite_number() {
     let seeds = referee_seeds();
-    let mut rng = XorShift(0x5eed_0f15_1000_0002);
+    let mut rng = SplitMix64(0x5eed_0f15_1000_0002);
     let mut tally = Tally::default();
     let mut designated = 0;
     // One tracker for the whole run, as in the process: state carries over between packets.

@@ -1,4 +1,5 @@
 use super::*;
+use domain::random::SplitMix64;
 
 fn limits() -> Limits {
     Limits {
@@ -32,35 +33,15 @@ fn sealed(mut body: Vec<u8>) -> Vec<u8> {
     body
 }
 
-/// A small xorshift64 generator: reproducible, no dependency.
-struct XorShift(u64);
-
-impl XorShift {
-    fn next(&mut self) -> u64 {
-        self.0 ^= self.0 << 13;
-        self.0 ^= self.0 >> 7;
-        self.0 ^= self.0 << 17;
-        self.0
-    }
-
-    fn below(&mut self, n: usize) -> usize {
-        (self.next() % n as u64) as usize
-    }
-
-    fn byte(&mut self) -> u8 {
-        self.next() as u8
-    }
-}
-
-fn robot_entry(rng: &mut XorShift) -> RobotEntry {
+fn robot_entry(rng: &mut SplitMix64) -> RobotEntry {
     RobotEntry {
         id: rng.below(16) as u8,
-        forward_mm_s: rng.next() as i16,
-        left_mm_s: rng.next() as i16,
-        angular_mrad_s: rng.next() as i16,
+        forward_mm_s: rng.next_u64() as i16,
+        left_mm_s: rng.next_u64() as i16,
+        angular_mrad_s: rng.next_u64() as i16,
         kick_speed: rng.below(usize::from(MAX_KICK_SPEED_UNITS) + 1) as u8,
-        kick_armed: rng.next() & 1 == 1,
-        chip: rng.next() & 1 == 1,
+        kick_armed: rng.next_u64() & 1 == 1,
+        chip: rng.next_u64() & 1 == 1,
         dribbler: rng.byte(),
     }
 }
@@ -114,12 +95,12 @@ fn a_frame_with_several_robots_round_trips() {
     assert_eq!(frame.robots[1].kick_speed_m_s(), 5.0);
 
     // Arbitrary valid entries survive the trip bit for bit.
-    let mut rng = XorShift(0x5EED_0001);
+    let mut rng = SplitMix64(0x5EED_0001);
     for _ in 0..1000 {
         let robots: Vec<RobotEntry> = (0..rng.below(MAX_ROBOTS_PER_FRAME + 1))
             .map(|_| robot_entry(&mut rng))
             .collect();
-        let sequence = rng.next() as u16;
+        let sequence = rng.next_u64() as u16;
         let frame = decode_frame(&encode_frame(sequence, &robots)).unwrap();
         assert_eq!(frame, Frame { sequence, robots });
     }
@@ -162,7 +143,7 @@ fn the_checksum_is_crc16_ccitt_false() {
     assert_eq!(crc16_ccitt_false(b"123456789"), 0x29B1, "the catalogue's check value");
     assert_eq!(reference_crc(b"123456789"), 0x29B1);
     assert_eq!(crc16_ccitt_false(&[]), 0xFFFF);
-    let mut rng = XorShift(0x5EED_0002);
+    let mut rng = SplitMix64(0x5EED_0002);
     for _ in 0..2000 {
         let buffer: Vec<u8> = (0..rng.below(300)).map(|_| rng.byte()).collect();
         assert_eq!(crc16_ccitt_false(&buffer), reference_crc(&buffer), "{buffer:02x?}");
@@ -410,18 +391,18 @@ fn the_decoder_rejects_each_kind_of_corruption() {
 
 #[test]
 fn random_and_mutated_buffers_never_panic_the_decoder() {
-    let mut rng = XorShift(0x5EED_0003);
+    let mut rng = SplitMix64(0x5EED_0003);
     let mut decoded = 0;
     for round in 0..100_000 {
         let robots: Vec<RobotEntry> = (0..rng.below(MAX_ROBOTS_PER_FRAME + 1))
             .map(|_| robot_entry(&mut rng))
             .collect();
-        let valid = encode_frame(rng.next() as u16, &robots);
+        let valid = encode_frame(rng.next_u64() as u16, &robots);
         let buffer = match round % 4 {
             // Noise of any length, sometimes starting like a frame.
             0 => {
                 let mut noise: Vec<u8> = (0..rng.below(200)).map(|_| rng.byte()).collect();
-                if rng.next() & 1 == 1 && noise.len() >= 2 {
+                if rng.next_u64() & 1 == 1 && noise.len() >= 2 {
                     noise[0] = START_BYTE;
                     noise[1] = VERSION;
                 }
@@ -439,7 +420,7 @@ fn random_and_mutated_buffers_never_panic_the_decoder() {
             // Cut short or run on.
             2 => {
                 let mut bytes = valid;
-                if rng.next() & 1 == 1 {
+                if rng.next_u64() & 1 == 1 {
                     bytes.truncate(rng.below(bytes.len()));
                 } else {
                     bytes.extend((0..=rng.below(20)).map(|_| rng.byte()));
