@@ -953,13 +953,29 @@ fn intercept_section() {
     let (mut errors, mut slack_differences) = (Vec::new(), Vec::new());
     let (mut truth_feasible, mut false_feasible, mut false_infeasible, mut slack_mismatch) = (0, 0, 0, 0);
     let (mut min_costs, mut max_costs) = (Vec::new(), Vec::new());
+    // The costs split by outcome (the truth's): what the pruning of slack bounds can rule out
+    // differs (see domain::intercept).
+    let (mut min_costs_feasible, mut min_costs_infeasible) = (Vec::new(), Vec::new());
+    let (mut max_costs_feasible, mut max_costs_infeasible) = (Vec::new(), Vec::new());
     for _ in 0..CASES {
         let q = random_query(&mut rng);
         let (truth_min, truth_max) = truth(&q);
         let min = min_time_intercept(&q);
         let max = max_slack_intercept(&q);
-        min_costs.push(cost(|| min_time_intercept(black_box(&q))));
-        max_costs.push(cost(|| max_slack_intercept(black_box(&q))));
+        let min_cost = cost(|| min_time_intercept(black_box(&q)));
+        let max_cost = cost(|| max_slack_intercept(black_box(&q)));
+        min_costs.push(min_cost);
+        max_costs.push(max_cost);
+        if truth_min.is_some() {
+            min_costs_feasible.push(min_cost);
+        } else {
+            min_costs_infeasible.push(min_cost);
+        }
+        if truth_max.is_some() {
+            max_costs_feasible.push(max_cost);
+        } else {
+            max_costs_infeasible.push(max_cost);
+        }
         truth_feasible += usize::from(truth_min.is_some());
         match (min, truth_min) {
             (Some(ours), Some(t)) => errors.push((ours.time - t).abs() / FRAME),
@@ -1012,6 +1028,21 @@ fn intercept_section() {
         1e6 * quantile(&max_costs, 0.99),
         1e6 * quantile(&max_costs, 1.0)
     );
+    for (name, outcome, costs) in [
+        ("min_time_intercept", "feasible", min_costs_feasible),
+        ("min_time_intercept", "infeasible", min_costs_infeasible),
+        ("max_slack_intercept", "feasible", max_costs_feasible),
+        ("max_slack_intercept", "infeasible", max_costs_infeasible),
+    ] {
+        let costs = sorted(costs);
+        println!(
+            "| {name} cost, the {} {outcome} cases (us) | {:.0} | {:.0} | {:.0} |",
+            costs.len(),
+            1e6 * quantile(&costs, 0.5),
+            1e6 * quantile(&costs, 0.99),
+            1e6 * quantile(&costs, 1.0)
+        );
+    }
     println!();
     println!("| rate | value |");
     println!("|---|---|");

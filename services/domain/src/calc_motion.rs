@@ -410,6 +410,36 @@ struct Split {
     time: f64,
 }
 
+/// The axis times for the budget split (cos alpha, sin alpha).
+#[inline(always)]
+fn evaluate_split(p0: Vec2, v0: Vec2, target: Vec2, limits: &MotionLimits, alpha: f64, cos: f64, sin: f64) -> Split {
+    let (lx, ly) = split_limits(limits.max_accel, limits.max_speed, cos, sin);
+    let tx = time_1d(p0.x, v0.x, target.x, lx);
+    let ty = time_1d(p0.y, v0.y, target.y, ly);
+    Split {
+        alpha,
+        cos,
+        sin,
+        gap: tx - ty,
+        time: tx.max(ty),
+    }
+}
+
+/// An axis already at rest on its target takes 0 s whatever its budget, so the bisection
+/// would only drive alpha to its limit: the whole budget goes to the other axis directly.
+#[inline(always)]
+fn one_axis_done(p0: Vec2, v0: Vec2, target: Vec2, limits: &MotionLimits) -> Option<Split> {
+    let x_done = target.x - p0.x == 0.0 && v0.x == 0.0;
+    let y_done = target.y - p0.y == 0.0 && v0.y == 0.0;
+    if y_done {
+        return Some(evaluate_split(p0, v0, target, limits, 0.0, 1.0, 0.0));
+    }
+    if x_done {
+        return Some(evaluate_split(p0, v0, target, limits, FRAC_PI_2, 0.0, 1.0));
+    }
+    None
+}
+
 /// Bisection on alpha (algorithms.md section 1, "2D synchronisation"): start at pi/4 with a
 /// step of pi/8, halve the step every iteration, move budget towards the slower axis, stop when
 /// |Tx - Ty| < 1e-4 s. Then polish inside the final bracket (see `POLISH_TOLERANCE`). Returns
@@ -418,28 +448,9 @@ struct Split {
 /// times never meet.
 #[inline(always)]
 fn synchronise(p0: Vec2, v0: Vec2, target: Vec2, limits: &MotionLimits) -> Split {
-    let (accel, speed) = (limits.max_accel, limits.max_speed);
-    let evaluate = |alpha: f64, cos: f64, sin: f64| {
-        let (lx, ly) = split_limits(accel, speed, cos, sin);
-        let tx = time_1d(p0.x, v0.x, target.x, lx);
-        let ty = time_1d(p0.y, v0.y, target.y, ly);
-        Split {
-            alpha,
-            cos,
-            sin,
-            gap: tx - ty,
-            time: tx.max(ty),
-        }
-    };
-    // An axis already at rest on its target takes 0 s whatever its budget, so the bisection
-    // would only drive alpha to its limit: give the whole budget to the other axis directly.
-    let x_done = target.x - p0.x == 0.0 && v0.x == 0.0;
-    let y_done = target.y - p0.y == 0.0 && v0.y == 0.0;
-    if y_done {
-        return evaluate(0.0, 1.0, 0.0);
-    }
-    if x_done {
-        return evaluate(FRAC_PI_2, 0.0, 1.0);
+    let evaluate = |alpha: f64, cos: f64, sin: f64| evaluate_split(p0, v0, target, limits, alpha, cos, sin);
+    if let Some(done) = one_axis_done(p0, v0, target, limits) {
+        return done;
     }
 
     let mut current = evaluate(FRAC_PI_4, FRAC_1_SQRT_2, FRAC_1_SQRT_2);
@@ -519,6 +530,137 @@ pub fn calc_motion_2d(p0: Vec2, v0: Vec2, target: Vec2, limits: &MotionLimits) -
 /// The duration of `calc_motion_2d(p0, v0, target, limits)` without building it.
 pub fn time_2d(p0: Vec2, v0: Vec2, target: Vec2, limits: &MotionLimits) -> f64 {
     synchronise(p0, v0, target, limits).time
+}
+
+/// An upper bound of `time_2d(p0, v0, target, limits)` for a few percent of its cost: the
+/// time of the bisection's first split (an even one), which `time_2d` only ever improves on
+/// (it keeps the best split it sees), or `time_2d` itself when one axis has nothing to do.
+/// Computed with the same operations, so `time_2d(..) <= time_2d_upper_bound(..)` holds
+/// exactly, not just up to rounding: a caller may skip `time_2d` where this bound proves the
+/// answer (the translation under a longer rotation).
+pub fn time_2d_upper_bound(p0: Vec2, v0: Vec2, target: Vec2, limits: &MotionLimits) -> f64 {
+    match one_axis_done(p0, v0, target, limits) {
+        Some(done) => done.time,
+        None => evaluate_split(p0, v0, target, limits, FRAC_PI_4, FRAC_1_SQRT_2, FRAC_1_SQRT_2).time,
+    }
+}
+
+/// The smallest `time_1d` from (0, v0) to rest at any target in [lo, hi] (`lo <= hi`).
+///
+/// The time to rest at a target is quasiconvex in the target: with convex dynamics and limits
+/// the targets reachable at rest within T form an interval, which only grows with T (the
+/// robot may wait there). So the minimum is at the target nearest the braking point (where
+/// braking at full deceleration now ends), at a cost of one `time_1d`.
+pub fn min_time_1d_between(v0: f64, lo: f64, hi: f64, limits: Limits1D) -> f64 {
+    let (accel, speed) = limits.sanitized();
+    let inv_accel = 1.0 / accel;
+    let braking_point = 0.5 * v0 * v0.abs() * inv_accel;
+    let nearest = braking_point.max(lo).min(hi);
+    solve_profile(nearest, v0, accel, inv_accel, speed).total_time()
+}
+
+/// A set of targets, relative to the start position: within the box [x_min, x_max] x
+/// [y_min, y_max] and within [along_min, along_max] along the unit vector `direction`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TargetRegion {
+    pub x_min: f64,
+    pub x_max: f64,
+    pub y_min: f64,
+    pub y_max: f64,
+    pub direction: Vec2,
+    pub along_min: f64,
+    pub along_max: f64,
+}
+
+impl TargetRegion {
+    /// The targets within `radius` of the segment [a, b] (absolute positions), seen from `p0`;
+    /// `direction` points from `p0` to the segment's middle (+x when they coincide).
+    pub fn around_segment(p0: Vec2, a: Vec2, b: Vec2, radius: f64) -> Self {
+        let (a, b) = (a - p0, b - p0);
+        let middle = 0.5 * (a + b);
+        let length = middle.norm();
+        let direction = if length > 1e-9 {
+            middle / length
+        } else {
+            Vec2::new(1.0, 0.0)
+        };
+        let (along_a, along_b) = (direction.dot(&a), direction.dot(&b));
+        Self {
+            x_min: a.x.min(b.x) - radius,
+            x_max: a.x.max(b.x) + radius,
+            y_min: a.y.min(b.y) - radius,
+            y_max: a.y.max(b.y) + radius,
+            direction,
+            along_min: along_a.min(along_b) - radius,
+            along_max: along_a.max(along_b) + radius,
+        }
+    }
+}
+
+/// A lower bound of `time_2d(p0, v0, target, limits)` over every target of `region` (relative
+/// to `p0`), at the cost of three `time_1d`: whatever split CalcMotion2D picks, its trajectory
+/// ends at rest on the target, and so does its projection on any direction, as a 1D motion
+/// within some acceleration and speed limits; the 1D time-optimal time within those limits
+/// (minimised over the region's range along that direction, see `min_time_1d_between`) is a
+/// lower bound.
+/// - Along the x (y) axis the split gives at most the full A and V, but an axis that starts
+///   faster than its share of V only brakes to that share: |v_x| <= max(V, |v0.x|).
+/// - Along any direction, |a| <= A (the shares are A cos alpha and A sin alpha; up to the
+///   clamps of the sanitised limits) and |v|^2 <= max(|v0|^2, V^2 + max(v0.x^2, v0.y^2)) (each
+///   axis is at most max(|v0 axis|, its share of V), and the shares of V^2 sum to V^2).
+///
+/// Along the line to the target this is the straight-line time, exact from rest; the result
+/// is shaved by 1e-9 relative to stay below `time_2d` despite rounding.
+pub fn time_2d_lower_bound(v0: Vec2, region: &TargetRegion, limits: &MotionLimits) -> f64 {
+    let (accel, speed) = limits.linear().sanitized();
+    let x = min_time_1d_between(
+        v0.x,
+        region.x_min,
+        region.x_max,
+        Limits1D::new(accel, speed.max(v0.x.abs())),
+    );
+    let y = min_time_1d_between(
+        v0.y,
+        region.y_min,
+        region.y_max,
+        Limits1D::new(accel, speed.max(v0.y.abs())),
+    );
+    // The raw A, not clamped at MAX_ACCEL: each axis share is clamped separately, so |a| may
+    // reach sqrt(2) MAX_ACCEL; and an axis share clamped up to MIN_LIMIT adds to |a|.
+    let raw_accel = if limits.max_accel > MIN_LIMIT {
+        limits.max_accel.min(std::f64::consts::SQRT_2 * MAX_ACCEL)
+    } else {
+        MIN_LIMIT
+    };
+    let line_accel = raw_accel.hypot(MIN_LIMIT);
+    let line_speed = (v0
+        .norm_squared()
+        .max(speed * speed + v0.x.abs().max(v0.y.abs()).powi(2))
+        + 2.0 * MIN_LIMIT * MIN_LIMIT)
+        .sqrt();
+    let w = region.direction.dot(&v0);
+    let braking_point = 0.5 * w * w.abs() / line_accel;
+    let nearest = braking_point.max(region.along_min).min(region.along_max);
+    let line = solve_profile(nearest, w, line_accel, 1.0 / line_accel, line_speed).total_time();
+    let bound = x.max(y).max(line);
+    bound - 1e-9 * (1.0 + bound)
+}
+
+/// `calc_rotation(theta0, omega0, theta_target, limits).duration()` without building the
+/// trajectory (the same operations, so the same value to the last bit).
+pub fn rotation_time(theta0: f64, omega0: f64, theta_target: f64, limits: &MotionLimits) -> f64 {
+    let angular = limits.angular();
+    let direct = wrap_angle(theta_target - theta0);
+    let mut best_time = profile_for(direct, omega0, angular).total_time();
+    if omega0 != 0.0 {
+        for other in [direct - TAU, direct + TAU] {
+            let time = profile_for(other, omega0, angular).total_time();
+            if time < best_time {
+                best_time = time;
+            }
+        }
+    }
+    best_time
 }
 
 /// The orientation profile from (theta0, omega0) to rest at `theta_target` (algorithms.md
@@ -811,6 +953,132 @@ mod tests {
                 v0 = Vec2::zeros();
             }
             check_case(p0, v0, target, &lim);
+        }
+    }
+
+    /// Random starts and targets like `random_cases_reach_the_target_within_limits` (speeds up
+    /// to 1.5 V, targets at the start, next to it, behind a fast robot or anywhere).
+    fn random_start_and_target(rng: &mut Rng, case: usize) -> (Vec2, Vec2, Vec2, MotionLimits) {
+        let lim = limits(rng.range(0.5, 6.0), rng.range(0.5, 4.0));
+        let p0 = Vec2::new(rng.range(-6.0, 6.0), rng.range(-4.5, 4.5));
+        let mut v0 = crate::geometry::from_polar(rng.range(0.0, 1.5 * lim.max_speed), rng.range(-PI, PI));
+        let target = match case % 10 {
+            0 => p0,
+            1 => p0 + Vec2::new(rng.range(-0.01, 0.01), rng.range(-0.01, 0.01)),
+            2 => p0 - v0 * rng.range(0.1, 1.0),
+            3 => p0 + v0 * rng.range(0.1, 1.0),
+            _ => Vec2::new(rng.range(-6.0, 6.0), rng.range(-4.5, 4.5)),
+        };
+        if case.is_multiple_of(7) {
+            v0 = Vec2::zeros();
+        }
+        (p0, v0, target, lim)
+    }
+
+    /// The relaxation behind `time_2d_lower_bound`, checked: never above `time_2d`, whether
+    /// the region is the target alone or a segment through it (up to 1 m) with a margin.
+    #[test]
+    fn the_lower_bound_is_below_time_2d() {
+        let mut rng = Rng(0x10_b0);
+        let mut tight = 0;
+        const CASES: usize = 200_000;
+        for case in 0..CASES {
+            let (p0, v0, target, lim) = random_start_and_target(&mut rng, case);
+            let exact = time_2d(p0, v0, target, &lim);
+            let point = TargetRegion::around_segment(p0, target, target, 0.0);
+            let bound = time_2d_lower_bound(v0, &point, &lim);
+            assert!(
+                bound <= exact,
+                "case {case}: {p0:?} {v0:?} -> {target:?}: {bound} > {exact}"
+            );
+            tight += usize::from(bound >= 0.9 * exact);
+            let (a, b) = (
+                target + crate::geometry::from_polar(rng.range(0.0, 1.0), rng.range(-PI, PI)),
+                target + crate::geometry::from_polar(rng.range(0.0, 1.0), rng.range(-PI, PI)),
+            );
+            let fraction = rng.unit();
+            let on_segment = a + (b - a) * fraction;
+            let region = TargetRegion::around_segment(p0, a, b, rng.range(0.0, 0.2));
+            let bound = time_2d_lower_bound(v0, &region, &lim);
+            for inside in [on_segment, a, b] {
+                let exact = time_2d(p0, v0, inside, &lim);
+                assert!(
+                    bound <= exact,
+                    "case {case}: {p0:?} {v0:?} -> {region:?}: {bound} > {exact}"
+                );
+            }
+        }
+        // Useful too: within 10% for most targets.
+        assert!(tight > CASES / 2, "{tight} / {CASES} within 10%");
+        // Straight from rest it is the exact time.
+        let lim = MotionLimits::default();
+        let target = Vec2::new(2.0, 1.0);
+        let bound = time_2d_lower_bound(
+            Vec2::zeros(),
+            &TargetRegion::around_segment(Vec2::zeros(), target, target, 0.0),
+            &lim,
+        );
+        assert!((bound - time_2d(Vec2::zeros(), Vec2::zeros(), target, &lim)).abs() < 1e-8);
+    }
+
+    #[test]
+    fn the_upper_bound_is_above_time_2d_exactly() {
+        let mut rng = Rng(0x0b_0e);
+        for case in 0..100_000 {
+            let (p0, v0, target, lim) = random_start_and_target(&mut rng, case);
+            let exact = time_2d(p0, v0, target, &lim);
+            let bound = time_2d_upper_bound(p0, v0, target, &lim);
+            assert!(
+                bound >= exact,
+                "case {case}: {p0:?} {v0:?} -> {target:?}: {bound} < {exact}"
+            );
+        }
+        // Exact when an axis has nothing to do.
+        let lim = MotionLimits::default();
+        let (p0, target) = (Vec2::new(1.0, 2.0), Vec2::new(3.0, 2.0));
+        let v0 = Vec2::new(-0.5, 0.0);
+        assert_eq!(time_2d_upper_bound(p0, v0, target, &lim), time_2d(p0, v0, target, &lim));
+    }
+
+    /// The minimum over an interval is at the target nearest the braking point: no sampled
+    /// target of the interval is faster.
+    #[test]
+    fn min_time_1d_between_is_the_minimum_over_the_interval() {
+        let mut rng = Rng(0x1d);
+        for case in 0..20_000 {
+            let lim = Limits1D::new(rng.range(0.5, 6.0), rng.range(0.5, 4.0));
+            let v0 = rng.range(-6.0, 6.0);
+            let (a, b) = (rng.range(-5.0, 5.0), rng.range(-5.0, 5.0));
+            let (lo, hi) = (a.min(b), a.max(b));
+            let min = min_time_1d_between(v0, lo, hi, lim);
+            for i in 0..=200 {
+                let x = lo + (hi - lo) * i as f64 / 200.0;
+                let t = time_1d(0.0, v0, x, lim);
+                assert!(min <= t + 1e-12, "case {case}: {v0} [{lo}, {hi}]: {min} > {t} at {x}");
+            }
+            // And it is reached: the nearest target to the braking point is in the interval.
+            // (Up to the cusp at the braking point itself, where the time grows like the
+            // square root of the distance: a rounding error of 1e-16 m there is 1e-8 s.)
+            let braking = 0.5 * v0 * v0.abs() / lim.accel;
+            let at_nearest = time_1d(0.0, v0, braking.clamp(lo, hi), lim);
+            assert!(
+                min <= at_nearest + 1e-12 && at_nearest - min < 1e-6,
+                "case {case}: {min} vs {at_nearest}"
+            );
+        }
+    }
+
+    #[test]
+    fn rotation_time_is_the_rotation_duration_to_the_bit() {
+        let mut rng = Rng(0x0707);
+        let lim = MotionLimits::default();
+        for _ in 0..50_000 {
+            let (theta0, target) = (rng.range(-10.0, 10.0), rng.range(-10.0, 10.0));
+            let omega0 = if rng.unit() < 0.2 { 0.0 } else { rng.range(-15.0, 15.0) };
+            assert_eq!(
+                rotation_time(theta0, omega0, target, &lim),
+                calc_rotation(theta0, omega0, target, &lim).duration()
+            );
         }
     }
 }

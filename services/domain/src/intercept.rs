@@ -18,6 +18,17 @@
 //! grid points) shows as a local maximum of the grid slack, so the minimum-time search also
 //! refines every local maximum before moving on.
 //!
+//! That is the result; computing it does not take a CalcMotion2D call per grid point. A cheap
+//! upper bound of the slack over a stretch of ball times (`Search::slack_bound`: a 1D
+//! time-optimal lower bound of the robot's time, see `calc_motion::time_2d_lower_bound`)
+//! rules out the stretches that cannot hold a candidate that matters (a feasible one for the
+//! minimum time; one at least as good as a known grid point for the maximum slack): their
+//! points and local maxima are skipped, coarse blocks first, then grid intervals, and a
+//! refinement stops once what is left of its bracket is ruled out. Where the rotation
+//! outlasts an upper bound of the translation, it is the robot's time without CalcMotion2D.
+//! The results are those of evaluating everything, to the last bit (the tests compare with
+//! such an exhaustive search), at a fraction of the cost (docs/BENCHMARKS.md).
+//!
 //! A ball that comes to rest inside the field (within the horizon) stays available: when no
 //! point of the moving part is feasible, both searches return the robot's arrival at the rest
 //! point (slack 0, the ball waits). A ball slower than `slow_ball_speed` is treated as at rest
@@ -26,10 +37,15 @@
 //! non-finite input gives `None`, never NaN.
 
 use crate::ball::{BallModel, BallPath, BallPhase};
-use crate::calc_motion::{calc_rotation, time_2d, MotionLimits};
+use crate::calc_motion::{
+    calc_rotation, min_time_1d_between, rotation_time, time_2d, time_2d_lower_bound, time_2d_upper_bound, MotionLimits,
+    TargetRegion,
+};
 use crate::field::Field;
-use crate::geometry::{unit_from_angle, Vec2};
+use crate::geometry::{cross, distance_to_segment, unit_from_angle, wrap_angle, Vec2};
 use crate::world::{BallState, RobotState};
+use std::cell::Cell;
+use std::f64::consts::{PI, TAU};
 
 /// Robot centre to ball centre at contact: robot radius 0.09 m + ball radius 0.0215 m
 /// (algorithms.md section 8).
@@ -302,6 +318,16 @@ impl<'a> Setup<'a> {
             intervals,
             horizon,
             rest: (rests_inside && rest_time <= horizon).then_some(rest_time),
+            fixed_rotation: (query.include_rotation && query.kind == InterceptKind::Receive).then(|| {
+                let robot = &query.robot;
+                rotation_time(
+                    robot.orientation,
+                    robot.angular_vel,
+                    heading_angle(-direction),
+                    &query.limits,
+                )
+            }),
+            block: BLOCK_INTERVALS.max(intervals.div_ceil(MAX_BLOCKS)),
         }))
     }
 }
@@ -380,7 +406,23 @@ struct Search<'a> {
     horizon: f64,
     /// The rest time when the ball comes to rest inside the field within the horizon.
     rest: Option<f64>,
+    /// The rotation time when every candidate has the same orientation (a receive faces the
+    /// incoming ball) and rotation counts: computed once instead of per candidate.
+    fixed_rotation: Option<f64>,
+    /// Grid intervals per block, the coarse level of the pruning (see [`Bounds`]).
+    block: usize,
 }
+
+/// The pruning (see [`Search::walk`]) first bounds blocks of this many grid intervals, and
+/// only the intervals of the blocks it cannot rule out one by one: most of a typical grid is
+/// ruled out at the cost of one bound per block.
+const BLOCK_INTERVALS: usize = 8;
+/// At most this many blocks (a longer grid gets longer blocks), so that their bounds fit in a
+/// fixed array.
+const MAX_BLOCKS: usize = 64;
+/// Points whose headings to the kick target sweep more than this (rad) between the two ends
+/// of a bounded stretch (the target near the ball's path) are bounded as facing anywhere.
+const MAX_BOUNDED_SWEEP: f64 = 2.0;
 
 impl Search<'_> {
     fn grid_time(&self, k: usize) -> f64 {
@@ -391,10 +433,14 @@ impl Search<'_> {
         }
     }
 
-    /// The pose and slack for ball time `t`.
-    fn candidate(&self, t: f64) -> Intercept {
+    /// The ball position at ball time `t`.
+    fn ball_at(&self, t: f64) -> Vec2 {
+        self.query.ball.pos + self.direction * self.path.distance_at(t)
+    }
+
+    /// The intercept pose (position, orientation) against the ball at `ball`.
+    fn pose(&self, ball: Vec2) -> (Vec2, f64) {
         let query = self.query;
-        let ball = query.ball.pos + self.direction * self.path.distance_at(t);
         let heading = match query.kind {
             InterceptKind::Receive => -self.direction,
             InterceptKind::Redirect => {
@@ -407,15 +453,120 @@ impl Search<'_> {
                 }
             }
         };
-        let position = ball - heading * self.offset;
-        let orientation = heading_angle(heading);
+        (ball - heading * self.offset, heading_angle(heading))
+    }
+
+    /// The pose and slack for ball time `t`.
+    fn candidate(&self, t: f64) -> Intercept {
+        let ball = self.ball_at(t);
+        let (position, orientation) = self.pose(ball);
         Intercept {
             time: t,
             position,
             orientation,
             ball_position: ball,
-            slack: t - robot_time(query, position, orientation),
+            slack: t - self.robot_time(position, orientation),
         }
+    }
+
+    /// [`robot_time`] to the pose, to the last bit, but cheaper: the rotation of a receive is
+    /// computed once, and where the rotation takes at least as long as an upper bound of the
+    /// translation, it is the answer (max(translation, rotation) = rotation) without
+    /// CalcMotion2D.
+    fn robot_time(&self, position: Vec2, orientation: f64) -> f64 {
+        let query = self.query;
+        let robot = &query.robot;
+        if !query.include_rotation {
+            return time_2d(robot.pos, robot.vel, position, &query.limits);
+        }
+        let rotation = self
+            .fixed_rotation
+            .unwrap_or_else(|| rotation_time(robot.orientation, robot.angular_vel, orientation, &query.limits));
+        if time_2d_upper_bound(robot.pos, robot.vel, position, &query.limits) <= rotation {
+            return rotation;
+        }
+        time_2d(robot.pos, robot.vel, position, &query.limits).max(rotation)
+    }
+
+    /// An upper bound of the slack of every candidate with a ball time in [lo, hi] (ball
+    /// times within rounding of the interval included): hi minus a lower bound of the robot's
+    /// time to any of their poses, for about a tenth of the cost of one candidate.
+    ///
+    /// The poses lie within a known distance of a segment: the ball moves along a straight
+    /// line, a receive faces one way, and the headings of a redirect sweep the arc between the
+    /// two ends' (the direction from the kick target to a point moving along a line turns
+    /// monotonically). `time_2d_lower_bound` bounds the translation to that region; the
+    /// rotation is exact for a receive and minimised over the arc of orientations otherwise.
+    fn slack_bound(&self, lo: f64, hi: f64) -> f64 {
+        let query = self.query;
+        let robot = &query.robot;
+        let (ball_lo, ball_hi) = (self.ball_at(lo), self.ball_at(hi));
+        // (the headings' middle, how far the headings are from it, half the angle they sweep)
+        let (heading, spread, half_sweep) = match query.kind {
+            InterceptKind::Receive => (-self.direction, 0.0, 0.0),
+            InterceptKind::Redirect => self.redirect_headings(ball_lo, ball_hi),
+        };
+        // Rounding of positions: the time to a target has square-root cusps, so a target a
+        // rounding error outside the region would not be bounded by a margin on the time.
+        let pad = 1e-9 * (1.0 + ball_lo.amax() + ball_hi.amax() + robot.pos.amax() + self.offset);
+        let region = TargetRegion::around_segment(
+            robot.pos,
+            ball_lo - heading * self.offset,
+            ball_hi - heading * self.offset,
+            self.offset * spread + pad,
+        );
+        let mut time = time_2d_lower_bound(robot.vel, &region, &query.limits);
+        if query.include_rotation {
+            let rotation = match self.fixed_rotation {
+                Some(rotation) => rotation,
+                None => self.rotation_bound(heading, half_sweep),
+            };
+            time = time.max(rotation);
+        }
+        hi - time
+    }
+
+    /// The headings of a redirect against the ball anywhere on [ball_lo, ball_hi]: the unit
+    /// vector in the middle of their arc, a bound of their distance to it, half the arc's
+    /// angle. With the kick target near the segment, (zero, 1, pi): any heading.
+    fn redirect_headings(&self, ball_lo: Vec2, ball_hi: Vec2) -> (Vec2, f64, f64) {
+        let target = self.query.kick_target;
+        let anywhere = (Vec2::zeros(), 1.0, PI);
+        if distance_to_segment(target, ball_lo, ball_hi) <= 1e3 * MIN_DIRECTION {
+            return anywhere;
+        }
+        let (to_lo, to_hi) = ((target - ball_lo).normalize(), (target - ball_hi).normalize());
+        let sweep = cross(to_lo, to_hi).abs().atan2(to_lo.dot(&to_hi));
+        if sweep > MAX_BOUNDED_SWEEP {
+            return anywhere;
+        }
+        // Every heading is within sweep / 2 of the middle: a chord of 2 sin(sweep / 4).
+        let middle = (to_lo + to_hi).normalize();
+        (middle, 2.0 * (0.25 * sweep).sin() + 1e-12, 0.5 * sweep)
+    }
+
+    /// A lower bound of the rotation time to any orientation within `half_sweep` of the
+    /// heading's (any orientation for a zero heading). `calc_rotation` turns by the wrapped
+    /// difference or that -/+ 2 pi, so the turn lies within half_sweep of d + 2 pi j, d the
+    /// wrapped difference to the middle, for j in -2..=2.
+    fn rotation_bound(&self, heading: Vec2, half_sweep: f64) -> f64 {
+        let query = self.query;
+        let robot = &query.robot;
+        let middle = if heading == Vec2::zeros() {
+            0.0
+        } else {
+            heading_angle(heading)
+        };
+        let difference = wrap_angle(middle - robot.orientation);
+        let half = half_sweep + 1e-9;
+        let angular = query.limits.angular();
+        let bound = (-2..=2)
+            .map(|j| {
+                let centre = difference + TAU * j as f64;
+                min_time_1d_between(robot.angular_vel, centre - half, centre + half, angular)
+            })
+            .fold(f64::INFINITY, f64::min);
+        bound - 1e-9 * (1.0 + bound)
     }
 
     /// The smallest feasible time in (lo, feasible.time], given that `lo` is infeasible.
@@ -437,7 +588,11 @@ impl Search<'_> {
 
     /// Golden-section search for the largest slack in [lo, hi] (stopping at the first feasible
     /// point when `until_feasible`); returns the best candidate evaluated, if any.
-    fn golden(&self, mut lo: f64, mut hi: f64, until_feasible: bool) -> Option<Intercept> {
+    ///
+    /// Also stops once the slack bound of what is left of the bracket is below `floor`: the
+    /// remaining iterations could only find candidates below it, which the callers discard
+    /// (see [`Search::walk`]), so they need not be evaluated.
+    fn golden(&self, mut lo: f64, mut hi: f64, until_feasible: bool, floor: f64) -> Option<Intercept> {
         if hi <= lo {
             return None;
         }
@@ -447,6 +602,9 @@ impl Search<'_> {
         let mut best = if c.slack >= d.slack { c } else { d };
         for _ in 0..GOLDEN_ITERATIONS {
             if until_feasible && best.slack >= 0.0 {
+                break;
+            }
+            if self.slack_bound(lo, hi) < floor {
                 break;
             }
             if c.slack >= d.slack {
@@ -470,40 +628,72 @@ impl Search<'_> {
 
     /// Walks the grid, calling `visit(previous, current)` for each point and
     /// `local_max(lo, point, hi)` for each local maximum of the grid slack (the ends included,
-    /// with a one-sided bracket). Stops as soon as a callback returns `Some`.
+    /// with a one-sided bracket), stopping as soon as a callback returns `Some`: as an
+    /// exhaustive walk would, except for what `floor` (the caller's, never decreasing) rules
+    /// out.
+    ///
+    /// The callers only care about candidates with a slack of at least `floor`: a local
+    /// maximum whose bracket (the grid intervals on both sides) has a slack bound below it is
+    /// skipped, and so is every point that no bracket left over needs (a point is needed by
+    /// the brackets of itself and its two neighbours, which span the four intervals around
+    /// it). A point outside every bracket left over is also below `floor`, so `visit` may only
+    /// act on points of at least `floor` (and only looks back at `previous` then). Points are
+    /// still visited in order and the brackets left over see exactly the points an exhaustive
+    /// walk sees, so the result is the same, at a fraction of the cost.
     fn walk(
         &self,
+        floor: &Cell<f64>,
         mut visit: impl FnMut(Option<&Intercept>, &Intercept) -> Option<Intercept>,
         mut local_max: impl FnMut(f64, &Intercept, f64) -> Option<Intercept>,
     ) -> Option<Intercept> {
-        let mut before: Option<Intercept> = None;
-        let mut last: Option<Intercept> = None;
-        for k in 0..=self.intervals {
+        let mut bounds = Bounds::new(self);
+        let n = self.intervals;
+        // The latest two points evaluated, with their grid indices.
+        let mut before: Option<(usize, Intercept)> = None;
+        let mut last: Option<(usize, Intercept)> = None;
+        for k in 0..=n {
+            if !bounds.point_needed(k, floor.get()) {
+                continue;
+            }
             let current = self.candidate(self.grid_time(k));
-            if let Some(found) = visit(last.as_ref(), &current) {
+            let previous = last.filter(|&(j, _)| j + 1 == k).map(|(_, p)| p);
+            if let Some(found) = visit(previous.as_ref(), &current) {
                 return Some(found);
             }
-            if let Some(l) = last {
-                if before.is_none_or(|b| l.slack >= b.slack) && l.slack >= current.slack {
-                    let lo = before.map_or(l.time, |b| b.time);
-                    if let Some(found) = local_max(lo, &l, current.time) {
-                        return Some(found);
+            if let Some(l) = previous {
+                let j = k - 1;
+                if bounds.bracket_live(j, floor.get()) {
+                    let b = before.filter(|&(i, _)| i + 1 == j).map(|(_, p)| p);
+                    debug_assert!(j == 0 || b.is_some(), "a live bracket sees all of its points");
+                    if (j == 0 || b.is_some()) && b.is_none_or(|b| l.slack >= b.slack) && l.slack >= current.slack {
+                        let lo = b.map_or(l.time, |b| b.time);
+                        if let Some(found) = local_max(lo, &l, current.time) {
+                            return Some(found);
+                        }
                     }
                 }
             }
             before = last;
-            last = Some(current);
+            last = Some((k, current));
         }
-        let l = last?;
-        if before.is_none_or(|b| l.slack >= b.slack) {
-            let lo = before.map_or(l.time, |b| b.time);
+        let (j, l) = last?;
+        if j != n || !bounds.bracket_live(n, floor.get()) {
+            return None;
+        }
+        let b = before.filter(|&(i, _)| i + 1 == n).map(|(_, p)| p);
+        debug_assert!(n == 0 || b.is_some(), "a live bracket sees all of its points");
+        if (n == 0 || b.is_some()) && b.is_none_or(|b| l.slack >= b.slack) {
+            let lo = b.map_or(l.time, |b| b.time);
             return local_max(lo, &l, l.time);
         }
         None
     }
 
     fn min_time(&self) -> Option<Intercept> {
+        // Only feasible candidates matter.
+        let floor = Cell::new(0.0);
         self.walk(
+            &floor,
             |last, current| {
                 (current.slack >= 0.0).then(|| match last {
                     None => *current,
@@ -513,26 +703,66 @@ impl Search<'_> {
             |lo, _, hi| {
                 // Every grid point up to `hi` is infeasible: a feasible point in between is a
                 // window narrower than the grid.
-                let found = self.golden(lo, hi, true)?;
+                let found = self.golden(lo, hi, true, 0.0)?;
                 (found.slack >= 0.0).then(|| self.first_feasible(lo, found))
             },
         )
     }
 
     fn max_slack(&self) -> Option<Intercept> {
+        // Only candidates at least as good as a known grid point's slack (the result is at
+        // least the grid maximum) and feasible ones matter: the floor starts at the exact
+        // slack of the most promising grid point, and rises with the best found. A local
+        // maximum below it cannot be the first with the largest slack, which is the answer.
+        let floor = Cell::new(self.promising_slack()?.max(0.0));
         let mut best: Option<Intercept> = None;
         self.walk(
+            &floor,
             |_, _| None,
             |lo, point, hi| {
-                let refined = self.golden(lo, hi, false).filter(|r| r.slack > point.slack);
+                let refined = self
+                    .golden(lo, hi, false, floor.get())
+                    .filter(|r| r.slack > point.slack);
                 let candidate = refined.unwrap_or(*point);
                 if best.is_none_or(|b| candidate.slack > b.slack) {
                     best = Some(candidate);
+                    floor.set(floor.get().max(candidate.slack));
                 }
                 None
             },
         );
         best.filter(|b| b.slack >= 0.0)
+    }
+
+    /// The exact slack of the grid point with the largest slack bound in the block with the
+    /// largest bound: a good first floor for the maximum slack. `None` when no block can hold
+    /// a feasible point (nor a single point grid).
+    fn promising_slack(&self) -> Option<f64> {
+        let mut bounds = Bounds::new(self);
+        if self.intervals == 0 {
+            return Some(self.candidate(0.0).slack);
+        }
+        let (mut block, mut block_bound) = (0, f64::NEG_INFINITY);
+        for j in 0..bounds.blocks {
+            let bound = bounds.block_bound(j);
+            if bound > block_bound {
+                (block, block_bound) = (j, bound);
+            }
+        }
+        if block_bound < 0.0 {
+            return None;
+        }
+        let first = block * self.block;
+        let last = (first + self.block).min(self.intervals);
+        let (mut point, mut point_bound) = (first, f64::NEG_INFINITY);
+        for k in first..=last {
+            let t = self.grid_time(k);
+            let bound = self.slack_bound(t, t);
+            if bound > point_bound {
+                (point, point_bound) = (k, bound);
+            }
+        }
+        Some(self.candidate(self.grid_time(point)).slack)
     }
 
     /// The ball waiting at its rest point: reached when the robot gets there.
@@ -546,6 +776,76 @@ impl Search<'_> {
             slack: time - robot,
             ..at_rest
         })
+    }
+}
+
+/// Slack bounds of the grid intervals (interval i runs from point i - 1 to point i, for i in
+/// 1..=n) and of blocks of them, computed when first needed. An interval of a block whose
+/// bound is below the floor gets the block's bound (also a bound of the interval) without
+/// one of its own. The bounds are fixed, the floor only rises: an interval ruled out stays
+/// ruled out.
+struct Bounds<'s, 'a> {
+    search: &'s Search<'a>,
+    blocks: usize,
+    /// NaN until computed.
+    block_bounds: [f64; MAX_BLOCKS],
+    /// (interval, bound) of the latest intervals, by interval modulo 4 (a point looks at
+    /// four consecutive intervals).
+    interval_bounds: [(usize, f64); 4],
+}
+
+impl<'s, 'a> Bounds<'s, 'a> {
+    fn new(search: &'s Search<'a>) -> Self {
+        Self {
+            search,
+            blocks: search.intervals.div_ceil(search.block),
+            block_bounds: [f64::NAN; MAX_BLOCKS],
+            interval_bounds: [(usize::MAX, f64::NAN); 4],
+        }
+    }
+
+    fn block_bound(&mut self, block: usize) -> f64 {
+        if self.block_bounds[block].is_nan() {
+            let search = self.search;
+            let first = block * search.block;
+            let last = (first + search.block).min(search.intervals);
+            self.block_bounds[block] = search.slack_bound(search.grid_time(first), search.grid_time(last));
+        }
+        self.block_bounds[block]
+    }
+
+    /// The slack bound of interval `i`; -infinity outside the grid.
+    fn interval_bound(&mut self, i: usize, floor: f64) -> f64 {
+        if i == 0 || i > self.search.intervals {
+            return f64::NEG_INFINITY;
+        }
+        let slot = &self.interval_bounds[i % 4];
+        if slot.0 == i {
+            return slot.1;
+        }
+        let block_bound = self.block_bound((i - 1) / self.search.block);
+        let bound = if block_bound < floor {
+            block_bound
+        } else {
+            let search = self.search;
+            search.slack_bound(search.grid_time(i - 1), search.grid_time(i))
+        };
+        self.interval_bounds[i % 4] = (i, bound);
+        bound
+    }
+
+    /// Whether the bracket of point `j` (the intervals on both sides) may hold a slack of at
+    /// least `floor`. A single point grid has no intervals: its bracket is the point.
+    fn bracket_live(&mut self, j: usize, floor: f64) -> bool {
+        self.search.intervals == 0
+            || self.interval_bound(j, floor) >= floor
+            || self.interval_bound(j + 1, floor) >= floor
+    }
+
+    /// Whether some bracket needs point `k`: those of k - 1, k and k + 1, i.e. the intervals
+    /// k - 1 to k + 2.
+    fn point_needed(&mut self, k: usize, floor: f64) -> bool {
+        self.search.intervals == 0 || (k.saturating_sub(1)..=k + 2).any(|i| self.interval_bound(i, floor) >= floor)
     }
 }
 
@@ -833,6 +1133,246 @@ mod tests {
     #[test]
     fn a_coarse_grid_still_finds_narrow_windows() {
         compare_with_truth(0x5eed_ba11, 1000, 0.25, 5e-3);
+    }
+
+    /// The exhaustive search the pruned one must reproduce exactly: every grid point and every
+    /// local maximum of the grid slack evaluated, each candidate with CalcMotion2D and
+    /// `calc_rotation` (the module's searches before the pruning, kept as the reference).
+    mod exhaustive {
+        use super::super::*;
+
+        fn candidate(search: &Search, t: f64) -> Intercept {
+            let ball = search.ball_at(t);
+            let (position, orientation) = search.pose(ball);
+            Intercept {
+                time: t,
+                position,
+                orientation,
+                ball_position: ball,
+                slack: t - robot_time(search.query, position, orientation),
+            }
+        }
+
+        fn first_feasible(search: &Search, mut lo: f64, mut feasible: Intercept) -> Intercept {
+            for _ in 0..BISECTION_ITERATIONS {
+                let mid = 0.5 * (lo + feasible.time);
+                if mid <= lo || mid >= feasible.time {
+                    break;
+                }
+                let c = candidate(search, mid);
+                if c.slack >= 0.0 {
+                    feasible = c;
+                } else {
+                    lo = mid;
+                }
+            }
+            feasible
+        }
+
+        fn golden(search: &Search, mut lo: f64, mut hi: f64, until_feasible: bool) -> Option<Intercept> {
+            if hi <= lo {
+                return None;
+            }
+            const INV_PHI: f64 = 0.618_033_988_749_894_9;
+            let mut c = candidate(search, hi - INV_PHI * (hi - lo));
+            let mut d = candidate(search, lo + INV_PHI * (hi - lo));
+            let mut best = if c.slack >= d.slack { c } else { d };
+            for _ in 0..GOLDEN_ITERATIONS {
+                if until_feasible && best.slack >= 0.0 {
+                    break;
+                }
+                if c.slack >= d.slack {
+                    hi = d.time;
+                    d = c;
+                    c = candidate(search, hi - INV_PHI * (hi - lo));
+                    if c.slack > best.slack {
+                        best = c;
+                    }
+                } else {
+                    lo = c.time;
+                    c = d;
+                    d = candidate(search, lo + INV_PHI * (hi - lo));
+                    if d.slack > best.slack {
+                        best = d;
+                    }
+                }
+            }
+            Some(best)
+        }
+
+        fn walk(
+            search: &Search,
+            mut visit: impl FnMut(Option<&Intercept>, &Intercept) -> Option<Intercept>,
+            mut local_max: impl FnMut(f64, &Intercept, f64) -> Option<Intercept>,
+        ) -> Option<Intercept> {
+            let mut before: Option<Intercept> = None;
+            let mut last: Option<Intercept> = None;
+            for k in 0..=search.intervals {
+                let current = candidate(search, search.grid_time(k));
+                if let Some(found) = visit(last.as_ref(), &current) {
+                    return Some(found);
+                }
+                if let Some(l) = last {
+                    if before.is_none_or(|b| l.slack >= b.slack) && l.slack >= current.slack {
+                        let lo = before.map_or(l.time, |b| b.time);
+                        if let Some(found) = local_max(lo, &l, current.time) {
+                            return Some(found);
+                        }
+                    }
+                }
+                before = last;
+                last = Some(current);
+            }
+            let l = last?;
+            if before.is_none_or(|b| l.slack >= b.slack) {
+                let lo = before.map_or(l.time, |b| b.time);
+                return local_max(lo, &l, l.time);
+            }
+            None
+        }
+
+        pub fn min_time_intercept(query: &InterceptQuery) -> Option<Intercept> {
+            let search = match Setup::new(query)? {
+                Setup::Slow(intercept) => return Some(intercept),
+                Setup::Moving(search) => search,
+            };
+            walk(
+                &search,
+                |last, current| {
+                    (current.slack >= 0.0).then(|| match last {
+                        None => *current,
+                        Some(last) => first_feasible(&search, last.time, *current),
+                    })
+                },
+                |lo, _, hi| {
+                    let found = golden(&search, lo, hi, true)?;
+                    (found.slack >= 0.0).then(|| first_feasible(&search, lo, found))
+                },
+            )
+            .or_else(|| search.at_rest())
+        }
+
+        pub fn max_slack_intercept(query: &InterceptQuery) -> Option<Intercept> {
+            let search = match Setup::new(query)? {
+                Setup::Slow(intercept) => return Some(intercept),
+                Setup::Moving(search) => search,
+            };
+            let mut best: Option<Intercept> = None;
+            walk(
+                &search,
+                |_, _| None,
+                |lo, point, hi| {
+                    let refined = golden(&search, lo, hi, false).filter(|r| r.slack > point.slack);
+                    let c = refined.unwrap_or(*point);
+                    if best.is_none_or(|b| c.slack > b.slack) {
+                        best = Some(c);
+                    }
+                    None
+                },
+            );
+            best.filter(|b| b.slack >= 0.0).or_else(|| search.at_rest())
+        }
+
+        /// The slack of every candidate, exactly as the reference computes it.
+        pub fn slack(query: &InterceptQuery, t: f64) -> Option<f64> {
+            match Setup::new(query)? {
+                Setup::Slow(_) => None,
+                Setup::Moving(search) => Some(candidate(&search, t).slack),
+            }
+        }
+    }
+
+    /// Both searches return exactly (to the last bit) what the exhaustive reference returns.
+    fn compare_with_exhaustive(seed: u64, cases: usize, step: f64) -> usize {
+        let mut rng = XorShift(seed);
+        let mut feasible = 0;
+        for case in 0..cases {
+            let mut q = random_query(&mut rng);
+            q.step = step;
+            let min = min_time_intercept(&q);
+            assert_eq!(min, exhaustive::min_time_intercept(&q), "case {case} min time: {q:?}");
+            assert_eq!(
+                max_slack_intercept(&q),
+                exhaustive::max_slack_intercept(&q),
+                "case {case} max slack: {q:?}"
+            );
+            feasible += usize::from(min.is_some());
+        }
+        feasible
+    }
+
+    #[test]
+    fn the_pruned_searches_match_the_exhaustive_one() {
+        const CASES: usize = 4000;
+        let feasible = compare_with_exhaustive(0x9a1e_2014, CASES, FRAME);
+        assert!(feasible > CASES / 4 && feasible < CASES * 9 / 10, "{feasible} feasible");
+        // Coarse grids (narrow windows between grid points) and fine ones.
+        compare_with_exhaustive(0xc0a2_5e00, 1000, 0.25);
+        compare_with_exhaustive(0xf1_4e00, 300, 2e-3);
+    }
+
+    /// Cases made for the bounds' corner cases: the kick target on or next to the ball's
+    /// path (headings sweeping half a turn), robots on the path, spinning or faster than
+    /// their limit, degenerate limits.
+    #[test]
+    fn the_pruned_searches_match_the_exhaustive_one_in_corner_cases() {
+        let mut rng = XorShift(0xc0_27e2);
+        for case in 0..3000 {
+            let mut q = random_query(&mut rng);
+            let along = q.ball.vel.normalize();
+            match case % 6 {
+                0 => q.kick_target = q.ball.pos + along * rng.range(0.0, 6.0),
+                1 => q.kick_target = q.ball.pos + along * rng.range(0.0, 6.0) + from_polar(0.05, rng.range(-PI, PI)),
+                2 => q.robot.pos = q.ball.pos + along * rng.range(0.0, 3.0),
+                3 => {
+                    q.robot.angular_vel = rng.range(-30.0, 30.0);
+                    q.robot.vel = from_polar(rng.range(2.0, 6.0), rng.range(-PI, PI));
+                }
+                4 => {
+                    q.limits.max_accel = [1e-12, 1e7, 0.5][case % 3];
+                    q.limits.max_speed = [f64::INFINITY, 1e-12, 0.3][case / 6 % 3];
+                }
+                _ => q.step = rng.range(0.001, 0.5),
+            }
+            if case % 2 == 0 {
+                q.kind = InterceptKind::Redirect;
+            }
+            assert_eq!(
+                min_time_intercept(&q),
+                exhaustive::min_time_intercept(&q),
+                "case {case} min time: {q:?}"
+            );
+            assert_eq!(
+                max_slack_intercept(&q),
+                exhaustive::max_slack_intercept(&q),
+                "case {case} max slack: {q:?}"
+            );
+        }
+    }
+
+    /// The slack bound of a stretch of ball times is above the slack of every candidate in it,
+    /// whatever its length (a grid interval, a block, or a point).
+    #[test]
+    fn the_slack_bound_is_above_every_slack_it_bounds() {
+        let mut rng = XorShift(0x051a_cb0d);
+        for case in 0..3000 {
+            let q = random_query(&mut rng);
+            let Some(Setup::Moving(search)) = Setup::new(&q) else {
+                continue;
+            };
+            let end = search.end;
+            let lo = rng.range(0.0, end);
+            let hi = (lo + [0.0, FRAME, 8.0 * FRAME, 1.0][case % 4]).min(end);
+            let bound = search.slack_bound(lo, hi);
+            for i in 0..=10 {
+                let t = lo + (hi - lo) * i as f64 / 10.0;
+                let slack = exhaustive::slack(&q, t).unwrap();
+                assert!(
+                    slack <= bound,
+                    "case {case} [{lo}, {hi}] at {t}: {slack} > {bound}: {q:?}"
+                );
+            }
+        }
     }
 
     fn robot_at(pos: Vec2, orientation: f64) -> RobotState {
