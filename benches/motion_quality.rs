@@ -10,6 +10,7 @@
 //! `cargo bench -p benches --bench motion_quality`. Every case comes from fixed seeds, so two
 //! runs print the same quality numbers (timings aside).
 
+use domain::random::SplitMix64;
 use std::hint::black_box;
 use std::time::Instant;
 
@@ -24,40 +25,14 @@ use domain::intercept::{
 use domain::{Field, RobotState, Vec2};
 use std::f64::consts::PI;
 
-/// xorshift64: deterministic cases.
-struct XorShift(u64);
+/// Uniform in the division A playing area (12 x 9 m).
+fn in_field(rng: &mut SplitMix64) -> Vec2 {
+    Vec2::new(rng.uniform(-6.0, 6.0), rng.uniform(-4.5, 4.5))
+}
 
-impl XorShift {
-    fn next_u64(&mut self) -> u64 {
-        let mut x = self.0;
-        x ^= x << 13;
-        x ^= x >> 7;
-        x ^= x << 17;
-        self.0 = x;
-        x
-    }
-
-    fn unit(&mut self) -> f64 {
-        (self.next_u64() >> 11) as f64 / (1u64 << 53) as f64
-    }
-
-    fn range(&mut self, lo: f64, hi: f64) -> f64 {
-        lo + (hi - lo) * self.unit()
-    }
-
-    fn chance(&mut self, p: f64) -> bool {
-        self.unit() < p
-    }
-
-    /// Uniform in the division A playing area (12 x 9 m).
-    fn in_field(&mut self) -> Vec2 {
-        Vec2::new(self.range(-6.0, 6.0), self.range(-4.5, 4.5))
-    }
-
-    /// Uniform in the disc of radius `r`.
-    fn in_disc(&mut self, r: f64) -> Vec2 {
-        from_polar(r * self.unit().sqrt(), self.range(-PI, PI))
-    }
+/// Uniform in the disc of radius `r`.
+fn in_disc(rng: &mut SplitMix64, r: f64) -> Vec2 {
+    from_polar(r * rng.unit().sqrt(), rng.uniform(-PI, PI))
 }
 
 /// The value at quantile `q` (0..1) of sorted `values` (nearest rank).
@@ -465,7 +440,7 @@ fn compare_with_optimum(
     accel: f64,
     near: bool,
 ) -> OptimumStats {
-    let mut rng = XorShift(seed);
+    let mut rng = SplitMix64(seed);
     let limits = MotionLimits {
         max_accel: accel,
         max_speed: f64::INFINITY,
@@ -480,9 +455,13 @@ fn compare_with_optimum(
         worst_residual: (0.0, 0.0),
     };
     while stats.ratios.len() < cases {
-        let p0 = rng.in_field();
-        let target = if near { p0 + rng.in_disc(1.0) } else { rng.in_field() };
-        let v0 = rng.in_disc(2.0);
+        let p0 = in_field(&mut rng);
+        let target = if near {
+            p0 + in_disc(&mut rng, 1.0)
+        } else {
+            in_field(&mut rng)
+        };
+        let v0 = in_disc(&mut rng, 2.0);
         if (target - p0).norm() < 1e-3 && v0.norm() < 1e-3 {
             continue;
         }
@@ -519,10 +498,10 @@ fn optimum_section() {
 
     // Validation of the reference.
     let gl = optimum::GaussLegendre::new(24);
-    let mut rng = XorShift(0x00C1_05ED);
+    let mut rng = SplitMix64(0x00C1_05ED);
     let mut closed_form_error = 0.0f64;
     for i in 0..2000 {
-        let mut z: optimum::V4 = std::array::from_fn(|_| rng.range(-3.0, 3.0));
+        let mut z: optimum::V4 = std::array::from_fn(|_| rng.uniform(-3.0, 3.0));
         if i % 4 == 0 {
             // Segments through the origin (bang-bang along a line) and short far segments.
             let s = rng.unit();
@@ -549,25 +528,25 @@ fn optimum_section() {
     let mut straight_error = 0.0f64;
     let mut collinear_error = 0.0f64;
     let mut simulated = (0.0f64, 0.0f64);
-    let mut rng = XorShift(0x117E);
+    let mut rng = SplitMix64(0x117E);
     for i in 0..500 {
-        let p0 = rng.in_field();
-        let direction = from_polar(1.0, rng.range(-PI, PI));
-        let d = rng.range(0.01, 8.0);
+        let p0 = in_field(&mut rng);
+        let direction = from_polar(1.0, rng.uniform(-PI, PI));
+        let d = rng.uniform(0.01, 8.0);
         let target = p0 + direction * d;
         // From rest: T = 2 sqrt(d / A).
         let upper = time_2d(p0, Vec2::zeros(), target, &limits);
         let opt = reference.solve(p0, Vec2::zeros(), target, accel, upper * 1.05);
         straight_error = straight_error.max((opt.time / (2.0 * (d / accel).sqrt()) - 1.0).abs());
         // Moving along the line (either way): the 1D time-optimal profile.
-        let v = rng.range(-2.0, 2.0);
+        let v = rng.uniform(-2.0, 2.0);
         let one_d = time_1d(0.0, v, d, Limits1D::new(accel, f64::INFINITY));
         let opt = reference.solve(p0, direction * v, target, accel, one_d * 1.05);
         collinear_error = collinear_error.max((opt.time / one_d - 1.0).abs());
         // The costate's control, integrated independently, for generic cases.
         if i < 200 {
-            let v0 = rng.in_disc(2.0);
-            let target = rng.in_field();
+            let v0 = in_disc(&mut rng, 2.0);
+            let target = in_field(&mut rng);
             let upper = time_2d(p0, v0, target, &limits);
             let opt = reference.solve(p0, v0, target, accel, upper);
             let (position, speed) = optimum::simulate(p0, v0, target, accel, &opt, 200_000);
@@ -658,20 +637,20 @@ fn trajectory_section() {
     const TRAJECTORIES: usize = 1_000_000;
     const SAMPLES: usize = 32;
     let limits = MotionLimits::default();
-    let mut rng = XorShift(0x7247_EC70);
+    let mut rng = SplitMix64(0x7247_EC70);
     let (mut position_error, mut final_speed, mut accel_ratio, mut speed_ratio) = (0.0f64, 0.0f64, 0.0f64, 0.0f64);
     let mut samples = 0usize;
     // Trajectories starting below V: the largest |v| / V and how many exceed V by > 1%.
     let (mut below_v, mut below_v_ratio, mut below_v_exceeding) = (0usize, 0.0f64, 0usize);
     let mut below_v_worst = (Vec2::zeros(), Vec2::zeros(), Vec2::zeros());
     for _ in 0..TRAJECTORIES {
-        let p0 = rng.in_field();
+        let p0 = in_field(&mut rng);
         let target = if rng.chance(0.2) {
-            p0 + rng.in_disc(0.3)
+            p0 + in_disc(&mut rng, 0.3)
         } else {
-            rng.in_field()
+            in_field(&mut rng)
         };
-        let v0 = rng.in_disc(3.5);
+        let v0 = in_disc(&mut rng, 3.5);
         let traj = calc_motion_2d(p0, v0, target, &limits);
         let duration = traj.duration();
         // Where and how fast the phases end (the end state itself is clamped to rest).
@@ -744,9 +723,9 @@ fn timing_section() {
     const CALLS_PER_BATCH: usize = 1 << 20;
     const BATCHES: usize = 9;
     let limits = MotionLimits::default();
-    let mut rng = XorShift(0x713E);
+    let mut rng = SplitMix64(0x713E);
     let cases: Vec<(Vec2, Vec2, Vec2)> = (0..CASES)
-        .map(|_| (rng.in_field(), rng.in_disc(2.0), rng.in_field()))
+        .map(|_| (in_field(&mut rng), in_disc(&mut rng, 2.0), in_field(&mut rng)))
         .collect();
     let mut per_call = Vec::with_capacity(BATCHES);
     let mut checksum = 0.0;
@@ -885,31 +864,33 @@ fn truth(q: &InterceptQuery) -> (Option<f64>, Option<f64>) {
 }
 
 /// The random interception cases of the domain tests.
-fn random_query(rng: &mut XorShift) -> InterceptQuery {
-    let ball_pos = rng.in_field();
-    let direction = rng.range(-PI, PI);
+fn random_query(rng: &mut SplitMix64) -> InterceptQuery {
+    let ball_pos = in_field(rng);
+    let direction = rng.uniform(-PI, PI);
     let (speed, phase) = if rng.chance(0.3) {
-        (rng.range(0.1, 3.0), BallPhase::Rolling)
+        (rng.uniform(0.1, 3.0), BallPhase::Rolling)
     } else {
-        let speed = rng.range(0.5, 6.5);
+        let speed = rng.uniform(0.5, 6.5);
         let kick_speed = if rng.chance(0.5) {
             f64::NAN
         } else {
-            speed * rng.range(1.0, 1.4)
+            speed * rng.uniform(1.0, 1.4)
         };
         (speed, BallPhase::Sliding { kick_speed })
     };
     let robot_pos = if rng.chance(0.5) {
-        ball_pos + from_polar(rng.range(0.2, 4.0), direction) + from_polar(rng.range(-1.5, 1.5), direction + PI / 2.0)
+        ball_pos
+            + from_polar(rng.uniform(0.2, 4.0), direction)
+            + from_polar(rng.uniform(-1.5, 1.5), direction + PI / 2.0)
     } else {
-        rng.in_field()
+        in_field(rng)
     };
     let robot = RobotState {
         id: 0,
         pos: robot_pos,
-        vel: from_polar(rng.range(0.0, 2.0), rng.range(-PI, PI)),
-        orientation: rng.range(-PI, PI),
-        angular_vel: rng.range(-3.0, 3.0),
+        vel: from_polar(rng.uniform(0.0, 2.0), rng.uniform(-PI, PI)),
+        orientation: rng.uniform(-PI, PI),
+        angular_vel: rng.uniform(-3.0, 3.0),
     };
     let kind = if rng.chance(0.5) {
         InterceptKind::Receive
@@ -921,17 +902,17 @@ fn random_query(rng: &mut XorShift) -> InterceptQuery {
         vel: from_polar(speed, direction),
         phase,
     };
-    let mut q = InterceptQuery::new(robot, ball, rng.in_field(), kind);
+    let mut q = InterceptQuery::new(robot, ball, in_field(rng), kind);
     q.field = FieldRect::from_field(&Field::division_a(), 0.0);
     q.ball_model = BallModel::default();
     q.limits = MotionLimits {
-        max_speed: rng.range(2.0, 4.0),
-        max_accel: rng.range(2.0, 5.0),
+        max_speed: rng.uniform(2.0, 4.0),
+        max_accel: rng.uniform(2.0, 5.0),
         ..MotionLimits::default()
     };
     q.include_rotation = rng.chance(0.8);
     if rng.chance(0.1) {
-        q.horizon = rng.range(0.2, 3.0);
+        q.horizon = rng.uniform(0.2, 3.0);
     }
     q
 }
@@ -949,7 +930,7 @@ fn cost<T>(mut f: impl FnMut() -> T) -> f64 {
 
 fn intercept_section() {
     const CASES: usize = 4000;
-    let mut rng = XorShift(0x0001_7E2C);
+    let mut rng = SplitMix64(0x0001_7E2C);
     let (mut errors, mut slack_differences) = (Vec::new(), Vec::new());
     let (mut truth_feasible, mut false_feasible, mut false_infeasible, mut slack_mismatch) = (0, 0, 0, 0);
     let (mut min_costs, mut max_costs) = (Vec::new(), Vec::new());

@@ -689,28 +689,7 @@ pub fn calc_rotation(theta0: f64, omega0: f64, theta_target: f64, limits: &Motio
 mod tests {
     use super::*;
     use crate::geometry::angle_diff;
-
-    /// SplitMix64: a tiny deterministic generator, enough for test cases.
-    struct Rng(u64);
-
-    impl Rng {
-        fn next_u64(&mut self) -> u64 {
-            self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-            let mut z = self.0;
-            z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-            z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-            z ^ (z >> 31)
-        }
-
-        /// Uniform in [0, 1).
-        fn unit(&mut self) -> f64 {
-            (self.next_u64() >> 11) as f64 / (1u64 << 53) as f64
-        }
-
-        fn range(&mut self, lo: f64, hi: f64) -> f64 {
-            lo + (hi - lo) * self.unit()
-        }
-    }
+    use crate::random::SplitMix64;
 
     /// algorithms.md section 1, "Exact reference for tests".
     fn straight_line_reference(d: f64, accel: f64, speed: f64) -> f64 {
@@ -744,11 +723,11 @@ mod tests {
 
     #[test]
     fn two_dimensions_from_rest_match_exact_reference_in_any_direction() {
-        let mut rng = Rng(7);
+        let mut rng = SplitMix64(7);
         for _ in 0..2000 {
-            let (accel, speed) = (rng.range(0.5, 6.0), rng.range(0.5, 4.0));
-            let p0 = Vec2::new(rng.range(-6.0, 6.0), rng.range(-4.5, 4.5));
-            let target = Vec2::new(rng.range(-6.0, 6.0), rng.range(-4.5, 4.5));
+            let (accel, speed) = (rng.uniform(0.5, 6.0), rng.uniform(0.5, 4.0));
+            let p0 = Vec2::new(rng.uniform(-6.0, 6.0), rng.uniform(-4.5, 4.5));
+            let target = Vec2::new(rng.uniform(-6.0, 6.0), rng.uniform(-4.5, 4.5));
             let lim = limits(accel, speed);
             let reference = straight_line_reference((target - p0).norm(), accel, speed);
             let t = time_2d(p0, Vec2::zeros(), target, &lim);
@@ -806,10 +785,10 @@ mod tests {
 
     #[test]
     fn one_dimension_is_mirror_symmetric() {
-        let mut rng = Rng(11);
+        let mut rng = SplitMix64(11);
         for _ in 0..10_000 {
-            let lim = Limits1D::new(rng.range(0.5, 6.0), rng.range(0.5, 4.0));
-            let (x0, v0, xf) = (rng.range(-5.0, 5.0), rng.range(-5.0, 5.0), rng.range(-5.0, 5.0));
+            let lim = Limits1D::new(rng.uniform(0.5, 6.0), rng.uniform(0.5, 4.0));
+            let (x0, v0, xf) = (rng.uniform(-5.0, 5.0), rng.uniform(-5.0, 5.0), rng.uniform(-5.0, 5.0));
             let a = time_1d(x0, v0, xf, lim);
             let b = time_1d(-x0, -v0, -xf, lim);
             assert!((a - b).abs() < 1e-9 * (1.0 + a), "{a} vs {b}");
@@ -936,18 +915,18 @@ mod tests {
 
     #[test]
     fn random_cases_reach_the_target_within_limits() {
-        let mut rng = Rng(2014);
+        let mut rng = SplitMix64(2014);
         for case in 0..100_000 {
-            let lim = limits(rng.range(0.5, 6.0), rng.range(0.5, 4.0));
-            let p0 = Vec2::new(rng.range(-6.0, 6.0), rng.range(-4.5, 4.5));
-            let mut v0 = crate::geometry::from_polar(rng.range(0.0, 1.5 * lim.max_speed), rng.range(-PI, PI));
+            let lim = limits(rng.uniform(0.5, 6.0), rng.uniform(0.5, 4.0));
+            let p0 = Vec2::new(rng.uniform(-6.0, 6.0), rng.uniform(-4.5, 4.5));
+            let mut v0 = crate::geometry::from_polar(rng.uniform(0.0, 1.5 * lim.max_speed), rng.uniform(-PI, PI));
             let target = match case % 10 {
                 // Already there, or nearly.
                 0 => p0,
-                1 => p0 + Vec2::new(rng.range(-0.01, 0.01), rng.range(-0.01, 0.01)),
+                1 => p0 + Vec2::new(rng.uniform(-0.01, 0.01), rng.uniform(-0.01, 0.01)),
                 // Behind a fast-moving robot.
-                2 => p0 - v0 * rng.range(0.1, 1.0),
-                _ => Vec2::new(rng.range(-6.0, 6.0), rng.range(-4.5, 4.5)),
+                2 => p0 - v0 * rng.uniform(0.1, 1.0),
+                _ => Vec2::new(rng.uniform(-6.0, 6.0), rng.uniform(-4.5, 4.5)),
             };
             if case % 7 == 0 {
                 v0 = Vec2::zeros();
@@ -958,16 +937,16 @@ mod tests {
 
     /// Random starts and targets like `random_cases_reach_the_target_within_limits` (speeds up
     /// to 1.5 V, targets at the start, next to it, behind a fast robot or anywhere).
-    fn random_start_and_target(rng: &mut Rng, case: usize) -> (Vec2, Vec2, Vec2, MotionLimits) {
-        let lim = limits(rng.range(0.5, 6.0), rng.range(0.5, 4.0));
-        let p0 = Vec2::new(rng.range(-6.0, 6.0), rng.range(-4.5, 4.5));
-        let mut v0 = crate::geometry::from_polar(rng.range(0.0, 1.5 * lim.max_speed), rng.range(-PI, PI));
+    fn random_start_and_target(rng: &mut SplitMix64, case: usize) -> (Vec2, Vec2, Vec2, MotionLimits) {
+        let lim = limits(rng.uniform(0.5, 6.0), rng.uniform(0.5, 4.0));
+        let p0 = Vec2::new(rng.uniform(-6.0, 6.0), rng.uniform(-4.5, 4.5));
+        let mut v0 = crate::geometry::from_polar(rng.uniform(0.0, 1.5 * lim.max_speed), rng.uniform(-PI, PI));
         let target = match case % 10 {
             0 => p0,
-            1 => p0 + Vec2::new(rng.range(-0.01, 0.01), rng.range(-0.01, 0.01)),
-            2 => p0 - v0 * rng.range(0.1, 1.0),
-            3 => p0 + v0 * rng.range(0.1, 1.0),
-            _ => Vec2::new(rng.range(-6.0, 6.0), rng.range(-4.5, 4.5)),
+            1 => p0 + Vec2::new(rng.uniform(-0.01, 0.01), rng.uniform(-0.01, 0.01)),
+            2 => p0 - v0 * rng.uniform(0.1, 1.0),
+            3 => p0 + v0 * rng.uniform(0.1, 1.0),
+            _ => Vec2::new(rng.uniform(-6.0, 6.0), rng.uniform(-4.5, 4.5)),
         };
         if case.is_multiple_of(7) {
             v0 = Vec2::zeros();
@@ -979,7 +958,7 @@ mod tests {
     /// the region is the target alone or a segment through it (up to 1 m) with a margin.
     #[test]
     fn the_lower_bound_is_below_time_2d() {
-        let mut rng = Rng(0x10_b0);
+        let mut rng = SplitMix64(0x10_b0);
         let mut tight = 0;
         const CASES: usize = 200_000;
         for case in 0..CASES {
@@ -993,12 +972,12 @@ mod tests {
             );
             tight += usize::from(bound >= 0.9 * exact);
             let (a, b) = (
-                target + crate::geometry::from_polar(rng.range(0.0, 1.0), rng.range(-PI, PI)),
-                target + crate::geometry::from_polar(rng.range(0.0, 1.0), rng.range(-PI, PI)),
+                target + crate::geometry::from_polar(rng.uniform(0.0, 1.0), rng.uniform(-PI, PI)),
+                target + crate::geometry::from_polar(rng.uniform(0.0, 1.0), rng.uniform(-PI, PI)),
             );
             let fraction = rng.unit();
             let on_segment = a + (b - a) * fraction;
-            let region = TargetRegion::around_segment(p0, a, b, rng.range(0.0, 0.2));
+            let region = TargetRegion::around_segment(p0, a, b, rng.uniform(0.0, 0.2));
             let bound = time_2d_lower_bound(v0, &region, &lim);
             for inside in [on_segment, a, b] {
                 let exact = time_2d(p0, v0, inside, &lim);
@@ -1023,7 +1002,7 @@ mod tests {
 
     #[test]
     fn the_upper_bound_is_above_time_2d_exactly() {
-        let mut rng = Rng(0x0b_0e);
+        let mut rng = SplitMix64(0x0b_0e);
         for case in 0..100_000 {
             let (p0, v0, target, lim) = random_start_and_target(&mut rng, case);
             let exact = time_2d(p0, v0, target, &lim);
@@ -1044,11 +1023,11 @@ mod tests {
     /// target of the interval is faster.
     #[test]
     fn min_time_1d_between_is_the_minimum_over_the_interval() {
-        let mut rng = Rng(0x1d);
+        let mut rng = SplitMix64(0x1d);
         for case in 0..20_000 {
-            let lim = Limits1D::new(rng.range(0.5, 6.0), rng.range(0.5, 4.0));
-            let v0 = rng.range(-6.0, 6.0);
-            let (a, b) = (rng.range(-5.0, 5.0), rng.range(-5.0, 5.0));
+            let lim = Limits1D::new(rng.uniform(0.5, 6.0), rng.uniform(0.5, 4.0));
+            let v0 = rng.uniform(-6.0, 6.0);
+            let (a, b) = (rng.uniform(-5.0, 5.0), rng.uniform(-5.0, 5.0));
             let (lo, hi) = (a.min(b), a.max(b));
             let min = min_time_1d_between(v0, lo, hi, lim);
             for i in 0..=200 {
@@ -1070,11 +1049,15 @@ mod tests {
 
     #[test]
     fn rotation_time_is_the_rotation_duration_to_the_bit() {
-        let mut rng = Rng(0x0707);
+        let mut rng = SplitMix64(0x0707);
         let lim = MotionLimits::default();
         for _ in 0..50_000 {
-            let (theta0, target) = (rng.range(-10.0, 10.0), rng.range(-10.0, 10.0));
-            let omega0 = if rng.unit() < 0.2 { 0.0 } else { rng.range(-15.0, 15.0) };
+            let (theta0, target) = (rng.uniform(-10.0, 10.0), rng.uniform(-10.0, 10.0));
+            let omega0 = if rng.unit() < 0.2 {
+                0.0
+            } else {
+                rng.uniform(-15.0, 15.0)
+            };
             assert_eq!(
                 rotation_time(theta0, omega0, target, &lim),
                 calc_rotation(theta0, omega0, target, &lim).duration()

@@ -221,33 +221,14 @@ impl AngleFilter {
 mod tests {
     use super::*;
     use crate::geometry::angle_diff;
+    use crate::random::SplitMix64;
     use std::f64::consts::PI;
-
-    /// SplitMix64 with Box-Muller normals: deterministic noise for the tests.
-    struct Rng(u64);
-
-    impl Rng {
-        fn unit(&mut self) -> f64 {
-            self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-            let mut z = self.0;
-            z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-            z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-            z ^= z >> 31;
-            // (0, 1]: never 0, so the logarithm below is finite.
-            ((z >> 11) as f64 + 1.0) / (1u64 << 53) as f64
-        }
-
-        fn normal(&mut self) -> f64 {
-            let (u1, u2) = (self.unit(), self.unit());
-            (-2.0 * u1.ln()).sqrt() * (2.0 * PI * u2).cos()
-        }
-    }
 
     const DT: f64 = 1.0 / 60.0;
 
     #[test]
     fn converges_on_a_noisy_constant_velocity_track() {
-        let mut rng = Rng(42);
+        let mut rng = SplitMix64(42);
         let noise = 0.003; // 3 mm, typical SSL vision
         let accel_noise = 0.5;
         let start = Vec2::new(-3.0, 1.0);
@@ -312,7 +293,7 @@ mod tests {
 
     #[test]
     fn angle_filter_tracks_across_the_pi_boundary() {
-        let mut rng = Rng(7);
+        let mut rng = SplitMix64(7);
         let noise = 0.01;
         let omega = 3.0;
         let start = 2.5;

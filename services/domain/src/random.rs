@@ -29,6 +29,11 @@ impl SplitMix64 {
         lo + (hi - lo) * self.unit()
     }
 
+    /// True with probability `p`.
+    pub fn chance(&mut self, p: f64) -> bool {
+        self.unit() < p
+    }
+
     /// Uniform in 0..n (n > 0; the modulo bias is below 2^-50 for the n of tests).
     pub fn below(&mut self, n: usize) -> usize {
         (self.next_u64() % n.max(1) as u64) as usize
