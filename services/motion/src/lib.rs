@@ -121,7 +121,12 @@ impl MotionState {
 pub fn control(state: &mut MotionState, inputs: Inputs<'_>, config: &MotionConfig) -> Vec<RobotCommand> {
     let world = inputs.world;
     state.set_piece.update(world);
-    let rules = Rules::new(world, &state.set_piece);
+    let frame = Frame {
+        world,
+        rules: Rules::new(world, &state.set_piece),
+        config,
+        dt: inputs.dt,
+    };
     let mut detours = Vec::with_capacity(world.ours.len());
     let mut meetings = Vec::new();
     let commands = world
@@ -130,13 +135,12 @@ pub fn control(state: &mut MotionState, inputs: Inputs<'_>, config: &MotionConfi
         .map(|robot| {
             let plan = inputs.plan.and_then(|p| p.robots.iter().find(|r| r.id == robot.id));
             match plan {
-                Some(p) if !rules.halt && p.skill != Skill::Stop && finite(robot) => {
-                    let limits = limits(config, &rules);
-                    let aim = aim(robot, p, world, &limits, state.meeting(robot.id));
+                Some(p) if !frame.rules.halt && p.skill != Skill::Stop && finite(robot) => {
+                    let aim = aim(robot, p, &frame, state.meeting(robot.id));
                     if let Some(point) = aim.meeting {
                         meetings.push((robot.id, point));
                     }
-                    let (command, detour) = drive(robot, &aim, world, &rules, config, inputs.dt, state);
+                    let (command, detour) = drive(robot, &aim, &frame, state);
                     if let Some((waypoint, switch)) = detour {
                         detours.push((robot.id, waypoint, switch));
                     }
@@ -150,6 +154,22 @@ pub fn control(state: &mut MotionState, inputs: Inputs<'_>, config: &MotionConfi
     state.meetings = meetings;
     state.frame = state.frame.wrapping_add(1);
     commands
+}
+
+/// What every robot's command of one frame depends on besides its own plan and memory.
+struct Frame<'a> {
+    world: &'a World,
+    rules: Rules,
+    config: &'a MotionConfig,
+    /// Control period (s).
+    dt: f64,
+}
+
+impl Frame<'_> {
+    /// The robots' limits under this frame's rules.
+    fn limits(&self) -> MotionLimits {
+        limits(self.config, &self.rules)
+    }
 }
 
 fn finite(robot: &RobotState) -> bool {
@@ -258,7 +278,9 @@ impl Aim {
 }
 
 /// The plan's skill made concrete for this frame (`ball_skills` for the ball).
-fn aim(robot: &RobotState, plan: &RobotPlan, world: &World, limits: &MotionLimits, meeting: Option<Vec2>) -> Aim {
+fn aim(robot: &RobotState, plan: &RobotPlan, frame: &Frame<'_>, meeting: Option<Vec2>) -> Aim {
+    let world = frame.world;
+    let limits = &frame.limits();
     let Some(ball) = world.ball else {
         return Aim::at(plan.target, plan.orientation, plan.dribbler);
     };
@@ -346,19 +368,12 @@ fn kick_aim(robot: &RobotState, plan: &RobotPlan, ball: &BallState) -> Aim {
 }
 
 /// The command of one robot, and the detour it chose (to try first next frame).
-fn drive(
-    robot: &RobotState,
-    aim: &Aim,
-    world: &World,
-    rules: &Rules,
-    config: &MotionConfig,
-    dt: f64,
-    state: &MotionState,
-) -> (RobotCommand, Option<(Vec2, f64)>) {
+fn drive(robot: &RobotState, aim: &Aim, frame: &Frame<'_>, state: &MotionState) -> (RobotCommand, Option<(Vec2, f64)>) {
+    let (world, rules, config, dt) = (frame.world, &frame.rules, frame.config, frame.dt);
     let limits = if aim.carrying {
-        carry_limits(&limits(config, rules))
+        carry_limits(&frame.limits())
     } else {
-        limits(config, rules)
+        frame.limits()
     };
     let target = legal_target(aim.target, robot, world, rules);
     let mut obstacles = obstacles(robot, world, rules, aim.avoid_ball);
