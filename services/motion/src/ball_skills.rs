@@ -4,12 +4,9 @@
 //! - Intercept: meet the ball facing the kick target (a redirect), the kicker armed with the
 //!   plan's kick speed once the robot faces there.
 //! - Receive: until the ball comes its way, stand at the pass target facing the ball; then meet
-//!   the ball facing it, dribbler on.
-//!
-//! A receiver gives way to a fast ball (`give_way`): in the last moments it moves back along
-//! the ball's path so that the ball meets the dribbler at `CATCH_RELATIVE_SPEED`, slow enough
-//! to be held instead of bouncing off.
-//!
+//!   the ball facing it, dribbler on, giving way to a fast ball (`give_way`): in the last
+//!   moments it moves back along the ball's path so that the ball meets the dribbler at
+//!   `CATCH_RELATIVE_SPEED`, slow enough to be held instead of bouncing off.
 //! - Kick (`kick`): go around the ball (it is an obstacle until the robot is lined up) to a
 //!   point behind it, turn to the target, then drive through it with the kicker armed.
 //! - Dribble (`dribble`): collect the ball facing it, then carry it to the target with gentle
@@ -42,8 +39,7 @@ const LATE_TOLERANCE: f64 = 0.1;
 /// further, the pass went elsewhere and a new point is chosen.
 const PATH_DEVIATION: f64 = 0.25;
 /// The ball comes the receiver's way when its path passes this close (m) to the robot or the
-/// pass target.
-/// (A pass rarely misses by more; a loose ball this close is the receiver's to take.)
+/// pass target: a pass rarely misses by more, and a loose ball this close is the receiver's.
 pub const RECEIVE_CORRIDOR: f64 = 2.0;
 /// The kicker is armed once the robot's heading is this close (rad) to the meeting pose's.
 const KICK_HEADING_TOLERANCE: f64 = 0.25;
