@@ -51,14 +51,8 @@ fn around_the_ball(sim: &mut Simulator, ball: Vec2) -> Vec<(u32, Vec2)> {
         .map(|id| {
             let angle = f64::from(id) * std::f64::consts::FRAC_PI_3 + 0.3;
             let out = Vec2::new(angle.cos(), angle.sin());
-            teleport(
-                sim,
-                TeamColor::Blue,
-                id,
-                ball + out * 2.2,
-                angle + std::f64::consts::PI,
-                -out * 2.5,
-            );
+            let start = Placement::at_rest(TeamColor::Blue, id, ball + out * 2.2, angle + std::f64::consts::PI);
+            teleport(sim, start.moving(-out * 2.5));
             (id, ball - out * 1.2)
         })
         .collect()
@@ -233,7 +227,7 @@ fn a_robot_collects_the_ball_and_carries_it_to_the_target() {
     ] {
         let mut sim = simulator(seed);
         keep_only(&mut sim, &[1], &[]);
-        teleport(&mut sim, TeamColor::Blue, 1, start, heading, Vec2::zeros());
+        teleport(&mut sim, Placement::at_rest(TeamColor::Blue, 1, start, heading));
         sim.teleport_ball(Vec2::new(1.0, 1.0), Vec2::zeros());
         let mut state = MotionState::default();
         let plan = move |w: &World| Plan {
@@ -302,7 +296,7 @@ fn a_robot_kicks_the_ball_toward_the_target_from_any_side() {
         let start = spot + Vec2::new(angle.cos(), angle.sin()) * 1.0;
         let mut sim = simulator(30 + k as u64);
         keep_only(&mut sim, &[1], &[]);
-        teleport(&mut sim, TeamColor::Blue, 1, start, angle, Vec2::zeros());
+        teleport(&mut sim, Placement::at_rest(TeamColor::Blue, 1, start, angle));
         sim.teleport_ball(spot, Vec2::zeros());
         let mut state = MotionState::default();
         let plan = move |w: &World| Plan {

@@ -136,8 +136,41 @@ pub fn global(id: u32, v: Vec2) -> proto::sim::RobotCommand {
     }
 }
 
-/// Places a robot with a velocity.
-pub fn teleport(sim: &mut Simulator, team: TeamColor, id: u32, pos: Vec2, orientation: f64, vel: Vec2) {
+/// Where `teleport` puts a robot, and how fast it moves off.
+#[derive(Debug, Clone, Copy)]
+pub struct Placement {
+    pub team: TeamColor,
+    pub id: u32,
+    pub pos: Vec2,
+    pub orientation: f64,
+    pub vel: Vec2,
+}
+
+impl Placement {
+    pub fn at_rest(team: TeamColor, id: u32, pos: Vec2, orientation: f64) -> Placement {
+        Placement {
+            team,
+            id,
+            pos,
+            orientation,
+            vel: Vec2::zeros(),
+        }
+    }
+
+    pub fn moving(self, vel: Vec2) -> Placement {
+        Placement { vel, ..self }
+    }
+}
+
+/// Places a robot (on the field if it was off), with a velocity.
+pub fn teleport(sim: &mut Simulator, placement: Placement) {
+    let Placement {
+        team,
+        id,
+        pos,
+        orientation,
+        vel,
+    } = placement;
     let team = match team {
         TeamColor::Blue => Team::Blue,
         TeamColor::Yellow => Team::Yellow,
@@ -415,16 +448,15 @@ pub fn drive_to_random_poses(seed: u64, goals: usize) -> PosesReport {
     ];
     for (m, start) in &mut movers {
         let dir = (m.b - m.a).normalize();
-        teleport(&mut sim, m.team, m.id, *start, 0.0, dir * Mover::SPEED);
+        teleport(
+            &mut sim,
+            Placement::at_rest(m.team, m.id, *start, 0.0).moving(dir * Mover::SPEED),
+        );
     }
     let mut movers: Vec<Mover> = movers.into_iter().map(|(m, _)| m).collect();
     teleport(
         &mut sim,
-        TeamColor::Blue,
-        DRIVER,
-        Vec2::new(-4.0, 2.6),
-        0.0,
-        Vec2::zeros(),
+        Placement::at_rest(TeamColor::Blue, DRIVER, Vec2::new(-4.0, 2.6), 0.0),
     );
 
     let field = Field::division_b();
@@ -694,7 +726,10 @@ pub fn receive_passes(seed: u64, passes: usize, skill: Skill) -> PassReport {
             }
             report.rejected += 1;
         };
-        teleport(&mut sim, TeamColor::Blue, RECEIVER, receiver, heading, Vec2::zeros());
+        teleport(
+            &mut sim,
+            Placement::at_rest(TeamColor::Blue, RECEIVER, receiver, heading),
+        );
         sim.teleport_ball(origin, direction * speed);
         let plan = Plan {
             time: sim.time(),

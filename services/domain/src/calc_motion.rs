@@ -410,34 +410,47 @@ struct Split {
     time: f64,
 }
 
-/// The axis times for the budget split (cos alpha, sin alpha).
-#[inline(always)]
-fn evaluate_split(p0: Vec2, v0: Vec2, target: Vec2, limits: &MotionLimits, alpha: f64, cos: f64, sin: f64) -> Split {
-    let (lx, ly) = split_limits(limits.max_accel, limits.max_speed, cos, sin);
-    let tx = time_1d(p0.x, v0.x, target.x, lx);
-    let ty = time_1d(p0.y, v0.y, target.y, ly);
-    Split {
-        alpha,
-        cos,
-        sin,
-        gap: tx - ty,
-        time: tx.max(ty),
-    }
+/// One 2D problem: from (p0, v0) to rest at `target` within `limits`.
+#[derive(Clone, Copy)]
+struct Problem<'a> {
+    p0: Vec2,
+    v0: Vec2,
+    target: Vec2,
+    limits: &'a MotionLimits,
 }
 
-/// An axis already at rest on its target takes 0 s whatever its budget, so the bisection
-/// would only drive alpha to its limit: the whole budget goes to the other axis directly.
-#[inline(always)]
-fn one_axis_done(p0: Vec2, v0: Vec2, target: Vec2, limits: &MotionLimits) -> Option<Split> {
-    let x_done = target.x - p0.x == 0.0 && v0.x == 0.0;
-    let y_done = target.y - p0.y == 0.0 && v0.y == 0.0;
-    if y_done {
-        return Some(evaluate_split(p0, v0, target, limits, 0.0, 1.0, 0.0));
+impl Problem<'_> {
+    /// The axis times for the budget split (cos alpha, sin alpha).
+    #[inline(always)]
+    fn split(&self, alpha: f64, cos: f64, sin: f64) -> Split {
+        let (p0, v0, target) = (self.p0, self.v0, self.target);
+        let (lx, ly) = split_limits(self.limits.max_accel, self.limits.max_speed, cos, sin);
+        let tx = time_1d(p0.x, v0.x, target.x, lx);
+        let ty = time_1d(p0.y, v0.y, target.y, ly);
+        Split {
+            alpha,
+            cos,
+            sin,
+            gap: tx - ty,
+            time: tx.max(ty),
+        }
     }
-    if x_done {
-        return Some(evaluate_split(p0, v0, target, limits, FRAC_PI_2, 0.0, 1.0));
+
+    /// An axis already at rest on its target takes 0 s whatever its budget, so the bisection
+    /// would only drive alpha to its limit: the whole budget goes to the other axis directly.
+    #[inline(always)]
+    fn one_axis_done(&self) -> Option<Split> {
+        let (p0, v0, target) = (self.p0, self.v0, self.target);
+        let x_done = target.x - p0.x == 0.0 && v0.x == 0.0;
+        let y_done = target.y - p0.y == 0.0 && v0.y == 0.0;
+        if y_done {
+            return Some(self.split(0.0, 1.0, 0.0));
+        }
+        if x_done {
+            return Some(self.split(FRAC_PI_2, 0.0, 1.0));
+        }
+        None
     }
-    None
 }
 
 /// Bisection on alpha (algorithms.md section 1, "2D synchronisation"): start at pi/4 with a
@@ -448,8 +461,9 @@ fn one_axis_done(p0: Vec2, v0: Vec2, target: Vec2, limits: &MotionLimits) -> Opt
 /// times never meet.
 #[inline(always)]
 fn synchronise(p0: Vec2, v0: Vec2, target: Vec2, limits: &MotionLimits) -> Split {
-    let evaluate = |alpha: f64, cos: f64, sin: f64| evaluate_split(p0, v0, target, limits, alpha, cos, sin);
-    if let Some(done) = one_axis_done(p0, v0, target, limits) {
+    let problem = Problem { p0, v0, target, limits };
+    let evaluate = |alpha: f64, cos: f64, sin: f64| problem.split(alpha, cos, sin);
+    if let Some(done) = problem.one_axis_done() {
         return done;
     }
 
@@ -539,9 +553,10 @@ pub fn time_2d(p0: Vec2, v0: Vec2, target: Vec2, limits: &MotionLimits) -> f64 {
 /// exactly, not just up to rounding: a caller may skip `time_2d` where this bound proves the
 /// answer (the translation under a longer rotation).
 pub fn time_2d_upper_bound(p0: Vec2, v0: Vec2, target: Vec2, limits: &MotionLimits) -> f64 {
-    match one_axis_done(p0, v0, target, limits) {
+    let problem = Problem { p0, v0, target, limits };
+    match problem.one_axis_done() {
         Some(done) => done.time,
-        None => evaluate_split(p0, v0, target, limits, FRAC_PI_4, FRAC_1_SQRT_2, FRAC_1_SQRT_2).time,
+        None => problem.split(FRAC_PI_4, FRAC_1_SQRT_2, FRAC_1_SQRT_2).time,
     }
 }
 

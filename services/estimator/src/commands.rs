@@ -133,9 +133,10 @@ impl CommandHistory {
         }
     }
 
-    /// The kick robot `id` was told to make by a command acting between `from` and `to`
-    /// (capture clock, s), the newest first: (flat kick speed, chip speed), m/s.
-    pub fn kick(&self, id: u8, from: f64, to: f64, offset: f64, model: &CommandModel) -> Option<(f64, f64)> {
+    /// The kick robot `id` was told to make by a command acting within `(from, to)` (capture
+    /// clock, s; `offset` from it to the stack clock), the newest first: (flat kick speed, chip
+    /// speed), m/s.
+    pub fn kick(&self, id: u8, (from, to): (f64, f64), offset: f64, model: &CommandModel) -> Option<(f64, f64)> {
         let ring = self.robots.get(usize::from(id))?;
         let delay = model.command_latency + model.vision_latency - offset;
         (0..ring.len)

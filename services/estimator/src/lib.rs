@@ -326,7 +326,7 @@ impl Estimator {
             }?;
             let tracks = if color == Color::Blue { blue } else { yellow };
             let commanded_kick = match (color == us, offset) {
-                (true, Some(offset)) => commands.kick(id, since, t, offset, command_model),
+                (true, Some(offset)) => commands.kick(id, (since, t), offset, command_model),
                 _ => None,
             };
             Some(NearRobot {

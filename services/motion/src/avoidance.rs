@@ -185,9 +185,23 @@ impl Samples {
         samples
     }
 
-    fn segments(&self) -> impl Iterator<Item = ((f64, Vec2), (f64, Vec2))> + '_ {
-        self.points[..self.len].windows(2).map(|w| (w[0], w[1]))
+    fn segments(&self) -> impl Iterator<Item = Stretch> + '_ {
+        self.points[..self.len].windows(2).map(|w| Stretch {
+            ta: w[0].0,
+            a: w[0].1,
+            tb: w[1].0,
+            b: w[1].1,
+        })
     }
+}
+
+/// The straight motion between two samples: from `a` at time `ta` to `b` at `tb` (s from now).
+#[derive(Debug, Clone, Copy)]
+struct Stretch {
+    ta: f64,
+    a: Vec2,
+    tb: f64,
+    b: Vec2,
 }
 
 impl Obstacles {
@@ -225,8 +239,8 @@ impl Obstacles {
         let near = self.near(&samples);
         let hit = samples
             .segments()
-            .find(|&((ta, a), (tb, b))| self.segment_hits(a, b, ta, tb, margin, &near))
-            .map(|((ta, _), _)| ta);
+            .find(|s| self.segment_hits(s, margin, &near))
+            .map(|s| s.ta);
         hit
     }
 
@@ -267,15 +281,15 @@ impl Obstacles {
         let samples = Samples::of(trajectory, offset, until);
         let near = self.near(&samples);
         let mut running = Overlap::default();
-        for ((ta, a), (tb, b)) in samples.segments() {
-            let o = self.segment_overlap(a, b, ta, tb, &near);
-            let urgency = urgency(ta);
+        for s in samples.segments() {
+            let o = self.segment_overlap(&s, &near);
+            let urgency = urgency(s.ta);
             let weighted = Overlap {
                 rules: o.rules * urgency,
                 predictions: o.predictions * urgency,
                 ..o
             };
-            sink(ta, weighted);
+            sink(s.ta, weighted);
             running = running.and(weighted);
             if bound.is_some_and(|b| !running.base_clear && running.compare(b) == std::cmp::Ordering::Greater) {
                 return false;
@@ -304,9 +318,10 @@ impl Obstacles {
             .map(|(_, d)| d)
     }
 
-    /// How deep the motion from `a` (at `ta`) to `b` (at `tb`) gets into the obstacles (m;
-    /// the robots' grown clearances), and whether it keeps the base ones.
-    fn segment_overlap(&self, a: Vec2, b: Vec2, ta: f64, tb: f64, near: &Near) -> Overlap {
+    /// How deep the stretch gets into the obstacles (m; the robots' grown clearances), and
+    /// whether it keeps the base ones.
+    fn segment_overlap(&self, stretch: &Stretch, near: &Near) -> Overlap {
+        let Stretch { ta, a, tb, b } = *stretch;
         let mut o = Overlap::default();
         if let Some((min, max)) = self.region {
             let outside = (min.x - b.x).max(b.x - max.x).max(min.y - b.y).max(b.y - max.y);
@@ -342,8 +357,9 @@ impl Obstacles {
         o
     }
 
-    /// Whether the motion from `a` (at time `ta`) to `b` (at `tb`) touches an obstacle.
-    fn segment_hits(&self, a: Vec2, b: Vec2, ta: f64, tb: f64, margin: Margin, near: &Near) -> bool {
+    /// Whether the stretch touches an obstacle.
+    fn segment_hits(&self, stretch: &Stretch, margin: Margin, near: &Near) -> bool {
+        let Stretch { ta, a, tb, b } = *stretch;
         if self.region.is_some_and(|r| !inside(b, r)) {
             return true;
         }
