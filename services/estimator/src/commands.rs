@@ -133,6 +133,19 @@ impl CommandHistory {
         }
     }
 
+    /// The newest flat kick robot `id` was told to make whose command began to act within
+    /// `(from, to]` (capture clock; `offset` from it to the stack clock): (act time, kick
+    /// speed). A chip is not included: it flies, and is followed when seen.
+    pub fn kick_begun(&self, id: u8, (from, to): (f64, f64), offset: f64, model: &CommandModel) -> Option<(f64, f64)> {
+        let ring = self.robots.get(usize::from(id))?;
+        let delay = model.command_latency + model.vision_latency - offset;
+        (0..ring.len)
+            .rev()
+            .filter_map(|i| ring.get(i))
+            .map(|s| (s.at + delay, s.kick_speed))
+            .find(|&(acts, speed)| speed > 0.0 && acts > from && acts <= to)
+    }
+
     /// The kick robot `id` was told to make by a command acting within `(from, to)` (capture
     /// clock, s; `offset` from it to the stack clock), the newest first: (flat kick speed, chip
     /// speed), m/s.

@@ -24,12 +24,23 @@ use commands::CommandHistory;
 use domain::ball::{BallModel, BallPhase};
 use domain::game::{Color, TeamGame};
 use domain::vision::CameraDetections;
-use domain::{Field, GameState, RobotCommand, Situation, Vec2, World};
+use domain::{BallState, Field, GameState, RobotCommand, RobotState, Situation, Vec2, World};
 use stack_config::EstimatorConfig;
 use std::collections::BTreeMap;
 use tracks::{Commanded, RobotTracks};
 
 pub use ball::{AIRBORNE_Z, KICK_ROBOT_DISTANCE};
+
+/// Our kicks are predicted before the cameras show them (`our_kick_ahead`) for commands that
+/// began to act up to this long before the newest capture (s): the first frame after a kick
+/// often shows too little motion for the filter to see it.
+pub const PENDING_KICK_WINDOW: f64 = 0.025;
+/// ... for a ball slower than this (m/s: one already moving is followed by the filter) ...
+const PENDING_KICK_BALL_SPEED: f64 = 0.5;
+/// ... lying on the kicker: ahead of the robot's centre between the first two (m), at most the
+/// third to the side (the front is 0.075 m out, the ball's radius 0.0215 m, the kicker reaches
+/// a few cm).
+const KICKER_ZONE: (f64, f64, f64) = (0.07, 0.14, 0.05);
 pub use commands::CommandModel;
 pub use tracks::mirror;
 
@@ -354,6 +365,39 @@ impl Estimator {
         );
     }
 
+    /// The ball kicked by one of ours (predicted to capture time `t`, vision coordinates) while
+    /// the cameras cannot have shown it yet: a flat kick command began to act within
+    /// `PENDING_KICK_WINDOW` before the newest capture or after it, and the resting ball lies
+    /// on that robot's kicker, so the kick happened when the command acted. Without the
+    /// prediction the world would show the ball at rest for a frame or two after every kick
+    /// of ours. A kick that did not happen shows for at most the window: by then the cameras
+    /// have seen the ball still.
+    fn our_kick_ahead(&self, ball: BallState, t: f64, ours: &[RobotState]) -> Option<BallState> {
+        let offset = self.clock_offset?;
+        let speed = ball.vel.norm();
+        if ball.z > AIRBORNE_Z || speed.is_nan() || speed >= PENDING_KICK_BALL_SPEED {
+            return None;
+        }
+        let window = (self.last_capture - PENDING_KICK_WINDOW, t);
+        ours.iter().find_map(|r| {
+            let local = domain::geometry::rotate(ball.pos - r.pos, -r.orientation);
+            let on_kicker = local.x >= KICKER_ZONE.0 && local.x <= KICKER_ZONE.1 && local.y.abs() <= KICKER_ZONE.2;
+            if !on_kicker {
+                return None;
+            }
+            let (acts, speed) = self.commands.kick_begun(r.id, window, offset, &self.command_model)?;
+            let heading = domain::geometry::unit_from_angle(r.orientation);
+            let phase = BallPhase::Sliding { kick_speed: speed };
+            let (pos, vel) = self.ball_model.predict(ball.pos, heading * speed, phase, t - acts);
+            Some(BallState {
+                pos,
+                vel,
+                z: 0.0,
+                phase,
+            })
+        })
+    }
+
     /// The capture instant (vision clock, s) a world for stack time `now` holds at: `now` on
     /// the capture clock, no earlier than the newest capture and at most 0.2 s past it.
     pub fn world_capture_time(&self, now: f64) -> f64 {
@@ -376,6 +420,9 @@ impl Estimator {
             model: &self.command_model,
             offset,
         });
+        let our_robots: Vec<RobotState> = ours
+            .states(t, drop_after, self.config.confirm_detections, commanded)
+            .collect();
         let situation = Situation::from_referee(&self.game, self.us);
         let (our_gk, their_gk, our_score, their_score) = match self.us {
             Color::Blue => (
@@ -396,11 +443,9 @@ impl Estimator {
             ball: self
                 .ball
                 .state(t, drop_after, &self.ball_model)
-                .map(|(b, _)| mirror::ball(b, mirrored)),
-            ours: ours
-                .states(t, drop_after, self.config.confirm_detections, commanded)
-                .map(|r| mirror::robot(r, mirrored))
-                .collect(),
+                .map(|(b, _)| self.our_kick_ahead(b, t, &our_robots).unwrap_or(b))
+                .map(|b| mirror::ball(b, mirrored)),
+            ours: our_robots.iter().map(|r| mirror::robot(*r, mirrored)).collect(),
             theirs: theirs
                 .states(t, drop_after, self.config.confirm_detections, None)
                 .map(|r| mirror::robot(r, mirrored))

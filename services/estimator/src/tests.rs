@@ -566,3 +566,62 @@ fn without_fresh_commands_our_robots_keep_their_filtered_velocity() {
     let r = world.our_robot(1).expect("robot 1");
     assert!((r.pos.x - at).abs() < 0.003 && (r.vel.x - 1.0).abs() < 0.05, "{r:?}");
 }
+
+/// Our kick is in the world from the moment its command acts, before any camera frame shows
+/// the ball move; a commanded kick that does not happen shows only until the cameras have seen
+/// the ball still for `PENDING_KICK_WINDOW`.
+#[test]
+fn our_kick_is_in_the_world_before_the_cameras_show_it() {
+    let model = BallModel::default();
+    let (v0, heading) = (5.0, 0.4);
+    let origin = Vec2::new(1.0, -0.5);
+    let robot = (0u8, origin - unit(heading) * 0.1, heading);
+    let latency = CommandModel::default().command_latency + CommandModel::default().vision_latency;
+    let settle = 30;
+    // Between two captures.
+    let t_kick = (settle as f64 - 0.5) * FRAME_S;
+    for kicked in [true, false] {
+        let mut est = Estimator::new(EstimatorConfig::default(), team());
+        let mut noise = Noise::new(9);
+        let truth = |t: f64| {
+            if kicked && t > t_kick {
+                let sliding = BallPhase::Sliding { kick_speed: v0 };
+                model.predict(origin, unit(heading) * v0, sliding, t - t_kick)
+            } else {
+                (origin, Vec2::zeros())
+            }
+        };
+        let frame = |est: &mut Estimator, k: usize, noise: &mut Noise| {
+            let t = k as f64 * FRAME_S;
+            est.push(scene(t, &[robot], Some(truth(t).0 + noise.vec(0.002))), t + 100.0);
+            est.world(t + 100.0)
+        };
+        for k in 0..settle {
+            frame(&mut est, k, &mut noise);
+        }
+        // The command is published so that it acts at the kick.
+        let kick = RobotCommand {
+            kick_speed: v0,
+            ..RobotCommand::stop(0)
+        };
+        est.set_commands(&[kick], t_kick + 100.0 - latency);
+        let now = t_kick + 0.008;
+        let ball = est.current_world(now + 100.0).ball.expect("a ball");
+        let (pos, vel) = truth(now);
+        let kick_vel = unit(heading) * v0;
+        assert!((ball.vel - kick_vel).norm() < 0.1, "kicked {kicked}: {:?}", ball.vel);
+        assert_eq!(ball.phase, BallPhase::Sliding { kick_speed: v0 });
+        if kicked {
+            assert!(
+                (ball.pos - pos).norm() < 0.01 && (ball.vel - vel).norm() < 0.1,
+                "{ball:?}"
+            );
+        } else {
+            // The cameras see the ball lie still: the phantom kick is gone within the window.
+            let frames = (PENDING_KICK_WINDOW / FRAME_S).ceil() as usize + 1;
+            let world = (settle..settle + frames).map(|k| frame(&mut est, k, &mut noise)).last();
+            let ball = world.and_then(|w| w.ball).expect("a ball");
+            assert!(ball.vel.norm() < 0.2 && (ball.pos - origin).norm() < 0.01, "{ball:?}");
+        }
+    }
+}
