@@ -13,7 +13,8 @@
 //!   ball with, [`Estimator::last_kick`] the newest kick.
 //! - The world is predicted to the publish time and mirrored so that we always attack +x. Our
 //!   robots are predicted over the interval since their last detection with the commands
-//!   already sent ([`Estimator::set_commands`], `commands.rs`).
+//!   already sent ([`Estimator::set_commands`], `commands.rs`), and a kick of ours is in the
+//!   world from the moment its command acts, before a camera can show it.
 
 mod ball;
 mod commands;
