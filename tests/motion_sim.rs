@@ -202,7 +202,8 @@ fn during_their_free_kick_our_robots_keep_off_the_ball_until_it_moves() {
 /// 50 passes of random speed and direction, each to a receiver standing off the ball's path
 /// with time to get there (`receive_passes`): at least 95% are intercepted, with the receive
 /// skill (facing the ball, dribbler on) and with the intercept skill (facing their goal, kicker
-/// armed).
+/// armed); the receiver never enters a defense area or leaves the field, also in the 1.5 s
+/// after the touch; most received balls are held by the dribbler.
 #[test]
 fn passes_of_random_speed_and_direction_are_intercepted() {
     for (skill, seed) in [(Skill::Receive, 50), (Skill::Intercept, 51)] {
@@ -210,6 +211,16 @@ fn passes_of_random_speed_and_direction_are_intercepted() {
         println!("{skill:?}: {}", report.summary());
         assert_eq!(report.outcomes.len(), 50);
         assert!(report.intercepted() * 100 >= 95 * 50, "{skill:?}: {}", report.summary());
+        assert_eq!(report.violations, 0, "{skill:?}: {}", report.summary());
+        if skill == Skill::Receive {
+            // Giving way makes the dribbler hold most balls (without it, 16 of these 50).
+            let caught = report
+                .outcomes
+                .iter()
+                .filter(|o| o.touch == Some(TouchKind::Dribble))
+                .count();
+            assert!(caught >= 20, "{}", report.summary());
+        }
     }
 }
 

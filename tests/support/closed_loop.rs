@@ -13,6 +13,7 @@ use domain::geometry::wrap_angle;
 use domain::intercept::{max_slack_intercept, FieldRect, InterceptKind, InterceptQuery, MovingBall};
 use domain::random::SplitMix64;
 use domain::{BallState, Field, Plan, RobotCommand, RobotPlan, RobotState, Situation, Skill, Vec2, World};
+use motion::rules::ROBOT_RADIUS;
 use motion::{control, Inputs, MotionState, ROBOT_CLEARANCE, ROBOT_CONTACT};
 use proto::sim::robot_move_command::Command as Move;
 use proto::sim::{
@@ -308,8 +309,10 @@ pub fn percentile(sorted: &[f64], p: f64) -> f64 {
 /// Whether the straight CalcMotion2D trajectory from the driver's state to `goal` is free:
 /// run from now along it, the driver would keep `ROBOT_CLEARANCE` from every mover as they
 /// will really move (a copy of the simulation run forward without the driver, checked every
-/// physics step) and its centre would stay 0.1 m outside both defense areas.
-pub fn straight_path_free(sim: &Simulator, movers: &[Mover], driver: u32, goal: Vec2, limits: &MotionLimits) -> bool {
+/// physics step) and its centre would stay 0.1 m outside both defense areas. With the default
+/// motion limits.
+pub fn straight_path_free(sim: &Simulator, movers: &[Mover], driver: u32, goal: Vec2) -> bool {
+    let limits = &limits(&MotionConfig::default());
     let field = Field::division_b();
     let me = sim.robot(TeamColor::Blue, driver).unwrap();
     let trajectory = calc_motion_2d(me.pos, me.vel, goal, limits);
@@ -491,7 +494,7 @@ pub fn drive_to_random_poses(seed: u64, goals: usize) -> PosesReport {
         let me = world.our_robot(DRIVER as u8).copied().unwrap();
         let predicted = time_2d(me.pos, me.vel, goal, &limits);
         let rotation = calc_rotation(me.orientation, me.angular_vel, heading, &limits).duration();
-        let free_at_start = straight_path_free(&sim, &movers, DRIVER, goal, &limits);
+        let free_at_start = straight_path_free(&sim, &movers, DRIVER, goal);
         let plan = Plan {
             time: start,
             robots: vec![RobotPlan {
@@ -617,6 +620,8 @@ pub struct PassReport {
     pub outcomes: Vec<PassOutcome>,
     /// Placements drawn but not played: the receiver off the field or without enough slack.
     pub rejected: usize,
+    /// Physics steps in which the receiver's hull was in a defense area or beyond the walls.
+    pub violations: usize,
     pub control: ControlTimer,
 }
 
@@ -638,7 +643,7 @@ impl PassReport {
         speeds.sort_by(f64::total_cmp);
         format!(
             "intercepted {}/{} (caught by the dribbler {}, kicked {}, bounced {}); pass speed min {:.1} p50 {:.1} max \
-             {:.1} m/s; rejected placements {}; missed: [{}]",
+             {:.1} m/s; rejected placements {}; steps in an area or beyond the walls {}; missed: [{}]",
             self.intercepted(),
             self.outcomes.len(),
             count(TouchKind::Dribble),
@@ -648,10 +653,14 @@ impl PassReport {
             percentile(&speeds, 0.5),
             percentile(&speeds, 1.0),
             self.rejected,
+            self.violations,
             failed.join(", ")
         )
     }
 }
+
+/// After the touch, each pass runs on this long (s), the receiver still under its skill.
+pub const AFTER_TOUCH: f64 = 1.5;
 
 /// The slack a receiver must have on a pass for it to be played: strategy passes only where
 /// the receiver gets there first.
@@ -676,6 +685,7 @@ pub fn receive_passes(seed: u64, passes: usize, skill: Skill) -> PassReport {
     let mut report = PassReport {
         outcomes: Vec::new(),
         rejected: 0,
+        violations: 0,
         control: ControlTimer::default(),
     };
     let kind = if skill == Skill::Intercept {
@@ -753,7 +763,10 @@ pub fn receive_passes(seed: u64, passes: usize, skill: Skill) -> PassReport {
             touch_speed: 0.0,
             touch: None,
         };
-        while sim.time() < kicked + 8.0 && area.contains(sim.ball().pos) {
+        // Until the touch (or the ball leaves the field), then on for `AFTER_TOUCH`: the
+        // receiver keeps out of the defense areas and inside the walls all along.
+        let mut end = kicked + 8.0;
+        while sim.time() < end && (outcome.touched.is_some() || area.contains(sim.ball().pos)) {
             if sim.time() >= next_control - 1e-9 {
                 next_control += CONTROL_DT;
                 let world = world_of(&sim, Situation::Play);
@@ -762,13 +775,24 @@ pub fn receive_passes(seed: u64, passes: usize, skill: Skill) -> PassReport {
             }
             let ball_speed = sim.ball().vel.norm();
             sim.step(PHYSICS_DT);
-            if let Some((touch, at)) = sim.last_touch() {
-                if at > kicked && touch.team == TeamColor::Blue && touch.id == RECEIVER {
+            let me = sim.robot(TeamColor::Blue, RECEIVER).unwrap().pos;
+            let hull_in_area =
+                field.in_our_defense_area(me, ROBOT_RADIUS) || field.in_their_defense_area(me, ROBOT_RADIUS);
+            let beyond_walls = !FieldRect::from_field(&field, field.boundary_width - ROBOT_RADIUS).contains(me);
+            report.violations += usize::from(hull_in_area || beyond_walls);
+            match sim.last_touch() {
+                Some((touch, at))
+                    if outcome.touched.is_none()
+                        && at > kicked
+                        && touch.team == TeamColor::Blue
+                        && touch.id == RECEIVER =>
+                {
                     outcome.touched = Some(at - kicked);
                     outcome.touch_speed = ball_speed;
                     outcome.touch = Some(touch.kind);
-                    break;
+                    end = sim.time() + AFTER_TOUCH;
                 }
+                _ => {}
             }
         }
         report.outcomes.push(outcome);

@@ -174,11 +174,10 @@ impl CommandHistory {
         &self,
         id: u8,
         start: Kinematics,
-        from: f64,
-        to: f64,
-        offset: f64,
-        model: &CommandModel,
+        (from, to): (f64, f64),
+        clock: (f64, &CommandModel),
     ) -> Option<Kinematics> {
+        let (offset, model) = clock;
         let ring = self.robots.get(usize::from(id))?;
         if to.is_nan() || from.is_nan() || to <= from {
             return None;

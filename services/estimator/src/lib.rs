@@ -161,13 +161,12 @@ impl Estimator {
         &self.ball_model
     }
 
-    /// The phase of the ball in the world predicted to `now`, for
-    /// `BallModel::predict(pos, vel, phase, dt)`; `None` without a ball. A flying ball (seen
-    /// above the ground) is reported as sliding at its speed, which is what it does on landing.
+    /// The phase of the ball in the world predicted to `now` (as `world(now)` would publish
+    /// it, our pending kick included), for `BallModel::predict(pos, vel, phase, dt)`; `None`
+    /// without a ball. A flying ball (seen above the ground) is reported as sliding at its
+    /// speed, which is what it does on landing.
     pub fn ball_phase(&self, now: f64) -> Option<BallPhase> {
-        let t = self.world_capture_time(now);
-        let (ball, _) = self.ball.state(t, self.config.drop_after_ms * 1e-3, &self.ball_model)?;
-        Some(ball.phase)
+        self.predict_world(now).ball.map(|b| b.phase)
     }
 
     /// The newest kick detected, team-relative, times on the stack clock.

@@ -88,7 +88,7 @@ impl RobotTracks {
                 orientation: track.angle.angle(),
                 angular_vel: track.angle.rate(),
             };
-            let commanded = commands.and_then(|c| c.history.predict(id, start, track.t, t, c.offset, c.model));
+            let commanded = commands.and_then(|c| c.history.predict(id, start, (track.t, t), (c.offset, c.model)));
             let k = commanded.unwrap_or(Kinematics {
                 pos: track.position.predicted_position(dt),
                 orientation: domain::geometry::wrap_angle(start.orientation + start.angular_vel * dt),

@@ -205,8 +205,8 @@ struct Stretch {
 }
 
 impl Obstacles {
-    /// Relaxes what the robot cannot help: a disc it is already inside of only forbids getting
-    /// closer, an area or wall it already violates is dropped (the legal target leads out), and
+    /// Relaxes what the robot cannot help: a disc or area it is already inside of only forbids
+    /// getting deeper, a wall it already violates is dropped (the legal target leads out), and
     /// a disc next to the target shrinks (and grows less) so that the target stays reachable,
     /// down to `contact`.
     pub fn relax(&mut self, start: Vec2, target: Vec2, contact: f64) {
@@ -222,7 +222,21 @@ impl Obstacles {
             }
             d.growth = d.growth.min((at_target - d.radius - 0.005).max(0.0));
         }
-        self.boxes.retain(|b| !inside(start, *b));
+        // A box the robot is already in (its margin, usually) only forbids going deeper: its
+        // nearest face moves just past the robot. Dropping it would let the robot drift on in.
+        for (min, max) in &mut self.boxes {
+            if inside(start, (*min, *max)) {
+                let depths = [start.x - min.x, max.x - start.x, start.y - min.y, max.y - start.y];
+                let nearest = (0..4).min_by(|&i, &j| depths[i].total_cmp(&depths[j])).unwrap_or(0);
+                match nearest {
+                    0 => min.x = start.x + 0.005,
+                    1 => max.x = start.x - 0.005,
+                    2 => min.y = start.y + 0.005,
+                    _ => max.y = start.y - 0.005,
+                }
+            }
+        }
+        self.boxes.retain(|(min, max)| min.x < max.x && min.y < max.y);
         if self.region.is_some_and(|r| !inside(start, r)) {
             self.region = None;
         }
@@ -461,6 +475,39 @@ fn segment_meets_box(a: Vec2, b: Vec2, min: Vec2, max: Vec2) -> bool {
         }
     }
     true
+}
+
+/// The last safeguard against the areas a robot may not enter (rectangles for its centre,
+/// `(min, max)`): heading into one, the robot keeps only the velocity across it that it can
+/// still brake from at `max_accel` before the edge (after `reaction` s of the old command), so
+/// it slides along the edge instead of running in. The trajectories keep further off; this
+/// catches what they let through (a detour that failed, a target jumping between frames).
+pub fn keep_out(pos: Vec2, velocity: Vec2, boxes: &[(Vec2, Vec2)], max_accel: f64, reaction: f64) -> Vec2 {
+    let mut v = velocity;
+    for &(min, max) in boxes {
+        let nearest = Vec2::new(pos.x.clamp(min.x, max.x), pos.y.clamp(min.y, max.y));
+        let outside = pos - nearest;
+        let distance = outside.norm();
+        if distance < 1e-9 {
+            // Inside already: the relaxed boxes (see `Obstacles::relax`) lead it out.
+            continue;
+        }
+        let normal = outside / distance;
+        let approach = -v.dot(&normal);
+        if approach <= 0.0 {
+            continue;
+        }
+        // The fastest approach that stops within the distance left after the reaction time.
+        let allowed = {
+            let a = max_accel.max(1e-9);
+            // v t + v^2 / 2a = d  =>  v = a (sqrt(t^2 + 2 d / a) - t)
+            a * ((reaction * reaction + 2.0 * distance / a).sqrt() - reaction)
+        };
+        if approach > allowed {
+            v += normal * (approach - allowed);
+        }
+    }
+    v
 }
 
 /// The last safeguard on a command (a velocity-obstacle step): if, both keeping their

@@ -21,13 +21,15 @@
 
 use domain::ball::BallModel;
 use domain::calc_motion::MotionLimits;
-use domain::geometry::wrap_angle;
+use domain::geometry::{wrap_angle, Pose};
 use domain::intercept::{
     intercept_at, max_slack_intercept, min_time_intercept, FieldRect, Intercept, InterceptKind, InterceptQuery,
     MovingBall, FRAME, KICKER_OFFSET,
 };
 use domain::{BallState, Field, RobotState, Vec2};
 
+/// A ball this high (m) flies: it is not met in the air.
+const FLYING_HEIGHT: f64 = 0.05;
 /// Below this speed (m/s) a ball is not intercepted but collected where it lies.
 pub const MOVING_BALL_SPEED: f64 = 0.3;
 /// The robot plans to be at the meeting point this long (s) before the ball.
@@ -58,6 +60,11 @@ const GIVE_WAY_ACCEL_SHARE: f64 = 0.8;
 const GIVE_WAY_CROSSING_SPEED: f64 = 0.3;
 /// A receiver giving way keeps this far (m) from the field line behind it.
 const GIVE_WAY_ROOM_MARGIN: f64 = 0.3;
+/// A receiver giving way looks this far behind it for room (m), in these steps (m).
+const ROOM_HORIZON: f64 = 3.0;
+const ROOM_STEP: f64 = 0.1;
+/// Once giving way, the path and heading gates are this much wider.
+const GIVE_WAY_HYSTERESIS: f64 = 2.0;
 /// A receiver moving away along the ball's path at least this fast (m/s) is giving way.
 const GIVING_WAY_SPEED: f64 = 0.2;
 /// The candidates scanned after the minimum-time intercept for one with `MEETING_SLACK`.
@@ -96,8 +103,8 @@ pub struct MeetingRequest<'a> {
 pub fn meet(request: &MeetingRequest<'_>) -> Option<Meeting> {
     let ball = request.ball;
     let speed = ball.vel.norm();
-    // NaN is not moving either.
-    if speed.is_nan() || speed < MOVING_BALL_SPEED {
+    // NaN is not moving either; a flying ball (a chip) is met where it lands, once it rolls.
+    if speed.is_nan() || speed < MOVING_BALL_SPEED || ball.z > FLYING_HEIGHT {
         return None;
     }
     let query = InterceptQuery {
@@ -152,14 +159,17 @@ fn earliest_with_slack(query: &InterceptQuery, allowed: &dyn Fn(Vec2) -> bool) -
     let speed = query.ball.vel.norm();
     let path = query.ball_model.path(speed, query.ball.phase);
     let enough = |c: &Intercept| {
-        let ramp = match query.kind {
-            InterceptKind::Receive => {
-                let room = query.field.exit_distance(c.position, query.ball.vel / speed);
-                give_way_speed(path.speed_at(c.time), room, &query.limits) / give_way_accel(&query.limits)
-            }
-            InterceptKind::Redirect => 0.0,
-        };
-        c.slack >= MEETING_SLACK + ramp
+        // The room behind the point only matters (and is only measured) with slack to spare.
+        c.slack >= MEETING_SLACK && {
+            let ramp = match query.kind {
+                InterceptKind::Receive => {
+                    let room = room_behind(c.position, query.ball.vel / speed, &query.field, allowed);
+                    give_way_speed(path.speed_at(c.time), room, &query.limits) / give_way_accel(&query.limits)
+                }
+                InterceptKind::Redirect => 0.0,
+            };
+            c.slack >= MEETING_SLACK + ramp
+        }
     };
     let first = min_time_intercept(query)?;
     if enough(&first) && allowed(first.position) {
@@ -193,13 +203,8 @@ pub struct GiveWay {
 /// arrives at `CATCH_RELATIVE_SPEED`; `None` while it need not move yet (the ball is slow,
 /// far, or not coming at its front). The robot ramps to the speed at `max_accel`; the touch
 /// then comes a little later than without giving way, at a lower relative speed.
-pub fn give_way(
-    robot: &RobotState,
-    ball: &BallState,
-    world: (&BallModel, &Field),
-    limits: &MotionLimits,
-) -> Option<GiveWay> {
-    let (model, field) = world;
+pub fn give_way(request: &MeetingRequest<'_>) -> Option<GiveWay> {
+    let (robot, ball, limits) = (request.robot, request.ball, request.limits);
     let speed = ball.vel.norm();
     if speed.is_nan() || speed < MOVING_BALL_SPEED {
         return None;
@@ -209,27 +214,32 @@ pub fn give_way(
     let along = offset.dot(&direction);
     let lateral = (offset - direction * along).norm();
     let toward_ball = (-direction.y).atan2(-direction.x);
-    let facing = wrap_angle(robot.orientation - toward_ball).abs() < GIVE_WAY_HEADING;
+    // Signed: a robot still closing on the ball must first brake.
+    let current = robot.vel.dot(&direction);
+    // A robot giving way already keeps doing so through some jitter of the ball's estimated
+    // path (a degree is 3.5 cm at 2 m): the gates are wider then.
+    let giving_way = current >= GIVING_WAY_SPEED;
+    let widen = if giving_way { GIVE_WAY_HYSTERESIS } else { 1.0 };
+    let facing = wrap_angle(robot.orientation - toward_ball).abs() < GIVE_WAY_HEADING * widen;
     // Touching already (the dribbler has it, or it bounced): nothing to give way to.
     let gap = along - KICKER_OFFSET;
-    if gap <= 0.0 || lateral > GIVE_WAY_CORRIDOR || !facing {
+    if gap <= 0.0 || lateral > GIVE_WAY_CORRIDOR * widen || !facing {
         return None;
     }
-    let path = model.path(speed, ball.phase);
+    // Still crossing the path: get onto it first.
+    if !giving_way && (robot.vel - direction * current).norm() > GIVE_WAY_CROSSING_SPEED {
+        return None;
+    }
+    let path = request.model.path(speed, ball.phase);
     let t_touch = path.time_to_distance(gap)?;
     let accel = give_way_accel(limits);
-    let room = FieldRect::from_field(field, 0.0).exit_distance(robot.pos, direction);
+    let playing = FieldRect::from_field(request.field, 0.0);
+    let room = room_behind(robot.pos, direction, &playing, request.allowed);
     let wanted = give_way_speed(path.speed_at(t_touch), room, limits);
     if wanted <= 0.0 {
         return None;
     }
-    // Signed: a robot still closing on the ball must first brake.
-    let current = robot.vel.dot(&direction);
-    // Still crossing the path: get onto it first.
-    if (robot.vel - direction * current).norm() > GIVE_WAY_CROSSING_SPEED {
-        return None;
-    }
-    if current >= GIVING_WAY_SPEED {
+    if giving_way {
         // Giving way already (or running ahead of the ball): keep the speed until the touch.
         return Some(GiveWay {
             direction,
@@ -279,20 +289,14 @@ pub struct DribbleStep {
 
 /// Toward the ball until it is on the dribbler (facing it from `COLLECT_STANDOFF` first, then
 /// pressing the front onto it at `collect_distance`), then carrying it so that the ball ends
-/// at `ball_target` with the robot facing `final_orientation`.
-pub fn dribble(
-    robot: &RobotState,
-    ball: &BallState,
-    ball_target: Vec2,
-    final_orientation: f64,
-    collect_distance: f64,
-) -> DribbleStep {
+/// at `goal.pos` with the robot facing `goal.orientation`.
+pub fn dribble(robot: &RobotState, ball: &BallState, goal: Pose, collect_distance: f64) -> DribbleStep {
     if holding(robot, ball) {
         // Where the held ball sits: the middle of the front.
         let held = 0.5 * (HOLD_AHEAD.0 + HOLD_AHEAD.1);
         return DribbleStep {
-            target: ball_target - domain::geometry::unit_from_angle(final_orientation) * held,
-            orientation: final_orientation,
+            target: goal.pos - goal.heading() * held,
+            orientation: goal.orientation,
             carrying: true,
         };
     }
@@ -387,13 +391,27 @@ fn give_way_accel(limits: &MotionLimits) -> f64 {
 }
 
 /// The speed at which a receiver gives way to a ball arriving at `arrival_speed`, with `room`
-/// (m) to the field line behind it: no faster than the room allows, for it must not carry the
-/// ball out of the field (ramping to the speed takes speed^2 / 2a of it).
+/// (m) behind it (`room_behind`): no faster than it can ramp up to and then stop from, ball on
+/// the dribbler, within the room (v^2 / 2 a_ramp + v^2 / 2 a_brake <= room).
 pub fn give_way_speed(arrival_speed: f64, room: f64, limits: &MotionLimits) -> f64 {
     let room = (room - GIVE_WAY_ROOM_MARGIN).max(0.0);
+    let per_speed_squared = 0.5 / give_way_accel(limits) + 0.5 / limits.max_accel.max(1e-9);
     (arrival_speed - CATCH_RELATIVE_SPEED)
-        .min((2.0 * give_way_accel(limits) * room).sqrt())
+        .min((room / per_speed_squared).sqrt())
         .clamp(0.0, limits.max_speed)
+}
+
+/// How far (m) a receiver can move from `from` along `direction` and still be where it may
+/// stand (`allowed`: no defense area, inside the walls) with the ball in the playing area: up
+/// to `ROOM_HORIZON`, in steps of `ROOM_STEP`.
+pub fn room_behind(from: Vec2, direction: Vec2, playing: &FieldRect, allowed: &dyn Fn(Vec2) -> bool) -> f64 {
+    let limit = playing.exit_distance(from, direction).min(ROOM_HORIZON);
+    let steps = (limit / ROOM_STEP).floor() as usize;
+    (1..=steps)
+        .map(|k| k as f64 * ROOM_STEP)
+        .take_while(|d| allowed(from + direction * *d))
+        .last()
+        .unwrap_or(0.0)
 }
 
 /// Whether the ball's path (ahead of it) passes within `RECEIVE_CORRIDOR` of `point`.
@@ -461,8 +479,12 @@ mod tests {
         let t_ball = path.time_to_distance(m.ball_point.x).unwrap();
         let limits = MotionLimits::default();
         // The slack it needs: the margin, and the time to ramp up to its give-way speed.
+        // (Room to their defense area, as `meet_with` allows.)
         let needed = |t: f64, x: f64| {
-            MEETING_SLACK + give_way_speed(path.speed_at(t), 4.5 - x, &limits) / give_way_accel(&limits)
+            let playing = FieldRect::from_field(&Field::division_b(), 0.0);
+            let allowed = |p: Vec2| !Field::division_b().in_their_defense_area(p, 0.1);
+            let room = room_behind(Vec2::new(x, 0.0), Vec2::new(1.0, 0.0), &playing, &allowed);
+            MEETING_SLACK + give_way_speed(path.speed_at(t), room, &limits) / give_way_accel(&limits)
         };
         let t_robot = time_2d(robot.pos, robot.vel, m.target, &limits);
         assert!(
@@ -515,38 +537,74 @@ mod tests {
     fn a_receiver_on_the_path_gives_way_to_a_fast_ball_just_in_time() {
         let limits = MotionLimits::default();
         let field = Field::division_b();
+        let outside_their_area = |p: Vec2| !field.in_their_defense_area(p, 0.1);
+        let give = |robot: &RobotState, ball: &BallState| {
+            give_way(&MeetingRequest {
+                robot,
+                ball,
+                model: BallModel::default(),
+                field: &field,
+                limits: &limits,
+                kind: InterceptKind::Receive,
+                kick_target: Vec2::new(4.5, 0.0),
+                kick_speed: 0.0,
+                previous: None,
+                allowed: &outside_their_area,
+            })
+        };
         let receiver = |x: f64| robot_at(x, 0.0, std::f64::consts::PI);
         let ball = pass(4.0);
-        let at = |x: f64| give_way(&receiver(x), &ball, (&BallModel::default(), &field), &limits);
+        let at = |x: f64| give(&receiver(x), &ball);
         // Far from the ball: not yet; close: back along the path, at the arrival speed less
-        // the catch speed.
+        // the catch speed, as far as the room to their area (from 0.8 to 3.4 m) allows.
         assert_eq!(at(3.0), None);
         let near = at(0.8).expect("gives way");
         assert_eq!(near.direction, Vec2::new(1.0, 0.0));
+        let room = room_behind(
+            Vec2::new(0.8, 0.0),
+            near.direction,
+            &FieldRect::from_field(&field, 0.0),
+            &outside_their_area,
+        );
+        assert!((room - 2.5).abs() < 0.11, "{room}");
         let path = BallModel::default().path(4.0, ball.phase);
         let arrival = path.speed_at(path.time_to_distance(0.8 - KICKER_OFFSET).unwrap());
-        assert!((near.speed - (arrival - CATCH_RELATIVE_SPEED)).abs() < 1e-9, "{near:?}");
+        let wanted = give_way_speed(arrival, room, &limits);
+        assert!(wanted <= arrival - CATCH_RELATIVE_SPEED && wanted > 2.0, "{wanted}");
+        assert!((near.speed - wanted).abs() < 1e-9, "{near:?}");
+        assert_eq!(give_way_speed(arrival, 10.0, &limits), arrival - CATCH_RELATIVE_SPEED);
         // The first distance at which it gives way leaves just the ramp's time.
         let first = (0..300)
             .map(|k| 3.0 - k as f64 * 0.01)
             .find(|x| at(*x).is_some())
             .unwrap();
         assert!(first > 1.0 && first < 2.5, "{first}");
-        // No room behind it (at their goal line): no faster than it can stop in.
-        let edge = robot_at(4.3, 0.0, std::f64::consts::PI);
-        let ball_near = BallState {
-            pos: Vec2::new(3.8, 0.0),
+        // Their defense area 0.5 m behind it: only as fast as it can stop in front of it.
+        let ball_before_area = BallState {
+            pos: Vec2::new(2.3, 0.0),
             ..pass(4.0)
         };
-        assert_eq!(
-            give_way(&edge, &ball_near, (&BallModel::default(), &field), &limits),
-            None
-        );
+        let slow = give(&receiver(2.9), &ball_before_area).expect("gives way a little");
+        let per_speed_squared = 0.5 / give_way_accel(&limits) + 0.5 / limits.max_accel;
+        assert!(slow.speed * slow.speed * per_speed_squared <= 0.5 - GIVE_WAY_ROOM_MARGIN + 0.1 + 1e-9);
+        // No room behind it (at the touch line): it does not give way.
+        let at_the_line = robot_at(1.0, 2.8, -std::f64::consts::FRAC_PI_2);
+        let ball_to_the_line = BallState {
+            pos: Vec2::new(1.0, 2.0),
+            vel: Vec2::new(0.0, 4.0),
+            ..pass(4.0)
+        };
+        assert_eq!(give(&at_the_line, &ball_to_the_line), None);
         // Not facing the ball, or off its path: it does not.
-        let turned = robot_at(0.8, 0.0, 0.0);
-        assert_eq!(give_way(&turned, &ball, (&BallModel::default(), &field), &limits), None);
-        let aside = robot_at(0.8, 0.2, std::f64::consts::PI);
-        assert_eq!(give_way(&aside, &ball, (&BallModel::default(), &field), &limits), None);
+        assert_eq!(give(&robot_at(0.8, 0.0, 0.0), &ball), None);
+        assert_eq!(give(&robot_at(0.8, 0.2, std::f64::consts::PI), &ball), None);
+        // Giving way already, it keeps doing so through a little jitter of the path.
+        let backing = RobotState {
+            vel: Vec2::new(1.0, 0.0),
+            ..robot_at(0.8, 0.09, std::f64::consts::PI)
+        };
+        assert!(give(&backing, &ball).is_some());
+        assert_eq!(give(&robot_at(0.8, 0.09, std::f64::consts::PI), &ball), None);
     }
 
     #[test]
@@ -557,16 +615,16 @@ mod tests {
         };
         let target = Vec2::new(2.0, 1.0);
         // Facing away: wait short of the ball, turning to it.
-        let away = dribble(&robot_at(0.0, 0.0, 2.0), &ball, target, 0.5, 0.09);
+        let away = dribble(&robot_at(0.0, 0.0, 2.0), &ball, Pose::new(target, 0.5), 0.09);
         assert!((away.target - Vec2::new(0.75, 0.0)).norm() < 1e-9 && away.orientation.abs() < 1e-9);
         assert!(!away.carrying);
         // Facing it: press the front onto it.
-        let facing = dribble(&robot_at(0.0, 0.0, 0.05), &ball, target, 0.5, 0.09);
+        let facing = dribble(&robot_at(0.0, 0.0, 0.05), &ball, Pose::new(target, 0.5), 0.09);
         assert!((facing.target - Vec2::new(0.91, 0.0)).norm() < 1e-9);
         // On the dribbler: the robot goes where the ball lands on the target, gently.
         let holder = robot_at(0.9, 0.0, 0.0);
         assert!(holding(&holder, &ball));
-        let carry = dribble(&holder, &ball, target, 0.5, 0.09);
+        let carry = dribble(&holder, &ball, Pose::new(target, 0.5), 0.09);
         assert!(carry.carrying && carry.orientation == 0.5);
         let ahead = domain::geometry::rotate(target - carry.target, -0.5);
         assert!(ahead.y.abs() < 1e-9 && ahead.x > 0.07 && ahead.x < 0.13, "{ahead:?}");

@@ -20,6 +20,7 @@ use avoidance::{choose, Disc, Obstacles, Request};
 use ball_skills::{
     carry_limits, comes_toward, dribble, give_way, holding, kick, meet, GiveWay, Meeting, MeetingRequest,
 };
+use domain::geometry::Pose;
 use domain::intercept::InterceptKind;
 use rules::{Rules, SetPieceWatch, BALL_KEEP_OFF, ROBOT_RADIUS};
 
@@ -40,6 +41,9 @@ pub const ROBOT_CLEARANCE: f64 = ROBOT_CONTACT + 0.05;
 pub const PREDICTION_GROWTH: f64 = 0.06;
 /// The trajectories keep the ball's centre this far while the rules ask to keep off it.
 pub const BALL_CLEARANCE: f64 = BALL_KEEP_OFF + 0.02;
+/// Their placement's line is kept off as discs this far apart (m): a disc of
+/// `BALL_CLEARANCE` covers the line between two of them with 0.6 m to spare.
+const KEEP_OFF_LINE_SPACING: f64 = 0.2;
 /// The command's safeguard keeps other robots' centres this far (contact plus a margin).
 pub const REACTIVE_FLOOR: f64 = ROBOT_CONTACT + 0.02;
 /// A command acts this long after the world it was computed from was true (radio and robot
@@ -52,6 +56,8 @@ pub const ACTUATION_DELAY: f64 = 0.005;
 pub const VELOCITY_LEAD: f64 = 0.002;
 /// A receiver with a pass time sets off so as to be at the pass target this long (s) before it.
 pub const RECEIVE_EARLY: f64 = 0.3;
+/// ... a receiver slower than this (m/s) is waiting, not on its way.
+const RECEIVE_WAITING_SPEED: f64 = 0.2;
 /// The seed of `MotionState::default()`.
 pub const DEFAULT_SEED: u64 = 0x5EED_2014;
 
@@ -217,6 +223,19 @@ fn obstacles(robot: &RobotState, world: &World, rules: &Rules, avoid_ball: bool)
             brake: None,
             until: f64::INFINITY,
         });
+        // Their placement: the line to the placement spot too, as discs along it.
+        if let Some((from, to)) = rules.keep_off_line {
+            let steps = ((to - from).norm() / KEEP_OFF_LINE_SPACING).ceil() as usize;
+            discs.extend((1..=steps).map(|k| Disc {
+                pos: from + (to - from) * (k as f64 / steps as f64),
+                vel: Vec2::zeros(),
+                radius: BALL_CLEARANCE,
+                growth: 0.0,
+                rule: true,
+                brake: None,
+                until: f64::INFINITY,
+            }));
+        }
     } else if let Some(ball) = world.ball.filter(|_| avoid_ball) {
         discs.push(Disc {
             pos: ball.pos,
@@ -285,20 +304,19 @@ fn aim(robot: &RobotState, plan: &RobotPlan, frame: &Frame<'_>, meeting: Option<
         return Aim::at(plan.target, plan.orientation, plan.dribbler);
     };
     let allowed = |p: Vec2| rules::may_stand(p, robot, world);
-    let meet_ball = |kind| {
-        meet(&MeetingRequest {
-            robot,
-            ball: &ball,
-            model: world.ball_model,
-            field: &world.field,
-            limits,
-            kind,
-            kick_target: plan.kick_target,
-            kick_speed: plan.kick_speed,
-            previous: meeting,
-            allowed: &allowed,
-        })
+    let request = |kind| MeetingRequest {
+        robot,
+        ball: &ball,
+        model: world.ball_model,
+        field: &world.field,
+        limits,
+        kind,
+        kick_target: plan.kick_target,
+        kick_speed: plan.kick_speed,
+        previous: meeting,
+        allowed: &allowed,
     };
+    let meet_ball = |kind| meet(&request(kind));
     // Receiving and dribbling need the dribbler whatever the plan says.
     let dribbler = if plan.dribbler > 0.0 { plan.dribbler } else { 1.0 };
     match plan.skill {
@@ -307,12 +325,12 @@ fn aim(robot: &RobotState, plan: &RobotPlan, frame: &Frame<'_>, meeting: Option<
             // A slow ball: take it like a kick (or, without a kick, collect it).
             None if plan.kick_speed > 0.0 => kick_aim(robot, plan, &ball),
             None => {
-                let step = dribble(robot, &ball, ball.pos, plan.orientation, COLLECT_DISTANCE);
+                let step = dribble(robot, &ball, Pose::new(ball.pos, plan.orientation), COLLECT_DISTANCE);
                 Aim::at(step.target, step.orientation, dribbler)
             }
         },
         Skill::Receive => {
-            if let Some(g) = give_way(robot, &ball, (&world.ball_model, &world.field), limits) {
+            if let Some(g) = give_way(&request(InterceptKind::Receive)) {
                 // On the path and facing the ball: keep to the path, move back along it.
                 let along = (robot.pos - ball.pos).dot(&g.direction);
                 return Aim {
@@ -333,7 +351,11 @@ fn aim(robot: &RobotState, plan: &RobotPlan, frame: &Frame<'_>, meeting: Option<
                 None => {
                     let from_target = ball.pos - plan.target;
                     let needed = time_2d(robot.pos, robot.vel, plan.target, limits);
-                    let early = plan.arrival_time > 0.0 && world.time + needed + RECEIVE_EARLY < plan.arrival_time;
+                    // Only a robot at rest waits: one on its way carries on (else it would
+                    // brake whenever it runs a little ahead of its trajectory).
+                    let at_rest = robot.vel.norm() < RECEIVE_WAITING_SPEED;
+                    let early =
+                        at_rest && plan.arrival_time > 0.0 && world.time + needed + RECEIVE_EARLY < plan.arrival_time;
                     let target = if early { robot.pos } else { plan.target };
                     Aim::at(target, from_target.y.atan2(from_target.x), dribbler)
                 }
@@ -347,7 +369,7 @@ fn aim(robot: &RobotState, plan: &RobotPlan, frame: &Frame<'_>, meeting: Option<
             if let Some(m) = moving {
                 return Aim::meeting(&m, dribbler);
             }
-            let step = dribble(robot, &ball, plan.target, plan.orientation, COLLECT_DISTANCE);
+            let step = dribble(robot, &ball, Pose::new(plan.target, plan.orientation), COLLECT_DISTANCE);
             Aim {
                 carrying: step.carrying,
                 ..Aim::at(step.target, step.orientation, dribbler)
@@ -400,6 +422,9 @@ fn drive(robot: &RobotState, aim: &Aim, frame: &Frame<'_>, state: &MotionState) 
     };
     // The last safeguard: no imminent collision course with a robot (or into the ball's zone).
     let velocity = avoidance::keep_clear(robot.pos, velocity, &obstacles.discs, REACTIVE_FLOOR);
+    // ... and none into an area it may not enter (its hull, with a centimetre to spare).
+    let areas: Vec<_> = rules::forbidden_areas_grown(robot, world, ROBOT_RADIUS + 0.01).collect();
+    let velocity = avoidance::keep_out(robot.pos, velocity, &areas, limits.max_accel, dt);
     let velocity = if velocity.norm() > limits.max_speed {
         velocity.normalize() * limits.max_speed
     } else {

@@ -4,6 +4,7 @@
 //! bound where a robot may go. `Rules` is what one frame asks; `legal_target` moves a target
 //! where it is allowed; the avoidance checks the way there against the same rules.
 
+use domain::geometry::{closest_point_on_segment, distance_to_segment};
 use domain::{BallState, RobotState, Situation, Vec2, World};
 
 pub const ROBOT_RADIUS: f64 = 0.09;
@@ -19,9 +20,10 @@ pub const BALL_TARGET_DISTANCE: f64 = BALL_KEEP_OFF + 0.04;
 pub const BALL_MOVED_DISTANCE: f64 = 0.05;
 /// Defense areas: a robot that may not enter keeps its whole hull outside; targets keep this
 /// much more (centre outside the area grown by it).
-pub const DEFENSE_TARGET_MARGIN: f64 = ROBOT_RADIUS + 0.03;
-/// ... and trajectories keep the centre outside the area grown by this.
-pub const DEFENSE_PATH_MARGIN: f64 = ROBOT_RADIUS + 0.01;
+pub const DEFENSE_TARGET_MARGIN: f64 = ROBOT_RADIUS + 0.05;
+/// ... and trajectories keep the centre outside the area grown by this: 3 cm for tracking
+/// errors (1 cm was measured too little in the closed-loop passes).
+pub const DEFENSE_PATH_MARGIN: f64 = ROBOT_RADIUS + 0.03;
 /// Targets keep the centre this far inside the walls (the run-off area is allowed).
 pub const WALL_TARGET_MARGIN: f64 = ROBOT_RADIUS + 0.05;
 /// ... and trajectories this far.
@@ -34,19 +36,29 @@ pub struct Rules {
     pub halt: bool,
     /// The speed cap of the STOP rules, if they apply.
     pub speed_cap: Option<f64>,
-    /// The ball every robot keeps `BALL_KEEP_OFF` from (STOP, or their set piece not yet
-    /// taken).
+    /// The ball every robot keeps `BALL_KEEP_OFF` from (STOP, their ball placement, or their
+    /// set piece not yet taken). Not during our own ball placement: our placer must get it.
     pub keep_off_ball: Option<BallState>,
+    /// Their ball placement: we keep `BALL_KEEP_OFF` from the line between the ball and the
+    /// placement position as well (ball, position).
+    pub keep_off_line: Option<(Vec2, Vec2)>,
 }
 
 impl Rules {
     pub fn new(world: &World, set_piece: &SetPieceWatch) -> Rules {
         let situation = world.game.situation;
-        let keep_off = situation.stop_rules_apply() || (their_set_piece(situation) && !set_piece.taken());
+        let ours_placing = situation == Situation::BallPlacement { ours: true };
+        let keep_off =
+            !ours_placing && (situation.stop_rules_apply() || (their_set_piece(situation) && !set_piece.taken()));
+        let keep_off_line = match (situation, world.ball, world.game.designated_position) {
+            (Situation::BallPlacement { ours: false }, Some(ball), Some(spot)) => Some((ball.pos, spot)),
+            _ => None,
+        };
         Rules {
             halt: world.stale || situation == Situation::Halt,
             speed_cap: situation.stop_rules_apply().then_some(STOP_SPEED),
             keep_off_ball: if keep_off { world.ball } else { None },
+            keep_off_line,
         }
     }
 
@@ -108,8 +120,9 @@ fn may_enter_our_area(robot: &RobotState, world: &World) -> bool {
 
 /// Keeps the target legal: inside the walls, outside the defense areas (ours only for the
 /// goalkeeper, theirs always), and `BALL_TARGET_DISTANCE` from the ball while it must be kept
-/// off. When the constraints conflict (a ball near an area corner), the legal point nearest to
-/// the target on the circle around the ball is taken.
+/// off (from the whole line to the placement position during their ball placement). When the
+/// constraints conflict (a ball near an area corner), the legal point nearest to the target
+/// on the circle around the kept-off point is taken.
 pub fn legal_target(target: Vec2, robot: &RobotState, world: &World, rules: &Rules) -> Vec2 {
     let field = &world.field;
     let target = if target.x.is_finite() && target.y.is_finite() {
@@ -128,28 +141,31 @@ pub fn legal_target(target: Vec2, robot: &RobotState, world: &World, rules: &Rul
         }
     };
     let t = bounded(target);
-    let Some(ball) = rules.keep_off_ball else {
-        return t;
+    // What is kept off: a point (the ball) or a segment (their placement).
+    let (a, b) = match (rules.keep_off_line, rules.keep_off_ball) {
+        (Some(line), _) => line,
+        (None, Some(ball)) => (ball.pos, ball.pos),
+        (None, None) => return t,
     };
-    let ball = ball.pos;
-    let far_enough = |p: Vec2| (p - ball).norm() >= BALL_TARGET_DISTANCE - 1e-9;
+    let far_enough = |p: Vec2| distance_to_segment(p, a, b) >= BALL_TARGET_DISTANCE - 1e-9;
     if far_enough(t) {
         return t;
     }
-    let away = (t - ball)
+    let nearest = closest_point_on_segment(t, a, b);
+    let away = (t - nearest)
         .try_normalize(1e-9)
-        .or_else(|| (robot.pos - ball).try_normalize(1e-9))
+        .or_else(|| (robot.pos - nearest).try_normalize(1e-9))
         .unwrap_or(Vec2::new(-1.0, 0.0));
-    let pushed = bounded(ball + away * BALL_TARGET_DISTANCE);
+    let pushed = bounded(nearest + away * BALL_TARGET_DISTANCE);
     if far_enough(pushed) {
         return pushed;
     }
-    // Around the ball, the legal point nearest to the wanted target.
+    // Around the kept-off point, the legal point nearest to the wanted target.
     const DIRECTIONS: usize = 32;
     (0..DIRECTIONS)
         .map(|k| {
             let angle = k as f64 * std::f64::consts::TAU / DIRECTIONS as f64;
-            bounded(ball + Vec2::new(angle.cos(), angle.sin()) * BALL_TARGET_DISTANCE)
+            bounded(nearest + Vec2::new(angle.cos(), angle.sin()) * BALL_TARGET_DISTANCE)
         })
         .filter(|p| far_enough(*p))
         .min_by(|a, b| (a - target).norm().total_cmp(&(b - target).norm()))
@@ -163,6 +179,7 @@ pub fn may_stand(p: Vec2, robot: &RobotState, world: &World) -> bool {
         halt: false,
         speed_cap: None,
         keep_off_ball: None,
+        keep_off_line: None,
     };
     (legal_target(p, robot, world, &open) - p).norm() < 1e-6
 }
@@ -170,8 +187,12 @@ pub fn may_stand(p: Vec2, robot: &RobotState, world: &World) -> bool {
 /// The defense areas the robot's trajectory must stay out of, as rectangles for its centre
 /// (`min`, `max`), grown by `DEFENSE_PATH_MARGIN`.
 pub fn forbidden_areas(robot: &RobotState, world: &World) -> impl Iterator<Item = (Vec2, Vec2)> {
+    forbidden_areas_grown(robot, world, DEFENSE_PATH_MARGIN)
+}
+
+/// The defense areas the robot may not enter, grown by `m` (m).
+pub fn forbidden_areas_grown(robot: &RobotState, world: &World, m: f64) -> impl Iterator<Item = (Vec2, Vec2)> {
     let field = world.field;
-    let m = DEFENSE_PATH_MARGIN;
     let half_y = field.defense_width / 2.0 + m;
     let front = field.length / 2.0 - field.defense_depth - m;
     // Unbounded behind the goal line: the goal and the run-off behind the area belong to it.

@@ -283,7 +283,9 @@ fn each_situation_sets_its_rules() {
         (FreeKick { ours: true }, false, None, false),
         (FreeKick { ours: false }, false, None, true),
         (Penalty { ours: false }, false, None, true),
-        (BallPlacement { ours: true }, false, Some(rules::STOP_SPEED), true),
+        // Our placer must get to the ball; theirs: we keep off it (and off its line).
+        (BallPlacement { ours: true }, false, Some(rules::STOP_SPEED), false),
+        (BallPlacement { ours: false }, false, Some(rules::STOP_SPEED), true),
         (Timeout, false, Some(rules::STOP_SPEED), true),
     ];
     for (situation, halt, cap, keep_off) in cases {
@@ -720,5 +722,63 @@ fn a_receiver_sets_off_so_as_to_be_at_the_pass_target_by_its_time() {
     for arrival in [1.8, 1.0, 0.0] {
         let going = command(&w, Some(&receive(arrival)));
         assert!(speed(going) > 0.01, "arrival {arrival}: {going:?}");
+    }
+}
+
+#[test]
+fn during_their_ball_placement_targets_keep_off_the_line_to_the_spot() {
+    use domain::geometry::distance_to_segment;
+    let robot = robot_at(0.0, 1.0);
+    let mut w = with_ball(world(Situation::BallPlacement { ours: false }, robot), 1.0, 0.0);
+    w.game.designated_position = Some(Vec2::new(3.0, 0.0));
+    let rules = rules_of(&w);
+    assert_eq!(rules.keep_off_line, Some((Vec2::new(1.0, 0.0), Vec2::new(3.0, 0.0))));
+    for wanted in [
+        Vec2::new(2.0, 0.2),
+        Vec2::new(3.1, 0.0),
+        Vec2::new(1.0, -0.1),
+        Vec2::new(2.0, 0.0),
+    ] {
+        let legal = legal_target(wanted, &robot, &w, &rules);
+        let distance = distance_to_segment(legal, Vec2::new(1.0, 0.0), Vec2::new(3.0, 0.0));
+        assert!(
+            distance >= rules::BALL_TARGET_DISTANCE - 1e-9,
+            "{wanted:?} -> {legal:?}"
+        );
+    }
+    // Our own placement: the placer may go to the ball.
+    let mut ours = with_ball(world(Situation::BallPlacement { ours: true }, robot), 1.0, 0.0);
+    ours.game.designated_position = Some(Vec2::new(3.0, 0.0));
+    let rules = rules_of(&ours);
+    assert_eq!((rules.keep_off_ball, rules.keep_off_line), (None, None));
+    let at_ball = Vec2::new(0.9, 0.0);
+    assert_eq!(legal_target(at_ball, &robot, &ours, &rules), at_ball);
+}
+
+#[test]
+fn the_last_safeguard_keeps_a_robot_out_of_an_area_it_runs_at() {
+    use avoidance::keep_out;
+    let area = (Vec2::new(1.0, -1.0), Vec2::new(2.0, 1.0));
+    let dt = 1.0 / 60.0;
+    // Far away, or moving along the edge or away: untouched.
+    for (pos, v) in [
+        (Vec2::new(-2.0, 0.0), Vec2::new(2.0, 0.0)),
+        (Vec2::new(0.9, 0.0), Vec2::new(0.0, 1.5)),
+        (Vec2::new(0.9, 0.0), Vec2::new(-1.0, 0.3)),
+    ] {
+        assert_eq!(keep_out(pos, v, &[area], 3.0, dt), v, "{pos:?} {v:?}");
+    }
+    // Close and fast toward it: only what it can brake from before the edge is left of the
+    // approach; the speed along the edge stays.
+    let kept = keep_out(Vec2::new(0.95, 0.0), Vec2::new(2.0, 0.5), &[area], 3.0, dt);
+    assert!(kept.x > 0.0 && kept.x < 0.51 && kept.y == 0.5, "{kept:?}");
+    let stop_distance = kept.x * dt + kept.x * kept.x / 6.0;
+    assert!((stop_distance - 0.05).abs() < 1e-9, "{stop_distance}");
+    // In closed loop, a robot told to drive through their defense area never has its hull in it.
+    let w = world(Situation::Play, robot_at(2.0, 0.2));
+    let path = closed_loop(w.clone(), &go_to(Vec2::new(4.4, -0.1)), 4.0);
+    assert!(path.len() > 100);
+    for p in path {
+        assert!(!w.field.in_their_defense_area(p, rules::ROBOT_RADIUS), "{p:?}");
     }
 }
