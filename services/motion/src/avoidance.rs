@@ -489,7 +489,15 @@ pub fn keep_out(pos: Vec2, velocity: Vec2, boxes: &[(Vec2, Vec2)], max_accel: f6
         let outside = pos - nearest;
         let distance = outside.norm();
         if distance < 1e-9 {
-            // Inside already: the relaxed boxes (see `Obstacles::relax`) lead it out.
+            // Inside the margin already: no deeper (out along the nearest face's normal is
+            // left to the trajectory, which the relaxed boxes of `Obstacles::relax` lead out).
+            let depths = [pos.x - min.x, max.x - pos.x, pos.y - min.y, max.y - pos.y];
+            let normals = [-Vec2::x(), Vec2::x(), -Vec2::y(), Vec2::y()];
+            let nearest = (0..4).min_by(|&i, &j| depths[i].total_cmp(&depths[j])).unwrap_or(0);
+            let inward = -v.dot(&normals[nearest]);
+            if inward > 0.0 {
+                v += normals[nearest] * inward;
+            }
             continue;
         }
         let normal = outside / distance;

@@ -63,7 +63,7 @@ const GIVE_WAY_ROOM_MARGIN: f64 = 0.3;
 /// A receiver giving way looks this far behind it for room (m), in these steps (m).
 const ROOM_HORIZON: f64 = 3.0;
 const ROOM_STEP: f64 = 0.1;
-/// Once giving way, the path and heading gates are this much wider.
+/// Once it gave way (last frame), the path and heading gates are this much wider.
 const GIVE_WAY_HYSTERESIS: f64 = 2.0;
 /// A receiver moving away along the ball's path at least this fast (m/s) is giving way.
 const GIVING_WAY_SPEED: f64 = 0.2;
@@ -96,6 +96,8 @@ pub struct MeetingRequest<'a> {
     pub previous: Option<Vec2>,
     /// Whether the robot may stand at a point (the rules: no defense area).
     pub allowed: &'a dyn Fn(Vec2) -> bool,
+    /// It gave way to the ball last frame (`give_way`).
+    pub gave_way: bool,
 }
 
 /// Where and how to meet a moving ball; `None` for a ball too slow to intercept or one the
@@ -216,10 +218,12 @@ pub fn give_way(request: &MeetingRequest<'_>) -> Option<GiveWay> {
     let toward_ball = (-direction.y).atan2(-direction.x);
     // Signed: a robot still closing on the ball must first brake.
     let current = robot.vel.dot(&direction);
-    // A robot giving way already keeps doing so through some jitter of the ball's estimated
-    // path (a degree is 3.5 cm at 2 m): the gates are wider then.
+    // A robot that gave way last frame keeps doing so through some jitter of the ball's
+    // estimated path (a degree is 3.5 cm at 2 m): the gates are wider then. (Not any robot
+    // moving along the path: one running ahead of the ball to its meeting point is not on the
+    // path yet, and widened gates would keep it off.)
     let giving_way = current >= GIVING_WAY_SPEED;
-    let widen = if giving_way { GIVE_WAY_HYSTERESIS } else { 1.0 };
+    let widen = if request.gave_way { GIVE_WAY_HYSTERESIS } else { 1.0 };
     let facing = wrap_angle(robot.orientation - toward_ball).abs() < GIVE_WAY_HEADING * widen;
     // Touching already (the dribbler has it, or it bounced): nothing to give way to.
     let gap = along - KICKER_OFFSET;
@@ -227,7 +231,7 @@ pub fn give_way(request: &MeetingRequest<'_>) -> Option<GiveWay> {
         return None;
     }
     // Still crossing the path: get onto it first.
-    if !giving_way && (robot.vel - direction * current).norm() > GIVE_WAY_CROSSING_SPEED {
+    if !request.gave_way && (robot.vel - direction * current).norm() > GIVE_WAY_CROSSING_SPEED {
         return None;
     }
     let path = request.model.path(speed, ball.phase);
@@ -463,6 +467,7 @@ mod tests {
             kick_speed: 4.0,
             previous,
             allowed: &|p: Vec2| !Field::division_b().in_their_defense_area(p, 0.1),
+            gave_way: false,
         })
     }
 
@@ -538,7 +543,7 @@ mod tests {
         let limits = MotionLimits::default();
         let field = Field::division_b();
         let outside_their_area = |p: Vec2| !field.in_their_defense_area(p, 0.1);
-        let give = |robot: &RobotState, ball: &BallState| {
+        let give_after = |robot: &RobotState, ball: &BallState, gave_way: bool| {
             give_way(&MeetingRequest {
                 robot,
                 ball,
@@ -550,8 +555,10 @@ mod tests {
                 kick_speed: 0.0,
                 previous: None,
                 allowed: &outside_their_area,
+                gave_way,
             })
         };
+        let give = |robot: &RobotState, ball: &BallState| give_after(robot, ball, false);
         let receiver = |x: f64| robot_at(x, 0.0, std::f64::consts::PI);
         let ball = pass(4.0);
         let at = |x: f64| give(&receiver(x), &ball);
@@ -598,13 +605,14 @@ mod tests {
         // Not facing the ball, or off its path: it does not.
         assert_eq!(give(&robot_at(0.8, 0.0, 0.0), &ball), None);
         assert_eq!(give(&robot_at(0.8, 0.2, std::f64::consts::PI), &ball), None);
-        // Giving way already, it keeps doing so through a little jitter of the path.
+        // Having given way last frame, it keeps doing so through a little jitter of the path;
+        // a robot merely moving along the path does not start 9 cm off it.
         let backing = RobotState {
             vel: Vec2::new(1.0, 0.0),
             ..robot_at(0.8, 0.09, std::f64::consts::PI)
         };
-        assert!(give(&backing, &ball).is_some());
-        assert_eq!(give(&robot_at(0.8, 0.09, std::f64::consts::PI), &ball), None);
+        assert!(give_after(&backing, &ball, true).is_some());
+        assert_eq!(give_after(&backing, &ball, false), None);
     }
 
     #[test]

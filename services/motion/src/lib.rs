@@ -82,6 +82,8 @@ pub struct MotionState {
     detours: Vec<(u8, Vec2, f64)>,
     /// (robot id, where it meets the ball) of the robots intercepting or receiving.
     meetings: Vec<(u8, Vec2)>,
+    /// The robots that gave way to the ball.
+    giving_way: Vec<u8>,
     set_piece: SetPieceWatch,
 }
 
@@ -98,6 +100,7 @@ impl MotionState {
             frame: 0,
             detours: Vec::new(),
             meetings: Vec::new(),
+            giving_way: Vec::new(),
             set_piece: SetPieceWatch::default(),
         }
     }
@@ -135,6 +138,7 @@ pub fn control(state: &mut MotionState, inputs: Inputs<'_>, config: &MotionConfi
     };
     let mut detours = Vec::with_capacity(world.ours.len());
     let mut meetings = Vec::new();
+    let mut giving_way = Vec::new();
     let commands = world
         .ours
         .iter()
@@ -142,9 +146,16 @@ pub fn control(state: &mut MotionState, inputs: Inputs<'_>, config: &MotionConfi
             let plan = inputs.plan.and_then(|p| p.robots.iter().find(|r| r.id == robot.id));
             match plan {
                 Some(p) if !frame.rules.halt && p.skill != Skill::Stop && finite(robot) => {
-                    let aim = aim(robot, p, &frame, state.meeting(robot.id));
+                    let memory = Memory {
+                        meeting: state.meeting(robot.id),
+                        gave_way: state.giving_way.contains(&robot.id),
+                    };
+                    let aim = aim(robot, p, &frame, memory);
                     if let Some(point) = aim.meeting {
                         meetings.push((robot.id, point));
+                    }
+                    if aim.give_way.is_some() {
+                        giving_way.push(robot.id);
                     }
                     let (command, detour) = drive(robot, &aim, &frame, state);
                     if let Some((waypoint, switch)) = detour {
@@ -158,6 +169,7 @@ pub fn control(state: &mut MotionState, inputs: Inputs<'_>, config: &MotionConfi
         .collect();
     state.detours = detours;
     state.meetings = meetings;
+    state.giving_way = giving_way;
     state.frame = state.frame.wrapping_add(1);
     commands
 }
@@ -296,8 +308,16 @@ impl Aim {
     }
 }
 
+/// What a robot's ball skill remembers from the last frame.
+#[derive(Debug, Clone, Copy)]
+struct Memory {
+    meeting: Option<Vec2>,
+    gave_way: bool,
+}
+
 /// The plan's skill made concrete for this frame (`ball_skills` for the ball).
-fn aim(robot: &RobotState, plan: &RobotPlan, frame: &Frame<'_>, meeting: Option<Vec2>) -> Aim {
+fn aim(robot: &RobotState, plan: &RobotPlan, frame: &Frame<'_>, memory: Memory) -> Aim {
+    let meeting = memory.meeting;
     let world = frame.world;
     let limits = &frame.limits();
     let Some(ball) = world.ball else {
@@ -315,6 +335,7 @@ fn aim(robot: &RobotState, plan: &RobotPlan, frame: &Frame<'_>, meeting: Option<
         kick_speed: plan.kick_speed,
         previous: meeting,
         allowed: &allowed,
+        gave_way: memory.gave_way,
     };
     let meet_ball = |kind| meet(&request(kind));
     // Receiving and dribbling need the dribbler whatever the plan says.

@@ -774,6 +774,9 @@ fn the_last_safeguard_keeps_a_robot_out_of_an_area_it_runs_at() {
     assert!(kept.x > 0.0 && kept.x < 0.51 && kept.y == 0.5, "{kept:?}");
     let stop_distance = kept.x * dt + kept.x * kept.x / 6.0;
     assert!((stop_distance - 0.05).abs() < 1e-9, "{stop_distance}");
+    // Within the margin already: nothing deeper, the rest stays.
+    let inside = keep_out(Vec2::new(1.02, 0.0), Vec2::new(1.0, 0.7), &[area], 3.0, dt);
+    assert_eq!(inside, Vec2::new(0.0, 0.7));
     // In closed loop, a robot told to drive through their defense area never has its hull in it.
     let w = world(Situation::Play, robot_at(2.0, 0.2));
     let path = closed_loop(w.clone(), &go_to(Vec2::new(4.4, -0.1)), 4.0);
