@@ -82,10 +82,10 @@ fn main() {
          {PASS_SLACK} s of slack. Receive: facing the ball, dribbler on; Intercept: facing their goal, kicker armed. \
          `caught`: held by the dribbler; `kicked`: redirected.\n"
     );
-    println!("| skill | seeds | intercepted | caught | kicked | bounced | control (us) |");
-    println!("|---|---|---|---|---|---|---|");
+    println!("| skill | seeds | intercepted | caught | kicked | bounced | steps in an area or beyond the walls | control (us) |");
+    println!("|---|---|---|---|---|---|---|---|");
     for skill in [Skill::Receive, Skill::Intercept] {
-        let (mut played, mut intercepted, mut caught, mut kicked, mut bounced) = (0, 0, 0, 0, 0);
+        let (mut played, mut intercepted, mut caught, mut kicked, mut bounced, mut violations) = (0, 0, 0, 0, 0, 0);
         let mut control_us = Vec::new();
         for seed in 1..=seeds {
             let report = receive_passes(seed, PASSES, skill);
@@ -95,11 +95,12 @@ fn main() {
             caught += count(TouchKind::Dribble);
             kicked += count(TouchKind::Kick);
             bounced += count(TouchKind::Bounce);
+            violations += report.violations;
             control_us.push(report.control.mean_us());
         }
         control_us.sort_by(f64::total_cmp);
         println!(
-            "| {skill:?} | {seeds} | {intercepted}/{played} ({:.1}%) | {caught} | {kicked} | {bounced} | {:.1} |",
+            "| {skill:?} | {seeds} | {intercepted}/{played} ({:.1}%) | {caught} | {kicked} | {bounced} | {violations} | {:.1} |",
             100.0 * intercepted as f64 / played.max(1) as f64,
             percentile(&control_us, 0.5)
         );
