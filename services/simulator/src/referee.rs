@@ -167,7 +167,13 @@ pub struct GameController {
     changed: bool,
     last_sent: Option<f64>,
     events: Vec<GameEvent>,
+    /// Every robot stands in its own half (`set_kickoff_ready`): a kickoff is only started
+    /// then, as a human referee would, or `KICKOFF_READY_WAIT` after its delay at the latest.
+    kickoff_ready: bool,
 }
+
+/// The longest a kickoff waits for the robots to reach their halves after its delay (s).
+pub const KICKOFF_READY_WAIT: f64 = 8.0;
 
 pub fn color(team: TeamColor) -> Color {
     match team {
@@ -206,7 +212,13 @@ impl GameController {
             changed: true,
             last_sent: None,
             events: Vec::new(),
+            kickoff_ready: true,
         }
+    }
+
+    /// Whether every robot stands in its own half now (the simulator tells, every step).
+    pub fn set_kickoff_ready(&mut self, ready: bool) {
+        self.kickoff_ready = ready;
     }
 
     pub fn command(&self) -> RefereeCommand {
@@ -264,6 +276,13 @@ impl GameController {
     /// the ball.
     pub fn update(&mut self, now: f64, ball: Vec2, ball_z: f64) -> Option<RefereeAction> {
         match self.phase {
+            Phase::Timed { until, .. }
+                if matches!(self.command, RefereeCommand::PrepareKickoff(_))
+                    && !self.kickoff_ready
+                    && now < until + KICKOFF_READY_WAIT =>
+            {
+                None
+            }
             Phase::Timed { until, next } if now >= until => self.issue_automatic(next, now, ball),
             Phase::SetPiece { spot, deadline } => {
                 if (ball - spot).norm() > BALL_MOVED_DISTANCE {
@@ -498,6 +517,27 @@ mod tests {
             half_duration: 300.0,
         };
         GameController::new(settings, FieldGeometry::for_division(Division::B), 0.0215)
+    }
+
+    #[test]
+    fn a_kickoff_waits_for_the_robots_to_reach_their_halves_but_not_forever() {
+        let mut gc = controller();
+        gc.set_kickoff_ready(false);
+        gc.update(2.0, Vec2::zeros(), 0.0);
+        assert_eq!(
+            gc.command(),
+            RefereeCommand::PrepareKickoff(Color::Yellow),
+            "still waiting"
+        );
+        gc.set_kickoff_ready(true);
+        gc.update(2.5, Vec2::zeros(), 0.0);
+        assert_eq!(gc.command(), RefereeCommand::NormalStart, "ready: started");
+        let mut stuck = controller();
+        stuck.set_kickoff_ready(false);
+        stuck.update(2.0 + KICKOFF_READY_WAIT - 0.1, Vec2::zeros(), 0.0);
+        assert_eq!(stuck.command(), RefereeCommand::PrepareKickoff(Color::Yellow));
+        stuck.update(2.0 + KICKOFF_READY_WAIT, Vec2::zeros(), 0.0);
+        assert_eq!(stuck.command(), RefereeCommand::NormalStart, "started at the latest");
     }
 
     #[test]

@@ -178,9 +178,23 @@ impl Simulator {
         }
         self.previous_scene = scene;
         let ball = self.physics.ball;
+        self.referee.set_kickoff_ready(self.robots_in_own_halves());
         if let Some(action) = self.referee.update(to, ball.pos, ball.z) {
             self.perform(action);
         }
+    }
+
+    /// Every robot on the field has its centre in its team's half.
+    fn robots_in_own_halves(&self) -> bool {
+        let blue_positive = self.setup.blue_on_positive_half();
+        self.physics.robots.iter().filter(|r| r.present).all(|r| {
+            let positive = (r.team == TeamColor::Blue) == blue_positive;
+            if positive {
+                r.pos.x >= 0.0
+            } else {
+                r.pos.x <= 0.0
+            }
+        })
     }
 
     fn run_opponent(&mut self) {
