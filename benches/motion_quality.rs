@@ -16,13 +16,11 @@ use std::time::Instant;
 
 use benches::{date, machine};
 
-use domain::ball::{BallModel, BallPhase};
-use domain::calc_motion::{calc_motion_2d, calc_rotation, time_1d, time_2d, Limits1D, MotionLimits};
+use domain::calc_motion::{calc_motion_2d, time_1d, time_2d, Limits1D, MotionLimits};
 use domain::geometry::{distance_to_segment, from_polar};
-use domain::intercept::{
-    max_slack_intercept, min_time_intercept, FieldRect, InterceptKind, InterceptQuery, MovingBall, FRAME,
-};
-use domain::{Field, RobotState, Vec2};
+use domain::intercept::{max_slack_intercept, min_time_intercept, FRAME};
+use domain::intercept_truth::{ground_truth, random_query, GroundTruth};
+use domain::Vec2;
 use std::f64::consts::PI;
 
 /// Uniform in the division A playing area (12 x 9 m).
@@ -762,161 +760,6 @@ fn timing_section() {
 // ---------------------------------------------------------------------------------------------
 // 4. Interception against the 1 ms ground truth
 
-const TRUTH_STEP: f64 = 1e-3;
-
-/// The slack at ball time `t` from the public primitives only, independently of the search.
-fn truth_slack(q: &InterceptQuery, t: f64) -> f64 {
-    let (ball, _) = q.ball_model.predict(q.ball.pos, q.ball.vel, q.ball.phase, t);
-    let incoming = -q.ball.vel.normalize();
-    let heading = match q.kind {
-        InterceptKind::Receive => incoming,
-        InterceptKind::Redirect => {
-            let d = q.kick_target - ball;
-            if d.norm() > 1e-9 {
-                d.normalize()
-            } else {
-                incoming
-            }
-        }
-    };
-    let target = ball - heading * q.kicker_offset;
-    let mut t_robot = time_2d(q.robot.pos, q.robot.vel, target, &q.limits);
-    if q.include_rotation {
-        let angle = heading.y.atan2(heading.x);
-        t_robot = t_robot.max(calc_rotation(q.robot.orientation, q.robot.angular_vel, angle, &q.limits).duration());
-    }
-    t - t_robot
-}
-
-fn ball_inside(q: &InterceptQuery, t: f64) -> bool {
-    q.field
-        .contains(q.ball_model.predict(q.ball.pos, q.ball.vel, q.ball.phase, t).0)
-}
-
-/// (minimum time, maximum slack) of the ground truth: a 1 ms grid until the ball stops, leaves
-/// the field (located by bisection) or the horizon ends, bisection at the first sign change of
-/// the slack, the ball at rest inside the field reached when the robot gets there.
-fn truth(q: &InterceptQuery) -> (Option<f64>, Option<f64>) {
-    let rest = q.ball_model.path(q.ball.vel.norm(), q.ball.phase).rest_time();
-    let limit = rest.min(q.horizon);
-    let mut left = !ball_inside(q, 0.0);
-    let (mut previous, mut min_time, mut grid_max) = (None::<f64>, None, f64::NEG_INFINITY);
-    let mut visit = |t: f64, previous: &mut Option<f64>| {
-        let slack = truth_slack(q, t);
-        grid_max = grid_max.max(slack);
-        if slack >= 0.0 && min_time.is_none() {
-            min_time = Some(match *previous {
-                None => t,
-                Some(before) => {
-                    let (mut lo, mut hi) = (before, t);
-                    for _ in 0..60 {
-                        let mid = 0.5 * (lo + hi);
-                        if truth_slack(q, mid) >= 0.0 {
-                            hi = mid;
-                        } else {
-                            lo = mid;
-                        }
-                    }
-                    hi
-                }
-            });
-        }
-        *previous = Some(t);
-    };
-    let mut k = 0usize;
-    while !left {
-        let t = k as f64 * TRUTH_STEP;
-        if t >= limit {
-            if ball_inside(q, limit) {
-                visit(limit, &mut previous);
-            } else {
-                left = true;
-            }
-            break;
-        }
-        if !ball_inside(q, t) {
-            let (mut lo, mut hi) = ((k - 1) as f64 * TRUTH_STEP, t);
-            for _ in 0..60 {
-                let mid = 0.5 * (lo + hi);
-                if ball_inside(q, mid) {
-                    lo = mid;
-                } else {
-                    hi = mid;
-                }
-            }
-            visit(lo, &mut previous);
-            left = true;
-            break;
-        }
-        visit(t, &mut previous);
-        k += 1;
-    }
-    let mut max_slack = (grid_max >= 0.0).then_some(grid_max);
-    if min_time.is_none() && !left && rest <= q.horizon {
-        let robot = rest - truth_slack(q, rest);
-        let time = robot.max(rest);
-        if time <= q.horizon {
-            min_time = Some(time);
-            max_slack = Some(time - robot);
-        }
-    }
-    (min_time, max_slack)
-}
-
-/// The random interception cases of the domain tests.
-fn random_query(rng: &mut SplitMix64) -> InterceptQuery {
-    let ball_pos = in_field(rng);
-    let direction = rng.uniform(-PI, PI);
-    let (speed, phase) = if rng.chance(0.3) {
-        (rng.uniform(0.1, 3.0), BallPhase::Rolling)
-    } else {
-        let speed = rng.uniform(0.5, 6.5);
-        let kick_speed = if rng.chance(0.5) {
-            f64::NAN
-        } else {
-            speed * rng.uniform(1.0, 1.4)
-        };
-        (speed, BallPhase::Sliding { kick_speed })
-    };
-    let robot_pos = if rng.chance(0.5) {
-        ball_pos
-            + from_polar(rng.uniform(0.2, 4.0), direction)
-            + from_polar(rng.uniform(-1.5, 1.5), direction + PI / 2.0)
-    } else {
-        in_field(rng)
-    };
-    let robot = RobotState {
-        id: 0,
-        pos: robot_pos,
-        vel: from_polar(rng.uniform(0.0, 2.0), rng.uniform(-PI, PI)),
-        orientation: rng.uniform(-PI, PI),
-        angular_vel: rng.uniform(-3.0, 3.0),
-    };
-    let kind = if rng.chance(0.5) {
-        InterceptKind::Receive
-    } else {
-        InterceptKind::Redirect
-    };
-    let ball = MovingBall {
-        pos: ball_pos,
-        vel: from_polar(speed, direction),
-        phase,
-    };
-    let mut q = InterceptQuery::new(robot, ball, in_field(rng), kind);
-    q.field = FieldRect::from_field(&Field::division_a(), 0.0);
-    q.ball_model = BallModel::default();
-    q.limits = MotionLimits {
-        max_speed: rng.uniform(2.0, 4.0),
-        max_accel: rng.uniform(2.0, 5.0),
-        ..MotionLimits::default()
-    };
-    q.include_rotation = rng.chance(0.8);
-    if rng.chance(0.1) {
-        q.horizon = rng.uniform(0.2, 3.0);
-    }
-    q
-}
-
 /// The fastest of three timed calls (s): the other two absorb preemption by other processes.
 fn cost<T>(mut f: impl FnMut() -> T) -> f64 {
     (0..3)
@@ -940,7 +783,10 @@ fn intercept_section() {
     let (mut max_costs_feasible, mut max_costs_infeasible) = (Vec::new(), Vec::new());
     for _ in 0..CASES {
         let q = random_query(&mut rng);
-        let (truth_min, truth_max) = truth(&q);
+        let GroundTruth {
+            min_time: truth_min,
+            max_slack: truth_max,
+        } = ground_truth(&q);
         let min = min_time_intercept(&q);
         let max = max_slack_intercept(&q);
         let min_cost = cost(|| min_time_intercept(black_box(&q)));

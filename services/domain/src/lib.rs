@@ -8,6 +8,7 @@ pub mod field;
 pub mod game;
 pub mod geometry;
 pub mod intercept;
+pub mod intercept_truth;
 pub mod kalman;
 pub mod random;
 pub mod vision;
