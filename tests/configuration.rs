@@ -45,7 +45,12 @@ fn a_wrong_type_is_named_with_its_section() {
 fn a_missing_binary_is_named() {
     check(
         "missing_binary",
-        |t| t.replace("binary = \"strategy\"", "binary = \"no-such-strategy\""),
+        |t| {
+            t.replace(
+                "[process.strategy]\n",
+                "[process.strategy]\nbinary = \"no-such-strategy\"\n",
+            )
+        },
         "process.strategy.binary",
     );
 }

@@ -6,15 +6,37 @@ pub mod operator;
 pub mod policy;
 pub mod report;
 
-use stack_config::{ConfigError, StackConfig};
+use stack_config::{ConfigError, ProcessConfig, StackConfig};
 use std::path::{Path, PathBuf};
 
 /// Exit code for an unusable configuration (a wrong key, a missing binary).
 pub const EXIT_CONFIG: u8 = 2;
 
-/// Resolves a process's binary: a path (with a `/`) relative to the configuration file, or a
-/// file name beside the supervisor's own executable.
-pub fn resolve_binary(config_file: &Path, process: &str, binary: &str, own_dir: &Path) -> Result<PathBuf, ConfigError> {
+/// What the supervisor executes for one process.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Program {
+    pub path: PathBuf,
+    pub args: Vec<String>,
+}
+
+/// Resolves what runs a process. Without a `binary` key the stage built into the supervisor
+/// runs (`<own executable> stage NAME`), so one build of the supervisor package carries the whole
+/// stack. A `binary` is a path (with a `/`) relative to the configuration file, or a file name
+/// beside the supervisor's own executable.
+pub fn resolve_program(
+    config_file: &Path,
+    process: &str,
+    config: &ProcessConfig,
+    own_exe: &Path,
+) -> Result<Program, ConfigError> {
+    let Some(binary) = &config.binary else {
+        let mut args = vec!["stage".to_string(), process.to_string()];
+        args.extend(config.args.iter().cloned());
+        return Ok(Program {
+            path: own_exe.to_path_buf(),
+            args,
+        });
+    };
     let path = if binary.contains('/') {
         let p = PathBuf::from(binary);
         if p.is_absolute() {
@@ -23,10 +45,13 @@ pub fn resolve_binary(config_file: &Path, process: &str, binary: &str, own_dir: 
             config_file.parent().unwrap_or(Path::new(".")).join(p)
         }
     } else {
-        own_dir.join(binary)
+        own_exe.parent().unwrap_or(Path::new(".")).join(binary)
     };
     if path.is_file() {
-        Ok(path)
+        Ok(Program {
+            path,
+            args: config.args.clone(),
+        })
     } else {
         Err(ConfigError::Invalid {
             file: config_file.to_path_buf(),
@@ -36,18 +61,18 @@ pub fn resolve_binary(config_file: &Path, process: &str, binary: &str, own_dir: 
     }
 }
 
-/// Every enabled process's binary, resolved, in start order.
+/// Every enabled process's program, resolved, in start order.
 pub fn resolve_all(
     config_file: &Path,
     config: &StackConfig,
-    own_dir: &Path,
-) -> Result<Vec<(&'static str, PathBuf)>, ConfigError> {
+    own_exe: &Path,
+) -> Result<Vec<(&'static str, Program)>, ConfigError> {
     config
         .process
         .in_start_order()
         .into_iter()
         .filter(|(_, p)| p.enabled)
-        .map(|(name, p)| resolve_binary(config_file, name, &p.binary, own_dir).map(|path| (name, path)))
+        .map(|(name, p)| resolve_program(config_file, name, p, own_exe).map(|program| (name, program)))
         .collect()
 }
 

@@ -73,6 +73,40 @@ enum Command {
         #[arg(long)]
         config: Option<PathBuf>,
     },
+    /// Run one stage in the foreground; `supervisor run` starts each stage this way. The stage
+    /// reads its configuration from `SSL_STACK_CONFIG` (the simulator also takes `--config FILE`).
+    Stage {
+        stage: StageName,
+        #[arg(trailing_var_arg = true, allow_hyphen_values = true)]
+        args: Vec<String>,
+    },
+}
+
+#[derive(Debug, Clone, Copy, clap::ValueEnum)]
+enum StageName {
+    Vision,
+    Estimator,
+    Strategy,
+    Motion,
+    Radio,
+    Simulator,
+}
+
+fn run_stage(stage: StageName, args: Vec<String>) -> ExitCode {
+    // `top` and `ps -o comm` show the stage, not `supervisor`.
+    let name = format!("{stage:?}").to_lowercase();
+    if let Ok(name) = std::ffi::CString::new(name) {
+        // SAFETY: PR_SET_NAME reads a NUL-terminated string of at most 16 bytes (longer is cut).
+        unsafe { libc::prctl(libc::PR_SET_NAME, name.as_ptr()) };
+    }
+    match stage {
+        StageName::Vision => vision::process::main(),
+        StageName::Estimator => estimator::process::main(),
+        StageName::Strategy => strategy::process::main(),
+        StageName::Motion => motion::process::main(),
+        StageName::Radio => radio::process::main(),
+        StageName::Simulator => simulator::process::main(args),
+    }
 }
 
 fn default_config() -> PathBuf {
@@ -92,6 +126,10 @@ fn load(config: Option<PathBuf>) -> Result<(PathBuf, stack_config::StackConfig),
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
+    if let Command::Stage { stage, args } = cli.command {
+        // Each stage sets up its own logging.
+        return run_stage(stage, args);
+    }
     runtime::init_logging();
     let (config, request) = match cli.command {
         Command::Run {
@@ -135,6 +173,7 @@ fn main() -> ExitCode {
         Command::Restart { stage, config } => (config, (Request::Restart { stage }, false)),
         Command::Kill { stage, config } => (config, (Request::Kill { stage }, false)),
         Command::Stop { config } => (config, (Request::Stop, false)),
+        Command::Stage { .. } => unreachable!("handled above"),
         Command::Referee { request, config } => {
             let (_, cfg) = match load(config) {
                 Ok(v) => v,

@@ -12,7 +12,7 @@ use std::time::{Duration, Instant};
 use supervisor::control::{Request, Response};
 use supervisor::policy::{Decision, Exit, RestartHistory};
 use supervisor::report::{LatencyUs, Score, StageStatus, StatusReport, Summary};
-use supervisor::EXIT_CONFIG;
+use supervisor::{Program, EXIT_CONFIG};
 
 const LOOP_PERIOD: Duration = Duration::from_millis(5);
 
@@ -57,7 +57,7 @@ struct Totals {
 
 struct Process {
     name: &'static str,
-    binary: PathBuf,
+    program: Program,
     config: ProcessConfig,
     stage: Option<StageId>,
     status_input: Option<Input<StatusFrame>>,
@@ -155,9 +155,9 @@ impl Supervisor {
         let config_path =
             std::fs::canonicalize(&self.options.config_path).unwrap_or_else(|_| self.options.config_path.clone());
         let p = &mut self.processes[index];
-        let mut command = std::process::Command::new(&p.binary);
+        let mut command = std::process::Command::new(&p.program.path);
         command
-            .args(&p.config.args)
+            .args(&p.program.args)
             .env(runtime::CONFIG_ENV, &config_path)
             .stdin(Stdio::null())
             .stdout(Stdio::piped())
@@ -191,7 +191,7 @@ impl Supervisor {
                 p.heartbeat_at = None;
             }
             Err(e) => {
-                tracing::error!(stage = p.name, "cannot spawn {}: {e}", p.binary.display());
+                tracing::error!(stage = p.name, "cannot spawn {}: {e}", p.program.path.display());
                 p.life = Life::GaveUp;
             }
         }
@@ -496,8 +496,9 @@ pub fn run(options: Options) -> ExitCode {
 }
 
 fn try_run(options: Options) -> anyhow::Result<ExitCode> {
-    let own_dir = std::env::current_exe()?.parent().map(PathBuf::from).unwrap_or_default();
-    let binaries = match supervisor::resolve_all(&options.config_path, &options.config, &own_dir) {
+    // Resolved once: a rebuild replaces the file at this path, and a hot restart runs the new one.
+    let own_exe = std::env::current_exe()?;
+    let programs = match supervisor::resolve_all(&options.config_path, &options.config, &own_exe) {
         Ok(b) => b,
         Err(e) => {
             eprintln!("error: {e}");
@@ -527,7 +528,7 @@ fn try_run(options: Options) -> anyhow::Result<ExitCode> {
     listener.set_nonblocking(true)?;
 
     let mut processes = Vec::new();
-    for (name, binary) in binaries {
+    for (name, program) in programs {
         if name == "simulator" && options.logs.replay.is_some() {
             // A replay is the field: the simulator would be a second one.
             continue;
@@ -547,7 +548,7 @@ fn try_run(options: Options) -> anyhow::Result<ExitCode> {
         };
         processes.push(Process {
             name,
-            binary,
+            program,
             config,
             stage,
             status_input,

@@ -75,7 +75,7 @@ pub fn config_text(name: &str, process_extra: &[(&str, &str)]) -> String {
         } else {
             ""
         };
-        format!("[process.{stage}]\nbinary = \"{stage}\"\n{heartbeat}{extra}\n")
+        format!("[process.{stage}]\n{heartbeat}{extra}\n")
     };
     let processes: String = ["simulator", "vision", "estimator", "strategy", "motion", "radio"]
         .iter()

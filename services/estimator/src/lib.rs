@@ -18,6 +18,8 @@
 
 mod ball;
 mod commands;
+/// The process adapter: iceoryx2, sockets and the stage loop around this library's logic.
+pub mod process;
 mod tracks;
 
 use ball::{BallTrack, NearRobot};

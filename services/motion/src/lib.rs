@@ -14,6 +14,8 @@ use stack_config::MotionConfig;
 
 pub mod avoidance;
 pub mod ball_skills;
+/// The process adapter: iceoryx2, sockets and the stage loop around this library's logic.
+pub mod process;
 pub mod rules;
 
 use avoidance::{choose, Disc, Obstacles, Request};

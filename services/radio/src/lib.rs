@@ -4,6 +4,9 @@
 //! new command frame is sent the moment it arrives; with none in time, the newest is repeated at
 //! the configured floor rate while it is fresh, and stop commands are sent once it is stale.
 
+/// The process adapter: iceoryx2, sockets and the stage loop around this library's logic.
+pub mod process;
+
 pub mod frame;
 mod wire;
 

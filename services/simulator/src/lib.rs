@@ -15,6 +15,8 @@ pub mod field;
 pub mod net;
 pub mod opponent;
 pub mod physics;
+/// The process adapter: iceoryx2, sockets and the stage loop around this library's logic.
+pub mod process;
 pub mod referee;
 mod simulator;
 pub mod wire;

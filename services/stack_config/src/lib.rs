@@ -24,6 +24,7 @@ pub struct StackConfig {
     pub stack: StackSection,
     #[serde(default)]
     pub supervisor: SupervisorConfig,
+    #[serde(default)]
     pub process: Processes,
     #[serde(default)]
     pub vision: VisionConfig,

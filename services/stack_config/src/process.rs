@@ -3,18 +3,36 @@
 use crate::{positive_int, Violation};
 use serde::Deserialize;
 
-/// The processes of one stack. The five pipeline stages are always there; the simulator only
-/// when the stack plays against the built-in simulator.
+/// The processes of one stack. The five pipeline stages are always there (a missing section
+/// means the defaults); the simulator only when its section enables it.
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Processes {
+    #[serde(default)]
     pub vision: ProcessConfig,
+    #[serde(default)]
     pub estimator: ProcessConfig,
+    #[serde(default)]
     pub strategy: ProcessConfig,
+    #[serde(default)]
     pub motion: ProcessConfig,
+    #[serde(default)]
     pub radio: ProcessConfig,
     #[serde(default = "ProcessConfig::disabled")]
     pub simulator: ProcessConfig,
+}
+
+impl Default for Processes {
+    fn default() -> Self {
+        Processes {
+            vision: ProcessConfig::default(),
+            estimator: ProcessConfig::default(),
+            strategy: ProcessConfig::default(),
+            motion: ProcessConfig::default(),
+            radio: ProcessConfig::default(),
+            simulator: ProcessConfig::disabled(),
+        }
+    }
 }
 
 impl Processes {
@@ -55,8 +73,10 @@ pub enum RestartPolicy {
 pub struct ProcessConfig {
     #[serde(default = "yes")]
     pub enabled: bool,
-    /// A file name looked up beside the supervisor's own executable, or a path.
-    pub binary: String,
+    /// An executable to run instead of the stage built into the supervisor (`supervisor stage
+    /// NAME`): a file name looked up beside the supervisor's own executable, or a path.
+    #[serde(default)]
+    pub binary: Option<String>,
     #[serde(default)]
     pub args: Vec<String>,
     #[serde(default = "default_policy")]
@@ -95,23 +115,34 @@ fn default_window() -> u64 {
     60
 }
 
+impl Default for ProcessConfig {
+    /// A pipeline stage built into the supervisor, with the default restart policy.
+    fn default() -> Self {
+        ProcessConfig {
+            enabled: true,
+            binary: None,
+            args: vec![],
+            restart: default_policy(),
+            backoff_initial_ms: default_backoff_initial(),
+            backoff_max_ms: default_backoff_max(),
+            max_restarts: default_max_restarts(),
+            restart_window_s: default_window(),
+            heartbeat: true,
+        }
+    }
+}
+
 impl ProcessConfig {
     fn disabled() -> ProcessConfig {
         ProcessConfig {
             enabled: false,
-            binary: "simulator".into(),
-            args: vec![],
-            restart: RestartPolicy::Always,
-            backoff_initial_ms: 0,
-            backoff_max_ms: default_backoff_max(),
-            max_restarts: default_max_restarts(),
-            restart_window_s: default_window(),
             heartbeat: false,
+            ..ProcessConfig::default()
         }
     }
 
     fn validate(&self, key: &str) -> Result<(), Violation> {
-        if self.binary.trim().is_empty() {
+        if self.binary.as_ref().is_some_and(|b| b.trim().is_empty()) {
             return Err(Violation::new(format!("{key}.binary"), "must name an executable"));
         }
         if self.backoff_max_ms < self.backoff_initial_ms {

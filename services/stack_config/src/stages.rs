@@ -280,11 +280,7 @@ mod radio_config_tests {
 
     /// A whole stack file whose `[radio]` section is `radio`.
     fn stack_with_radio(radio: &str) -> String {
-        let processes: String = ["vision", "estimator", "strategy", "motion", "radio"]
-            .iter()
-            .map(|p| format!("[process.{p}]\nbinary = \"{p}\"\n\n"))
-            .collect();
-        format!("[stack]\nname = \"t\"\nteam_color = \"blue\"\n\n{processes}[radio]\n{radio}\n")
+        format!("[stack]\nname = \"t\"\nteam_color = \"blue\"\n\n[radio]\n{radio}\n")
     }
 
     fn parse_radio(radio: &str) -> Result<RadioConfig, crate::ConfigError> {

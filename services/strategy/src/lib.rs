@@ -3,6 +3,9 @@
 //! gap, defenders between the ball and our goal, and supporters spread over the field. Pure:
 //! no I/O, no clock (the world carries its time).
 
+/// The process adapter: iceoryx2, sockets and the stage loop around this library's logic.
+pub mod process;
+
 use domain::{Field, Plan, RobotPlan, RobotState, Situation, Skill, Vec2, World};
 use stack_config::StrategyConfig;
 

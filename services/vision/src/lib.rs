@@ -11,6 +11,8 @@ use domain::{Field, GameState, RefereeCommand, Vec2};
 use prost::Message;
 
 pub mod net;
+/// The process adapter: iceoryx2, sockets and the stage loop around this library's logic.
+pub mod process;
 
 /// Positions further than this from the field centre (m) are not from any real field.
 const MAX_COORDINATE_M: f64 = 30.0;

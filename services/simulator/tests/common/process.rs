@@ -13,12 +13,7 @@ pub const TIMEOUT: Duration = Duration::from_secs(10);
 
 /// A stack file with every stage and the given `[simulator]` section, in the temp directory.
 pub fn config_file(name: &str, simulator_section: &str) -> PathBuf {
-    let stages: String = ["vision", "estimator", "strategy", "motion", "radio"]
-        .iter()
-        .map(|s| format!("[process.{s}]\nbinary = \"{s}\"\n\n"))
-        .collect();
-    let text =
-        format!("[stack]\nname = \"simtest\"\nteam_color = \"blue\"\n\n{stages}[simulator]\n{simulator_section}\n");
+    let text = format!("[stack]\nname = \"simtest\"\nteam_color = \"blue\"\n\n[simulator]\n{simulator_section}\n");
     let path = std::env::temp_dir().join(format!("simulator-test-{}-{name}.toml", std::process::id()));
     std::fs::write(&path, text).unwrap();
     path

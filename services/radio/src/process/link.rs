@@ -1,6 +1,6 @@
 //! Where the radio process's packets go: a UDP socket or a serial port's device file.
 //!
-//! Part of the process, not of the `radio` library: only a process does I/O.
+//! Part of the process adapter, not of the radio logic: only the adapter does I/O.
 
 use stack_config::{RadioBackend, RadioConfig};
 use std::fs::{File, OpenOptions};
@@ -95,9 +95,9 @@ fn open_serial(device: &Path) -> io::Result<File> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::frame::decode_frame;
+    use crate::Encoder;
     use domain::RobotCommand;
-    use radio::frame::decode_frame;
-    use radio::Encoder;
     use std::io::Read;
     use std::path::PathBuf;
 
@@ -168,7 +168,7 @@ mod tests {
         assert!(robot.kick_armed);
         assert_eq!(
             b.robots[0],
-            radio::frame::RobotEntry {
+            crate::frame::RobotEntry {
                 id: 4,
                 ..Default::default()
             }

@@ -6,7 +6,7 @@ use ipc_types::{PlanFrame, StageId, StageState, StatusFrame, Topic, WorldFrame};
 use runtime::{Input, Output, Runtime, RuntimeError, Stage, Wait, Wake};
 use stack_config::StrategyConfig;
 
-fn main() -> std::process::ExitCode {
+pub fn main() -> std::process::ExitCode {
     runtime::main(StageId::Strategy, run)
 }
 
@@ -41,7 +41,7 @@ impl Stage for StrategyStage<'_> {
             Wake::Input(Source::World) => {
                 // Skip to the newest world: planning on an old one is wasted work.
                 if let Some(frame) = self.world.latest() {
-                    let plan = strategy::plan(&World::from(&frame), &self.config);
+                    let plan = crate::plan(&World::from(&frame), &self.config);
                     self.plan.publish(frame.header.origin_ns, |h| PlanFrame::new(h, &plan));
                     self.last_latency_ns = runtime::clock::now_ns().saturating_sub(frame.header.origin_ns);
                 }

@@ -1,12 +1,12 @@
 //! The motion process: on every world frame, the newest plan becomes velocity commands.
 
+use crate::{control, Inputs, MotionState};
 use domain::{Plan, World};
 use ipc_types::{CommandFrame, PlanFrame, StageId, StageState, StatusFrame, Topic, WorldFrame};
-use motion::{control, Inputs, MotionState};
 use runtime::{clock, Input, Output, Runtime, RuntimeError, Stage, Wait, Wake};
 use stack_config::MotionConfig;
 
-fn main() -> std::process::ExitCode {
+pub fn main() -> std::process::ExitCode {
     runtime::main(StageId::Motion, run)
 }
 

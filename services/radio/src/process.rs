@@ -3,13 +3,13 @@
 
 mod link;
 
+use crate::{decode_feedback, Encoder, Packet, Radio};
 use ipc_types::{CommandFrame, FeedbackFrame, StageId, StageState, StatusFrame, Topic};
 use link::Link;
-use radio::{decode_feedback, Encoder, Packet, Radio};
 use runtime::{clock, Input, Output, Runtime, RuntimeError, Stage, Wait, Wake};
 use stack_config::TeamColor;
 
-fn main() -> std::process::ExitCode {
+pub fn main() -> std::process::ExitCode {
     runtime::main(StageId::Radio, run)
 }
 

@@ -1,9 +1,9 @@
 //! The estimator process: camera frames in, one world frame per capture instant out. It also
 //! reads our own command frames, to predict our robots with the commands already sent.
 
+use crate::{CommandModel, Estimator, Flush, Team};
 use domain::game::Color;
 use domain::RobotCommand;
-use estimator::{CommandModel, Estimator, Flush, Team};
 use ipc_types::{
     CameraFrame, CommandFrame, GameStateFrame, GeometryFrame, StageId, StageState, StatusFrame, Topic, WorldFrame,
     WorldIdentity,
@@ -12,7 +12,7 @@ use runtime::{clock, Input, Output, Runtime, RuntimeError, Stage, Wait, Wake};
 use stack_config::TeamColor;
 use std::time::Duration;
 
-fn main() -> std::process::ExitCode {
+pub fn main() -> std::process::ExitCode {
     runtime::main(StageId::Estimator, run)
 }
 

@@ -1,17 +1,17 @@
 //! The vision process: SSL-Vision and referee packets from UDP (or a recorded log) to camera,
 //! geometry and game-state frames; optionally recording every packet as it arrives.
 
+use crate::log_io::{Recorder, Replay, Stream};
+use crate::net::open_socket;
+use crate::{decode_vision, RefereeTracker};
 use ipc_types::{CameraFrame, GameStateFrame, GeometryFrame, StageId, StageState, StatusFrame, Topic};
 use runtime::{clock, Output, Runtime, RuntimeError, Stage, Wait, Wake};
 use stack_config::VisionConfig;
 use std::fs::File;
 use std::net::UdpSocket;
 use std::path::PathBuf;
-use vision::log_io::{Recorder, Replay, Stream};
-use vision::net::open_socket;
-use vision::{decode_vision, RefereeTracker};
 
-fn main() -> std::process::ExitCode {
+pub fn main() -> std::process::ExitCode {
     runtime::main(StageId::Vision, run)
 }
 
@@ -103,7 +103,7 @@ fn unix_ns() -> i64 {
 }
 
 impl VisionStage<'_> {
-    fn reject(&mut self, what: &str, e: vision::Rejected) {
+    fn reject(&mut self, what: &str, e: crate::Rejected) {
         self.rejected += 1;
         // Log the first few and then every hundredth: a flood of garbage must not flood the log.
         if self.rejected <= 5 || self.rejected.is_multiple_of(100) {
