@@ -88,7 +88,17 @@ fn a_frozen_stage_is_detected_by_its_heartbeat_and_restarted() {
 
 #[test]
 fn fifty_kill_cycles_leave_the_shared_memory_at_its_baseline() {
-    let stack = Stack::start("it_shm", &[], 300.0);
+    // Crashes rehearsed back to back: without the backoff a restart is immediate.
+    let no_backoff = "backoff_initial_ms = 0";
+    let stack = Stack::start(
+        "it_shm",
+        &[
+            ("estimator", no_backoff),
+            ("strategy", no_backoff),
+            ("motion", no_backoff),
+        ],
+        300.0,
+    );
     let baseline = stack.shm_files();
     assert!(baseline > 0, "the stack's shared memory is visible under /dev/shm");
     for cycle in 0..50 {

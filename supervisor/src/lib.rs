@@ -2,8 +2,10 @@
 //! the control protocol, status and summary reports.
 
 pub mod control;
+pub mod liveness;
 pub mod operator;
 pub mod policy;
+pub mod priority;
 pub mod report;
 
 use stack_config::{ConfigError, ProcessConfig, StackConfig};
@@ -11,6 +13,11 @@ use std::path::{Path, PathBuf};
 
 /// Exit code for an unusable configuration (a wrong key, a missing binary).
 pub const EXIT_CONFIG: u8 = 2;
+/// Exit code of a control command that found no running stack to talk to.
+pub const EXIT_NO_STACK: u8 = 3;
+/// Exit code of `supervisor run` when a stack of that name is already running (its supervisor
+/// answers, or stages of it are still alive).
+pub const EXIT_ALREADY_RUNNING: u8 = 4;
 
 /// What the supervisor executes for one process.
 #[derive(Debug, Clone, PartialEq, Eq)]

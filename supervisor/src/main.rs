@@ -6,7 +6,7 @@ use clap::{Parser, Subcommand};
 use std::path::PathBuf;
 use std::process::ExitCode;
 use supervisor::control::{self, Request, Response};
-use supervisor::EXIT_CONFIG;
+use supervisor::{EXIT_CONFIG, EXIT_NO_STACK};
 
 #[derive(Parser)]
 #[command(
@@ -215,7 +215,7 @@ fn main() -> ExitCode {
         }
         Err(message) => {
             eprintln!("error: {message}");
-            ExitCode::from(3)
+            ExitCode::from(EXIT_NO_STACK)
         }
     }
 }

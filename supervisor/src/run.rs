@@ -4,15 +4,17 @@ use ipc_types::{GameStateFrame, LatencyHistogram, RadioCounters, StageId, StageS
 use runtime::{Input, Node};
 use stack_config::{ProcessConfig, StackConfig};
 use std::io::{BufRead, BufReader, IsTerminal, Write};
-use std::os::unix::net::UnixListener;
+use std::os::unix::net::{UnixListener, UnixStream};
 use std::os::unix::process::{CommandExt, ExitStatusExt};
 use std::path::PathBuf;
 use std::process::{Child, ExitCode, Stdio};
+use std::sync::mpsc;
 use std::time::{Duration, Instant};
 use supervisor::control::{Request, Response};
+use supervisor::liveness::{self, Silence};
 use supervisor::policy::{Decision, Exit, RestartHistory};
 use supervisor::report::{LatencyUs, Score, StageStatus, StatusReport, Summary};
-use supervisor::{Program, EXIT_CONFIG};
+use supervisor::{priority, Program, EXIT_ALREADY_RUNNING, EXIT_CONFIG};
 
 const LOOP_PERIOD: Duration = Duration::from_millis(5);
 
@@ -64,8 +66,12 @@ struct Process {
     child: Option<Child>,
     life: Life,
     spawned_at: Instant,
+    /// Start of the startup grace: the spawn, moved on by the supervisor's own stalls.
+    grace_from: Instant,
     /// Last heartbeat of the current instance.
     heartbeat_at: Option<Instant>,
+    /// The instance's run-queue wait when its last heartbeat came (or at its spawn).
+    waited_at_heartbeat: Duration,
     last_status: Option<StatusFrame>,
     /// Counters of finished instances.
     finished: Totals,
@@ -75,6 +81,10 @@ struct Process {
     rate_window: (Instant, u64, f64),
     /// A restart asked over the control socket: respawn at once when it has exited.
     hot_restart: bool,
+    /// Who asked for the hot restart: answered once the new instance is spawned.
+    restart_reply: Option<mpsc::Sender<Response>>,
+    /// SIGTERM was sent; SIGKILL follows at this time if the process has not exited.
+    kill_at: Option<Instant>,
 }
 
 impl Process {
@@ -123,6 +133,54 @@ struct Supervisor {
     referee_command: String,
     started: Instant,
     stop_requested: bool,
+    calls: mpsc::Receiver<ControlCall>,
+    /// The last time a stage was killed for a silent heartbeat.
+    last_hang_kill: Option<Instant>,
+}
+
+/// A request that came in on the control socket, and where its answer goes.
+struct ControlCall {
+    request: Request,
+    reply: mpsc::Sender<Response>,
+}
+
+/// Answers the control socket on threads of its own, so that no client (a silent one, a slow
+/// one) ever holds up reaping, respawning or the heartbeat checks of the main loop.
+fn serve_control(listener: UnixListener, calls: mpsc::Sender<ControlCall>, answer_within: Duration) {
+    std::thread::spawn(move || {
+        for stream in listener.incoming() {
+            let Ok(stream) = stream else { continue };
+            let calls = calls.clone();
+            std::thread::spawn(move || answer(stream, &calls, answer_within));
+        }
+    });
+}
+
+fn answer(stream: UnixStream, calls: &mpsc::Sender<ControlCall>, answer_within: Duration) {
+    let _ = stream.set_read_timeout(Some(Duration::from_secs(10)));
+    let mut line = String::new();
+    if BufReader::new(&stream).read_line(&mut line).is_err() {
+        return;
+    }
+    let response = match serde_json::from_str::<Request>(&line) {
+        Ok(request) => {
+            let (reply, answered) = mpsc::channel();
+            if calls.send(ControlCall { request, reply }).is_err() {
+                return;
+            }
+            answered
+                .recv_timeout(answer_within)
+                .unwrap_or_else(|_| Response::Error {
+                    message: "the supervisor did not answer in time".into(),
+                })
+        }
+        Err(e) => Response::Error {
+            message: format!("bad request: {e}"),
+        },
+    };
+    let mut text = serde_json::to_string(&response).unwrap_or_default();
+    text.push('\n');
+    let _ = (&stream).write_all(text.as_bytes());
 }
 
 fn exit_of(status: std::process::ExitStatus) -> Exit {
@@ -162,9 +220,25 @@ impl Supervisor {
             .stdin(Stdio::null())
             .stdout(Stdio::piped())
             .stderr(Stdio::piped())
+            .env(runtime::SUPERVISOR_PID_ENV, std::process::id().to_string())
             // Own process group: a Ctrl-C in the terminal reaches the supervisor only, which
             // then stops the stages in order.
             .process_group(0);
+        let supervisor_pid = std::process::id() as i32;
+        // SAFETY: between fork and exec only async-signal-safe calls: prctl, getppid, _exit.
+        unsafe {
+            command.pre_exec(move || {
+                // When the supervisor dies, the kernel sends SIGTERM: stages stop cleanly (radio
+                // with stop commands) instead of running on as orphans.
+                if libc::prctl(libc::PR_SET_PDEATHSIG, libc::SIGTERM) != 0 {
+                    return Err(std::io::Error::last_os_error());
+                }
+                if libc::getppid() != supervisor_pid {
+                    libc::_exit(1); // the supervisor died before the line above
+                }
+                Ok(())
+            });
+        }
         if p.name == "vision" {
             let logs = &self.options.logs;
             if let Some(record) = &logs.record {
@@ -185,13 +259,31 @@ impl Supervisor {
                     forward(p.name, err);
                 }
                 tracing::info!(stage = p.name, pid = child.id(), "spawned");
+                if let Some(level) = p.config.realtime_priority {
+                    if let Err(e) = priority::set_realtime(child.id(), level) {
+                        tracing::warn!(stage = p.name, "{e}");
+                    }
+                }
+                if let Some(reply) = p.restart_reply.take() {
+                    let _ = reply.send(Response::Done {
+                        message: format!("restarted {} (now pid {})", p.name, child.id()),
+                    });
+                }
+                p.waited_at_heartbeat = liveness::run_queue_wait(child.id()).unwrap_or_default();
                 p.child = Some(child);
                 p.life = Life::Running;
                 p.spawned_at = Instant::now();
+                p.grace_from = p.spawned_at;
                 p.heartbeat_at = None;
+                p.kill_at = None;
             }
             Err(e) => {
                 tracing::error!(stage = p.name, "cannot spawn {}: {e}", p.program.path.display());
+                if let Some(reply) = p.restart_reply.take() {
+                    let _ = reply.send(Response::Error {
+                        message: format!("cannot spawn {}: {e}", p.program.path.display()),
+                    });
+                }
                 p.life = Life::GaveUp;
             }
         }
@@ -214,6 +306,7 @@ impl Supervisor {
                 cleaned = true;
             }
             let exit = exit_of(status);
+            p.kill_at = None;
             if self.stop_requested {
                 p.life = Life::Down;
                 continue;
@@ -263,38 +356,109 @@ impl Supervisor {
         }
     }
 
-    /// Reads heartbeats; kills a stage whose heartbeat stopped (hung or frozen).
+    /// Reads heartbeats; kills a stage whose heartbeat stopped while it could run (hung or
+    /// frozen), one at a time. A stage that was only waiting for a CPU is starved, not hung.
     fn watch_heartbeats(&mut self) {
         let now = Instant::now();
         let timeout = Duration::from_millis(self.options.config.supervisor.heartbeat_timeout_ms);
         let grace = Duration::from_millis(self.options.config.supervisor.startup_grace_ms);
-        for p in &mut self.processes {
+        let mut silent = Vec::new();
+        for (index, p) in self.processes.iter_mut().enumerate() {
             let Some(input) = &p.status_input else { continue };
             let pid = p.pid();
+            let mut beat = false;
             input.drain(|s| {
                 // Only the current instance's heartbeats count (history may replay the old one's).
                 if Some(s.pid) == pid {
                     p.last_status = Some(*s);
-                    p.heartbeat_at = Some(now);
+                    beat = true;
                 }
             });
-            if p.life != Life::Running || !p.config.heartbeat {
+            let Some(pid) = pid else { continue };
+            let waited = liveness::run_queue_wait(pid).unwrap_or_default();
+            if beat {
+                p.heartbeat_at = Some(now);
+                p.waited_at_heartbeat = waited;
+            }
+            if p.life != Life::Running || !p.config.heartbeat || p.kill_at.is_some() {
                 continue;
             }
-            let silent = match p.heartbeat_at {
-                Some(at) => now.duration_since(at) > timeout,
-                None => now.duration_since(p.spawned_at) > grace,
+            let (since, allowed) = match p.heartbeat_at {
+                Some(at) => (now.duration_since(at), timeout),
+                None => (now.duration_since(p.grace_from), grace),
             };
-            if silent {
-                if let Some(pid) = pid {
-                    tracing::error!(
-                        stage = p.name,
-                        pid,
-                        "heartbeat missing for {} ms: killing the hung stage",
-                        timeout.as_millis()
-                    );
+            let silence = Silence {
+                since_heartbeat: since,
+                waiting_for_cpu: waited.saturating_sub(p.waited_at_heartbeat),
+            };
+            if silence.since_heartbeat > allowed {
+                // Normalised so that one timeout applies to the starting and the running.
+                let scale = |d: Duration| d.mul_f64(timeout.as_secs_f64() / allowed.as_secs_f64());
+                silent.push((
+                    index,
+                    Silence {
+                        since_heartbeat: scale(silence.since_heartbeat),
+                        waiting_for_cpu: scale(silence.waiting_for_cpu),
+                    },
+                ));
+            }
+        }
+        let since_last_kill = self.last_hang_kill.map(|at| now.duration_since(at));
+        let Some(index) = liveness::choose_hung(&silent, timeout, since_last_kill) else {
+            if let Some((index, s)) = silent.iter().find(|(_, s)| !s.is_hung(timeout)) {
+                let p = &self.processes[*index];
+                tracing::debug!(
+                    stage = p.name,
+                    waiting_ms = s.waiting_for_cpu.as_millis() as u64,
+                    "heartbeat late, but the stage was waiting for a CPU: starved, not hung"
+                );
+            }
+            return;
+        };
+        let p = &mut self.processes[index];
+        if let Some(pid) = p.pid() {
+            let s = silent.iter().find(|(i, _)| *i == index).map(|(_, s)| *s);
+            tracing::error!(
+                stage = p.name,
+                pid,
+                "heartbeat missing for {} ms while it could run: killing the hung stage",
+                s.map_or(0, |s| s.could_run().as_millis() as u64)
+            );
+            signal(pid, libc::SIGKILL);
+            p.kill_at = Some(now); // wait for the reap, not another kill
+            self.last_hang_kill = Some(now);
+        }
+    }
+
+    /// A turn of the loop that came much later than asked was a machine that did not run the
+    /// supervisor (load, a paused VM): the stages' heartbeat clocks stop for that time too,
+    /// as nobody could watch them, and most likely they did not run either.
+    fn excuse_own_stall(&mut self, turn: Duration) {
+        let stall = turn.saturating_sub(LOOP_PERIOD * 4);
+        if stall.is_zero() {
+            return;
+        }
+        if stall > Duration::from_millis(100) {
+            tracing::warn!(stall_ms = stall.as_millis() as u64, "the supervisor itself did not run");
+        }
+        let now = Instant::now();
+        for p in &mut self.processes {
+            if let Some(at) = p.heartbeat_at.as_mut() {
+                *at = (*at + stall).min(now);
+            }
+            p.grace_from = (p.grace_from + stall).min(now);
+        }
+    }
+
+    /// SIGKILLs processes that did not exit in time after a SIGTERM of a hot restart.
+    fn enforce_stop_deadlines(&mut self) {
+        let now = Instant::now();
+        for p in &mut self.processes {
+            if let (Some(at), Some(pid)) = (p.kill_at, p.pid()) {
+                if p.hot_restart && now >= at {
+                    tracing::warn!(stage = p.name, "did not stop in time for its restart: SIGKILL");
                     signal(pid, libc::SIGKILL);
-                    p.heartbeat_at = Some(now); // wait for the reap, not another kill
+                    p.kill_at = Some(now + Duration::from_secs(3600)); // once
                 }
             }
         }
@@ -377,10 +541,13 @@ impl Supervisor {
         self.processes.iter().position(|p| p.name == stage && p.config.enabled)
     }
 
-    fn handle(&mut self, request: Request) -> Response {
-        let done = |message: String| Response::Done { message };
+    /// Answers a control request, or returns `None` when the answer comes later through
+    /// `reply` (a hot restart is answered once the new instance runs).
+    fn handle(&mut self, request: Request, reply: &mpsc::Sender<Response>) -> Option<Response> {
+        let done = |message: String| Some(Response::Done { message });
+        let error = |message: String| Some(Response::Error { message });
         match request {
-            Request::Status => Response::Status(self.report()),
+            Request::Status => Some(Response::Status(self.report())),
             Request::Stop => {
                 self.stop_requested = true;
                 done("stopping".into())
@@ -390,66 +557,40 @@ impl Supervisor {
                     signal(pid, libc::SIGKILL);
                     done(format!("killed {stage} (pid {pid})"))
                 }
-                None => Response::Error {
-                    message: format!("no running stage `{stage}`"),
-                },
+                None => error(format!("no running stage `{stage}`")),
             },
-            Request::Restart { stage } => match self.find(&stage) {
-                Some(i) => {
-                    let p = &mut self.processes[i];
-                    match p.pid() {
-                        Some(pid) => {
-                            p.hot_restart = true;
-                            signal(pid, libc::SIGTERM);
-                            let deadline =
-                                Instant::now() + Duration::from_millis(self.options.config.supervisor.stop_timeout_ms);
-                            let p = &mut self.processes[i];
-                            // Wait for it here: a restart must not race the next request.
-                            while p.child.as_mut().is_some_and(|c| matches!(c.try_wait(), Ok(None))) {
-                                if Instant::now() > deadline {
-                                    signal(pid, libc::SIGKILL);
-                                }
-                                std::thread::sleep(Duration::from_millis(2));
-                            }
-                            self.reap();
-                            self.respawn_due();
-                            done(format!(
-                                "restarted {stage} (was pid {pid}, now pid {})",
-                                self.processes[i].pid().unwrap_or(0)
-                            ))
-                        }
-                        None => {
-                            p.life = Life::Backoff(Instant::now());
-                            p.restarts += 1;
-                            done(format!("starting {stage}"))
-                        }
+            Request::Restart { stage } => {
+                let Some(i) = self.find(&stage) else {
+                    return error(format!("no stage `{stage}` in this stack"));
+                };
+                let stop_timeout = Duration::from_millis(self.options.config.supervisor.stop_timeout_ms);
+                let p = &mut self.processes[i];
+                if p.restart_reply.is_some() {
+                    return error(format!("{stage} is already restarting"));
+                }
+                p.restart_reply = Some(reply.clone());
+                match p.pid() {
+                    Some(pid) => {
+                        p.hot_restart = true;
+                        p.kill_at = Some(Instant::now() + stop_timeout);
+                        signal(pid, libc::SIGTERM);
+                    }
+                    None => {
+                        p.life = Life::Backoff(Instant::now());
+                        p.restarts += 1;
                     }
                 }
-                None => Response::Error {
-                    message: format!("no stage `{stage}` in this stack"),
-                },
-            },
+                None
+            }
         }
     }
 
-    fn serve(&mut self, listener: &UnixListener) {
-        while let Ok((stream, _)) = listener.accept() {
-            let _ = stream.set_nonblocking(false);
-            let _ = stream.set_read_timeout(Some(Duration::from_secs(2)));
-            let mut line = String::new();
-            let mut reader = BufReader::new(&stream);
-            if reader.read_line(&mut line).is_err() {
-                continue;
+    /// Handles the control requests that came in since the last turn.
+    fn serve(&mut self) {
+        while let Ok(ControlCall { request, reply }) = self.calls.try_recv() {
+            if let Some(response) = self.handle(request, &reply) {
+                let _ = reply.send(response);
             }
-            let response = match serde_json::from_str::<Request>(&line) {
-                Ok(request) => self.handle(request),
-                Err(e) => Response::Error {
-                    message: format!("bad request: {e}"),
-                },
-            };
-            let mut text = serde_json::to_string(&response).unwrap_or_default();
-            text.push('\n');
-            let _ = (&stream).write_all(text.as_bytes());
         }
     }
 
@@ -485,6 +626,30 @@ impl Supervisor {
     }
 }
 
+/// Why `supervisor run` must not start this stack: its supervisor still answers, or stages of
+/// it are alive (a supervisor that died and left them, or stages started by hand).
+fn already_running(config: &StackConfig, socket: &std::path::Path) -> anyhow::Result<Option<String>> {
+    let name = &config.stack.name;
+    if UnixStream::connect(socket).is_ok() {
+        return Ok(Some(format!(
+            "a stack named `{name}` is already running: its supervisor answers on {} \
+             (`supervisor stop --config FILE` stops it)",
+            socket.display()
+        )));
+    }
+    let live = runtime::live_nodes(&config.stack.ipc_prefix())?;
+    if live.is_empty() {
+        return Ok(None);
+    }
+    let list: Vec<String> = live.iter().map(|n| format!("{} (pid {})", n.name, n.pid)).collect();
+    Ok(Some(format!(
+        "stages of a stack named `{name}` are still running without their supervisor: {}; \
+         stop them (`kill {}`) or give this stack another `stack.name`",
+        list.join(", "),
+        live.iter().map(|n| n.pid.to_string()).collect::<Vec<_>>().join(" ")
+    )))
+}
+
 pub fn run(options: Options) -> ExitCode {
     match try_run(options) {
         Ok(code) => code,
@@ -506,26 +671,29 @@ fn try_run(options: Options) -> anyhow::Result<ExitCode> {
         }
     };
     let prefix = options.config.stack.ipc_prefix();
+    let socket_path = supervisor::control_socket(&options.config);
+    if let Some(refusal) = already_running(&options.config, &socket_path)? {
+        eprintln!("error: {refusal}");
+        return Ok(ExitCode::from(EXIT_ALREADY_RUNNING));
+    }
+    match priority::lower_own_nice(options.config.supervisor.nice) {
+        Ok(nice) => tracing::debug!(nice, "scheduling priority"),
+        Err(e) => tracing::warn!("{e}"),
+    }
     let node = runtime::open_node("supervisor", &prefix)?;
     let stale = runtime::cleanup_dead_nodes(&node);
     if stale > 0 {
         tracing::info!(stale, "removed resources of dead processes from an earlier run");
     }
-    let socket_path = supervisor::control_socket(&options.config);
     if let Some(dir) = socket_path.parent() {
         std::fs::create_dir_all(dir)?;
-    }
-    if std::os::unix::net::UnixStream::connect(&socket_path).is_ok() {
-        anyhow::bail!(
-            "a stack named `{}` is already running ({})",
-            options.config.stack.name,
-            socket_path.display()
-        );
     }
     let _ = std::fs::remove_file(&socket_path);
     let listener = UnixListener::bind(&socket_path)
         .map_err(|e| anyhow::anyhow!("control socket {}: {e}", socket_path.display()))?;
-    listener.set_nonblocking(true)?;
+    let (calls_in, calls) = mpsc::channel();
+    let stop_timeout = Duration::from_millis(options.config.supervisor.stop_timeout_ms);
+    serve_control(listener, calls_in, stop_timeout + Duration::from_secs(5));
 
     let mut processes = Vec::new();
     for (name, program) in programs {
@@ -555,6 +723,7 @@ fn try_run(options: Options) -> anyhow::Result<ExitCode> {
             child: None,
             life: Life::Down,
             spawned_at: Instant::now(),
+            grace_from: Instant::now(),
             heartbeat_at: None,
             last_status: None,
             finished: Totals::default(),
@@ -562,6 +731,9 @@ fn try_run(options: Options) -> anyhow::Result<ExitCode> {
             restarts: 0,
             rate_window: (Instant::now(), 0, 0.0),
             hot_restart: false,
+            restart_reply: None,
+            kill_at: None,
+            waited_at_heartbeat: Duration::ZERO,
         });
     }
     let game_state = runtime::subscribe_on::<GameStateFrame>(&node, Topic::GameState)?;
@@ -574,6 +746,8 @@ fn try_run(options: Options) -> anyhow::Result<ExitCode> {
         referee_command: String::new(),
         started: Instant::now(),
         stop_requested: false,
+        calls,
+        last_hang_kill: None,
     };
     for i in 0..sup.processes.len() {
         sup.spawn(i);
@@ -581,14 +755,19 @@ fn try_run(options: Options) -> anyhow::Result<ExitCode> {
     let interactive = std::io::stderr().is_terminal() && sup.options.duration.is_none();
     let progress = Duration::from_secs_f64(sup.options.config.supervisor.progress_interval_s);
     let mut next_progress = Instant::now() + progress;
+    let mut last_turn = Instant::now();
     loop {
         // Returns an error on SIGINT/SIGTERM: the clean shutdown path.
         if sup.node.wait(LOOP_PERIOD).is_err() {
             tracing::info!("termination requested");
             break;
         }
+        let turn = Instant::now();
+        sup.excuse_own_stall(turn.duration_since(last_turn));
+        last_turn = turn;
         sup.reap();
         sup.respawn_due();
+        sup.enforce_stop_deadlines();
         sup.watch_heartbeats();
         if let Some(g) = sup.game_state.latest() {
             sup.score = Score {
@@ -597,7 +776,7 @@ fn try_run(options: Options) -> anyhow::Result<ExitCode> {
             };
             sup.referee_command = format!("{:?}", domain::RefereeCommand::from_wire(g.command));
         }
-        sup.serve(&listener);
+        sup.serve();
         if sup.stop_requested {
             break;
         }

@@ -2,6 +2,7 @@
 //! its own name (iceoryx2 prefix) and loopback ports, run `supervisor` as users do.
 
 pub mod closed_loop;
+pub mod wire;
 
 use std::net::UdpSocket;
 use std::path::{Path, PathBuf};
@@ -146,6 +147,18 @@ impl Stack {
             stage(s, "radio")["state"] == "running" && stage(s, "motion")["frames"].as_u64().unwrap_or(0) > 0
         });
         stack
+    }
+
+    /// The supervisor's pid.
+    pub fn supervisor_pid(&self) -> u32 {
+        self.child.id()
+    }
+
+    /// SIGKILLs the supervisor (its stages are then on their own) and reaps it.
+    pub fn kill_supervisor(&mut self) {
+        // SAFETY: SIGKILL to our own child.
+        unsafe { libc::kill(self.child.id() as i32, libc::SIGKILL) };
+        let _ = self.child.wait();
     }
 
     /// Runs `supervisor ARGS --config <this stack>` as a second process.

@@ -3,7 +3,7 @@
 
 mod link;
 
-use crate::{decode_feedback, Encoder, Packet, Radio};
+use crate::{decode_feedback, Audit, Encoder, Packet, Radio, Received};
 use ipc_types::{CommandFrame, FeedbackFrame, StageId, StageState, StatusFrame, Topic};
 use link::Link;
 use runtime::{clock, Input, Output, Runtime, RuntimeError, Stage, Wait, Wake};
@@ -26,6 +26,7 @@ fn run(rt: &Runtime) -> Result<(), RuntimeError> {
     let commands = rt.subscribe::<CommandFrame>(Topic::Commands)?;
     let mut stage = RadioStage {
         radio: Radio::new(cfg),
+        audit: Audit::new(cfg),
         encoder: Encoder::new(cfg, rt.config.stack.team_color == TeamColor::Yellow),
         link: &link,
         commands: &commands,
@@ -42,6 +43,7 @@ fn run(rt: &Runtime) -> Result<(), RuntimeError> {
 
 struct RadioStage<'a> {
     radio: Radio,
+    audit: Audit,
     encoder: Encoder,
     link: &'a Link,
     commands: &'a Input<CommandFrame>,
@@ -53,12 +55,16 @@ struct RadioStage<'a> {
 impl RadioStage<'_> {
     fn send(&mut self, packet: &Packet, now_ns: u64) {
         let bytes = self.encoder.encode(&packet.commands, clock::ns_to_s(now_ns));
-        if let Err(e) = self.link.send(&bytes) {
-            // The peer may not be up yet (connection refused on loopback), a serial port's
-            // buffer may be full: keep streaming, the next packet supersedes this one.
-            self.send_errors += 1;
-            if self.send_errors <= 3 || self.send_errors.is_multiple_of(1000) {
-                tracing::warn!(errors = self.send_errors, "send failed: {e}");
+        match self.link.send(&bytes) {
+            // Counted from what went out, at the time it went out.
+            Ok(()) => self.audit.sent(packet, clock::now_ns()),
+            Err(e) => {
+                // The peer may not be up yet (connection refused on loopback), a serial port's
+                // buffer may be full: keep streaming, the next packet supersedes this one.
+                self.send_errors += 1;
+                if self.send_errors <= 3 || self.send_errors.is_multiple_of(1000) {
+                    tracing::warn!(errors = self.send_errors, "send failed: {e}");
+                }
             }
         }
     }
@@ -71,12 +77,13 @@ impl Stage for RadioStage<'_> {
         match wake {
             Wake::Input(Source::Commands) => {
                 if let Some(frame) = self.commands.latest() {
-                    let packet = self.radio.on_commands(
-                        frame.commands().collect(),
-                        frame.header.publish_ns,
-                        frame.header.origin_ns,
-                        clock::now_ns(),
-                    );
+                    let received = Received {
+                        seq: frame.header.seq,
+                        origin_ns: frame.header.origin_ns,
+                        commands: frame.commands().collect(),
+                    };
+                    self.audit.received(&received);
+                    let packet = self.radio.on_commands(received, clock::now_ns());
                     self.send(&packet, now_ns);
                 }
             }
@@ -100,12 +107,13 @@ impl Stage for RadioStage<'_> {
     }
 
     fn status(&self, status: &mut StatusFrame) -> StageState {
-        status.frames = self.radio.counters.ticks;
-        status.radio = self.radio.counters;
+        let counters = self.audit.counters;
+        status.frames = counters.ticks;
+        status.radio = counters;
         status.last_latency_ns = 0;
-        if self.radio.counters.fresh == 0 {
+        if counters.fresh == 0 {
             StageState::Starting
-        } else if self.radio.counters.stopping_since_ns != 0 {
+        } else if counters.stopping_since_ns != 0 {
             StageState::Degraded
         } else {
             StageState::Running

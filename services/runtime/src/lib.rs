@@ -31,6 +31,9 @@ pub const RECORD_LOG_ENV: &str = "SSL_STACK_RECORD_LOG";
 pub const REPLAY_LOG_ENV: &str = "SSL_STACK_REPLAY_LOG";
 /// Replay speed factor (1 = real time).
 pub const REPLAY_SPEED_ENV: &str = "SSL_STACK_REPLAY_SPEED";
+/// Set by the supervisor to its own pid: a stage whose parent is no longer that process stops
+/// (the supervisor died; the kernel's parent-death signal is the first line, this the second).
+pub const SUPERVISOR_PID_ENV: &str = "SSL_STACK_SUPERVISOR_PID";
 
 /// Exit code of a process whose configuration is unusable.
 pub const EXIT_CONFIG: u8 = 2;
@@ -62,6 +65,8 @@ pub struct Runtime {
     node: iceoryx2::node::Node<iceoryx2::service::ipc::Service>,
     status: Output<StatusFrame>,
     started_ns: u64,
+    /// The supervisor that started this stage, if one did.
+    supervisor_pid: Option<i32>,
 }
 
 impl Runtime {
@@ -84,7 +89,13 @@ impl Runtime {
             node,
             status,
             started_ns: clock::now_ns(),
+            supervisor_pid: supervisor_pid(),
         })
+    }
+
+    /// Whether the supervisor that started this stage is gone (the stage was re-parented).
+    pub fn orphaned(&self) -> bool {
+        self.supervisor_pid.is_some_and(|pid| parent_pid() != pid)
     }
 
     /// Subscribes to a topic (history of one: a restarted stage gets the latest frame).
@@ -110,6 +121,48 @@ impl Runtime {
     }
 }
 
+fn supervisor_pid() -> Option<i32> {
+    std::env::var(SUPERVISOR_PID_ENV).ok().and_then(|s| s.parse().ok())
+}
+
+fn parent_pid() -> i32 {
+    // SAFETY: getppid(2) has no preconditions and cannot fail.
+    unsafe { libc::getppid() }
+}
+
+/// A live iceoryx2 node of a stack: which process holds it.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct LiveNode {
+    pub name: String,
+    pub pid: i32,
+}
+
+/// The live nodes of the stack with this prefix, other than this process's own: a stack whose
+/// stages still run (its supervisor may be dead) must not get a second set beside them.
+pub fn live_nodes(prefix: &str) -> Result<Vec<LiveNode>, RuntimeError> {
+    use iceoryx2::node::{NodeState, NodeView};
+    let ipc = ipc_types::ipc_config(prefix).map_err(|e| RuntimeError::Ipc(e.to_string()))?;
+    let own = std::process::id() as i32;
+    let mut live = Vec::new();
+    Node::list(&ipc, |state| {
+        if let NodeState::Alive(view) = state {
+            if let Some(details) = view.details() {
+                let pid = details.process_id().value();
+                if pid != own {
+                    live.push(LiveNode {
+                        name: details.name().as_str().to_string(),
+                        pid,
+                    });
+                }
+            }
+        }
+        iceoryx2::prelude::CallbackProgression::Continue
+    })
+    .map_err(|e| RuntimeError::ipc("list nodes", e))?;
+    live.sort_by_key(|n| n.pid);
+    Ok(live)
+}
+
 /// The stack's iceoryx2 node type.
 pub type Node = iceoryx2::node::Node<iceoryx2::service::ipc::Service>;
 
@@ -127,6 +180,11 @@ pub fn open_node(name: &str, prefix: &str) -> Result<Node, RuntimeError> {
 /// Subscribes on a node that is not a stage's (the supervisor's).
 pub fn subscribe_on<T: ports::Frame>(node: &Node, topic: Topic) -> Result<Input<T>, RuntimeError> {
     ports::open_input(node, topic)
+}
+
+/// Publishes on a node that is not a stage's (a test standing in for a stage).
+pub fn publish_on<T: ports::Frame>(node: &Node, topic: Topic) -> Result<Output<T>, RuntimeError> {
+    ports::open_output(node, topic)
 }
 
 /// Removes what dead processes of this stack left behind (nodes, ports, shared memory).
@@ -151,6 +209,11 @@ pub fn main(stage: StageId, run: impl FnOnce(&Runtime) -> Result<(), RuntimeErro
             return ExitCode::FAILURE;
         }
     };
+    if runtime.orphaned() {
+        // The supervisor died between spawning this process and now.
+        eprintln!("error: {}: the supervisor that started it is gone", stage.name());
+        return ExitCode::FAILURE;
+    }
     tracing::info!(stage = stage.name(), pid = std::process::id(), "started");
     match run(&runtime) {
         Ok(()) => {

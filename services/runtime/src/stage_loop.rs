@@ -146,6 +146,7 @@ impl Runtime {
         self.publish_status(state, |_| {});
         let mut timer: Option<u64> = stage.start(clock::now_ns());
         let mut fired = Vec::with_capacity(waits.len() + 1);
+        let mut orphaned = false;
         loop {
             let now = clock::now_ns();
             if timer.is_some_and(|t| now >= t) {
@@ -177,6 +178,10 @@ impl Runtime {
                 let now = clock::now_ns();
                 let wanted = match *f {
                     Fired::Heartbeat => {
+                        if self.orphaned() {
+                            tracing::warn!("the supervisor is gone: stopping");
+                            orphaned = true;
+                        }
                         self.publish_status(state, |s| state = stage.status(s));
                         None
                     }
@@ -194,6 +199,7 @@ impl Runtime {
             }
             match result {
                 WaitSetRunResult::TerminationRequest | WaitSetRunResult::StopRequest => break,
+                WaitSetRunResult::Interrupt | WaitSetRunResult::AllEventsHandled if orphaned => break,
                 WaitSetRunResult::Interrupt | WaitSetRunResult::AllEventsHandled => {}
             }
         }

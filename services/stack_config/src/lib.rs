@@ -93,6 +93,11 @@ pub struct SupervisorConfig {
     pub control_socket: Option<PathBuf>,
     /// Seconds between progress lines in a non-interactive run.
     pub progress_interval_s: f64,
+    /// Nice value of the supervisor and so of every process it spawns (-20 highest, 19
+    /// lowest): a busy field PC's other work (a viewer, a build) then waits for the stack.
+    /// Lowering it below 0 needs root, CAP_SYS_NICE or RLIMIT_NICE; where refused, the stack
+    /// runs at its current nice value and says so once.
+    pub nice: i32,
 }
 
 impl Default for SupervisorConfig {
@@ -103,6 +108,7 @@ impl Default for SupervisorConfig {
             stop_timeout_ms: 2000,
             control_socket: None,
             progress_interval_s: 2.0,
+            nice: -10,
         }
     }
 }
@@ -206,6 +212,12 @@ impl StackConfig {
         positive_int("supervisor.heartbeat_timeout_ms", self.supervisor.heartbeat_timeout_ms)?;
         positive_int("supervisor.stop_timeout_ms", self.supervisor.stop_timeout_ms)?;
         positive("supervisor.progress_interval_s", self.supervisor.progress_interval_s)?;
+        if !(-20..=19).contains(&self.supervisor.nice) {
+            return Err(Violation::new(
+                "supervisor.nice",
+                format!("must be from -20 to 19, got {}", self.supervisor.nice),
+            ));
+        }
         self.process.validate()?;
         self.vision.validate()?;
         self.estimator.validate()?;

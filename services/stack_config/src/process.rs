@@ -81,7 +81,9 @@ pub struct ProcessConfig {
     pub args: Vec<String>,
     #[serde(default = "default_policy")]
     pub restart: RestartPolicy,
-    /// First restart delay; doubled after each restart within the window, up to the ceiling.
+    /// The first restart within the window is immediate; the next waits this long, and each
+    /// further one twice as long as the one before, up to the ceiling. A window without
+    /// restarts starts over.
     #[serde(default = "default_backoff_initial")]
     pub backoff_initial_ms: u64,
     #[serde(default = "default_backoff_max")]
@@ -94,6 +96,10 @@ pub struct ProcessConfig {
     /// Whether the process publishes a heartbeat that the supervisor watches.
     #[serde(default = "yes")]
     pub heartbeat: bool,
+    /// Run the process under the real-time FIFO policy at this priority (1-99): it then always
+    /// runs before ordinary work. Needs root, CAP_SYS_NICE or RLIMIT_RTPRIO.
+    #[serde(default)]
+    pub realtime_priority: Option<u8>,
 }
 
 fn yes() -> bool {
@@ -103,7 +109,7 @@ fn default_policy() -> RestartPolicy {
     RestartPolicy::Always
 }
 fn default_backoff_initial() -> u64 {
-    0
+    100
 }
 fn default_backoff_max() -> u64 {
     2000
@@ -128,6 +134,7 @@ impl Default for ProcessConfig {
             max_restarts: default_max_restarts(),
             restart_window_s: default_window(),
             heartbeat: true,
+            realtime_priority: None,
         }
     }
 }
@@ -149,6 +156,12 @@ impl ProcessConfig {
             return Err(Violation::new(
                 format!("{key}.backoff_max_ms"),
                 "must not be smaller than backoff_initial_ms",
+            ));
+        }
+        if self.realtime_priority.is_some_and(|p| !(1..=99).contains(&p)) {
+            return Err(Violation::new(
+                format!("{key}.realtime_priority"),
+                "must be from 1 to 99",
             ));
         }
         positive_int(&format!("{key}.restart_window_s"), self.restart_window_s)

@@ -215,8 +215,12 @@ pub struct RadioConfig {
     /// The serial port of the `serial` backend, e.g. `/dev/ttyUSB0`; required by it, unused by
     /// the others. Prefer a `/dev/serial/by-id/...` path: it survives replugging the adapter.
     pub serial_device: Option<PathBuf>,
-    /// The floor: with no new command in time the newest one is repeated at this rate.
+    /// The floor: with no new command for a period and `repeat_margin_ms`, the newest one is
+    /// repeated (or stops are sent) at this rate.
     pub rate_hz: f64,
+    /// How late a new command may be before the floor repeats the old one (ms): more than the
+    /// jitter of the command stream, so that a repeat never goes out just before a new command.
+    pub repeat_margin_ms: f64,
     /// A command older than this is never sent; stop commands are sent instead.
     pub command_timeout_ms: f64,
     /// Kick speed limit (m/s): 6.5 by the rules.
@@ -234,6 +238,7 @@ impl Default for RadioConfig {
             target: SocketAddr::from(([127, 0, 0, 1], 10301)),
             serial_device: None,
             rate_hz: 60.0,
+            repeat_margin_ms: 4.0,
             command_timeout_ms: 100.0,
             max_kick_speed: 6.5,
             max_speed: 3.5,
@@ -246,6 +251,7 @@ impl Default for RadioConfig {
 impl RadioConfig {
     pub(crate) fn validate(&self) -> Result<(), Violation> {
         positive("radio.rate_hz", self.rate_hz)?;
+        non_negative("radio.repeat_margin_ms", self.repeat_margin_ms)?;
         positive("radio.command_timeout_ms", self.command_timeout_ms)?;
         positive("radio.max_kick_speed", self.max_kick_speed)?;
         if self.max_kick_speed > 6.5 {
