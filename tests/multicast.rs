@@ -1,7 +1,8 @@
 //! Multicast reception as on a field PC, rehearsed in a private network namespace: the test
-//! binary runs itself again under `unshare --net`, where only a loopback interface exists, so
-//! nothing joined or sent here can reach any network. Where namespaces are not available (not
-//! root, no `unshare` or `ip`), each test prints why it is skipped and passes.
+//! binary runs itself again under `unshare --user --map-root-user --net` (a user namespace
+//! makes it work unprivileged), where only a loopback interface exists, so nothing joined or
+//! sent here can reach any network. Where no namespace can be made, the tests fail and say why:
+//! a test that cannot run does not pass.
 
 use prost::Message;
 use proto::vision::{SslDetectionBall, SslDetectionFrame, SslDetectionRobot, SslWrapperPacket};
@@ -15,30 +16,31 @@ const INSIDE: &str = "SSL_TEST_INSIDE_NETWORK_NAMESPACE";
 const GROUP: Ipv4Addr = Ipv4Addr::new(224, 5, 23, 2);
 const PORT: u16 = 10006;
 
+/// `unshare` with a user namespace (so that no privilege is needed) and a network namespace.
+const UNSHARE: [&str; 3] = ["--user", "--map-root-user", "--net"];
+
 /// Runs the test `name` of this binary again inside a new network namespace and asserts that
-/// it ran there and passed; returns after printing why where that is not possible.
+/// it ran there and passed.
 fn run_in_private_network_namespace(name: &str) {
     let probe = Command::new("unshare")
-        .args(["--net", "ip", "link", "set", "lo", "up"])
+        .args(UNSHARE)
+        .args(["ip", "link", "set", "lo", "up"])
         .output();
     match probe {
-        Err(e) => {
-            println!("skipped: cannot run `unshare --net`: {e}");
-            return;
-        }
-        Ok(out) if !out.status.success() => {
-            println!(
-                "skipped: `unshare --net ip link set lo up` failed ({}): {}",
-                out.status,
-                String::from_utf8_lossy(&out.stderr).trim()
-            );
-            return;
-        }
+        Err(e) => panic!("cannot run `unshare` (util-linux) to make a private network namespace: {e}"),
+        Ok(out) if !out.status.success() => panic!(
+            "cannot make a private network namespace: `unshare {} ip link set lo up` failed ({}): {} \
+             (user namespaces may be disabled: sysctl kernel.unprivileged_userns_clone / user.max_user_namespaces; \
+             `ip` is in iproute2)",
+            UNSHARE.join(" "),
+            out.status,
+            String::from_utf8_lossy(&out.stderr).trim()
+        ),
         Ok(_) => {}
     }
     let exe = std::env::current_exe().expect("the test binary");
     let out = Command::new("unshare")
-        .arg("--net")
+        .args(UNSHARE)
         .arg(&exe)
         .args(["--exact", name, "--nocapture", "--test-threads=1"])
         .env(INSIDE, "1")

@@ -146,9 +146,36 @@ pub struct StatusFrame {
     pub radio: RadioCounters,
 }
 
-const _: () = assert!(core::mem::size_of::<LatencyHistogram>() == 4 * LATENCY_BUCKETS + 16);
-const _: () = assert!(core::mem::size_of::<RadioCounters>() == 64 + 4 * LATENCY_BUCKETS + 16);
-const _: () = assert!(core::mem::size_of::<StatusFrame>() == 24 + 48 + 64 + 4 * LATENCY_BUCKETS + 16);
+// The layout is the type name's promise: a reordered or resized field must bump the version.
+const _: () = {
+    use core::mem::{offset_of, size_of};
+    assert!(size_of::<LatencyHistogram>() == 4 * LATENCY_BUCKETS + 16);
+    assert!(offset_of!(LatencyHistogram, counts) == 0);
+    assert!(offset_of!(LatencyHistogram, max_ns) == 4 * LATENCY_BUCKETS);
+    assert!(offset_of!(LatencyHistogram, total) == 4 * LATENCY_BUCKETS + 8);
+
+    assert!(size_of::<RadioCounters>() == 64 + 4 * LATENCY_BUCKETS + 16);
+    assert!(offset_of!(RadioCounters, ticks) == 0);
+    assert!(offset_of!(RadioCounters, fresh) == 8);
+    assert!(offset_of!(RadioCounters, repeats) == 16);
+    assert!(offset_of!(RadioCounters, stops) == 24);
+    assert!(offset_of!(RadioCounters, stale_sent) == 32);
+    assert!(offset_of!(RadioCounters, max_gap_ns) == 40);
+    assert!(offset_of!(RadioCounters, stopping_since_ns) == 48);
+    assert!(offset_of!(RadioCounters, last_send_ns) == 56);
+    assert!(offset_of!(RadioCounters, latency) == 64);
+
+    assert!(size_of::<StatusFrame>() == 24 + 48 + 64 + 4 * LATENCY_BUCKETS + 16);
+    assert!(offset_of!(StatusFrame, header) == 0);
+    assert!(offset_of!(StatusFrame, pid) == 24);
+    assert!(offset_of!(StatusFrame, state) == 28);
+    assert!(offset_of!(StatusFrame, started_ns) == 32);
+    assert!(offset_of!(StatusFrame, frames) == 40);
+    assert!(offset_of!(StatusFrame, missed_deadlines) == 48);
+    assert!(offset_of!(StatusFrame, rejected) == 56);
+    assert!(offset_of!(StatusFrame, last_latency_ns) == 64);
+    assert!(offset_of!(StatusFrame, radio) == 72);
+};
 
 impl Default for StatusFrame {
     fn default() -> Self {
