@@ -1,13 +1,15 @@
 //! Multicast reception as on a field PC, rehearsed in a private network namespace: the test
-//! binary runs itself again under `unshare --user --map-root-user --net` (a user namespace
-//! makes it work unprivileged), where only a loopback interface exists, so nothing joined or
-//! sent here can reach any network. Where no namespace can be made, the tests fail and say why:
-//! a test that cannot run does not pass.
+//! binary runs itself again in a new user and network namespace (the `unshare -rn` syscalls: a
+//! user namespace makes it work unprivileged, no tool is needed), where only a loopback
+//! interface exists, so nothing joined or sent here can reach any network. Where no namespace
+//! can be made, the tests fail and say why: a test that cannot run does not pass.
 
 use prost::Message;
 use proto::vision::{SslDetectionBall, SslDetectionFrame, SslDetectionRobot, SslWrapperPacket};
+use std::ffi::CString;
 use std::net::{Ipv4Addr, SocketAddr, UdpSocket};
 use std::os::fd::AsRawFd;
+use std::os::unix::process::CommandExt;
 use std::process::Command;
 use std::time::Duration;
 
@@ -16,36 +18,64 @@ const INSIDE: &str = "SSL_TEST_INSIDE_NETWORK_NAMESPACE";
 const GROUP: Ipv4Addr = Ipv4Addr::new(224, 5, 23, 2);
 const PORT: u16 = 10006;
 
-/// `unshare` with a user namespace (so that no privilege is needed) and a network namespace.
-const UNSHARE: [&str; 3] = ["--user", "--map-root-user", "--net"];
-
-/// Runs the test `name` of this binary again inside a new network namespace and asserts that
-/// it ran there and passed.
-fn run_in_private_network_namespace(name: &str) {
-    let probe = Command::new("unshare")
-        .args(UNSHARE)
-        .args(["ip", "link", "set", "lo", "up"])
-        .output();
-    match probe {
-        Err(e) => panic!("cannot run `unshare` (util-linux) to make a private network namespace: {e}"),
-        Ok(out) if !out.status.success() => panic!(
-            "cannot make a private network namespace: `unshare {} ip link set lo up` failed ({}): {} \
-             (user namespaces may be disabled: sysctl kernel.unprivileged_userns_clone / user.max_user_namespaces; \
-             `ip` is in iproute2)",
-            UNSHARE.join(" "),
-            out.status,
-            String::from_utf8_lossy(&out.stderr).trim()
-        ),
-        Ok(_) => {}
+/// Writes `content` to `path` with raw system calls (safe between fork and exec).
+fn write_file(path: &CString, content: &[u8]) -> std::io::Result<()> {
+    // SAFETY: open/write/close on a NUL-terminated path and a borrowed buffer.
+    unsafe {
+        let fd = libc::open(path.as_ptr(), libc::O_WRONLY);
+        if fd < 0 {
+            return Err(std::io::Error::last_os_error());
+        }
+        let written = libc::write(fd, content.as_ptr().cast(), content.len());
+        libc::close(fd);
+        if written != content.len() as isize {
+            return Err(std::io::Error::last_os_error());
+        }
     }
+    Ok(())
+}
+
+/// Runs the test `name` of this binary again inside a new user and network namespace and
+/// asserts that it ran there and passed.
+fn run_in_private_network_namespace(name: &str) {
     let exe = std::env::current_exe().expect("the test binary");
-    let out = Command::new("unshare")
-        .args(UNSHARE)
-        .arg(&exe)
+    // Prepared before the fork: the child may not allocate.
+    // SAFETY: getuid/getgid have no preconditions.
+    let (uid, gid) = unsafe { (libc::getuid(), libc::getgid()) };
+    let files = [
+        (CString::new("/proc/self/setgroups").unwrap(), b"deny".to_vec()),
+        (
+            CString::new("/proc/self/uid_map").unwrap(),
+            format!("0 {uid} 1").into_bytes(),
+        ),
+        (
+            CString::new("/proc/self/gid_map").unwrap(),
+            format!("0 {gid} 1").into_bytes(),
+        ),
+    ];
+    let mut command = Command::new(&exe);
+    command
         .args(["--exact", name, "--nocapture", "--test-threads=1"])
-        .env(INSIDE, "1")
-        .output()
-        .expect("unshare runs");
+        .env(INSIDE, "1");
+    // SAFETY: only system calls between fork and exec.
+    unsafe {
+        command.pre_exec(move || {
+            if libc::unshare(libc::CLONE_NEWUSER | libc::CLONE_NEWNET) != 0 {
+                return Err(std::io::Error::last_os_error());
+            }
+            // Root inside the namespace: allowed to configure its own network.
+            for (path, content) in &files {
+                write_file(path, content)?;
+            }
+            Ok(())
+        });
+    }
+    let out = command.output().unwrap_or_else(|e| {
+        panic!(
+            "cannot make a private user and network namespace ({e}); user namespaces may be disabled \
+             (sysctl user.max_user_namespaces, kernel.unprivileged_userns_clone)"
+        )
+    });
     let stdout = String::from_utf8_lossy(&out.stdout);
     let stderr = String::from_utf8_lossy(&out.stderr);
     print!("{stdout}");
@@ -65,15 +95,27 @@ fn inside() -> bool {
     std::env::var_os(INSIDE).is_some()
 }
 
-fn ip(args: &[&str]) {
-    let status = Command::new("ip").args(args).status().expect("ip runs");
-    assert!(status.success(), "ip {args:?}: {status}");
-}
-
-/// The namespace's loopback up, carrying multicast.
+/// The namespace's loopback interface up (SIOCSIFFLAGS, as `ip link set lo up` does).
 fn loopback_for_multicast() {
-    ip(&["link", "set", "lo", "up"]);
-    ip(&["route", "add", "224.0.0.0/4", "dev", "lo"]);
+    // SAFETY: an ioctl on a socket we own, with an `ifreq` we own and whose name is "lo".
+    unsafe {
+        let socket = libc::socket(libc::AF_INET, libc::SOCK_DGRAM, 0);
+        assert!(socket >= 0, "socket: {}", std::io::Error::last_os_error());
+        let mut request: libc::ifreq = std::mem::zeroed();
+        for (dst, src) in request.ifr_name.iter_mut().zip(b"lo\0") {
+            *dst = *src as libc::c_char;
+        }
+        assert_eq!(
+            libc::ioctl(socket, libc::SIOCGIFFLAGS, &mut request),
+            0,
+            "SIOCGIFFLAGS lo"
+        );
+        request.ifr_ifru.ifru_flags |= libc::IFF_UP as libc::c_short;
+        let up = libc::ioctl(socket, libc::SIOCSIFFLAGS, &request);
+        let error = std::io::Error::last_os_error();
+        libc::close(socket);
+        assert_eq!(up, 0, "bringing lo up in the namespace: {error}");
+    }
 }
 
 /// std has no `set_multicast_if_v4`: IP_MULTICAST_IF chooses the interface multicast leaves on.
