@@ -350,7 +350,7 @@ fn ball_trial(rig: &mut Rig, rng: &mut SplitMix64, kicked: bool, commanded: bool
     let kicks_before = rig.estimators[0].kicks();
     let (t_start, judge_from, mut worlds) = if kicked {
         let params = *rig.sim.physics_params();
-        let touch = params.robot.front_distance + params.ball.radius + 0.005;
+        let touch = params.robot.body.front_distance + params.ball.radius + 0.005;
         rig.sim
             .teleport_robot(TeamColor::Blue, 0, start - direction * touch, heading);
         rig.sim.teleport_ball(start, Vec2::zeros());

@@ -181,7 +181,7 @@ fn simulated_cameras_through_vision_and_estimator_match_the_truth_within_the_noi
     // The filtered and fused estimate must do no worse than one raw detection, with room for
     // the lag of robots that accelerate at up to 3 m/s^2: 2 noise, sqrt(2) times a detection.
     let bound = 2.0 * noise;
-    let field = simulator::FieldGeometry::for_division(config.division);
+    let field = simulator::field::for_division(config.division);
     let cameras = layout(config.cameras, config.camera_overlap_m, &field);
     let mut sim = Simulator::new(SimulatorSetup::new(config, TeamColor::Blue), SEED);
     let paths = paths();

@@ -2,14 +2,12 @@
 //! acceptance runs of random poses among moving robots, STOP and their free kick.
 
 use domain::game::Color;
-use domain::{Plan, RobotPlan, Situation, Skill, Vec2, World};
+use domain::rules::STOP_MAX_SPEED;
+use domain::{Plan, RobotPlan, Situation, Skill, Vec2, World, ROBOT};
 use integration_tests::closed_loop::*;
 use motion::rules::{Rules, SetPieceWatch, BALL_KEEP_OFF};
 use motion::{legal_target, MotionState, ROBOT_CONTACT};
 use simulator::{BallMotion, OperatorRequest, Robot, Simulator, TeamColor, TouchKind};
-
-/// The STOP speed limit (rules).
-const STOP_SPEED_RULE: f64 = 1.5;
 
 /// 100 random poses among six robots moving at 1 m/s (`drive_to_random_poses`). Asserted: the
 /// driver never touches another robot (centre distance above 0.18 m at every physics step),
@@ -118,9 +116,9 @@ fn during_stop_no_robot_exceeds_the_speed_limit_or_comes_near_the_ball() {
     println!(
         "STOP: max speed {max_speed:.3} m/s after 1 s ({max_speed_first_second:.3} before); closest centre to the \
          ball {min_ball:.3} m (hull to ball {:.3} m); closest robots {min_robots:.3} m",
-        min_ball - 0.09 - 0.0215
+        min_ball - ROBOT.ball_contact_distance()
     );
-    assert!(max_speed <= STOP_SPEED_RULE, "{max_speed}");
+    assert!(max_speed <= STOP_MAX_SPEED, "{max_speed}");
     assert!(min_ball >= BALL_KEEP_OFF, "hull within 0.5 m of the ball: {min_ball}");
     assert!(min_robots > ROBOT_CONTACT, "{min_robots}");
     // They went around the ball, not just stopped: every robot is at its legal target.

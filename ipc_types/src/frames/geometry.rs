@@ -3,6 +3,7 @@ use domain::ball::BallModel;
 use domain::Field;
 use iceoryx2::prelude::ZeroCopySend;
 
+/// [`Field`], field for field.
 #[derive(Debug, Clone, Copy, Default, PartialEq, ZeroCopySend)]
 #[repr(C)]
 pub struct FieldFrame {
@@ -10,18 +11,23 @@ pub struct FieldFrame {
     pub width: f64,
     pub goal_width: f64,
     pub goal_depth: f64,
+    pub goal_height: f64,
     pub boundary_width: f64,
+    pub boundary_width_goal_line: f64,
     pub defense_depth: f64,
     pub defense_width: f64,
     pub center_circle_radius: f64,
+    pub line_thickness: f64,
+    pub goal_center_to_penalty_mark: f64,
 }
 
-const _: () = assert!(core::mem::size_of::<FieldFrame>() == 64);
+const _: () = assert!(core::mem::size_of::<FieldFrame>() == 96);
 
-/// Field geometry and ball model (vision -> all), metres.
+/// Field geometry and ball model (vision -> all), metres. v2: the goal height, the run-off
+/// behind the goal lines, the line thickness and the penalty mark.
 #[derive(Debug, Clone, Copy, Default, PartialEq, ZeroCopySend)]
 #[repr(C)]
-#[type_name("ssl.GeometryFrame.v1")]
+#[type_name("ssl.GeometryFrame.v2")]
 pub struct GeometryFrame {
     pub header: FrameHeader,
     pub field: FieldFrame,
@@ -33,7 +39,7 @@ pub struct GeometryFrame {
     pub k_switch: f64,
 }
 
-const _: () = assert!(core::mem::size_of::<GeometryFrame>() == 24 + 64 + 8 + 24);
+const _: () = assert!(core::mem::size_of::<GeometryFrame>() == 24 + 96 + 8 + 24);
 
 impl From<&Field> for FieldFrame {
     fn from(f: &Field) -> FieldFrame {
@@ -42,10 +48,14 @@ impl From<&Field> for FieldFrame {
             width: f.width,
             goal_width: f.goal_width,
             goal_depth: f.goal_depth,
+            goal_height: f.goal_height,
             boundary_width: f.boundary_width,
+            boundary_width_goal_line: f.boundary_width_goal_line,
             defense_depth: f.defense_depth,
             defense_width: f.defense_width,
             center_circle_radius: f.center_circle_radius,
+            line_thickness: f.line_thickness,
+            goal_center_to_penalty_mark: f.goal_center_to_penalty_mark,
         }
     }
 }
@@ -61,10 +71,14 @@ impl From<&FieldFrame> for Field {
             width: f.width,
             goal_width: finite(f.goal_width),
             goal_depth: finite(f.goal_depth),
+            goal_height: finite(f.goal_height),
             boundary_width: finite(f.boundary_width),
+            boundary_width_goal_line: finite(f.boundary_width_goal_line),
             defense_depth: finite(f.defense_depth),
             defense_width: finite(f.defense_width),
             center_circle_radius: finite(f.center_circle_radius),
+            line_thickness: finite(f.line_thickness),
+            goal_center_to_penalty_mark: finite(f.goal_center_to_penalty_mark),
         }
     }
 }
@@ -109,4 +123,17 @@ pub(crate) fn plausible(model: &BallModel) -> bool {
         && model.acc_roll < 0.0
         && model.k_switch > 0.0
         && model.k_switch < 1.0
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn both_divisions_fields_survive_the_frame() {
+        for field in [Field::division_a(), Field::division_b()] {
+            let frame = GeometryFrame::new(FrameHeader::default(), &field, None);
+            assert_eq!(frame.field(), field);
+        }
+    }
 }

@@ -86,10 +86,11 @@ pub struct TeamGameFrame {
     pub designated_y: f64,
 }
 
-/// The estimated world (estimator -> strategy, motion), team-relative: we attack +x.
+/// The estimated world (estimator -> strategy, motion), team-relative: we attack +x. v3: the
+/// field as in `GeometryFrame.v2`.
 #[derive(Debug, Clone, Copy, Default, PartialEq, ZeroCopySend)]
 #[repr(C)]
-#[type_name("ssl.WorldFrame.v2")]
+#[type_name("ssl.WorldFrame.v3")]
 pub struct WorldFrame {
     pub header: FrameHeader,
     /// Stack time (s) at which the state holds.
@@ -115,7 +116,7 @@ const _: () = assert!(core::mem::size_of::<RobotFrame>() == 56);
 const _: () = assert!(core::mem::size_of::<TeamGameFrame>() == 40);
 const _: () = assert!(core::mem::size_of::<BallFrame>() == 56);
 const _: () = assert!(core::mem::size_of::<BallModelFrame>() == 24);
-const _: () = assert!(core::mem::size_of::<WorldFrame>() == 24 + 8 + 16 + 56 + 24 + 40 + 64 + 2 * 56 * MAX_ROBOTS);
+const _: () = assert!(core::mem::size_of::<WorldFrame>() == 24 + 8 + 16 + 56 + 24 + 40 + 96 + 2 * 56 * MAX_ROBOTS);
 
 fn situation_code(s: Situation) -> (u8, u8) {
     use Situation::*;

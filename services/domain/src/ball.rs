@@ -293,7 +293,7 @@ pub struct ChipModel {
     pub bounce_damping_z: f64,
     /// The ball stops hopping when a hop would be lower than this (m), then rolls.
     pub min_hop_height: f64,
-    /// A robot can touch the ball below this height (m).
+    /// A robot can touch the ball below this height (m): the robot's.
     pub touch_height: f64,
     /// Acceleration of the final roll (m/s^2, negative).
     pub acc_roll: f64,
@@ -307,7 +307,7 @@ impl Default for ChipModel {
             later_bounce_damping_xy: 0.85,
             bounce_damping_z: 0.47,
             min_hop_height: 0.01,
-            touch_height: 0.15,
+            touch_height: crate::ROBOT.height,
             acc_roll: BallModel::default().acc_roll,
         }
     }

@@ -10,12 +10,18 @@ pub struct Field {
     pub width: f64,
     pub goal_width: f64,
     pub goal_depth: f64,
-    /// Run-off area beyond the lines (m).
+    pub goal_height: f64,
+    /// Run-off beyond the touch lines, up to the boundary wall (m).
     pub boundary_width: f64,
+    /// Run-off beyond the goal lines, up to the boundary wall (m).
+    pub boundary_width_goal_line: f64,
     /// Defense area: depth from the goal line, width along it (m).
     pub defense_depth: f64,
     pub defense_width: f64,
     pub center_circle_radius: f64,
+    pub line_thickness: f64,
+    /// From a goal's centre to the penalty mark in front of it (m).
+    pub goal_center_to_penalty_mark: f64,
 }
 
 impl Default for Field {
@@ -30,11 +36,11 @@ impl Field {
             length: 12.0,
             width: 9.0,
             goal_width: 1.8,
-            goal_depth: 0.18,
-            boundary_width: 0.3,
+            boundary_width_goal_line: 0.6,
             defense_depth: 1.8,
             defense_width: 3.6,
-            center_circle_radius: 0.5,
+            goal_center_to_penalty_mark: 8.0,
+            ..Field::common()
         }
     }
 
@@ -43,12 +49,48 @@ impl Field {
             length: 9.0,
             width: 6.0,
             goal_width: 1.0,
-            goal_depth: 0.18,
-            boundary_width: 0.3,
+            boundary_width_goal_line: 0.3,
             defense_depth: 1.0,
             defense_width: 2.0,
-            center_circle_radius: 0.5,
+            goal_center_to_penalty_mark: 6.0,
+            ..Field::common()
         }
+    }
+
+    /// What both divisions share.
+    fn common() -> Field {
+        Field {
+            length: 0.0,
+            width: 0.0,
+            goal_width: 0.0,
+            goal_depth: 0.18,
+            goal_height: 0.16,
+            boundary_width: 0.3,
+            boundary_width_goal_line: 0.0,
+            defense_depth: 0.0,
+            defense_width: 0.0,
+            center_circle_radius: 0.5,
+            line_thickness: 0.01,
+            goal_center_to_penalty_mark: 0.0,
+        }
+    }
+
+    pub fn half_length(&self) -> f64 {
+        self.length / 2.0
+    }
+
+    pub fn half_width(&self) -> f64 {
+        self.width / 2.0
+    }
+
+    /// The boundary walls stand at |x| = `wall_x()` ...
+    pub fn wall_x(&self) -> f64 {
+        self.half_length() + self.boundary_width_goal_line
+    }
+
+    /// ... and |y| = `wall_y()`.
+    pub fn wall_y(&self) -> f64 {
+        self.half_width() + self.boundary_width
     }
 
     pub fn our_goal(&self) -> Vec2 {
@@ -112,5 +154,21 @@ mod tests {
         let out = f.outside_defense_areas(Vec2::new(-4.0, 0.1), 0.1);
         assert!(!f.in_our_defense_area(out, 0.05), "{out:?}");
         assert_eq!(f.outside_defense_areas(Vec2::new(0.0, 0.0), 0.1), Vec2::new(0.0, 0.0));
+    }
+
+    #[test]
+    fn division_sizes_follow_the_rules() {
+        let a = Field::division_a();
+        assert_eq!(
+            (a.length, a.width, a.goal_width, a.defense_width),
+            (12.0, 9.0, 1.8, 3.6)
+        );
+        assert_eq!((a.wall_x(), a.wall_y()), (6.6, 4.8));
+        let b = Field::division_b();
+        assert_eq!((b.length, b.width, b.goal_width, b.defense_width), (9.0, 6.0, 1.0, 2.0));
+        assert_eq!((b.wall_x(), b.wall_y()), (4.8, 3.3));
+        for f in [a, b] {
+            assert_eq!((f.goal_depth, f.goal_height, f.center_circle_radius), (0.18, 0.16, 0.5));
+        }
     }
 }

@@ -47,9 +47,8 @@ use crate::world::{BallState, RobotState};
 use std::cell::Cell;
 use std::f64::consts::{PI, TAU};
 
-/// Robot centre to ball centre at contact: robot radius 0.09 m + ball radius 0.0215 m
-/// (algorithms.md section 8).
-pub const KICKER_OFFSET: f64 = 0.09 + 0.0215;
+/// Robot centre to ball centre at contact.
+pub const KICKER_OFFSET: f64 = crate::ROBOT.ball_contact_distance();
 /// One vision frame (s): the default candidate step.
 pub const FRAME: f64 = 1.0 / 60.0;
 /// Below this speed (m/s) the ball is treated as at rest: go to the ball.

@@ -262,7 +262,7 @@ pub fn give_way(request: &MeetingRequest<'_>) -> Option<GiveWay> {
 }
 
 /// The ball is on the dribbler when its centre is this far ahead of the robot's centre (m):
-/// the front is 0.075 m out and the ball's radius 0.0215 m ...
+/// around the front (`ROBOT.front_distance`) plus the ball's radius ...
 const HOLD_AHEAD: (f64, f64) = (0.07, 0.13);
 /// ... and at most this far to the side.
 const HOLD_SIDE: f64 = 0.04;

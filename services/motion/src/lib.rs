@@ -9,7 +9,8 @@
 //! `MotionState`.
 
 use domain::calc_motion::{calc_rotation, time_2d, MotionLimits};
-use domain::{BallState, Plan, RobotCommand, RobotPlan, RobotState, Skill, Vec2, World};
+use domain::rules::BALL_RADIUS;
+use domain::{BallState, Plan, RobotCommand, RobotPlan, RobotState, Skill, Vec2, World, ROBOT};
 use stack_config::MotionConfig;
 
 pub mod avoidance;
@@ -28,9 +29,10 @@ use rules::{Rules, SetPieceWatch, BALL_KEEP_OFF, ROBOT_RADIUS};
 
 pub use rules::legal_target;
 
-/// A ball at rest is collected with the robot's centre this far from it: the front (0.075 m
-/// from the centre) presses on the ball (radius 0.0215 m) for the dribbler.
-const COLLECT_DISTANCE: f64 = 0.09;
+/// A ball at rest is collected with the robot's centre this far from it: the front presses
+/// this much (m) into the ball's radius for the dribbler.
+const COLLECT_PRESS: f64 = 0.0065;
+const COLLECT_DISTANCE: f64 = ROBOT.front_distance + BALL_RADIUS - COLLECT_PRESS;
 /// Below this distance the trajectory is replaced by a proportional approach (no chatter).
 const SETTLE_DISTANCE: f64 = 0.03;
 /// Two robots' centres closer than this collide.

@@ -5,19 +5,18 @@
 //! where it is allowed; the avoidance checks the way there against the same rules.
 
 use domain::geometry::{closest_point_on_segment, distance_to_segment};
-use domain::{BallState, RobotState, Situation, Vec2, World};
+use domain::rules::{BALL_MOVED_DISTANCE, STOP_BALL_DISTANCE, STOP_MAX_SPEED};
+use domain::{BallState, RobotState, Situation, Vec2, World, ROBOT};
 
-pub const ROBOT_RADIUS: f64 = 0.09;
-pub const BALL_RADIUS: f64 = 0.0215;
-/// STOP rule: at most 1.5 m/s; the margin keeps noisy estimates and tracking under the limit.
-pub const STOP_SPEED: f64 = 1.3;
-/// STOP and their free kicks: 0.5 m between the robot and the ball, read strictly (from the
-/// robot's hull to the ball's surface), as a distance between centres.
-pub const BALL_KEEP_OFF: f64 = 0.5 + ROBOT_RADIUS + BALL_RADIUS;
+/// The robot's radius, which every margin below starts from.
+pub const ROBOT_RADIUS: f64 = ROBOT.radius;
+/// The STOP speed limit with a margin that keeps noisy estimates and tracking under it.
+pub const STOP_SPEED: f64 = STOP_MAX_SPEED - 0.2;
+/// STOP and their free kicks: the rules' distance between the robot and the ball, read
+/// strictly (from the robot's hull to the ball's surface), as a distance between centres.
+pub const BALL_KEEP_OFF: f64 = STOP_BALL_DISTANCE + ROBOT.ball_contact_distance();
 /// Targets keep a little more than that (strategy places robots 0.65 m away).
 pub const BALL_TARGET_DISTANCE: f64 = BALL_KEEP_OFF + 0.04;
-/// A set piece is taken once the ball has moved this far from its spot (rules: 0.05 m).
-pub const BALL_MOVED_DISTANCE: f64 = 0.05;
 /// Defense areas: a robot that may not enter keeps its whole hull outside; targets keep this
 /// much more (centre outside the area grown by it).
 pub const DEFENSE_TARGET_MARGIN: f64 = ROBOT_RADIUS + 0.05;
@@ -131,8 +130,9 @@ pub fn legal_target(target: Vec2, robot: &RobotState, world: &World, rules: &Rul
         robot.pos
     };
     let keeper = may_enter_our_area(robot, world);
+    let (wall_x, wall_y) = (field.wall_x() - WALL_TARGET_MARGIN, field.wall_y() - WALL_TARGET_MARGIN);
     let bounded = |p: Vec2| {
-        let p = field.clamp(p, -field.boundary_width + WALL_TARGET_MARGIN);
+        let p = Vec2::new(p.x.clamp(-wall_x, wall_x), p.y.clamp(-wall_y, wall_y));
         if keeper && field.in_our_defense_area(p, 0.0) {
             // The goalkeeper keeps its place in our area (never in theirs).
             p
@@ -206,7 +206,7 @@ pub fn forbidden_areas_grown(robot: &RobotState, world: &World, m: f64) -> impl 
 /// The rectangle the robot's centre must stay in (the walls).
 pub fn allowed_region(world: &World) -> (Vec2, Vec2) {
     let field = &world.field;
-    let hx = field.length / 2.0 + field.boundary_width - WALL_PATH_MARGIN;
-    let hy = field.width / 2.0 + field.boundary_width - WALL_PATH_MARGIN;
+    let hx = field.wall_x() - WALL_PATH_MARGIN;
+    let hy = field.wall_y() - WALL_PATH_MARGIN;
     (Vec2::new(-hx, -hy), Vec2::new(hx, hy))
 }

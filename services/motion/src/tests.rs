@@ -247,6 +247,26 @@ fn targets_are_made_legal_by_the_rules() {
 }
 
 #[test]
+fn targets_may_use_the_run_off_up_to_each_walls_margin() {
+    // Division A has 0.6 m behind the goal lines, 0.3 m beyond the touch lines.
+    let check = |field: Field, wanted: Vec2, expect: Vec2| {
+        let w = World {
+            field,
+            ..world(Situation::Play, robot(1, 0.0, 0.0))
+        };
+        let got = legal_target(wanted, &w.ours[0], &w, &rules_of(&w));
+        assert!((got - expect).norm() < 1e-9, "{wanted:?}: {got:?}, expected {expect:?}");
+    };
+    let margin = rules::WALL_TARGET_MARGIN;
+    let a = Field::division_a();
+    check(a, Vec2::new(6.4, 3.0), Vec2::new(6.4, 3.0));
+    check(a, Vec2::new(7.0, 3.0), Vec2::new(6.6 - margin, 3.0));
+    check(a, Vec2::new(0.0, 5.0), Vec2::new(0.0, 4.8 - margin));
+    let b = Field::division_b();
+    check(b, Vec2::new(4.7, 2.0), Vec2::new(4.8 - margin, 2.0));
+}
+
+#[test]
 fn a_ball_next_to_an_area_corner_still_gives_a_legal_target() {
     // The ball 0.2 m off the corner of their area, in STOP: pushing the target straight away
     // from the ball would land in the area; a point on the circle around the ball is taken.

@@ -2,9 +2,8 @@
 //! noisy detections with its own frame numbers, and handing its frames over after a latency.
 //! Frames are kept in SI units here; `wire` converts them to `SSL_DetectionFrame`s.
 
-use crate::field::FieldGeometry;
 use domain::geometry::wrap_angle;
-use domain::Vec2;
+use domain::{Field, Vec2};
 use rand::rngs::SmallRng;
 use rand::{Rng, SeedableRng};
 use rand_distr::{Distribution, Normal};
@@ -119,7 +118,7 @@ pub struct CameraSystem {
 }
 
 impl CameraSystem {
-    pub fn new(settings: CameraSettings, field: &FieldGeometry, seed: u64) -> CameraSystem {
+    pub fn new(settings: CameraSettings, field: &Field, seed: u64) -> CameraSystem {
         CameraSystem {
             settings,
             cameras: layout(settings.count, settings.overlap, field),
@@ -235,7 +234,7 @@ fn zero_mean_normal(sigma: f64) -> Normal<f64> {
 /// Splits the area inside the boundary walls into a grid of `count` cells (two rows when the
 /// count is even and at least 4, one row otherwise) and grows each cell by half the overlap
 /// toward its neighbours.
-pub fn layout(count: u8, overlap: f64, field: &FieldGeometry) -> Vec<Camera> {
+pub fn layout(count: u8, overlap: f64, field: &Field) -> Vec<Camera> {
     let count = u32::from(count.max(1));
     let rows = if count >= 4 && count.is_multiple_of(2) { 2 } else { 1 };
     let columns = count / rows;
@@ -286,7 +285,7 @@ mod tests {
 
     #[test]
     fn four_cameras_see_the_quadrants_with_an_overlap_strip() {
-        let field = FieldGeometry::for_division(Division::B);
+        let field = crate::field::for_division(Division::B);
         let cameras = layout(4, 0.2, &field);
         assert_eq!(cameras.len(), 4);
         let seeing = |p: Vec2| cameras.iter().filter(|c| c.sees(p)).map(|c| c.id).collect::<Vec<_>>();
@@ -301,7 +300,7 @@ mod tests {
 
     #[test]
     fn captures_follow_the_frame_rate_and_leave_after_the_latency() {
-        let field = FieldGeometry::for_division(Division::B);
+        let field = crate::field::for_division(Division::B);
         let mut system = CameraSystem::new(settings(), &field, 3);
         assert_eq!(system.take_capture_times(0.0, 0.001), vec![0.0]);
         assert!(system.take_capture_times(0.001, 0.016).is_empty());
@@ -320,7 +319,7 @@ mod tests {
 
     #[test]
     fn a_flying_ball_is_seen_displaced_away_from_the_camera() {
-        let field = FieldGeometry::for_division(Division::B);
+        let field = crate::field::for_division(Division::B);
         let mut system = CameraSystem::new(settings(), &field, 3);
         let centre = system.cameras()[3].centre;
         let true_pos = centre + Vec2::new(1.0, 0.0);

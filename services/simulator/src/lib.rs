@@ -21,7 +21,6 @@ pub mod referee;
 mod simulator;
 pub mod wire;
 
-pub use field::FieldGeometry;
 pub use opponent::Tactic;
 pub use physics::{ActuatorCommand, Ball, BallMotion, BallTouch, MotionRequest, Robot, TouchKind};
 pub use referee::{GameEvent, OperatorRequest};

@@ -7,12 +7,12 @@
 //! All decisions are made in the team's own frame (own goal at -x, attacking +x) and mirrored
 //! back to the field, so the same code plays either half.
 
-use crate::field::FieldGeometry;
 use crate::physics::{robot_front_touch_distance, ActuatorCommand, MotionRequest, PhysicsParams, Robot};
 use crate::referee::color;
 use domain::game::RefereeCommand;
 use domain::geometry::{cross, wrap_angle};
-use domain::Vec2;
+use domain::rules::{STOP_BALL_DISTANCE, STOP_MAX_SPEED};
+use domain::{Field, Vec2, ROBOT};
 use stack_config::TeamColor;
 use std::collections::BTreeMap;
 use std::f64::consts::PI;
@@ -44,10 +44,11 @@ const GOALKEEPER_DEPTH: f64 = 0.35;
 const DEFENSE_MARGIN: f64 = 0.15;
 const MARK_DISTANCE: f64 = 0.35;
 const WALL_DISTANCE: f64 = 0.65;
-/// STOP and rival set pieces: 0.5 m between the ball and the robot's hull, and some margin.
-const BALL_KEEP_OFF: f64 = 0.5 + 0.09 + 0.08;
-/// STOP speed limit (rules: 1.5 m/s) with a margin for the controller's overshoot.
-const STOP_SPEED: f64 = 1.3;
+/// STOP and rival set pieces: the rules' distance between the ball and the robot's hull, and
+/// some margin.
+const BALL_KEEP_OFF: f64 = STOP_BALL_DISTANCE + ROBOT.radius + 0.08;
+/// The STOP speed limit with a margin for the controller's overshoot.
+const STOP_SPEED: f64 = STOP_MAX_SPEED - 0.2;
 /// The controller brakes at this deceleration, below the robots' limit to absorb latency.
 const PLANNED_DECEL: f64 = 2.5;
 const MAX_SPEED: f64 = 3.0;
@@ -111,7 +112,7 @@ pub struct ScriptedOpponent {
     team: TeamColor,
     /// -1 when the team's own goal is at +x: multiplies x into and out of the team frame.
     flip: f64,
-    field: FieldGeometry,
+    field: Field,
     touch_distance: f64,
     tactics: Vec<(u32, Tactic)>,
     /// Marker id -> marked rival id, kept while still sensible so markers do not swap.
@@ -119,7 +120,7 @@ pub struct ScriptedOpponent {
 }
 
 impl ScriptedOpponent {
-    pub fn new(team: TeamColor, own_goal_positive_x: bool, field: FieldGeometry, params: &PhysicsParams) -> Self {
+    pub fn new(team: TeamColor, own_goal_positive_x: bool, field: Field, params: &PhysicsParams) -> Self {
         ScriptedOpponent {
             team,
             flip: if own_goal_positive_x { -1.0 } else { 1.0 },
@@ -564,7 +565,7 @@ impl ScriptedOpponent {
     }
 
     fn in_own_defense_area(&self, p: Vec2, margin: f64) -> bool {
-        self.field.in_defense_area(p, -1.0, margin)
+        crate::field::in_defense_area(&self.field, p, -1.0, margin)
     }
 
     fn outside_own_defense_area(&self, p: Vec2, margin: f64) -> Vec2 {
@@ -599,8 +600,8 @@ impl ScriptedOpponent {
 
 /// Moves a point out of the defense area on the side of `sign`, grown by `margin`, through the
 /// nearest edge.
-fn push_out_of_defense_area(field: &FieldGeometry, p: Vec2, sign: f64, margin: f64) -> Vec2 {
-    if !field.in_defense_area(p, sign, margin) {
+fn push_out_of_defense_area(field: &Field, p: Vec2, sign: f64, margin: f64) -> Vec2 {
+    if !crate::field::in_defense_area(field, p, sign, margin) {
         return p;
     }
     let front_x = (field.half_length() - field.defense_depth - margin) * sign;
@@ -631,7 +632,7 @@ mod tests {
     use stack_config::Division;
 
     fn opponent() -> ScriptedOpponent {
-        let field = FieldGeometry::for_division(Division::B);
+        let field = crate::field::for_division(Division::B);
         ScriptedOpponent::new(TeamColor::Yellow, true, field, &PhysicsParams::default())
     }
 

@@ -3,15 +3,13 @@
 //! touch it last, forces a start when a set piece is not taken in time, and takes operator
 //! requests. Its state is sent as `Referee` packets (see `wire`).
 
-use crate::field::FieldGeometry;
 use domain::game::{Color, GameState, RefereeCommand};
-use domain::Vec2;
+use domain::rules::BALL_MOVED_DISTANCE;
+use domain::{Field, Vec2};
 use stack_config::TeamColor;
 
 /// `Referee.Stage` NORMAL_FIRST_HALF: the only stage this controller plays.
 pub const STAGE_NORMAL_FIRST_HALF: i32 = 1;
-/// The ball counts as moved (a set piece taken) once this far from where it was (rules: 0.05 m).
-const BALL_MOVED_DISTANCE: f64 = 0.05;
 /// Distance of a free kick spot from the touch line and the goal line after a ball out.
 const FREE_KICK_LINE_DISTANCE: f64 = 0.2;
 /// Without the ball moving this far for `NO_PROGRESS_S`, the game is restarted.
@@ -152,7 +150,7 @@ pub enum GameEvent {
 #[derive(Debug, Clone)]
 pub struct GameController {
     settings: RefereeSettings,
-    field: FieldGeometry,
+    field: Field,
     ball_radius: f64,
     command: RefereeCommand,
     previous_command: RefereeCommand,
@@ -185,7 +183,7 @@ pub fn color(team: TeamColor) -> Color {
 impl GameController {
     /// A game about to start: the first kickoff is being prepared (the ball must be at the
     /// centre).
-    pub fn new(settings: RefereeSettings, field: FieldGeometry, ball_radius: f64) -> GameController {
+    pub fn new(settings: RefereeSettings, field: Field, ball_radius: f64) -> GameController {
         let first = settings.first_kickoff;
         let record = |name: &str| TeamRecord {
             name: name.to_string(),
@@ -516,7 +514,11 @@ mod tests {
             blue_on_positive_half: true,
             half_duration: 300.0,
         };
-        GameController::new(settings, FieldGeometry::for_division(Division::B), 0.0215)
+        GameController::new(
+            settings,
+            crate::field::for_division(Division::B),
+            domain::rules::BALL_RADIUS,
+        )
     }
 
     #[test]

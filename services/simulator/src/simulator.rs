@@ -3,7 +3,6 @@
 //! what the caller steps, and all noise comes from the seed.
 
 use crate::cameras::{CameraSettings, CameraSystem, Scene, SceneRobot};
-use crate::field::FieldGeometry;
 use crate::opponent::{OpponentInputs, RefereeView, ScriptedOpponent, Tactic, DECISION_PERIOD};
 use crate::physics::{
     ActuatorCommand, Ball, BallParams, BallTouch, Physics, PhysicsParams, Robot, RobotParams, STEP_US,
@@ -12,7 +11,7 @@ use crate::referee::{GameController, GameEvent, OperatorRequest, RefereeAction, 
 use crate::wire;
 use domain::game::GameState;
 use domain::geometry::wrap_angle;
-use domain::Vec2;
+use domain::{Field, Vec2};
 use proto::grsim::GrSimPacket;
 use proto::referee::Referee;
 use proto::sim::{
@@ -89,7 +88,7 @@ impl Simulator {
     pub fn new(setup: impl Into<SimulatorSetup>, seed: u64) -> Simulator {
         let setup = setup.into();
         let config = &setup.simulator;
-        let field = FieldGeometry::for_division(config.division);
+        let field = crate::field::for_division(config.division);
         let params = physics_params(config);
         let blue_on_positive_half = setup.blue_on_positive_half();
         let mut robots = Vec::new();
@@ -124,7 +123,7 @@ impl Simulator {
             let own_goal_positive_x = (team == TeamColor::Blue) == blue_on_positive_half;
             ScriptedOpponent::new(team, own_goal_positive_x, field, &params)
         });
-        let geometry = wire::geometry(&field, &params.ball, params.robot.radius);
+        let geometry = wire::geometry(&field, &params.ball, params.robot.body.radius);
         let mut simulator = Simulator {
             referee: GameController::new(referee_settings, field, params.ball.radius),
             physics,
@@ -243,7 +242,7 @@ impl Simulator {
         &self.setup
     }
 
-    pub fn field(&self) -> &FieldGeometry {
+    pub fn field(&self) -> &Field {
         &self.physics.field
     }
 
@@ -551,7 +550,7 @@ impl Simulator {
     /// Moves robots that would overlap the ball just outside it.
     fn clear_robots_from_ball(&mut self) {
         let ball = self.physics.ball.pos;
-        let clearance = self.physics.params.robot.radius + self.physics.params.ball.radius + 0.01;
+        let clearance = self.physics.params.robot.body.radius + self.physics.params.ball.radius + 0.01;
         for robot in self.physics.robots.iter_mut().filter(|r| r.present) {
             let offset = robot.pos - ball;
             let distance = offset.norm();
@@ -657,7 +656,7 @@ fn camera_settings(config: &SimulatorConfig) -> CameraSettings {
 
 /// Start positions of one team in its half (`side` = +1: the positive half): the goalkeeper in
 /// front of its goal, the others spread out, all outside the centre circle, facing the centre.
-fn kickoff_formation(field: &FieldGeometry, side: f64, count: u8) -> Vec<(Vec2, f64)> {
+fn kickoff_formation(field: &Field, side: f64, count: u8) -> Vec<(Vec2, f64)> {
     const FIELD_SLOTS: [(f64, f64); 10] = [
         (1.5, 0.0),
         (1.0, 1.2),

@@ -3,9 +3,9 @@
 //! commands in (m, m/s, degrees for kick angles).
 
 use crate::cameras::{CameraFrame, RobotSeen};
-use crate::field::FieldGeometry;
 use crate::physics::{ActuatorCommand, BallParams, MotionRequest};
 use crate::referee::{RefereeSnapshot, TeamRecord, STAGE_NORMAL_FIRST_HALF};
+use domain::Field;
 use proto::referee::{Referee, TeamInfo};
 use proto::sim::robot_move_command::Command as MoveCommand;
 use proto::vision::{
@@ -99,7 +99,7 @@ fn shape_name(shape: SslFieldShapeType) -> &'static str {
 
 /// The field geometry with named lines, the centre circle, the penalty-area fields and the
 /// ball models.
-pub fn geometry(field: &FieldGeometry, ball: &BallParams, max_robot_radius: f64) -> SslGeometryData {
+pub fn geometry(field: &Field, ball: &BallParams, max_robot_radius: f64) -> SslGeometryData {
     let (hl, hw) = (field.half_length(), field.half_width());
     let (depth, half_defense) = (field.defense_depth, field.defense_width / 2.0);
     let thickness = mm(field.line_thickness);
@@ -298,8 +298,8 @@ mod tests {
 
     #[test]
     fn geometry_is_in_millimetres_with_named_lines() {
-        let field = FieldGeometry::for_division(Division::A);
-        let data = geometry(&field, &BallParams::default(), 0.09);
+        let field = crate::field::for_division(Division::A);
+        let data = geometry(&field, &BallParams::default(), domain::ROBOT.radius);
         assert_eq!((data.field.field_length, data.field.field_width), (12000, 9000));
         assert_eq!(data.field.boundary_width_goal_line, Some(600));
         assert_eq!(data.field.penalty_area_width, Some(3600));

@@ -6,13 +6,14 @@
 /// The process adapter: iceoryx2, sockets and the stage loop around this library's logic.
 pub mod process;
 
-use domain::{Field, Plan, RobotPlan, RobotState, Situation, Skill, Vec2, World};
+use domain::rules::STOP_BALL_DISTANCE;
+use domain::{Field, Plan, RobotPlan, RobotState, Situation, Skill, Vec2, World, ROBOT};
 use stack_config::StrategyConfig;
 
-/// Robot radius plus ball radius: the closest the robot centre gets to the ball centre.
-const CONTACT: f64 = 0.09 + 0.0215;
-/// The STOP and free-kick distance, with a margin.
-const BALL_CLEARANCE: f64 = 0.5 + 0.15;
+/// The closest the robot centre gets to the ball centre.
+const CONTACT: f64 = ROBOT.ball_contact_distance();
+/// The STOP and free-kick distance, with a margin (motion keeps the rules' distance strictly).
+const BALL_CLEARANCE: f64 = STOP_BALL_DISTANCE + 0.15;
 
 pub fn plan(world: &World, config: &StrategyConfig) -> Plan {
     let goalkeeper = goalkeeper_id(world, config);

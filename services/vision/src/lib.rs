@@ -133,18 +133,23 @@ fn geometry(g: &proto::vision::SslGeometryData) -> Result<(Field, Option<BallMod
         (Some(d), Some(w)) if d > 0 && w > 0 => (m(d), m(w)),
         _ => defense_area_from_lines(f).unwrap_or((default.defense_depth, default.defense_width)),
     };
+    // An optional size that is absent or not positive reads as the default's.
+    let optional = |mm: Option<i32>, default: f64| mm.filter(|&v| v > 0).map_or(default, m);
+    let boundary_width = m(f.boundary_width.max(0));
     let field = Field {
         length: m(f.field_length),
         width: m(f.field_width),
         goal_width: m(f.goal_width.max(0)),
         goal_depth: m(f.goal_depth.max(0)),
-        boundary_width: m(f.boundary_width.max(0)),
+        goal_height: optional(f.goal_height, default.goal_height),
+        boundary_width,
+        // Older vision systems have one boundary width for all four sides.
+        boundary_width_goal_line: optional(f.boundary_width_goal_line, boundary_width),
         defense_depth,
         defense_width,
-        center_circle_radius: f
-            .center_circle_radius
-            .filter(|&r| r > 0)
-            .map_or(default.center_circle_radius, m),
+        center_circle_radius: optional(f.center_circle_radius, default.center_circle_radius),
+        line_thickness: optional(f.line_thickness, default.line_thickness),
+        goal_center_to_penalty_mark: optional(f.goal_center_to_penalty_mark, default.goal_center_to_penalty_mark),
     };
     let model = g
         .models

@@ -237,3 +237,36 @@ fn the_defense_area_comes_from_the_size_fields_or_else_from_the_named_lines() {
     let none = geometry_field(base);
     assert_eq!(none.defense_depth, Field::default().defense_depth);
 }
+
+#[test]
+fn the_optional_sizes_are_read_and_default_when_absent() {
+    use proto::vision::SslGeometryFieldSize;
+    let base = SslGeometryFieldSize {
+        field_length: 12000,
+        field_width: 9000,
+        boundary_width: 300,
+        ..Default::default()
+    };
+    let sent = geometry_field(SslGeometryFieldSize {
+        goal_height: Some(150),
+        boundary_width_goal_line: Some(600),
+        line_thickness: Some(20),
+        goal_center_to_penalty_mark: Some(8000),
+        ..base.clone()
+    });
+    let read = |f: Field| {
+        (
+            f.goal_height,
+            f.boundary_width_goal_line,
+            f.line_thickness,
+            f.goal_center_to_penalty_mark,
+        )
+    };
+    assert_eq!(read(sent), (0.15, 0.6, 0.02, 8.0));
+    // Absent: the default's, and behind the goal lines the one boundary width.
+    let d = Field::default();
+    assert_eq!(
+        read(geometry_field(base)),
+        (d.goal_height, 0.3, d.line_thickness, d.goal_center_to_penalty_mark)
+    );
+}

@@ -24,7 +24,7 @@ pub struct BallParams {
 impl Default for BallParams {
     fn default() -> Self {
         BallParams {
-            radius: 0.0215,
+            radius: domain::rules::BALL_RADIUS,
             acc_slide: -3.0,
             acc_roll: -0.26,
             k_switch: 0.64,

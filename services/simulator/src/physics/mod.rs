@@ -8,9 +8,8 @@ pub mod robot;
 pub use ball::{Ball, BallMotion, BallParams};
 pub use robot::{ActuatorCommand, MotionRequest, Robot, RobotParams};
 
-use crate::field::FieldGeometry;
 use contact::{bounce, hull_contact, segment_contact};
-use domain::Vec2;
+use domain::{Field, Vec2};
 use stack_config::TeamColor;
 
 /// The physics step. 1 ms keeps a 6.5 m/s ball moving 6.5 mm a step, far less than the ball's
@@ -65,7 +64,7 @@ pub struct BallTouch {
 /// The simulated world.
 #[derive(Debug, Clone)]
 pub struct Physics {
-    pub field: FieldGeometry,
+    pub field: Field,
     pub params: PhysicsParams,
     pub ball: Ball,
     /// Blue robots by id, then yellow robots by id.
@@ -74,7 +73,7 @@ pub struct Physics {
 }
 
 impl Physics {
-    pub fn new(field: FieldGeometry, params: PhysicsParams, robots: Vec<Robot>) -> Physics {
+    pub fn new(field: Field, params: PhysicsParams, robots: Vec<Robot>) -> Physics {
         Physics {
             field,
             params,
@@ -149,13 +148,13 @@ impl Physics {
         let p = robot.to_local(self.ball.pos);
         let touching = robot_front_touch_distance(&self.params);
         self.ball.z < self.params.ball.radius
-            && p.x >= self.params.robot.front_distance
+            && p.x >= self.params.robot.body.front_distance
             && p.x <= touching + reach
-            && p.y.abs() <= self.params.robot.front_half_width()
+            && p.y.abs() <= self.params.robot.body.front_half_width()
     }
 
     fn separate_robots(&mut self) {
-        let diameter = 2.0 * self.params.robot.radius;
+        let diameter = 2.0 * self.params.robot.body.radius;
         for i in 0..self.robots.len() {
             for j in i + 1..self.robots.len() {
                 let (left, right) = self.robots.split_at_mut(j);
@@ -187,10 +186,10 @@ impl Physics {
     }
 
     fn keep_robots_inside_walls(&mut self) {
-        let radius = self.params.robot.radius;
+        let radius = self.params.robot.body.radius;
         let (wall_x, wall_y) = (self.field.wall_x() - radius, self.field.wall_y() - radius);
-        let goal_walls = self.field.goal_walls();
-        let half_thickness = self.field.goal_wall_thickness / 2.0;
+        let goal_walls = crate::field::goal_walls(&self.field);
+        let half_thickness = crate::field::GOAL_WALL_THICKNESS / 2.0;
         for robot in self.robots.iter_mut().filter(|r| r.present) {
             if robot.pos.x.abs() > wall_x {
                 robot.pos.x = wall_x.copysign(robot.pos.x);
@@ -236,8 +235,8 @@ impl Physics {
         }
         // A ball flying higher than the goal passes over it.
         if ball.z < self.field.goal_height {
-            let half_thickness = self.field.goal_wall_thickness / 2.0;
-            for wall in self.field.goal_walls() {
+            let half_thickness = crate::field::GOAL_WALL_THICKNESS / 2.0;
+            for wall in crate::field::goal_walls(&self.field) {
                 let contact = segment_contact(ball.pos, wall.a, wall.b, half_thickness);
                 if contact.distance < radius {
                     ball.pos = contact.point + contact.normal * radius;
@@ -257,7 +256,7 @@ impl Physics {
         let now = self.time_us;
         for index in 0..self.robots.len() {
             let robot = &self.robots[index];
-            if !robot.present || self.ball.z >= params.robot.height {
+            if !robot.present || self.ball.z >= params.robot.body.height {
                 continue;
             }
             let command = *robot.active_command();
@@ -291,7 +290,7 @@ impl Physics {
                 return;
             }
             let local = robot.to_local(self.ball.pos);
-            let contact = hull_contact(local, params.robot.radius, params.robot.front_distance);
+            let contact = hull_contact(local, params.robot.body.radius, params.robot.body.front_distance);
             if contact.distance >= params.ball.radius {
                 continue;
             }
@@ -397,7 +396,7 @@ impl Physics {
 
 /// Distance from a robot's centre to the centre of a ball touching its front.
 pub fn robot_front_touch_distance(params: &PhysicsParams) -> f64 {
-    params.robot.front_distance + params.ball.radius
+    params.robot.body.front_distance + params.ball.radius
 }
 
 #[cfg(test)]
@@ -407,7 +406,7 @@ mod tests {
 
     fn world(robots: Vec<Robot>) -> Physics {
         Physics::new(
-            FieldGeometry::for_division(Division::B),
+            crate::field::for_division(Division::B),
             PhysicsParams::default(),
             robots,
         )
@@ -433,7 +432,7 @@ mod tests {
         physics.teleport_ball(Vec2::new(0.0, 3.0), 0.0, Vec2::new(0.0, 2.0), 0.0, false);
         run(&mut physics, 300);
         assert!(physics.ball.vel.y < 0.0, "{:?}", physics.ball.vel);
-        assert!(physics.ball.pos.y <= physics.field.wall_y() - 0.0215 + 1e-12);
+        assert!(physics.ball.pos.y <= physics.field.wall_y() - physics.params.ball.radius + 1e-12);
     }
 
     #[test]

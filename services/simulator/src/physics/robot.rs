@@ -2,17 +2,15 @@
 //! motors (command latency, watchdog, acceleration and speed limits).
 
 use domain::geometry::{rotate, wrap_angle};
-use domain::Vec2;
+use domain::{RobotSpec, Vec2, ROBOT};
 use stack_config::TeamColor;
 use std::collections::VecDeque;
 
 /// The robots' shape and limits, shared by all robots.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct RobotParams {
-    pub radius: f64,
-    pub height: f64,
-    /// Distance from the centre to the flat front (the kicker and dribbler).
-    pub front_distance: f64,
+    /// The shape, the stack's robot's unless a test says otherwise.
+    pub body: RobotSpec,
     pub max_speed: f64,
     pub max_accel: f64,
     pub max_angular_speed: f64,
@@ -33,9 +31,7 @@ pub struct RobotParams {
 impl Default for RobotParams {
     fn default() -> Self {
         RobotParams {
-            radius: 0.09,
-            height: 0.15,
-            front_distance: 0.075,
+            body: ROBOT,
             max_speed: 3.5,
             max_accel: 4.0,
             max_angular_speed: 15.0,
@@ -47,15 +43,6 @@ impl Default for RobotParams {
             kicker_recharge_us: 200_000,
             dribbler_catch_speed: 2.0,
         }
-    }
-}
-
-impl RobotParams {
-    /// Half the width of the flat front.
-    pub fn front_half_width(&self) -> f64 {
-        (self.radius * self.radius - self.front_distance * self.front_distance)
-            .max(0.0)
-            .sqrt()
     }
 }
 
