@@ -3,8 +3,9 @@
 //!
 //! **Architecture Invariant:** this is the only crate that knows the frame layout. Every frame is
 //! `#[repr(C)]`, fixed capacity with a count, pointer-free, carries a versioned type name and has
-//! its size pinned by a `const` assertion: a layout change that forgets to bump the version fails
-//! to compile.
+//! its size and the offset of every field pinned by `const` assertions (`pin_layout!`): a layout
+//! change that forgets to bump the version fails to compile. Read back, a robot or ball with a
+//! non-finite number is dropped and counted ([`Checked`]).
 
 pub mod frames;
 mod services;

@@ -1,4 +1,4 @@
-use super::{finite, FrameHeader};
+use super::FrameHeader;
 use domain::{GameState, RefereeCommand, Vec2};
 use iceoryx2::prelude::ZeroCopySend;
 
@@ -26,7 +26,23 @@ pub struct GameStateFrame {
     pub _reserved: u32,
 }
 
-const _: () = assert!(core::mem::size_of::<GameStateFrame>() == 24 + 40 + 16 + 8);
+pin_layout!(GameStateFrame, size 88, {
+    header: 0,
+    command: 24,
+    previous_command: 28,
+    command_counter: 32,
+    stage: 36,
+    blue_score: 40,
+    yellow_score: 44,
+    blue_goalkeeper: 48,
+    yellow_goalkeeper: 52,
+    blue_on_positive_half: 56,
+    has_designated_position: 60,
+    designated_x: 64,
+    designated_y: 72,
+    received: 80,
+    _reserved: 84,
+});
 
 impl GameStateFrame {
     pub fn new(header: FrameHeader, g: &GameState) -> GameStateFrame {
@@ -61,14 +77,38 @@ impl From<&GameStateFrame> for GameState {
             yellow_score: f.yellow_score,
             blue_goalkeeper: f.blue_goalkeeper.min(15) as u8,
             yellow_goalkeeper: f.yellow_goalkeeper.min(15) as u8,
+            // A non-finite position is none: no made-up spot at the centre.
             designated_position: (f.has_designated_position != 0)
-                .then(|| Vec2::new(finite(f.designated_x), finite(f.designated_y))),
+                .then(|| Vec2::new(f.designated_x, f.designated_y))
+                .filter(|p| p.x.is_finite() && p.y.is_finite()),
             blue_on_positive_half: match f.blue_on_positive_half {
                 0 => Some(false),
                 1 => Some(true),
                 _ => None,
             },
             received: f.received != 0,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_non_finite_placement_position_reads_as_none() {
+        let game = GameState {
+            designated_position: Some(Vec2::new(1.0, -2.0)),
+            ..GameState::default()
+        };
+        for (x, expect) in [
+            (1.0, Some(Vec2::new(1.0, -2.0))),
+            (f64::NAN, None),
+            (f64::INFINITY, None),
+        ] {
+            let mut frame = GameStateFrame::new(FrameHeader::default(), &game);
+            frame.designated_x = x;
+            assert_eq!(GameState::from(&frame).designated_position, expect, "x = {x}");
         }
     }
 }

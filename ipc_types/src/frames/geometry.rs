@@ -21,7 +21,20 @@ pub struct FieldFrame {
     pub goal_center_to_penalty_mark: f64,
 }
 
-const _: () = assert!(core::mem::size_of::<FieldFrame>() == 96);
+pin_layout!(FieldFrame, size 96, {
+    length: 0,
+    width: 8,
+    goal_width: 16,
+    goal_depth: 24,
+    goal_height: 32,
+    boundary_width: 40,
+    boundary_width_goal_line: 48,
+    defense_depth: 56,
+    defense_width: 64,
+    center_circle_radius: 72,
+    line_thickness: 80,
+    goal_center_to_penalty_mark: 88,
+});
 
 /// Field geometry and ball model (vision -> all), metres. v2: the goal height, the run-off
 /// behind the goal lines, the line thickness and the penalty mark.
@@ -39,7 +52,15 @@ pub struct GeometryFrame {
     pub k_switch: f64,
 }
 
-const _: () = assert!(core::mem::size_of::<GeometryFrame>() == 24 + 96 + 8 + 24);
+pin_layout!(GeometryFrame, size 152, {
+    header: 0,
+    field: 24,
+    has_ball_model: 120,
+    _reserved: 124,
+    acc_slide: 128,
+    acc_roll: 136,
+    k_switch: 144,
+});
 
 impl From<&Field> for FieldFrame {
     fn from(f: &Field) -> FieldFrame {

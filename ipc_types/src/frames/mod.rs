@@ -1,5 +1,21 @@
 //! Fixed-layout frames. Every frame begins with a [`FrameHeader`].
 
+/// Pins a frame type's layout: its size and the offset of every one of its fields (the list
+/// must name them all: the destructuring below has no `..`). A field reordered, resized or
+/// added fails to compile here, which is when the frame's version is bumped.
+macro_rules! pin_layout {
+    ($t:ident, size $size:expr, { $($field:ident: $offset:expr),+ $(,)? }) => {
+        const _: () = {
+            assert!(core::mem::size_of::<$t>() == $size);
+            $(assert!(core::mem::offset_of!($t, $field) == $offset);)+
+            #[allow(dead_code)]
+            fn every_field_is_pinned(frame: &$t) {
+                let $t { $($field: _),+ } = frame;
+            }
+        };
+    };
+}
+
 mod camera;
 mod command;
 mod game_state;
@@ -31,7 +47,33 @@ pub struct FrameHeader {
     pub publish_ns: u64,
 }
 
-const _: () = assert!(core::mem::size_of::<FrameHeader>() == 24);
+pin_layout!(FrameHeader, size 24, { seq: 0, origin_ns: 8, publish_ns: 16 });
+
+/// A frame read from another process in domain terms, without the robots and balls that
+/// carried a non-finite number (a corrupt frame: no plausible robot at the centre instead):
+/// `dropped` counts them, and the reading stage adds it to its status `rejected` counter.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Checked<T> {
+    pub value: T,
+    pub dropped: u32,
+}
+
+/// Keeps the items whose numbers are all finite, counting the others.
+pub(crate) fn keep_finite<U, const N: usize>(
+    items: impl IntoIterator<Item = U>,
+    numbers: impl Fn(&U) -> [f64; N],
+) -> Checked<Vec<U>> {
+    let mut dropped = 0;
+    let value = items
+        .into_iter()
+        .filter(|item| {
+            let finite = numbers(item).iter().all(|v| v.is_finite());
+            dropped += u32::from(!finite);
+            finite
+        })
+        .collect();
+    Checked { value, dropped }
+}
 
 /// The processes of a stack, as numbered in status frames.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]

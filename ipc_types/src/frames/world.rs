@@ -1,5 +1,5 @@
 use super::geometry::plausible;
-use super::{fill, finite, flag, valid, FieldFrame, FrameHeader};
+use super::{fill, finite, flag, keep_finite, valid, Checked, FieldFrame, FrameHeader};
 use crate::MAX_ROBOTS;
 use domain::ball::{BallModel, BallPhase};
 use domain::game::TeamGame;
@@ -112,11 +112,57 @@ pub struct WorldFrame {
     pub theirs: [RobotFrame; MAX_ROBOTS],
 }
 
-const _: () = assert!(core::mem::size_of::<RobotFrame>() == 56);
-const _: () = assert!(core::mem::size_of::<TeamGameFrame>() == 40);
-const _: () = assert!(core::mem::size_of::<BallFrame>() == 56);
-const _: () = assert!(core::mem::size_of::<BallModelFrame>() == 24);
-const _: () = assert!(core::mem::size_of::<WorldFrame>() == 24 + 8 + 16 + 56 + 24 + 40 + 96 + 2 * 56 * MAX_ROBOTS);
+pin_layout!(RobotFrame, size 56, {
+    id: 0,
+    _reserved: 4,
+    x: 8,
+    y: 16,
+    vx: 24,
+    vy: 32,
+    orientation: 40,
+    angular_vel: 48,
+});
+pin_layout!(BallFrame, size 56, {
+    visible: 0,
+    sliding: 4,
+    x: 8,
+    y: 16,
+    z: 24,
+    vx: 32,
+    vy: 40,
+    kick_speed: 48,
+});
+pin_layout!(BallModelFrame, size 24, { acc_slide: 0, acc_roll: 8, k_switch: 16 });
+pin_layout!(TeamGameFrame, size 40, {
+    situation: 0,
+    ours: 1,
+    our_goalkeeper: 2,
+    their_goalkeeper: 3,
+    command_counter: 4,
+    our_score: 8,
+    their_score: 12,
+    has_designated_position: 16,
+    _reserved: 20,
+    designated_x: 24,
+    designated_y: 32,
+});
+pin_layout!(WorldFrame, size 264 + 2 * 56 * MAX_ROBOTS, {
+    header: 0,
+    time: 24,
+    our_color: 32,
+    our_goal_on_negative_x: 33,
+    stale: 34,
+    _reserved: 35,
+    our_count: 36,
+    their_count: 40,
+    _reserved2: 44,
+    ball: 48,
+    ball_model: 104,
+    game: 128,
+    field: 168,
+    ours: 264,
+    theirs: 264 + 56 * MAX_ROBOTS,
+});
 
 fn situation_code(s: Situation) -> (u8, u8) {
     use Situation::*;
@@ -168,10 +214,38 @@ fn robot_frame(r: &RobotState) -> RobotFrame {
 fn robot_state(r: &RobotFrame) -> RobotState {
     RobotState {
         id: r.id.min(u8::MAX as u32) as u8,
-        pos: Vec2::new(finite(r.x), finite(r.y)),
-        vel: Vec2::new(finite(r.vx), finite(r.vy)),
-        orientation: finite(r.orientation),
-        angular_vel: finite(r.angular_vel),
+        pos: Vec2::new(r.x, r.y),
+        vel: Vec2::new(r.vx, r.vy),
+        orientation: r.orientation,
+        angular_vel: r.angular_vel,
+    }
+}
+
+fn robots(list: &[RobotFrame; MAX_ROBOTS], count: u32) -> Checked<Vec<RobotState>> {
+    keep_finite(valid(list, count).iter().map(robot_state), |r| {
+        [r.pos.x, r.pos.y, r.vel.x, r.vel.y, r.orientation, r.angular_vel]
+    })
+}
+
+/// The ball, unless it is not visible or a number of its state is not finite (then counted).
+fn ball_state(b: &BallFrame) -> Checked<Option<BallState>> {
+    let visible = (b.visible != 0).then(|| BallState {
+        pos: Vec2::new(b.x, b.y),
+        vel: Vec2::new(b.vx, b.vy),
+        z: b.z,
+        phase: if b.sliding != 0 {
+            // A non-finite kick speed is a defined value, "just kicked" (see `BallPhase`).
+            BallPhase::Sliding {
+                kick_speed: finite(b.kick_speed),
+            }
+        } else {
+            BallPhase::Rolling
+        },
+    });
+    let kept = keep_finite(visible, |b| [b.pos.x, b.pos.y, b.vel.x, b.vel.y, b.z]);
+    Checked {
+        value: kept.value.into_iter().next(),
+        dropped: kept.dropped,
     }
 }
 
@@ -242,40 +316,43 @@ impl WorldFrame {
     }
 }
 
-impl From<&WorldFrame> for World {
-    fn from(f: &WorldFrame) -> World {
+impl From<&WorldFrame> for Checked<World> {
+    /// Robots and the ball with a non-finite number are dropped and counted.
+    fn from(f: &WorldFrame) -> Checked<World> {
         let g = &f.game;
-        World {
-            time: finite(f.time),
-            ball: (f.ball.visible != 0).then(|| BallState {
-                pos: Vec2::new(finite(f.ball.x), finite(f.ball.y)),
-                vel: Vec2::new(finite(f.ball.vx), finite(f.ball.vy)),
-                z: finite(f.ball.z),
-                phase: if f.ball.sliding != 0 {
-                    // A non-finite kick speed reads as "just kicked" (see `BallPhase`).
-                    BallPhase::Sliding {
-                        kick_speed: finite(f.ball.kick_speed),
-                    }
-                } else {
-                    BallPhase::Rolling
+        let ball = ball_state(&f.ball);
+        let (ours, theirs) = (robots(&f.ours, f.our_count), robots(&f.theirs, f.their_count));
+        Checked {
+            value: World {
+                time: finite(f.time),
+                ball: ball.value,
+                ours: ours.value,
+                theirs: theirs.value,
+                game: TeamGame {
+                    situation: situation_from_code(g.situation, g.ours),
+                    command_counter: g.command_counter,
+                    our_score: g.our_score,
+                    their_score: g.their_score,
+                    our_goalkeeper: g.our_goalkeeper,
+                    their_goalkeeper: g.their_goalkeeper,
+                    // A non-finite position is none: no made-up spot at the centre.
+                    designated_position: (g.has_designated_position != 0)
+                        .then(|| Vec2::new(g.designated_x, g.designated_y))
+                        .filter(|p| p.x.is_finite() && p.y.is_finite()),
                 },
-            }),
-            ours: valid(&f.ours, f.our_count).iter().map(robot_state).collect(),
-            theirs: valid(&f.theirs, f.their_count).iter().map(robot_state).collect(),
-            game: TeamGame {
-                situation: situation_from_code(g.situation, g.ours),
-                command_counter: g.command_counter,
-                our_score: g.our_score,
-                their_score: g.their_score,
-                our_goalkeeper: g.our_goalkeeper,
-                their_goalkeeper: g.their_goalkeeper,
-                designated_position: (g.has_designated_position != 0)
-                    .then(|| Vec2::new(finite(g.designated_x), finite(g.designated_y))),
+                field: (&f.field).into(),
+                ball_model: (&f.ball_model).into(),
+                stale: f.stale != 0,
             },
-            field: (&f.field).into(),
-            ball_model: (&f.ball_model).into(),
-            stale: f.stale != 0,
+            dropped: ball.dropped + ours.dropped + theirs.dropped,
         }
+    }
+}
+
+impl From<&WorldFrame> for World {
+    /// As `Checked<World>`, without the count (for observers; stages count).
+    fn from(f: &WorldFrame) -> World {
+        Checked::<World>::from(f).value
     }
 }
 
@@ -361,5 +438,100 @@ mod tests {
             BallPhase::Sliding { kick_speed: 0.0 },
             "NaN reads as just kicked"
         );
+    }
+
+    fn scene() -> World {
+        let robot = |id: u8, x: f64| RobotState {
+            id,
+            pos: Vec2::new(x, 0.5),
+            vel: Vec2::new(0.2, 0.0),
+            ..RobotState::default()
+        };
+        World {
+            ball: Some(BallState {
+                pos: Vec2::new(0.3, -0.2),
+                ..BallState::default()
+            }),
+            ours: vec![robot(0, -1.0), robot(1, -2.0)],
+            theirs: vec![robot(4, 1.0), robot(5, 2.0)],
+            ..World::default()
+        }
+    }
+
+    /// What is left of a frame (whether the ball, our ids, their ids) and how many were dropped.
+    type Left = (bool, Vec<u8>, Vec<u8>, u32);
+
+    /// Corrupts numbers of the frame of `scene()`, then reads it.
+    fn read_with(corrupt: impl Fn(&mut WorldFrame)) -> Left {
+        let identity = WorldIdentity {
+            our_color: domain::game::Color::Blue,
+            our_goal_on_negative_x: true,
+        };
+        let mut frame = WorldFrame::new(FrameHeader::default(), &scene(), identity);
+        corrupt(&mut frame);
+        let read = Checked::<World>::from(&frame);
+        let ids = |list: &[RobotState]| list.iter().map(|r| r.id).collect();
+        let w = &read.value;
+        (w.ball.is_some(), ids(&w.ours), ids(&w.theirs), read.dropped)
+    }
+
+    #[test]
+    fn a_non_finite_number_drops_that_robot_or_ball_and_counts_it() {
+        type Corrupt = fn(&mut WorldFrame);
+        let cases: [(&str, Corrupt, Left); 8] = [
+            ("nothing", |_| {}, (true, vec![0, 1], vec![4, 5], 0)),
+            ("ball x", |f| f.ball.x = f64::NAN, (false, vec![0, 1], vec![4, 5], 1)),
+            (
+                "ball vy",
+                |f| f.ball.vy = f64::INFINITY,
+                (false, vec![0, 1], vec![4, 5], 1),
+            ),
+            (
+                "ball z",
+                |f| f.ball.z = f64::NEG_INFINITY,
+                (false, vec![0, 1], vec![4, 5], 1),
+            ),
+            (
+                "our robot 1 x",
+                |f| f.ours[1].x = f64::NAN,
+                (true, vec![0], vec![4, 5], 1),
+            ),
+            (
+                "our robot 0 orientation",
+                |f| f.ours[0].orientation = f64::NAN,
+                (true, vec![1], vec![4, 5], 1),
+            ),
+            (
+                "their robot 4 spin",
+                |f| f.theirs[0].angular_vel = f64::INFINITY,
+                (true, vec![0, 1], vec![5], 1),
+            ),
+            (
+                "two robots and the ball",
+                |f| {
+                    f.ball.y = f64::NAN;
+                    f.ours[0].vx = f64::NAN;
+                    f.theirs[1].y = f64::NAN;
+                },
+                (false, vec![1], vec![4], 3),
+            ),
+        ];
+        for (what, corrupt, expect) in cases {
+            assert_eq!(read_with(corrupt), expect, "{what}");
+        }
+    }
+
+    #[test]
+    fn a_non_finite_placement_position_reads_as_none() {
+        let mut world = scene();
+        world.game.designated_position = Some(Vec2::new(1.0, 2.0));
+        let identity = WorldIdentity {
+            our_color: domain::game::Color::Blue,
+            our_goal_on_negative_x: true,
+        };
+        let mut frame = WorldFrame::new(FrameHeader::default(), &world, identity);
+        assert_eq!(World::from(&frame).game.designated_position, Some(Vec2::new(1.0, 2.0)));
+        frame.game.designated_y = f64::NAN;
+        assert_eq!(World::from(&frame).game.designated_position, None);
     }
 }

@@ -2,7 +2,7 @@
 
 use crate::{control, Inputs, MotionState};
 use domain::{Plan, World};
-use ipc_types::{CommandFrame, PlanFrame, StageId, StageState, StatusFrame, Topic, WorldFrame};
+use ipc_types::{Checked, CommandFrame, PlanFrame, StageId, StageState, StatusFrame, Topic, WorldFrame};
 use runtime::{clock, Input, Output, Runtime, RuntimeError, Stage, Wait, Wake};
 use stack_config::MotionConfig;
 
@@ -27,6 +27,7 @@ fn run(rt: &Runtime) -> Result<(), RuntimeError> {
         commands: rt.publish(Topic::Commands)?,
         plan_stale: false,
         last_latency_ns: 0,
+        rejected: 0,
         state: MotionState::default(),
     };
     // Motion wakes on worlds only: strategy is off the latency-critical path.
@@ -43,6 +44,8 @@ struct MotionStage<'a> {
     commands: Output<CommandFrame>,
     plan_stale: bool,
     last_latency_ns: u64,
+    /// Robots, balls and robot plans left out of the inputs for a non-finite number.
+    rejected: u64,
     state: MotionState,
 }
 
@@ -52,7 +55,9 @@ impl Stage for MotionStage<'_> {
     fn on_wake(&mut self, wake: Wake<Source>, now_ns: u64) -> Option<u64> {
         let Wake::Input(Source::World) = wake else { return None };
         if let Some(p) = self.plans.latest() {
-            self.plan = Some((Plan::from(&p), now_ns));
+            let plan = Checked::<Plan>::from(&p);
+            self.rejected += u64::from(plan.dropped);
+            self.plan = Some((plan.value, now_ns));
         }
         let frame = self.world.latest()?;
         let timeout_ns = (self.config.plan_timeout_ms * 1e6) as u64;
@@ -66,7 +71,8 @@ impl Stage for MotionStage<'_> {
             tracing::warn!("no plan within {} ms: braking", self.config.plan_timeout_ms);
         }
         self.plan_stale = stale;
-        let world = World::from(&frame);
+        let Checked { value: world, dropped } = Checked::<World>::from(&frame);
+        self.rejected += u64::from(dropped);
         let commands = control(
             &mut self.state,
             Inputs {
@@ -84,6 +90,7 @@ impl Stage for MotionStage<'_> {
 
     fn status(&self, status: &mut StatusFrame) -> StageState {
         status.frames = self.commands.published();
+        status.rejected = self.rejected;
         status.last_latency_ns = self.last_latency_ns;
         match (self.commands.published(), self.plan_stale || self.plan.is_none()) {
             (0, _) => StageState::Starting,

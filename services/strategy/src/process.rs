@@ -2,7 +2,7 @@
 //! always uses the newest plan, so a slow or restarting strategy only delays decisions.
 
 use domain::World;
-use ipc_types::{PlanFrame, StageId, StageState, StatusFrame, Topic, WorldFrame};
+use ipc_types::{Checked, PlanFrame, StageId, StageState, StatusFrame, Topic, WorldFrame};
 use runtime::{Input, Output, Runtime, RuntimeError, Stage, Wait, Wake};
 use stack_config::StrategyConfig;
 
@@ -22,6 +22,7 @@ fn run(rt: &Runtime) -> Result<(), RuntimeError> {
         world: &world,
         plan: rt.publish(Topic::Plan)?,
         last_latency_ns: 0,
+        rejected: 0,
     };
     rt.run(&[Wait::input(&world, Source::World)], &mut stage)
 }
@@ -31,6 +32,8 @@ struct StrategyStage<'a> {
     world: &'a Input<WorldFrame>,
     plan: Output<PlanFrame>,
     last_latency_ns: u64,
+    /// Robots and balls left out of the worlds for a non-finite number.
+    rejected: u64,
 }
 
 impl Stage for StrategyStage<'_> {
@@ -41,7 +44,9 @@ impl Stage for StrategyStage<'_> {
             Wake::Input(Source::World) => {
                 // Skip to the newest world: planning on an old one is wasted work.
                 if let Some(frame) = self.world.latest() {
-                    let plan = crate::plan(&World::from(&frame), &self.config);
+                    let world = Checked::<World>::from(&frame);
+                    self.rejected += u64::from(world.dropped);
+                    let plan = crate::plan(&world.value, &self.config);
                     self.plan.publish(frame.header.origin_ns, |h| PlanFrame::new(h, &plan));
                     self.last_latency_ns = runtime::clock::now_ns().saturating_sub(frame.header.origin_ns);
                 }
@@ -53,6 +58,7 @@ impl Stage for StrategyStage<'_> {
 
     fn status(&self, status: &mut StatusFrame) -> StageState {
         status.frames = self.plan.published();
+        status.rejected = self.rejected;
         status.last_latency_ns = self.last_latency_ns;
         if self.plan.published() == 0 {
             StageState::Starting
