@@ -26,7 +26,14 @@ fn a_lockstep_game_progresses_and_the_referee_is_obeyed() {
         let worlds = runtime::subscribe_on::<WorldFrame>(&node, Topic::World).unwrap();
         ready_tx.send(()).unwrap();
         let mut seen: Vec<World> = Vec::with_capacity(WORLDS);
+        // A stack that died would leave the observer waiting for ever.
+        let deadline = std::time::Instant::now() + std::time::Duration::from_secs(300);
         while seen.len() < WORLDS {
+            assert!(
+                std::time::Instant::now() < deadline,
+                "only {} worlds within 300 s",
+                seen.len()
+            );
             worlds.drain(|f| {
                 if f.stale == 0 {
                     seen.push(World::from(f));

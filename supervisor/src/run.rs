@@ -637,7 +637,11 @@ fn already_running(config: &StackConfig, socket: &std::path::Path) -> anyhow::Re
             socket.display()
         )));
     }
-    let live = runtime::live_nodes(&config.stack.ipc_prefix())?;
+    // Only stages (and a supervisor) count: an observer of the stack's frames may come first.
+    let live: Vec<runtime::LiveNode> = runtime::live_nodes(&config.stack.ipc_prefix())?
+        .into_iter()
+        .filter(|n| StageId::from_name(&n.name).is_some() || n.name == "supervisor")
+        .collect();
     if live.is_empty() {
         return Ok(None);
     }
@@ -679,6 +683,13 @@ fn try_run(options: Options) -> anyhow::Result<ExitCode> {
     match priority::lower_own_nice(options.config.supervisor.nice) {
         Ok(nice) => tracing::debug!(nice, "scheduling priority"),
         Err(e) => tracing::warn!("{e}"),
+    }
+    if runtime::live_nodes(&prefix)?.is_empty() {
+        // Nobody uses the stack's services: start from a clean slate.
+        let removed = runtime::remove_stack_files(&prefix)?;
+        if removed > 0 {
+            tracing::info!(removed, "removed the files an earlier run left behind");
+        }
     }
     let node = runtime::open_node("supervisor", &prefix)?;
     let stale = runtime::cleanup_dead_nodes(&node);

@@ -163,6 +163,42 @@ pub fn live_nodes(prefix: &str) -> Result<Vec<LiveNode>, RuntimeError> {
     Ok(live)
 }
 
+/// Removes every file a stack with this prefix left in iceoryx2's directories and in
+/// `/dev/shm`, and returns how many. Only for a stack with no live node at all (check
+/// [`live_nodes`] first): then nothing uses them, and a fresh start is safer than a cleanup
+/// that cannot repair a service whose creator died half-way (it stays "in creation" for
+/// everyone after).
+pub fn remove_stack_files(prefix: &str) -> Result<usize, RuntimeError> {
+    let ipc = ipc_types::ipc_config(prefix).map_err(|e| RuntimeError::Ipc(e.to_string()))?;
+    let global = &ipc.global;
+    let dirs = [
+        PathBuf::from(global.root_path().to_string()),
+        PathBuf::from(global.service_dir().to_string()),
+        PathBuf::from(global.node_dir().to_string()),
+        PathBuf::from("/dev/shm"),
+    ];
+    let ours = |entry: &std::fs::DirEntry| entry.file_name().to_string_lossy().starts_with(prefix);
+    let mut removed = 0;
+    for dir in &dirs {
+        let Ok(entries) = std::fs::read_dir(dir) else { continue };
+        for entry in entries.filter_map(Result::ok) {
+            let path = entry.path();
+            if ours(&entry) && path.is_file() {
+                std::fs::remove_file(&path)?;
+                removed += 1;
+            } else if path.is_dir() && dir == &dirs[2] {
+                // A node's own directory (named by its id) holds only its stack's files.
+                let inside: Vec<_> = std::fs::read_dir(&path)?.filter_map(Result::ok).collect();
+                if !inside.is_empty() && inside.iter().all(ours) {
+                    removed += inside.len();
+                    std::fs::remove_dir_all(&path)?;
+                }
+            }
+        }
+    }
+    Ok(removed)
+}
+
 /// The stack's iceoryx2 node type.
 pub type Node = iceoryx2::node::Node<iceoryx2::service::ipc::Service>;
 
