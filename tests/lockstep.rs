@@ -99,6 +99,21 @@ fn a_lockstep_game_progresses_and_the_referee_is_obeyed() {
         kickoffs += 1;
     }
     assert!(kickoffs > 0, "a kickoff preparation ended within the run");
+    // The kickoff ends once its ball is in play: the referee's NORMAL_START stays until the
+    // next command, the worlds say normal play.
+    let kickoff = &seen[started];
+    let spot = kickoff.ball.expect("the ball at the kickoff").pos;
+    let moved = seen[started..]
+        .iter()
+        .take_while(|w| w.game.command_counter == kickoff.game.command_counter)
+        .find(|w| w.ball.is_some_and(|b| (b.pos - spot).norm() > 0.2))
+        .expect("the kickoff is taken before the next command");
+    assert_eq!(
+        moved.game.situation,
+        Situation::Play,
+        "the ball moved from {spot:?} to {:?}",
+        moved.ball
+    );
     // In play, someone of ours gets to the ball.
     let touched = seen[started..].iter().any(|w| {
         w.ball

@@ -3,9 +3,9 @@
 
 use domain::game::Color;
 use domain::rules::STOP_MAX_SPEED;
-use domain::{Plan, RobotPlan, Situation, Skill, Vec2, World, ROBOT};
+use domain::{BallInPlay, Plan, RobotPlan, Situation, Skill, Vec2, World, ROBOT};
 use integration_tests::closed_loop::*;
-use motion::rules::{Rules, SetPieceWatch, BALL_KEEP_OFF};
+use motion::rules::{Rules, BALL_KEEP_OFF};
 use motion::{legal_target, MotionState, ROBOT_CONTACT};
 use simulator::{BallMotion, OperatorRequest, Robot, Simulator, TeamColor, TouchKind};
 
@@ -123,7 +123,7 @@ fn during_stop_no_robot_exceeds_the_speed_limit_or_comes_near_the_ball() {
     assert!(min_robots > ROBOT_CONTACT, "{min_robots}");
     // They went around the ball, not just stopped: every robot is at its legal target.
     let world = world_of(&sim, Situation::Stop);
-    let rules = Rules::new(&world, &SetPieceWatch::default());
+    let rules = Rules::new(&world);
     let plan = plans_through(&targets, &world);
     for p in &plan.robots {
         let r = world.our_robot(p.id).unwrap();
@@ -140,56 +140,75 @@ fn during_stop_no_robot_exceeds_the_speed_limit_or_comes_near_the_ball() {
     }
 }
 
+/// Our robots under motion in the worlds the stack publishes: the simulator referee's
+/// situation, normal play once its set piece's ball is in play (`BallInPlay`, followed every
+/// control period as the estimator does).
+struct AsTheStack {
+    sim: Simulator,
+    motion: MotionState,
+    in_play: BallInPlay,
+}
+
+impl AsTheStack {
+    /// Runs for `seconds` with `plans`, observing every physics step; returns the situation of
+    /// the last world.
+    fn run(&mut self, seconds: f64, plans: &dyn Fn(&World) -> Plan, observe: &mut dyn FnMut(&Simulator)) -> Situation {
+        let sim = &mut self.sim;
+        let end = sim.time() + seconds;
+        let mut next_control = sim.time();
+        let mut situation = Situation::Halt;
+        while sim.time() < end - 1e-9 {
+            next_control += CONTROL_DT;
+            let referee = Situation::from_referee(&sim.referee_state(), Color::Blue);
+            situation = self.in_play.follow(&world_of(sim, referee));
+            let frame = Run {
+                seconds: next_control - sim.time(),
+                situation: Some(situation),
+                plans,
+            };
+            run_ours(sim, &mut self.motion, frame, &mut |sim, _| observe(sim));
+        }
+        situation
+    }
+}
+
 /// Their direct free kick from the simulator's referee, the same robots and plans: no hull
-/// within 0.5 m of the ball until it moves; once it has rolled off (the command stays
-/// DIRECT_FREE), the robot told to go to the ball gets to it.
+/// within 0.5 m of the ball until it is in play; once it has rolled off (the command stays
+/// DIRECT_FREE, the worlds say normal play), the robot told to go to the ball gets to it.
 #[test]
-fn during_their_free_kick_our_robots_keep_off_the_ball_until_it_moves() {
+fn during_their_free_kick_our_robots_keep_off_the_ball_until_it_is_in_play() {
     let mut sim = simulator(13);
     let ball = Vec2::new(0.5, 0.3);
     let targets = around_the_ball(&mut sim, ball);
     sim.operator_request(OperatorRequest::FreeKick(TeamColor::Yellow));
-    let mut state = MotionState::default();
+    let mut stack = AsTheStack {
+        sim,
+        motion: MotionState::default(),
+        in_play: BallInPlay::default(),
+    };
+    let plans = |w: &World| plans_through(&targets, w);
     let mut min_ball_before = f64::INFINITY;
-    run_ours(
-        &mut sim,
-        &mut state,
-        Run {
-            seconds: 4.0,
-            situation: None,
-            plans: &|w| plans_through(&targets, w),
-        },
-        &mut |sim, _| {
-            let ball = sim.ball().pos;
-            let closest = sim.robots().iter().filter(|r| r.present).map(|r| (r.pos - ball).norm());
-            min_ball_before = min_ball_before.min(closest.fold(f64::INFINITY, f64::min));
-        },
-    );
-    assert!(!state.set_piece_taken());
-    // The kick: the ball rolls off; the command stays DIRECT_FREE, motion sees the ball move.
-    sim.teleport_ball(sim.ball().pos, Vec2::new(-0.6, 0.0));
+    let before = stack.run(4.0, &plans, &mut |sim| {
+        let ball = sim.ball().pos;
+        let closest = sim.robots().iter().filter(|r| r.present).map(|r| (r.pos - ball).norm());
+        min_ball_before = min_ball_before.min(closest.fold(f64::INFINITY, f64::min));
+    });
+    assert_eq!(before, Situation::FreeKick { ours: false });
+    // The kick: the ball rolls off; the command stays DIRECT_FREE.
+    stack.sim.teleport_ball(stack.sim.ball().pos, Vec2::new(-0.6, 0.0));
     let mut min_ball_after = f64::INFINITY;
-    run_ours(
-        &mut sim,
-        &mut state,
-        Run {
-            seconds: 3.0,
-            situation: None,
-            plans: &|w| plans_through(&targets, w),
-        },
-        &mut |sim, _| {
-            let ball = sim.ball().pos;
-            let r = sim.robot(TeamColor::Blue, 4).unwrap();
-            min_ball_after = min_ball_after.min((r.pos - ball).norm());
-        },
-    );
-    let situation = Situation::from_referee(&sim.referee_state(), Color::Blue);
+    let after = stack.run(3.0, &plans, &mut |sim| {
+        let ball = sim.ball().pos;
+        let r = sim.robot(TeamColor::Blue, 4).unwrap();
+        min_ball_after = min_ball_after.min((r.pos - ball).norm());
+    });
+    let referee = Situation::from_referee(&stack.sim.referee_state(), Color::Blue);
     println!(
         "their free kick: closest centre to the ball {min_ball_before:.3} m before the kick, robot 4 (told to go to \
-         the ball) {min_ball_after:.3} m after; situation still {situation:?}"
+         the ball) {min_ball_after:.3} m after; the referee still says {referee:?}, the worlds {after:?}"
     );
-    assert_eq!(situation, Situation::FreeKick { ours: false });
-    assert!(state.set_piece_taken());
+    assert_eq!(referee, Situation::FreeKick { ours: false });
+    assert_eq!(after, Situation::Play);
     assert!(min_ball_before >= BALL_KEEP_OFF, "{min_ball_before}");
     assert!(
         min_ball_after < 0.3,

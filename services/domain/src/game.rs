@@ -1,7 +1,8 @@
 //! The referee's view of the game, as received (colours) and as our strategy sees it (ours and
-//! theirs).
+//! theirs), and when a set piece's ball is in play.
 
-use crate::Vec2;
+use crate::rules::{SetPieceTimes, BALL_MOVED_DISTANCE};
+use crate::{Field, Vec2, World};
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum Color {
@@ -174,7 +175,8 @@ impl Situation {
         )
     }
 
-    /// Whether we must keep the free-kick distance from the ball (their set piece).
+    /// Whether we must keep the free-kick distance from the ball (their set piece, whose ball
+    /// is not in play: once it is, the situation is `Play`, see `BallInPlay`).
     pub fn keep_off_ball(self) -> bool {
         self.stop_rules_apply()
             || matches!(
@@ -183,6 +185,77 @@ impl Situation {
                     | Situation::Kickoff { ours: false }
                     | Situation::Penalty { ours: false }
             )
+    }
+}
+
+/// Says when the ball of a set piece (kickoff, free kick, penalty) is in play: once it has
+/// moved `BALL_MOVED_DISTANCE` from where it lay when the set piece began, or once the set
+/// piece's time has run out (`SetPieceTimes` of the field's division; a penalty's end is the
+/// game controller's). The referee's command stays after the kick (DIRECT_FREE until the next
+/// command), so the ball is watched. The estimator follows it as it builds each world, so that
+/// strategy and motion read one situation; deterministic, the world carries the time.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct BallInPlay {
+    current: Option<SetPiece>,
+}
+
+/// The set piece followed.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct SetPiece {
+    /// The command (its counter) and the situation that began it.
+    counter: u32,
+    situation: Situation,
+    /// World time at which it was first seen.
+    began: f64,
+    /// Where the ball lay when it was first seen in it.
+    spot: Option<Vec2>,
+    moved: bool,
+}
+
+impl BallInPlay {
+    /// Follows one world (the referee's situation, the ball, the time, the field) and returns
+    /// the situation that holds: normal play once the set piece's ball is in play, else the
+    /// world's own.
+    pub fn follow(&mut self, world: &World) -> Situation {
+        let situation = world.game.situation;
+        let Some(limit) = time_limit(situation, &world.field) else {
+            self.current = None;
+            return situation;
+        };
+        let ball = world.ball.map(|b| b.pos).filter(|p| p.x.is_finite() && p.y.is_finite());
+        let counter = world.game.command_counter;
+        let piece = match &mut self.current {
+            Some(p) if (p.counter, p.situation) == (counter, situation) => p,
+            current => current.insert(SetPiece {
+                counter,
+                situation,
+                began: world.time,
+                spot: ball,
+                moved: false,
+            }),
+        };
+        match (piece.spot, ball) {
+            (None, Some(b)) => piece.spot = Some(b),
+            (Some(spot), Some(b)) if (b - spot).norm() > BALL_MOVED_DISTANCE => piece.moved = true,
+            _ => {}
+        }
+        if piece.moved || world.time - piece.began >= limit {
+            Situation::Play
+        } else {
+            situation
+        }
+    }
+}
+
+/// How long the set piece waits for its kick (s; infinite for a penalty), `None` for what is
+/// no set piece.
+fn time_limit(situation: Situation, field: &Field) -> Option<f64> {
+    let times = SetPieceTimes::for_field(field);
+    match situation {
+        Situation::Kickoff { .. } => Some(times.kickoff),
+        Situation::FreeKick { .. } => Some(times.free_kick),
+        Situation::Penalty { .. } => Some(f64::INFINITY),
+        _ => None,
     }
 }
 
@@ -242,5 +315,116 @@ mod tests {
             Situation::FreeKick { ours: true }
         );
         assert_eq!(situation(Stop, Unknown(99), Color::Yellow), Situation::Stop);
+    }
+
+    /// One frame: (world time, command counter, the referee's situation, ball x or none).
+    type Frame = (f64, u32, Situation, Option<f64>);
+
+    /// Follows the frames on `field` and returns the situation each holds.
+    fn follow(field: Field, frames: &[Frame]) -> Vec<Situation> {
+        let mut in_play = BallInPlay::default();
+        frames
+            .iter()
+            .map(|&(time, counter, situation, ball)| {
+                let world = World {
+                    time,
+                    ball: ball.map(|x| crate::BallState {
+                        pos: Vec2::new(x, 1.0),
+                        ..crate::BallState::default()
+                    }),
+                    game: TeamGame {
+                        situation,
+                        command_counter: counter,
+                        ..TeamGame::default()
+                    },
+                    field,
+                    ..World::default()
+                };
+                in_play.follow(&world)
+            })
+            .collect()
+    }
+
+    fn check(field: Field, frames: &[Frame], expect: &[Situation]) {
+        assert_eq!(follow(field, frames), expect, "{frames:?}");
+    }
+
+    #[test]
+    fn a_set_piece_is_in_play_once_its_ball_has_moved() {
+        use Situation::*;
+        let b = Field::division_b();
+        for piece in [
+            Kickoff { ours: true },
+            Kickoff { ours: false },
+            FreeKick { ours: true },
+            FreeKick { ours: false },
+            Penalty { ours: true },
+        ] {
+            // 5 cm is not yet moved; more is, and stays so when the ball rolls back.
+            let frames = [
+                (1.0, 4, piece, Some(0.0)),
+                (1.1, 4, piece, Some(0.03)),
+                (1.2, 4, piece, Some(0.05)),
+                (1.3, 4, piece, Some(0.06)),
+                (1.4, 4, piece, Some(0.0)),
+            ];
+            check(b, &frames, &[piece, piece, piece, Play, Play]);
+        }
+        let theirs = FreeKick { ours: false };
+        // A new command is a new set piece, from where the ball lies then; what is no set piece
+        // passes as it is.
+        let frames = [
+            (1.0, 4, theirs, Some(0.0)),
+            (1.1, 4, theirs, Some(0.5)),
+            (1.2, 5, theirs, Some(0.5)),
+            (1.3, 5, theirs, Some(0.52)),
+            (1.4, 6, Stop, Some(0.52)),
+            (1.5, 7, Kickoff { ours: true }, Some(0.0)),
+        ];
+        check(
+            b,
+            &frames,
+            &[theirs, Play, theirs, theirs, Stop, Kickoff { ours: true }],
+        );
+        // A ball unseen at the start: its spot is where it is first seen.
+        let frames = [
+            (1.0, 4, theirs, None),
+            (1.1, 4, theirs, Some(2.0)),
+            (1.2, 4, theirs, Some(2.04)),
+            (1.3, 4, theirs, None),
+            (1.4, 4, theirs, Some(2.1)),
+        ];
+        check(b, &frames, &[theirs, theirs, theirs, theirs, Play]);
+    }
+
+    #[test]
+    fn a_set_piece_is_in_play_once_its_time_has_run_out() {
+        use Situation::*;
+        let (a, b) = (Field::division_a(), Field::division_b());
+        let free_kick = |field, until: f64| {
+            let ours = FreeKick { ours: true };
+            follow(field, &[(2.0, 1, ours, Some(0.0)), (until, 1, ours, Some(0.0))])[1]
+        };
+        // Division A: 5 s for a free kick, Division B 10 s; a kickoff 10 s in both.
+        assert_eq!(free_kick(a, 6.99), FreeKick { ours: true });
+        assert_eq!(free_kick(a, 7.0), Play);
+        assert_eq!(free_kick(b, 11.99), FreeKick { ours: true });
+        assert_eq!(free_kick(b, 12.0), Play);
+        let kickoff = Kickoff { ours: false };
+        for field in [a, b] {
+            let frames = [
+                (0.0, 3, kickoff, Some(0.0)),
+                (9.9, 3, kickoff, Some(0.0)),
+                (10.0, 3, kickoff, None),
+            ];
+            check(field, &frames, &[kickoff, kickoff, Play]);
+        }
+        // A penalty waits for the game controller.
+        let penalty = Penalty { ours: false };
+        check(
+            b,
+            &[(0.0, 2, penalty, Some(0.0)), (60.0, 2, penalty, Some(0.0))],
+            &[penalty, penalty],
+        );
     }
 }

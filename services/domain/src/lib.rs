@@ -17,7 +17,7 @@ pub mod vision;
 pub mod world;
 
 pub use field::Field;
-pub use game::{GameState, RefereeCommand, Situation};
+pub use game::{BallInPlay, GameState, RefereeCommand, Situation};
 pub use geometry::Vec2;
 pub use robot::{RobotSpec, ROBOT};
 pub use world::{BallState, Plan, RobotCommand, RobotPlan, RobotState, Skill, Team, World};

@@ -3,10 +3,11 @@
 
 use crate::{CommandModel, Estimator, Flush, Team};
 use domain::game::Color;
-use domain::RobotCommand;
+use domain::vision::CameraDetections;
+use domain::{BallInPlay, RobotCommand};
 use ipc_types::{
-    CameraFrame, CommandFrame, GameStateFrame, GeometryFrame, StageId, StageState, StatusFrame, Topic, WorldFrame,
-    WorldIdentity,
+    CameraFrame, Checked, CommandFrame, GameStateFrame, GeometryFrame, StageId, StageState, StatusFrame, Topic,
+    WorldFrame, WorldIdentity,
 };
 use runtime::{clock, Input, Output, Runtime, RuntimeError, Stage, Wait, Wake};
 use stack_config::TeamColor;
@@ -56,6 +57,8 @@ fn run(rt: &Runtime) -> Result<(), RuntimeError> {
         commands: &commands,
         command_buffer: Vec::with_capacity(ipc_types::MAX_ROBOTS),
         world: rt.publish(Topic::World)?,
+        ball_in_play: BallInPlay::default(),
+        dropped: 0,
         newest_origin_ns: 0,
         vision_silent: false,
         last_latency_ns: 0,
@@ -78,6 +81,11 @@ struct EstimatorStage<'a> {
     commands: &'a Input<CommandFrame>,
     command_buffer: Vec<RobotCommand>,
     world: Output<WorldFrame>,
+    /// Turns the referee's set piece into normal play once its ball is in play, once for
+    /// strategy and motion alike.
+    ball_in_play: BallInPlay,
+    /// Robots and balls left out of camera frames for a non-finite number.
+    dropped: u64,
     /// Receive time of the newest camera packet integrated: the origin of the next world.
     newest_origin_ns: u64,
     vision_silent: bool,
@@ -100,11 +108,12 @@ impl EstimatorStage<'_> {
         // The newest commands, even if their wake-up is still to come.
         self.take_commands();
         let now = clock::ns_to_s(now_ns);
-        let world = if integrate_pending {
+        let mut world = if integrate_pending {
             self.estimator.world(now)
         } else {
             self.estimator.current_world(now)
         };
+        world.game.situation = self.ball_in_play.follow(&world);
         let identity = WorldIdentity {
             our_color: self.estimator.color(),
             our_goal_on_negative_x: self.estimator.our_goal_on_negative_x(),
@@ -121,7 +130,9 @@ impl EstimatorStage<'_> {
         for frame in frames {
             let now = clock::ns_to_s(clock::now_ns());
             let origin = frame.header.origin_ns;
-            match self.estimator.push((&frame).into(), now) {
+            let detections = Checked::<CameraDetections>::from(&frame);
+            self.dropped += u64::from(detections.dropped);
+            match self.estimator.push(detections.value, now) {
                 Flush::Now => {
                     self.newest_origin_ns = self.newest_origin_ns.max(origin);
                     self.publish(clock::now_ns(), true);
@@ -192,7 +203,7 @@ impl Stage for EstimatorStage<'_> {
 
     fn status(&self, status: &mut StatusFrame) -> StageState {
         status.frames = self.world.published();
-        status.rejected = self.estimator.outliers;
+        status.rejected = self.estimator.outliers + self.dropped;
         status.last_latency_ns = self.last_latency_ns;
         match (self.world.published(), self.vision_silent) {
             (0, _) => StageState::Starting,

@@ -25,7 +25,7 @@ use ball_skills::{
 };
 use domain::geometry::Pose;
 use domain::intercept::InterceptKind;
-use rules::{Rules, SetPieceWatch, BALL_KEEP_OFF, ROBOT_RADIUS};
+use rules::{Rules, BALL_KEEP_OFF, ROBOT_RADIUS};
 
 pub use rules::legal_target;
 
@@ -76,8 +76,8 @@ pub struct Inputs<'a> {
 }
 
 /// What motion remembers from one frame to the next: each robot's last detour (so the choice
-/// does not flip between frames), where the ball lay when their set piece began (so it is
-/// known when the ball has moved), and the frame count that seeds the sampled waypoints.
+/// does not flip between frames), the meetings with the ball and who gave way to it, and the
+/// frame count that seeds the sampled waypoints.
 #[derive(Debug, Clone, PartialEq)]
 pub struct MotionState {
     seed: u64,
@@ -88,7 +88,6 @@ pub struct MotionState {
     meetings: Vec<(u8, Vec2)>,
     /// The robots that gave way to the ball.
     giving_way: Vec<u8>,
-    set_piece: SetPieceWatch,
 }
 
 impl Default for MotionState {
@@ -105,13 +104,7 @@ impl MotionState {
             detours: Vec::new(),
             meetings: Vec::new(),
             giving_way: Vec::new(),
-            set_piece: SetPieceWatch::default(),
         }
-    }
-
-    /// Whether their set piece of the last frame `control` saw has been taken (the ball moved).
-    pub fn set_piece_taken(&self) -> bool {
-        self.set_piece.taken()
     }
 
     fn detour(&self, id: u8) -> Option<(Vec2, f64)> {
@@ -133,10 +126,9 @@ impl MotionState {
 /// same state and inputs give the same commands and the same next state.
 pub fn control(state: &mut MotionState, inputs: Inputs<'_>, config: &MotionConfig) -> Vec<RobotCommand> {
     let world = inputs.world;
-    state.set_piece.update(world);
     let frame = Frame {
         world,
-        rules: Rules::new(world, &state.set_piece),
+        rules: Rules::new(world),
         config,
         dt: inputs.dt,
     };

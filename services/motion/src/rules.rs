@@ -1,11 +1,12 @@
 //! The rules as constraints on motion (ssl-protocols.md "Field dimensions", algorithms.md
 //! section 8): HALT stops, STOP caps the speed and keeps the ball at a distance, their set
-//! pieces keep the ball at a distance until it moves, the defense areas and the field walls
-//! bound where a robot may go. `Rules` is what one frame asks; `legal_target` moves a target
+//! pieces keep the ball at a distance until it is in play (then the world's situation is
+//! normal play: `domain::BallInPlay`, followed by the estimator), the defense areas and the
+//! field walls bound where a robot may go. `Rules` is what one frame asks; `legal_target` moves a target
 //! where it is allowed; the avoidance checks the way there against the same rules.
 
 use domain::geometry::{closest_point_on_segment, distance_to_segment};
-use domain::rules::{BALL_MOVED_DISTANCE, STOP_BALL_DISTANCE, STOP_MAX_SPEED};
+use domain::rules::{STOP_BALL_DISTANCE, STOP_MAX_SPEED};
 use domain::{BallState, RobotState, Situation, Vec2, World, ROBOT};
 
 /// The robot's radius, which every margin below starts from.
@@ -36,7 +37,8 @@ pub struct Rules {
     /// The speed cap of the STOP rules, if they apply.
     pub speed_cap: Option<f64>,
     /// The ball every robot keeps `BALL_KEEP_OFF` from (STOP, their ball placement, or their
-    /// set piece not yet taken). Not during our own ball placement: our placer must get it.
+    /// set piece whose ball is not in play yet). Not during our own ball placement: our placer
+    /// must get it.
     pub keep_off_ball: Option<BallState>,
     /// Their ball placement: we keep `BALL_KEEP_OFF` from the line between the ball and the
     /// placement position as well (ball, position).
@@ -44,11 +46,10 @@ pub struct Rules {
 }
 
 impl Rules {
-    pub fn new(world: &World, set_piece: &SetPieceWatch) -> Rules {
+    pub fn new(world: &World) -> Rules {
         let situation = world.game.situation;
         let ours_placing = situation == Situation::BallPlacement { ours: true };
-        let keep_off =
-            !ours_placing && (situation.stop_rules_apply() || (their_set_piece(situation) && !set_piece.taken()));
+        let keep_off = !ours_placing && situation.keep_off_ball();
         let keep_off_line = match (situation, world.ball, world.game.designated_position) {
             (Situation::BallPlacement { ours: false }, Some(ball), Some(spot)) => Some((ball.pos, spot)),
             _ => None,
@@ -63,52 +64,6 @@ impl Rules {
 
     pub fn max_speed(&self, configured: f64) -> f64 {
         self.speed_cap.map_or(configured, |cap| configured.min(cap))
-    }
-}
-
-/// Their kickoff, free kick or penalty: we keep off the ball until it has moved.
-fn their_set_piece(situation: Situation) -> bool {
-    matches!(
-        situation,
-        Situation::FreeKick { ours: false } | Situation::Kickoff { ours: false } | Situation::Penalty { ours: false }
-    )
-}
-
-/// Remembers where the ball lay when their set piece began, to see when it is taken. The
-/// referee's command stays (e.g. DIRECT_FREE) after the kick, so motion must watch the ball.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct SetPieceWatch {
-    /// The set piece (command counter, situation) and the ball's spot, once seen.
-    current: Option<(u32, Situation, Option<Vec2>)>,
-    taken: bool,
-}
-
-impl SetPieceWatch {
-    /// Follows the world of one frame.
-    pub fn update(&mut self, world: &World) {
-        let situation = world.game.situation;
-        if !their_set_piece(situation) {
-            *self = SetPieceWatch::default();
-            return;
-        }
-        let key = (world.game.command_counter, situation);
-        let ball = world.ball.map(|b| b.pos).filter(|p| p.x.is_finite() && p.y.is_finite());
-        match &mut self.current {
-            Some((counter, s, spot)) if (*counter, *s) == key => match (*spot, ball) {
-                (None, Some(b)) => *spot = Some(b),
-                (Some(at), Some(b)) if (b - at).norm() > BALL_MOVED_DISTANCE => self.taken = true,
-                _ => {}
-            },
-            _ => {
-                self.current = Some((key.0, key.1, ball));
-                self.taken = false;
-            }
-        }
-    }
-
-    /// Whether the ball has moved since their set piece began (it is in play).
-    pub fn taken(&self) -> bool {
-        self.taken
     }
 }
 

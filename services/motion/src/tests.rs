@@ -121,9 +121,7 @@ fn robot(id: u8, x: f64, y: f64) -> RobotState {
 }
 
 fn rules_of(w: &World) -> Rules {
-    let mut watch = SetPieceWatch::default();
-    watch.update(w);
-    Rules::new(w, &watch)
+    Rules::new(w)
 }
 
 fn with_ball(mut w: World, x: f64, y: f64) -> World {
@@ -323,8 +321,9 @@ fn each_situation_sets_its_rules() {
 }
 
 #[test]
-fn their_free_kick_keeps_us_off_the_ball_until_it_moves() {
-    // (ball x, command counter, situation, still kept off)
+fn their_free_kick_keeps_us_off_the_ball_until_it_is_in_play() {
+    // The worlds as the estimator publishes them: their situation follows `BallInPlay`.
+    // (ball x, command counter, the referee's situation, still kept off)
     use Situation::*;
     let theirs = FreeKick { ours: false };
     let steps = [
@@ -332,35 +331,24 @@ fn their_free_kick_keeps_us_off_the_ball_until_it_moves() {
         (1.03, 4, theirs, true),
         (1.049, 4, theirs, true),
         (1.06, 4, theirs, false),
-        (1.0, 4, theirs, false), // taken stays taken, even if the ball rolls back
+        (1.0, 4, theirs, false), // in play stays in play, even if the ball rolls back
         (1.5, 5, theirs, true),  // a new free kick (new command) from where the ball is now
         (1.5, 6, Play, false),
         (1.5, 7, Kickoff { ours: false }, true),
         (1.5, 7, Kickoff { ours: false }, true),
         (1.5, 8, Stop, true),
     ];
-    let mut watch = SetPieceWatch::default();
+    let mut in_play = domain::BallInPlay::default();
     for (i, &(x, counter, situation, kept)) in steps.iter().enumerate() {
         let mut w = with_ball(world(situation, robot_at(0.0, 0.0)), x, 0.0);
         w.game.command_counter = counter;
-        watch.update(&w);
-        let rules = Rules::new(&w, &watch);
+        w.game.situation = in_play.follow(&w);
         assert_eq!(
-            rules.keep_off_ball.is_some(),
+            rules_of(&w).keep_off_ball.is_some(),
             kept,
             "step {i}: {situation:?} ball at {x}"
         );
     }
-    // An unseen ball at the start is taken as the spot when it is first seen.
-    let mut w = world(theirs, robot_at(0.0, 0.0));
-    w.ball = None;
-    let mut watch = SetPieceWatch::default();
-    watch.update(&w);
-    for x in [2.0, 2.04, 2.1] {
-        let w = with_ball(world(theirs, robot_at(0.0, 0.0)), x, 0.0);
-        watch.update(&w);
-    }
-    assert!(watch.taken());
 }
 
 #[test]
