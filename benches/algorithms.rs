@@ -79,7 +79,7 @@ fn estimator_update(c: &mut Criterion) {
                 blue: robots(k),
                 yellow: robots(k),
             };
-            estimator.push(frame, t + 100.0);
+            let _ = black_box(estimator.push(frame, t + 100.0));
             black_box(estimator.world(t + 100.0))
         })
     });

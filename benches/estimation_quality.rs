@@ -108,7 +108,8 @@ struct Published {
 #[derive(Clone)]
 enum Event {
     Push(CameraDetections, f64),
-    World(f64, bool),
+    Poll(f64),
+    World(f64),
     Commands(Vec<RobotCommand>, f64),
     Geometry(domain::Field, Option<BallModel>),
 }
@@ -211,42 +212,41 @@ impl Rig {
             if let Some(events) = &mut self.events {
                 events.push(Event::Push(d.clone(), now));
             }
-            let mut flush = Flush::Now;
+            // The estimators differ in their settings, not in what they accept or when.
+            let mut flush = Flush::default();
             for e in &mut self.estimators {
-                flush = e.push(d.clone(), now);
+                flush = e.push(d.clone(), now).unwrap_or_default();
             }
-            match flush {
-                Flush::Now => {
-                    published.push(self.publish(now, true));
-                    self.deadline = None;
-                }
-                Flush::Closed { wait_until } => {
-                    published.push(self.publish(now, false));
-                    self.deadline = Some(wait_until);
-                }
-                Flush::At(t) => self.deadline = Some(t),
+            if flush.publish.is_some() {
+                published.push(self.publish(now));
             }
+            self.deadline = flush.wait_until;
         }
-        if self.deadline.is_some_and(|d| now >= d) && self.estimators[0].pending() {
-            published.push(self.publish(now, true));
-            self.deadline = None;
+        if self.deadline.is_some_and(|d| now >= d) {
+            if let Some(events) = &mut self.events {
+                events.push(Event::Poll(now));
+            }
+            let mut flush = Flush::default();
+            for e in &mut self.estimators {
+                flush = e.poll(now);
+            }
+            if flush.publish.is_some() {
+                published.push(self.publish(now));
+            }
+            self.deadline = flush.wait_until;
         }
         published
     }
 
-    fn publish(&mut self, now: f64, integrate: bool) -> Published {
+    fn publish(&mut self, now: f64) -> Published {
         if let Some(events) = &mut self.events {
-            events.push(Event::World(now, integrate));
+            events.push(Event::World(now));
         }
-        let worlds = self
-            .estimators
-            .iter_mut()
-            .map(|e| if integrate { e.world(now) } else { e.current_world(now) })
-            .collect();
+        let worlds = self.estimators.iter().map(|e| e.world(now)).collect();
         let ahead = self
             .ahead
             .iter()
-            .map(|h| self.estimators.iter().map(|e| e.current_world(now + h)).collect())
+            .map(|h| self.estimators.iter().map(|e| e.world(now + h)).collect())
             .collect();
         let e = &self.estimators[0];
         Published {
@@ -792,15 +792,13 @@ fn timing(events: &[Event]) -> (f64, f64, f64, usize) {
             for e in batch {
                 match e {
                     Event::Push(d, now) => {
-                        std::hint::black_box(estimator.push(d, now));
+                        let _ = std::hint::black_box(estimator.push(d, now));
                     }
-                    Event::World(now, integrate) => {
-                        let w = if integrate {
-                            estimator.world(now)
-                        } else {
-                            estimator.current_world(now)
-                        };
-                        std::hint::black_box(w);
+                    Event::Poll(now) => {
+                        std::hint::black_box(estimator.poll(now));
+                    }
+                    Event::World(now) => {
+                        std::hint::black_box(estimator.world(now));
                     }
                     Event::Commands(c, at) => estimator.set_commands(&c, at),
                     Event::Geometry(field, model) => estimator.set_geometry(field, model),
@@ -941,7 +939,7 @@ fn main() {
     let robots = robots(&mut events);
     println!("## Robots (22, on steps, lines and circles, turning)\n");
     println!(
-        "Errors against the truth at the world's capture instant, and predicted ahead with `current_world(now + \
+        "Errors against the truth at the world's capture instant, and predicted ahead with `world(now + \
          h)`; ours with the commands sent (latency compensation) / with the filtered velocities only. {} worlds.\n",
         robots.worlds
     );

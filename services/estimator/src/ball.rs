@@ -51,7 +51,7 @@ const KICK_POSITION_STD: f64 = 0.05;
 /// A detection this close (squared Mahalanobis) to the state before a kick means there was no
 /// kick: 3 sigma, below the 3.5 or 5 sigma that detected it (the ball moves on after a kick).
 const REVERT_MAHALANOBIS_SQ: f64 = 9.0;
-/// A kick is confirmed after this many updates (the kick's own included) if it changed the velocity by at least
+/// A kick is confirmed after this many instants with updates (the kick's own included) if it changed the velocity by at least
 /// [`CONFIRM_SPEED_CHANGE`] (m/s).
 const CONFIRM_UPDATES: u32 = 3;
 const CONFIRM_SPEED_CHANGE: f64 = 0.4;
@@ -188,6 +188,15 @@ pub struct KickEvent {
     pub confirmed: bool,
 }
 
+/// What fusing ball detections needs besides them.
+#[derive(Debug, Clone, Copy)]
+pub struct BallFusion<'a> {
+    pub cfg: &'a EstimatorConfig,
+    pub model: &'a BallModel,
+    /// Detections closer in time than this (s) are of one capture instant.
+    pub same_instant: f64,
+}
+
 /// The robot next to a kick, as the estimator knows it.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct NearRobot {
@@ -226,18 +235,29 @@ impl BallTrack {
     /// Fuses the ball detections of capture instant `t`; returns how many were rejected.
     /// `robot_near(p, since)` is the nearest robot within [`KICK_ROBOT_DISTANCE`] of `p`, with
     /// the kick commanded to it since the capture time `since`, if it is ours.
+    /// Detections older than the track's state are left out (it has been fused past them); a
+    /// detection within `same_instant` of the previous one is fused but never taken for a kick:
+    /// cameras of one instant see the ball a few milliseconds apart, and offset by their seam.
     pub fn update<'a>(
         &mut self,
         t: f64,
         candidates: impl Iterator<Item = &'a BallDetection> + Clone,
-        cfg: &EstimatorConfig,
-        model: &BallModel,
+        fusion: &BallFusion,
         robot_near: impl Fn(Vec2, f64) -> Option<NearRobot>,
     ) -> u64 {
+        let BallFusion {
+            cfg,
+            model,
+            same_instant,
+        } = *fusion;
         let noise = cfg.position_noise_m;
         let Some(mut filter) = self.filter else {
             return self.acquire(t, candidates, noise);
         };
+        if t < self.t {
+            return 0;
+        }
+        let new_instant = t - self.last_seen >= same_instant;
         let mut motion = self.motion.unwrap_or(Motion::Ground(BallPhase::Rolling));
         if t > self.t {
             filter.predict(t - self.t, motion, model, cfg.ball_accel_noise);
@@ -285,7 +305,7 @@ impl BallTrack {
         } else {
             (KICK_MAHALANOBIS_SQ, KICK_SPEED_JUMP)
         };
-        let kicked = filter.mahalanobis_sq(nearest.pos, noise) > gate && residual / since_seen > jump;
+        let kicked = new_instant && filter.mahalanobis_sq(nearest.pos, noise) > gate && residual / since_seen > jump;
         if kicked && (nearest.pos - origin).norm() / since_seen > MAX_BALL_SPEED {
             return self.acquire(t, std::iter::once(nearest), noise);
         }
@@ -352,6 +372,9 @@ impl BallTrack {
             (Motion::Flying, false) => Motion::Ground(BallPhase::Rolling),
             (ground, false) => ground,
         };
+        if let Some(before) = self.before_kick.as_mut().filter(|_| new_instant) {
+            before.updates_since += 1;
+        }
         motion = self.follow_kick(t, &filter, motion, model);
         self.filter = Some(filter);
         self.motion = Some(motion.at_speed(filter.vel.norm(), model));
@@ -362,7 +385,6 @@ impl BallTrack {
     fn follow_kick(&mut self, t: f64, filter: &BallFilter, motion: Motion, model: &BallModel) -> Motion {
         let mut motion = motion;
         if let Some(before) = &mut self.before_kick {
-            before.updates_since += 1;
             if before.updates_since >= CONFIRM_UPDATES {
                 let before = *before;
                 self.before_kick = None;

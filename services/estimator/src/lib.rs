@@ -1,11 +1,18 @@
 //! The estimator's logic: camera detections in, one filtered, fused, team-relative world per
 //! capture instant out. Pure: time is passed in (stack seconds), nothing here does I/O.
 //!
-//! - Cameras are grouped by capture instant: a world is published as soon as every camera seen
-//!   lately has reported that instant, or `camera_wait_ms` after the first one, whichever comes
-//!   first, so a late or missing camera delays a world by a bounded time only.
-//! - Every robot and the ball have a Kalman filter; detections of overlapping cameras are fused
-//!   as several measurements of one instant. Outliers are gated; tracks are added after a few
+//! - Only frames that can be real are used (`cameras.rs`): camera ids beyond `cameras`, capture
+//!   times that do not fit their camera's clock, and copies or conflicting twins of a frame are
+//!   rejected and counted ([`Counters`]); a vision restart (its clock went back) is believed
+//!   once consistent over `confirm_frames` frames.
+//! - Frames are grouped by capture instant, one frame of every camera (`instants.rs`): one world
+//!   is published per instant, as soon as every camera waited for has reported it, or
+//!   `camera_wait_ms` after its first frame, so a late or missing camera delays a world by a
+//!   bounded time only. A frame arriving after its instant's world is fused without a second
+//!   world: the next world holds it.
+//! - Every robot and the ball have a Kalman filter; each camera's frame is fused at its own
+//!   capture time, in time order, so overlapping cameras are several measurements of one
+//!   robot even when they are skewed. Outliers are gated; tracks are added after a few
 //!   detections and dropped after a time unseen (hysteresis).
 //! - The ball's filter predicts with the two-phase model in the ball's phase; kicks (sudden
 //!   velocity changes) re-initialise it and give the kick speed that decides when a sliding
@@ -17,20 +24,26 @@
 //!   world from the moment its command acts, before a camera can show it.
 
 mod ball;
+mod cameras;
 mod commands;
+mod instants;
 /// The process adapter: iceoryx2, sockets and the stage loop around this library's logic.
 pub mod process;
 mod tracks;
 
-use ball::{BallTrack, NearRobot};
+use ball::{BallFusion, BallTrack, NearRobot};
+use cameras::{Admission, Cameras, Limits};
 use commands::CommandHistory;
 use domain::ball::{BallModel, BallPhase};
 use domain::game::{Color, TeamGame};
 use domain::vision::CameraDetections;
 use domain::{BallState, Field, GameState, RobotCommand, RobotState, Situation, Vec2, World};
+use instants::{Before, Fusion, Instants};
 use stack_config::EstimatorConfig;
-use std::collections::BTreeMap;
 use tracks::{Commanded, RobotTracks};
+
+pub use cameras::Rejected;
+pub use instants::Flush;
 
 pub use ball::{AIRBORNE_Z, KICK_ROBOT_DISTANCE};
 
@@ -66,26 +79,57 @@ pub struct Kick {
     pub confirmed: bool,
 }
 
-/// Detections of one capture instant, collected across cameras.
-#[derive(Debug, Clone)]
-struct Batch {
-    t_capture: f64,
-    first_received: f64,
-    cameras: Vec<u32>,
-    frames: Vec<CameraDetections>,
+/// What became of the camera frames since start.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct Counters {
+    /// Frames fused (late ones included).
+    pub accepted: u64,
+    /// ... of which arrived after their instant's world: fused without a world of their own.
+    pub late: u64,
+    /// Frames rejected ([`Rejected`]), and frames taken out again when a conflicting twin came.
+    pub rejected: u64,
+    /// A camera's first frames, not used until its clock is confirmed (not junk).
+    pub unconfirmed: u64,
+    /// Capture instants closed: one world each.
+    pub instants: u64,
+    /// Vision restarts believed: the tracks started over.
+    pub restarts: u64,
+    /// Detections rejected by the gates.
+    pub outliers: u64,
 }
 
-/// What to do after a camera frame was added.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub enum Flush {
-    /// The capture instant is complete: publish [`Estimator::world`] now.
-    Now,
-    /// Wait for the other cameras until this stack time (s) at the latest.
-    At(f64),
-    /// The frame began a new capture instant and so closed the previous one, which is now
-    /// integrated: publish [`Estimator::current_world`] now, then wait for the new instant's
-    /// other cameras until this time (s).
-    Closed { wait_until: f64 },
+/// What the fused frames make: the tracks, and the newest capture fused.
+#[derive(Debug, Clone)]
+struct Tracks {
+    blue: RobotTracks,
+    yellow: RobotTracks,
+    ball: BallTrack,
+    outliers: u64,
+    last_capture: f64,
+}
+
+impl Default for Tracks {
+    fn default() -> Self {
+        Tracks {
+            blue: RobotTracks::default(),
+            yellow: RobotTracks::default(),
+            ball: BallTrack::default(),
+            outliers: 0,
+            last_capture: f64::NEG_INFINITY,
+        }
+    }
+}
+
+/// What fusing a frame needs from the estimator besides the tracks.
+#[derive(Clone, Copy)]
+struct Context<'a> {
+    config: &'a EstimatorConfig,
+    ball_model: &'a BallModel,
+    frame_period: f64,
+    us: Color,
+    commands: &'a CommandHistory,
+    command_model: &'a CommandModel,
+    offset: Option<f64>,
 }
 
 pub struct Estimator {
@@ -96,21 +140,15 @@ pub struct Estimator {
     field: Field,
     ball_model: BallModel,
     game: GameState,
-    /// Camera id -> stack time it was last heard from.
-    cameras: BTreeMap<u32, f64>,
-    batch: Option<Batch>,
-    /// Stack time minus capture time, smallest seen: maps capture instants onto the stack clock.
-    clock_offset: Option<f64>,
-    blue: RobotTracks,
-    yellow: RobotTracks,
-    ball: BallTrack,
+    cameras: Cameras,
+    instants: Instants<Tracks>,
+    tracks: Tracks,
     /// Our robots' recent commands, and how they act.
     commands: CommandHistory,
     command_model: CommandModel,
-    last_capture: f64,
+    /// Stack time the newest frame fused was received at.
     last_received: f64,
-    /// Detections rejected by the gate since start.
-    pub outliers: u64,
+    counters: Counters,
 }
 
 /// Identity of the team the estimator works for.
@@ -124,25 +162,30 @@ pub struct Team {
 
 impl Estimator {
     pub fn new(config: EstimatorConfig, team: Team) -> Estimator {
+        let frame_period = 1.0 / team.frame_rate_hz;
+        let limits = Limits {
+            period: frame_period,
+            cameras: config.cameras,
+            lead: config.clock_lead_ms * 1e-3,
+            lag: config.clock_lag_ms * 1e-3,
+            confirm: config.confirm_frames,
+            timeout: config.camera_timeout_ms * 1e-3,
+        };
         Estimator {
+            cameras: Cameras::new(limits),
+            instants: Instants::new(frame_period, config.camera_wait_ms * 1e-3, config.cameras),
             config,
-            frame_period: 1.0 / team.frame_rate_hz,
+            frame_period,
             us: team.color,
             default_goal_on_negative_x: team.goal_on_negative_x,
             field: Field::default(),
             ball_model: BallModel::default(),
             game: GameState::default(),
-            cameras: BTreeMap::new(),
-            batch: None,
-            clock_offset: None,
-            blue: RobotTracks::default(),
-            yellow: RobotTracks::default(),
-            ball: BallTrack::default(),
+            tracks: Tracks::default(),
             commands: CommandHistory::default(),
             command_model: CommandModel::default(),
-            last_capture: f64::NEG_INFINITY,
             last_received: f64::NEG_INFINITY,
-            outliers: 0,
+            counters: Counters::default(),
         }
     }
 
@@ -173,8 +216,8 @@ impl Estimator {
 
     /// The newest kick detected, team-relative, times on the stack clock.
     pub fn last_kick(&self) -> Option<Kick> {
-        let k = self.ball.last_kick()?;
-        let offset = self.clock_offset.unwrap_or(0.0);
+        let k = self.tracks.ball.last_kick()?;
+        let offset = self.instants.offset().unwrap_or(0.0);
         let mirrored = !self.our_goal_on_negative_x();
         Some(Kick {
             time: k.time + offset,
@@ -196,7 +239,23 @@ impl Estimator {
 
     /// Kicks confirmed since start.
     pub fn kicks(&self) -> u64 {
-        self.ball.kicks
+        self.tracks.ball.kicks
+    }
+
+    /// What became of the camera frames since start.
+    pub fn counters(&self) -> Counters {
+        Counters {
+            instants: self.counters.instants + self.instants.count,
+            late: self.counters.late + self.instants.late,
+            outliers: self.tracks.outliers,
+            ..self.counters
+        }
+    }
+
+    /// Stack time (s) at which the newest camera frame fused was received: the origin of the
+    /// next world.
+    pub fn newest_received(&self) -> f64 {
+        self.last_received
     }
 
     pub fn set_geometry(&mut self, field: Field, model: Option<BallModel>) {
@@ -223,148 +282,139 @@ impl Estimator {
         self.us
     }
 
-    /// Adds one camera's frame received at stack time `now`. A frame of a new capture instant
-    /// first completes the pending one: then `Flush::Now` is returned and the caller publishes
-    /// before adding more.
-    pub fn push(&mut self, frame: CameraDetections, now: f64) -> Flush {
-        if frame.t_capture <= self.last_capture - 1.0 {
-            // The vision system restarted (its clock went back): start over.
-            self.reset_clock();
-        }
-        self.cameras.insert(frame.camera_id, now);
-        let offset = frame.received - frame.t_capture;
-        self.clock_offset = Some(self.clock_offset.map_or(offset, |o: f64| o.min(offset) + 1e-5));
-        let same_instant = |b: &Batch| {
-            (frame.t_capture - b.t_capture).abs() < 0.5 * self.frame_period && !b.cameras.contains(&frame.camera_id)
-        };
-        match &mut self.batch {
-            Some(b) if same_instant(b) => {
-                b.cameras.push(frame.camera_id);
-                b.frames.push(frame);
+    /// Adds one camera's frame, pushed at stack time `now`. A frame that cannot be real is
+    /// rejected (and counted); an accepted one may close a capture instant, and then the caller
+    /// publishes [`Estimator::world`] now.
+    pub fn push(&mut self, frame: CameraDetections, now: f64) -> Result<Flush, Rejected> {
+        let admission = self.cameras.admit(&frame, now).inspect_err(|e| match e {
+            Rejected::Unconfirmed(_) => self.counters.unconfirmed += 1,
+            _ => self.counters.rejected += 1,
+        })?;
+        let id = frame.camera_id;
+        match admission {
+            Admission::Next => {}
+            Admission::Restart => {
+                tracing::warn!(
+                    camera = id,
+                    t_capture = frame.t_capture,
+                    "the vision clock went back: starting over"
+                );
+                self.counters.restarts += 1;
+                self.restart();
             }
-            Some(_) => {
-                // Keep the new frame aside by processing the old batch first.
-                let old = self.batch.take();
-                self.batch = Some(Batch {
-                    t_capture: frame.t_capture,
-                    first_received: now,
-                    cameras: vec![frame.camera_id],
-                    frames: vec![frame],
-                });
-                if let Some(old) = old {
-                    self.integrate(old);
+            Admission::Replaces => {
+                // The newest was a truncated copy.
+                self.counters.rejected += 1;
+                self.take_clock(&frame);
+                {
+                    let (instants, mut fusion) = self.parts();
+                    instants.replace(frame, &mut fusion);
                 }
-                return match self.flush_state(now) {
-                    Flush::At(wait_until) => Flush::Closed { wait_until },
-                    // A single known camera completes the new instant at once.
-                    _ => Flush::Now,
-                };
+                return Ok(self.poll(now));
             }
-            None => {
-                self.batch = Some(Batch {
-                    t_capture: frame.t_capture,
-                    first_received: now,
-                    cameras: vec![frame.camera_id],
-                    frames: vec![frame],
-                });
+            Admission::Twin => {
+                // One of the two is junk (or another vision system's): rejected either way.
+                self.counters.rejected += 1;
+                if !self.twin_wins(&frame) {
+                    return Err(Rejected::Conflict(id));
+                }
+                self.cameras.replace_newest(&frame);
+                self.take_clock(&frame);
+                {
+                    let (instants, mut fusion) = self.parts();
+                    instants.replace(frame, &mut fusion);
+                }
+                return Ok(self.poll(now));
             }
         }
-        self.flush_state(now)
+        self.take_clock(&frame);
+        let waited = self.cameras.waited(now);
+        let (instants, mut fusion) = self.parts();
+        Ok(instants.add(frame, now, waited, &mut fusion))
     }
 
-    fn flush_state(&self, now: f64) -> Flush {
-        let Some(b) = &self.batch else { return Flush::Now };
-        let timeout = self.config.camera_timeout_ms * 1e-3;
-        let all_reported = self
-            .cameras
-            .iter()
-            .filter(|(_, &seen)| now - seen < timeout)
-            .all(|(id, _)| b.cameras.contains(id));
-        if all_reported {
-            Flush::Now
-        } else {
-            Flush::At(b.first_received + self.config.camera_wait_ms * 1e-3)
-        }
+    /// Closes the capture instant waiting for cameras if its wait is over at stack time `now`
+    /// (or the cameras it waits for stopped reporting); call it at [`Flush::wait_until`].
+    pub fn poll(&mut self, now: f64) -> Flush {
+        let waited = self.cameras.waited(now);
+        let (instants, mut fusion) = self.parts();
+        instants.poll(now, waited, &mut fusion)
     }
 
-    /// Integrates the pending capture instant, if any, and returns the world predicted to `now`.
-    pub fn world(&mut self, now: f64) -> World {
-        if let Some(b) = self.batch.take() {
-            self.integrate(b);
-        }
-        self.predict_world(now)
-    }
-
-    /// The world predicted to `now` from the instants integrated so far, leaving a pending
-    /// instant waiting for its other cameras.
-    pub fn current_world(&self, now: f64) -> World {
+    /// The world predicted to stack time `now` from the instants closed so far.
+    pub fn world(&self, now: f64) -> World {
         self.predict_world(now)
     }
 
     /// Whether a capture instant is waiting for more cameras.
     pub fn pending(&self) -> bool {
-        self.batch.is_some()
+        self.instants.pending()
     }
 
-    fn reset_clock(&mut self) {
-        self.clock_offset = None;
-        self.last_capture = f64::NEG_INFINITY;
-        self.batch = None;
-        self.blue = RobotTracks::default();
-        self.yellow = RobotTracks::default();
-        self.ball = BallTrack::default();
-        self.commands.clear();
+    /// An accepted frame's reception.
+    fn take_clock(&mut self, frame: &CameraDetections) {
+        self.counters.accepted += 1;
+        self.last_received = self.last_received.max(frame.received);
     }
 
-    fn integrate(&mut self, batch: Batch) {
-        let t = batch.t_capture;
-        let cfg = &self.config;
-        let mut outliers = 0;
-        outliers += self
-            .blue
-            .update(t, batch.frames.iter().flat_map(|f| f.blue.iter()), cfg);
-        outliers += self
-            .yellow
-            .update(t, batch.frames.iter().flat_map(|f| f.yellow.iter()), cfg);
-        let (blue, yellow, us) = (&self.blue, &self.yellow, self.us);
-        let (commands, command_model, offset) = (&self.commands, &self.command_model, self.clock_offset);
-        let robot_near = |p: Vec2, since: f64| {
-            let b = blue.nearest(p, KICK_ROBOT_DISTANCE).map(|(id, d)| (Color::Blue, id, d));
-            let y = yellow
-                .nearest(p, KICK_ROBOT_DISTANCE)
-                .map(|(id, d)| (Color::Yellow, id, d));
-            let (color, id, _) = match (b, y) {
-                (Some(b), Some(y)) => Some(if b.2 <= y.2 { b } else { y }),
-                (b, y) => b.or(y),
-            }?;
-            let tracks = if color == Color::Blue { blue } else { yellow };
-            let commanded_kick = match (color == us, offset) {
-                (true, Some(offset)) => commands.kick(id, (since, t), offset, command_model),
-                _ => None,
-            };
-            Some(NearRobot {
-                color,
-                id,
-                heading: tracks.orientation(id)?,
-                commanded_kick,
-            })
+    /// Whether a frame of the same camera and instant as its newest lies closer than it to
+    /// what the tracks predicted.
+    fn twin_wins(&self, twin: &CameraDetections) -> bool {
+        let Some(newest) = self.cameras.newest(twin.camera_id) else {
+            return false;
         };
-        outliers += self.ball.update(
-            t,
-            batch.frames.iter().flat_map(|f| f.balls.iter()),
-            cfg,
-            &self.ball_model,
-            robot_near,
+        let tracks = match self.instants.before(twin.camera_id) {
+            Before::Open => &self.tracks,
+            Before::Closed(before) => before,
+            Before::Gone => return false,
+        };
+        let context = Context {
+            config: &self.config,
+            ball_model: &self.ball_model,
+            frame_period: self.frame_period,
+            us: self.us,
+            commands: &self.commands,
+            command_model: &self.command_model,
+            offset: self.instants.offset(),
+        };
+        tracks.disagreement(twin, &context) < tracks.disagreement(newest, &context)
+    }
+
+    /// The instants, and the tracks with what fusing a frame into them needs.
+    #[allow(clippy::type_complexity)]
+    fn parts(
+        &mut self,
+    ) -> (
+        &mut Instants<Tracks>,
+        Fusion<'_, Tracks, impl FnMut(&mut Tracks, &CameraDetections) + '_>,
+    ) {
+        let context = Context {
+            config: &self.config,
+            ball_model: &self.ball_model,
+            frame_period: self.frame_period,
+            us: self.us,
+            commands: &self.commands,
+            command_model: &self.command_model,
+            offset: self.instants.offset(),
+        };
+        let fusion = Fusion {
+            state: &mut self.tracks,
+            fuse: move |tracks: &mut Tracks, frame: &CameraDetections| tracks.fuse(frame, &context),
+        };
+        (&mut self.instants, fusion)
+    }
+
+    /// The vision clock went back: what was fused on the old one is gone.
+    fn restart(&mut self) {
+        self.counters.instants += self.instants.count;
+        self.counters.late += self.instants.late;
+        self.tracks = Tracks::default();
+        self.instants = Instants::new(
+            self.frame_period,
+            self.config.camera_wait_ms * 1e-3,
+            self.config.cameras,
         );
-        self.outliers += outliers;
-        self.last_capture = self.last_capture.max(t);
-        self.last_received = self.last_received.max(
-            batch
-                .frames
-                .iter()
-                .map(|f| f.received)
-                .fold(f64::NEG_INFINITY, f64::max),
-        );
+        self.commands.clear();
     }
 
     /// The ball kicked by one of ours (predicted to capture time `t`, vision coordinates) while
@@ -375,12 +425,12 @@ impl Estimator {
     /// of ours. A kick that did not happen shows for at most the window: by then the cameras
     /// have seen the ball still.
     fn our_kick_ahead(&self, ball: BallState, t: f64, ours: &[RobotState]) -> Option<BallState> {
-        let offset = self.clock_offset?;
+        let offset = self.instants.offset()?;
         let speed = ball.vel.norm();
         if ball.z > AIRBORNE_Z || speed.is_nan() || speed >= PENDING_KICK_BALL_SPEED {
             return None;
         }
-        let window = (self.last_capture - PENDING_KICK_WINDOW, t);
+        let window = (self.tracks.last_capture - PENDING_KICK_WINDOW, t);
         ours.iter().find_map(|r| {
             let local = domain::geometry::rotate(ball.pos - r.pos, -r.orientation);
             let on_kicker = local.x >= KICKER_ZONE.0 && local.x <= KICKER_ZONE.1 && local.y.abs() <= KICKER_ZONE.2;
@@ -403,9 +453,9 @@ impl Estimator {
     /// The capture instant (vision clock, s) a world for stack time `now` holds at: `now` on
     /// the capture clock, no earlier than the newest capture and at most 0.2 s past it.
     pub fn world_capture_time(&self, now: f64) -> f64 {
-        let capture_now = self.clock_offset.map_or(self.last_capture, |o| now - o);
-        let horizon = (capture_now - self.last_capture).clamp(0.0, 0.2);
-        self.last_capture + horizon
+        let capture_now = self.instants.offset().map_or(self.tracks.last_capture, |o| now - o);
+        let horizon = (capture_now - self.tracks.last_capture).clamp(0.0, 0.2);
+        self.tracks.last_capture + horizon
     }
 
     /// The newest state predicted to stack time `now`, team-relative.
@@ -414,10 +464,10 @@ impl Estimator {
         let mirrored = !self.our_goal_on_negative_x();
         let drop_after = self.config.drop_after_ms * 1e-3;
         let (ours, theirs) = match self.us {
-            Color::Blue => (&self.blue, &self.yellow),
-            Color::Yellow => (&self.yellow, &self.blue),
+            Color::Blue => (&self.tracks.blue, &self.tracks.yellow),
+            Color::Yellow => (&self.tracks.yellow, &self.tracks.blue),
         };
-        let commanded = self.clock_offset.map(|offset| Commanded {
+        let commanded = self.instants.offset().map(|offset| Commanded {
             history: &self.commands,
             model: &self.command_model,
             offset,
@@ -443,6 +493,7 @@ impl Estimator {
         World {
             time: now,
             ball: self
+                .tracks
                 .ball
                 .state(t, drop_after, &self.ball_model)
                 .map(|(b, _)| self.our_kick_ahead(b, t, &our_robots).unwrap_or(b))
@@ -468,5 +519,75 @@ impl Estimator {
     }
 }
 
+impl Tracks {
+    /// How far a frame's detections lie from what the tracks predict at its capture time: the
+    /// sum of squared distances (an orientation counts at the robot's rim), each at most the
+    /// gate. Of two frames of one camera and instant, the real one lies closer.
+    fn disagreement(&self, frame: &CameraDetections, context: &Context) -> f64 {
+        let (t, cfg) = (frame.t_capture, context.config);
+        let square = |d: f64| d.min(cfg.gate_m).powi(2);
+        let mut sum = 0.0;
+        for (tracks, detections) in [(&self.blue, &frame.blue), (&self.yellow, &frame.yellow)] {
+            for d in detections {
+                if let Some((pos, orientation)) = tracks.predicted(d.id, t) {
+                    let turned = d
+                        .orientation
+                        .map_or(0.0, |o| domain::geometry::wrap_angle(o - orientation));
+                    sum += square((d.pos - pos).norm()) + square(domain::ROBOT.radius * turned.abs());
+                }
+            }
+        }
+        let drop_after = cfg.drop_after_ms * 1e-3;
+        if let Some((ball, _)) = self.ball.state(t, drop_after, context.ball_model) {
+            sum += frame
+                .balls
+                .iter()
+                .map(|b| square((b.pos - ball.pos).norm()))
+                .sum::<f64>();
+        }
+        sum
+    }
+
+    /// Fuses one camera frame at its capture time.
+    fn fuse(&mut self, frame: &CameraDetections, context: &Context) {
+        let t = frame.t_capture;
+        let cfg = context.config;
+        let mut outliers = self.blue.update(t, &frame.blue, cfg);
+        outliers += self.yellow.update(t, &frame.yellow, cfg);
+        let (blue, yellow, us) = (&self.blue, &self.yellow, context.us);
+        let robot_near = |p: Vec2, since: f64| {
+            let b = blue.nearest(p, KICK_ROBOT_DISTANCE).map(|(id, d)| (Color::Blue, id, d));
+            let y = yellow
+                .nearest(p, KICK_ROBOT_DISTANCE)
+                .map(|(id, d)| (Color::Yellow, id, d));
+            let (color, id, _) = match (b, y) {
+                (Some(b), Some(y)) => Some(if b.2 <= y.2 { b } else { y }),
+                (b, y) => b.or(y),
+            }?;
+            let tracks = if color == Color::Blue { blue } else { yellow };
+            let commanded_kick = match (color == us, context.offset) {
+                (true, Some(offset)) => context.commands.kick(id, (since, t), offset, context.command_model),
+                _ => None,
+            };
+            Some(NearRobot {
+                color,
+                id,
+                heading: tracks.orientation(id)?,
+                commanded_kick,
+            })
+        };
+        let ball = BallFusion {
+            cfg,
+            model: context.ball_model,
+            same_instant: 0.5 * context.frame_period,
+        };
+        outliers += self.ball.update(t, frame.balls.iter(), &ball, robot_near);
+        self.outliers += outliers;
+        self.last_capture = self.last_capture.max(t);
+    }
+}
+
+#[cfg(test)]
+mod instant_tests;
 #[cfg(test)]
 mod tests;

@@ -1,7 +1,11 @@
 //! The estimator process: camera frames in, one world frame per capture instant out. It also
 //! reads our own command frames, to predict our robots with the commands already sent.
+//!
+//! The runtime keeps the earliest wake-up asked for and cannot cancel one, so a timer may fire
+//! for an instant that closed meanwhile: the library's `poll` decides, and publishes nothing
+//! then.
 
-use crate::{CommandModel, Estimator, Flush, Team};
+use crate::{CommandModel, Estimator, Flush, Rejected, Team};
 use domain::game::Color;
 use domain::vision::CameraDetections;
 use domain::{BallInPlay, RobotCommand};
@@ -59,7 +63,6 @@ fn run(rt: &Runtime) -> Result<(), RuntimeError> {
         world: rt.publish(Topic::World)?,
         ball_in_play: BallInPlay::default(),
         dropped: 0,
-        newest_origin_ns: 0,
         vision_silent: false,
         last_latency_ns: 0,
     };
@@ -86,8 +89,6 @@ struct EstimatorStage<'a> {
     ball_in_play: BallInPlay,
     /// Robots and balls left out of camera frames for a non-finite number.
     dropped: u64,
-    /// Receive time of the newest camera packet integrated: the origin of the next world.
-    newest_origin_ns: u64,
     vision_silent: bool,
     last_latency_ns: u64,
 }
@@ -103,57 +104,54 @@ impl EstimatorStage<'_> {
         });
     }
 
-    /// Publishes the world; `integrate_pending` closes an instant still waiting for cameras.
-    fn publish(&mut self, now_ns: u64, integrate_pending: bool) {
+    /// Publishes the world predicted to now; its origin is the reception of the newest camera
+    /// packet fused.
+    fn publish(&mut self, now_ns: u64) {
         // The newest commands, even if their wake-up is still to come.
         self.take_commands();
-        let now = clock::ns_to_s(now_ns);
-        let mut world = if integrate_pending {
-            self.estimator.world(now)
-        } else {
-            self.estimator.current_world(now)
-        };
+        let mut world = self.estimator.world(clock::ns_to_s(now_ns));
         world.game.situation = self.ball_in_play.follow(&world);
         let identity = WorldIdentity {
             our_color: self.estimator.color(),
             our_goal_on_negative_x: self.estimator.our_goal_on_negative_x(),
         };
-        self.world
-            .publish(self.newest_origin_ns, |h| WorldFrame::new(h, &world, identity));
+        let origin_ns = clock::s_to_ns(self.estimator.newest_received().max(0.0));
+        self.world.publish(origin_ns, |h| WorldFrame::new(h, &world, identity));
     }
 
-    /// Integrates every pending camera frame; returns when to close a waiting capture instant.
-    fn on_cameras(&mut self, now_ns: u64) -> Option<u64> {
+    /// Publishes if an instant closed; returns when to poll the instant still waiting.
+    fn act(&mut self, flush: Flush) -> Option<u64> {
+        if flush.publish.is_some() {
+            self.publish(clock::now_ns());
+        }
+        flush.wait_until.map(clock::s_to_ns)
+    }
+
+    /// Pushes every pending camera frame; returns when to close a waiting capture instant.
+    fn on_cameras(&mut self) -> Option<u64> {
         let mut frames = Vec::new();
         self.cameras.drain(|f| frames.push(*f));
-        let mut wake_at = None;
         for frame in frames {
             let now = clock::ns_to_s(clock::now_ns());
-            let origin = frame.header.origin_ns;
             let detections = Checked::<CameraDetections>::from(&frame);
             self.dropped += u64::from(detections.dropped);
             match self.estimator.push(detections.value, now) {
-                Flush::Now => {
-                    self.newest_origin_ns = self.newest_origin_ns.max(origin);
-                    self.publish(clock::now_ns(), true);
-                    wake_at = None;
+                Ok(flush) => {
+                    self.act(flush);
                 }
-                Flush::Closed { wait_until } => {
-                    // The previous instant is complete; this frame starts the next one.
-                    self.publish(clock::now_ns(), false);
-                    self.newest_origin_ns = self.newest_origin_ns.max(origin);
-                    wake_at = Some(clock::s_to_ns(wait_until));
-                }
-                Flush::At(t) => {
-                    self.newest_origin_ns = self.newest_origin_ns.max(origin);
-                    wake_at = Some(clock::s_to_ns(t));
+                // A camera's first frames, while its clock is confirmed.
+                Err(Rejected::Unconfirmed(_)) => {}
+                Err(e) => {
+                    // The first few and then every hundredth: junk must not flood the log.
+                    let rejected = self.estimator.counters().rejected;
+                    if rejected <= 5 || rejected.is_multiple_of(100) {
+                        tracing::warn!(rejected, "camera frame rejected: {e}");
+                    }
                 }
             }
         }
-        if self.estimator.pending() && wake_at.is_none() {
-            wake_at = Some(now_ns);
-        }
-        wake_at
+        let flush = self.estimator.poll(clock::ns_to_s(clock::now_ns()));
+        self.act(flush)
     }
 }
 
@@ -164,7 +162,7 @@ impl Stage for EstimatorStage<'_> {
         match wake {
             Wake::Input(Source::Camera) => {
                 self.vision_silent = false;
-                self.on_cameras(now_ns)
+                self.on_cameras()
             }
             Wake::Input(Source::Geometry) => {
                 if let Some(g) = self.geometry.latest() {
@@ -193,17 +191,24 @@ impl Stage for EstimatorStage<'_> {
             }
             Wake::Missed(_) => None,
             Wake::Timer => {
-                if self.estimator.pending() || self.vision_silent {
-                    self.publish(now_ns, true);
+                let flush = self.estimator.poll(clock::ns_to_s(now_ns));
+                let wait = self.act(flush);
+                if self.vision_silent && flush.publish.is_none() {
+                    self.publish(now_ns);
                 }
-                self.vision_silent.then_some(now_ns + self.frame_period_ns)
+                let silent = self.vision_silent.then_some(now_ns + self.frame_period_ns);
+                match (wait, silent) {
+                    (Some(a), Some(b)) => Some(a.min(b)),
+                    (a, b) => a.or(b),
+                }
             }
         }
     }
 
     fn status(&self, status: &mut StatusFrame) -> StageState {
         status.frames = self.world.published();
-        status.rejected = self.estimator.outliers + self.dropped;
+        // Camera frames that cannot be real (junk, another vision system): see `Counters`.
+        status.rejected = self.estimator.counters().rejected + self.dropped;
         status.last_latency_ns = self.last_latency_ns;
         match (self.world.published(), self.vision_silent) {
             (0, _) => StageState::Starting,

@@ -11,6 +11,15 @@ fn team() -> Team {
     }
 }
 
+/// Pushes a real frame: only a camera's first frames, before its clock is confirmed, are not
+/// used.
+fn push(est: &mut Estimator, frame: CameraDetections, now: f64) {
+    match est.push(frame, now) {
+        Ok(_) | Err(Rejected::Unconfirmed(_)) => {}
+        Err(e) => panic!("a real frame rejected: {e}"),
+    }
+}
+
 fn frame(camera_id: u32, t_capture: f64, robots: &[(u8, f64, f64)]) -> CameraDetections {
     CameraDetections {
         camera_id,
@@ -32,40 +41,6 @@ fn frame(camera_id: u32, t_capture: f64, robots: &[(u8, f64, f64)]) -> CameraDet
 }
 
 #[test]
-fn a_capture_instant_is_published_once_every_known_camera_reported() {
-    let mut est = Estimator::new(EstimatorConfig::default(), team());
-    // Learn that cameras 0 and 1 exist.
-    est.push(frame(0, 0.0, &[]), 100.0);
-    est.push(frame(1, 0.0, &[]), 100.0);
-    est.world(100.0);
-    assert!(
-        matches!(est.push(frame(0, 1.0 / 60.0, &[]), 100.017), Flush::At(_)),
-        "camera 1 still missing"
-    );
-    assert_eq!(est.push(frame(1, 1.0 / 60.0, &[]), 100.018), Flush::Now);
-}
-
-#[test]
-fn a_missing_camera_delays_the_world_by_the_camera_wait_only() {
-    let cfg = EstimatorConfig::default();
-    let wait = cfg.camera_wait_ms * 1e-3;
-    let mut est = Estimator::new(cfg, team());
-    est.push(frame(0, 0.0, &[]), 100.0);
-    est.push(frame(1, 0.0, &[]), 100.0);
-    est.world(100.0);
-    match est.push(frame(0, 1.0 / 60.0, &[]), 100.017) {
-        Flush::At(t) => assert!((t - (100.017 + wait)).abs() < 1e-9),
-        other => panic!("{other:?}"),
-    }
-    // The next instant of camera 0 closes the previous one at once, and waits for camera 1.
-    assert!(matches!(
-        est.push(frame(0, 2.0 / 60.0, &[]), 100.034),
-        Flush::Closed { .. }
-    ));
-    assert!(est.pending(), "the new instant is kept for its other cameras");
-}
-
-#[test]
 fn overlapping_cameras_are_fused_into_one_robot_near_the_truth() {
     let mut est = Estimator::new(EstimatorConfig::default(), team());
     let mut world = World::default();
@@ -73,8 +48,8 @@ fn overlapping_cameras_are_fused_into_one_robot_near_the_truth() {
         let t = k as f64 / 60.0;
         let x = 1.0 + 0.5 * t; // 0.5 m/s along x
                                // Two cameras see the robot with opposite small errors.
-        est.push(frame(0, t, &[(4, x + 0.004, 0.2)]), t + 100.0);
-        est.push(frame(1, t, &[(4, x - 0.004, 0.2)]), t + 100.0);
+        push(&mut est, frame(0, t, &[(4, x + 0.004, 0.2)]), t + 100.0);
+        push(&mut est, frame(1, t, &[(4, x - 0.004, 0.2)]), t + 100.0);
         world = est.world(t + 100.0);
     }
     assert_eq!(world.ours.len(), 1, "one robot, not one per camera");
@@ -93,9 +68,9 @@ fn the_world_is_team_relative() {
             ..team()
         },
     );
-    for k in 0..5 {
+    for k in 0..10 {
         let t = k as f64 / 60.0;
-        est.push(frame(0, t, &[(1, 2.0, 1.0)]), t + 100.0);
+        push(&mut est, frame(0, t, &[(1, 2.0, 1.0)]), t + 100.0);
     }
     let world = est.world(100.1);
     assert!(
@@ -108,9 +83,12 @@ fn the_world_is_team_relative() {
 #[test]
 fn without_cameras_the_world_turns_stale() {
     let mut est = Estimator::new(EstimatorConfig::default(), team());
-    est.push(frame(0, 0.0, &[(1, 0.0, 0.0)]), 100.0);
-    assert!(!est.world(100.0).stale);
-    assert!(est.world(100.5).stale);
+    for k in 0..10 {
+        let t = k as f64 / 60.0;
+        push(&mut est, frame(0, t, &[(1, 0.0, 0.0)]), t + 100.0);
+    }
+    assert!(!est.world(100.15).stale);
+    assert!(est.world(100.65).stale);
 }
 
 // --- Ball phase and kicks -----------------------------------------------------------------------
@@ -216,7 +194,7 @@ fn kick_run(v0: f64, heading: f64, phase: f64, frames_after: usize, command_know
     for k in 0..settle + frames_after {
         let t = k as f64 * FRAME_S;
         let ball = truth(t).0 + noise.vec(0.002);
-        est.push(scene(t, &[robot], Some(ball)), t + 100.0);
+        push(&mut est, scene(t, &[robot], Some(ball)), t + 100.0);
         let world = est.world(t + 100.0);
         if k >= settle {
             let at = est.world_capture_time(t + 100.0);
@@ -372,7 +350,7 @@ fn a_ball_that_appears_rolling_or_lies_still_is_rolling() {
         for k in 0..40 {
             let t = k as f64 * FRAME_S;
             let (pos, _) = model.predict(start, vel, BallPhase::Rolling, t);
-            est.push(scene(t, &[], Some(pos + noise.vec(0.002))), t + 100.0);
+            push(&mut est, scene(t, &[], Some(pos + noise.vec(0.002))), t + 100.0);
             last = Some((est.world(t + 100.0), est.ball_phase(t + 100.0), t));
         }
         let (world, phase, t) = last.expect("worlds");
@@ -396,7 +374,7 @@ fn one_displaced_detection_next_to_a_robot_is_no_kick() {
         for k in 0..60 {
             let t = k as f64 * FRAME_S;
             let seen = if k == 40 { ball + Vec2::new(0.0, jump) } else { ball };
-            est.push(scene(t, &[robot], Some(seen + noise.vec(0.002))), t + 100.0);
+            push(&mut est, scene(t, &[robot], Some(seen + noise.vec(0.002))), t + 100.0);
             est.world(t + 100.0);
         }
         let t = 59.0 * FRAME_S + 100.0;
@@ -423,7 +401,7 @@ fn a_ball_placed_elsewhere_starts_over_at_rest() {
         for k in 0..40 {
             let t = k as f64 * FRAME_S;
             let ball = if k < 20 { before } else { after };
-            est.push(scene(t, &[robot], Some(ball + noise.vec(0.002))), t + 100.0);
+            push(&mut est, scene(t, &[robot], Some(ball + noise.vec(0.002))), t + 100.0);
             let world = est.world(t + 100.0);
             if k >= 20 {
                 let b = world.ball.expect("a ball");
@@ -504,14 +482,15 @@ fn latency_case(orientation: f64, before: Vec2, after: Vec2, mirrored: bool) -> 
                 };
                 est.set_commands(&[c], published + 100.0);
             }
-            est.push(
+            push(
+                &mut est,
                 scene(t, &[(2, truth(t) + noise.vec(0.001), orientation)], None),
                 t + 100.0,
             );
             est.world(t + 100.0);
         }
         let now = t_last + 100.0 + 0.1;
-        let world = est.current_world(now);
+        let world = est.world(now);
         let at = est.world_capture_time(now);
         let robot = world.our_robot(2).expect("our robot");
         let expected = mirror::point(truth(at), mirrored);
@@ -557,11 +536,11 @@ fn without_fresh_commands_our_robots_keep_their_filtered_velocity() {
     );
     for k in 0..60 {
         let t = k as f64 * FRAME_S;
-        est.push(scene(t, &[(1, Vec2::new(t, 0.0), 0.0)], None), t + 100.0);
+        push(&mut est, scene(t, &[(1, Vec2::new(t, 0.0), 0.0)], None), t + 100.0);
         est.world(t + 100.0);
     }
     let now = 59.0 * FRAME_S + 100.1;
-    let world = est.current_world(now);
+    let world = est.world(now);
     let at = est.world_capture_time(now);
     let r = world.our_robot(1).expect("robot 1");
     assert!((r.pos.x - at).abs() < 0.003 && (r.vel.x - 1.0).abs() < 0.05, "{r:?}");
@@ -593,7 +572,7 @@ fn our_kick_is_in_the_world_before_the_cameras_show_it() {
         };
         let frame = |est: &mut Estimator, k: usize, noise: &mut Noise| {
             let t = k as f64 * FRAME_S;
-            est.push(scene(t, &[robot], Some(truth(t).0 + noise.vec(0.002))), t + 100.0);
+            push(est, scene(t, &[robot], Some(truth(t).0 + noise.vec(0.002))), t + 100.0);
             est.world(t + 100.0)
         };
         for k in 0..settle {
@@ -606,7 +585,7 @@ fn our_kick_is_in_the_world_before_the_cameras_show_it() {
         };
         est.set_commands(&[kick], t_kick + 100.0 - latency);
         let now = t_kick + 0.008;
-        let ball = est.current_world(now + 100.0).ball.expect("a ball");
+        let ball = est.world(now + 100.0).ball.expect("a ball");
         let (pos, vel) = truth(now);
         let kick_vel = unit(heading) * v0;
         assert!((ball.vel - kick_vel).norm() < 0.1, "kicked {kicked}: {:?}", ball.vel);

@@ -27,19 +27,35 @@ pub struct RobotTracks {
 }
 
 impl RobotTracks {
-    /// Fuses all detections of one capture instant `t`; returns how many were rejected.
-    pub fn update<'a>(
-        &mut self,
-        t: f64,
-        detections: impl Iterator<Item = &'a RobotDetection>,
-        cfg: &EstimatorConfig,
-    ) -> u64 {
+    /// Fuses one camera frame's detections, captured at `t`; returns how many were rejected.
+    /// A camera that reports an id twice has mistaken a pattern: only the detection nearest
+    /// the track is used. Detections older than a track's state are left out: the track has
+    /// been fused past them (time order).
+    pub fn update(&mut self, t: f64, detections: &[RobotDetection], cfg: &EstimatorConfig) -> u64 {
         let mut rejected = 0;
+        let mut chosen: [Option<&RobotDetection>; 16] = [None; 16];
         for d in detections {
-            let Some(slot) = self.tracks.get_mut(d.id as usize) else {
+            let Some(slot) = chosen.get_mut(usize::from(d.id)) else {
                 continue;
             };
+            let track = self.tracks[usize::from(d.id)].as_ref();
+            let distance = |d: &RobotDetection| {
+                track.map_or(-d.confidence, |tr| {
+                    (tr.position.predicted_position((t - tr.t).max(0.0)) - d.pos).norm()
+                })
+            };
+            *slot = match *slot {
+                Some(other) => {
+                    rejected += 1;
+                    Some(if distance(d) < distance(other) { d } else { other })
+                }
+                None => Some(d),
+            };
+        }
+        for (slot, d) in self.tracks.iter_mut().zip(chosen) {
+            let Some(d) = d else { continue };
             match slot {
+                Some(track) if t < track.t => {}
                 Some(track) => {
                     if t > track.t {
                         track.position.predict(t - track.t, cfg.robot_accel_noise);
@@ -102,6 +118,14 @@ impl RobotTracks {
                 angular_vel: k.angular_vel,
             })
         })
+    }
+
+    /// Robot `id`'s position and orientation predicted to capture time `t`, if tracked.
+    pub fn predicted(&self, id: u8, t: f64) -> Option<(Vec2, f64)> {
+        let track = self.tracks.get(usize::from(id))?.as_ref()?;
+        let dt = (t - track.t).max(0.0);
+        let orientation = track.angle.angle() + track.angle.rate() * dt;
+        Some((track.position.predicted_position(dt), orientation))
     }
 
     /// The filtered orientation of robot `id` (vision coordinates).

@@ -63,10 +63,26 @@ impl VisionConfig {
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct EstimatorConfig {
+    /// The vision system's cameras: frames of camera ids from 0 to one below this are fused,
+    /// others are rejected (junk, or a second vision system on the network). At most 64.
+    pub cameras: u32,
     /// Longest wait for the other cameras of a capture instant after the first one arrived.
+    /// Cameras that capture up to this much apart are waited for; the frames of a camera
+    /// later than that are fused without a world of their own.
     pub camera_wait_ms: f64,
     /// A camera not heard from for this long no longer holds up a capture instant.
     pub camera_timeout_ms: f64,
+    /// A camera's frames are received in order, so between two of them its capture clock
+    /// can lead the stack clock by at most the capture interval: a frame period (a simulator
+    /// may run faster than real time) plus this jitter (ms). A frame leading more is rejected.
+    pub clock_lead_ms: f64,
+    /// ... and a frame whose capture clock lags behind the stack clock by more than this since
+    /// its camera's previous frame is rejected (ms): delayed beyond use, or from another clock.
+    pub clock_lag_ms: f64,
+    /// A new capture clock (a vision restart, when the old one went silent) is believed after
+    /// this many frames consistent with it, and a camera holds up capture instants once it has
+    /// sent this many.
+    pub confirm_frames: u32,
     /// Without any camera frame this long, the world is published as stale.
     pub vision_timeout_ms: f64,
     /// Measurement noise of a position detection (m, one sigma).
@@ -92,8 +108,13 @@ pub struct EstimatorConfig {
 impl Default for EstimatorConfig {
     fn default() -> Self {
         EstimatorConfig {
+            // The largest SSL-Vision setups; the built-in simulator has 4.
+            cameras: 8,
             camera_wait_ms: 6.0,
             camera_timeout_ms: 500.0,
+            clock_lead_ms: 5.0,
+            clock_lag_ms: 500.0,
+            confirm_frames: 5,
             vision_timeout_ms: 100.0,
             position_noise_m: 0.003,
             robot_accel_noise: 6.0,
@@ -110,8 +131,14 @@ impl Default for EstimatorConfig {
 
 impl EstimatorConfig {
     pub(crate) fn validate(&self) -> Result<(), Violation> {
+        if !(1..=64).contains(&self.cameras) {
+            return Err(Violation::new("estimator.cameras", "must be between 1 and 64"));
+        }
         positive("estimator.camera_wait_ms", self.camera_wait_ms)?;
         positive("estimator.camera_timeout_ms", self.camera_timeout_ms)?;
+        non_negative("estimator.clock_lead_ms", self.clock_lead_ms)?;
+        positive("estimator.clock_lag_ms", self.clock_lag_ms)?;
+        positive_int("estimator.confirm_frames", u64::from(self.confirm_frames))?;
         positive("estimator.vision_timeout_ms", self.vision_timeout_ms)?;
         positive("estimator.position_noise_m", self.position_noise_m)?;
         positive("estimator.robot_accel_noise", self.robot_accel_noise)?;

@@ -8,6 +8,7 @@
 use domain::ball::BallModel;
 use domain::vision::{BallDetection, CameraDetections, RobotDetection};
 use domain::{Field, GameState, RefereeCommand, Vec2};
+use ipc_types::MAX_ROBOTS;
 use prost::Message;
 
 pub mod net;
@@ -40,7 +41,10 @@ fn metres(mm: f32) -> Option<f64> {
     (m.is_finite() && m.abs() <= MAX_COORDINATE_M).then_some(m)
 }
 
-/// Decodes an `SSL_WrapperPacket` received at stack time `received` (s).
+/// Decodes an `SSL_WrapperPacket` received at stack time `received` (s). Detections that no
+/// camera can make (non-finite or off-field positions, robot ids beyond 15, more robots of a
+/// team than ids) reject the packet; whether its camera and capture time are real is the
+/// estimator's to judge.
 pub fn decode_vision(bytes: &[u8], received: f64, max_bytes: usize) -> Result<VisionPacket, Rejected> {
     if bytes.len() > max_bytes {
         return Err(Rejected::Oversized(bytes.len()));
@@ -64,9 +68,13 @@ fn detections(d: &proto::vision::SslDetectionFrame, received: f64) -> Result<Cam
         let (Some(x), Some(y)) = (metres(r.x), metres(r.y)) else {
             return Err(Rejected::OutOfRange("robot position"));
         };
-        let Some(id) = r.robot_id.filter(|&id| id < 16) else {
-            return Ok(None); // a robot without a usable id cannot be tracked
+        let Some(id) = r.robot_id else {
+            return Ok(None); // a robot without an id cannot be tracked
         };
+        // SSL-Vision's patterns give ids 0 to 15, the capacity of a camera frame.
+        if id as usize >= MAX_ROBOTS {
+            return Err(Rejected::OutOfRange("robot id"));
+        }
         Ok(Some(RobotDetection {
             id: id as u8,
             pos: Vec2::new(x, y),
@@ -79,6 +87,10 @@ fn detections(d: &proto::vision::SslDetectionFrame, received: f64) -> Result<Cam
         }))
     };
     let robots = |list: &[proto::vision::SslDetectionRobot]| -> Result<Vec<RobotDetection>, Rejected> {
+        // More robots of a team than there are ids is no camera's view.
+        if list.len() > MAX_ROBOTS {
+            return Err(Rejected::OutOfRange("robot count"));
+        }
         list.iter().filter_map(|r| robot(r).transpose()).collect()
     };
     let balls = d

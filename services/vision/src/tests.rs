@@ -82,6 +82,38 @@ fn bad_packets_are_rejected_not_passed_on() {
     );
 }
 
+#[test]
+fn robots_that_no_camera_can_see_reject_the_packet() {
+    let copies = |n: usize, id: u32| vec![robot(id, 100.0, 200.0); n];
+    let without_id = SslDetectionRobot {
+        robot_id: None,
+        ..robot(0, 0.0, 0.0)
+    };
+    // (blue robots, how many are kept, or why the packet is rejected)
+    let cases = [
+        (vec![robot(0, 0.0, 0.0), robot(15, 0.0, 0.0)], Ok(2)),
+        // A pattern without an id is left out, the rest kept.
+        (vec![without_id, robot(4, 0.0, 0.0)], Ok(1)),
+        (vec![robot(16, 0.0, 0.0)], Err(Rejected::OutOfRange("robot id"))),
+        (vec![robot(1 << 31, 0.0, 0.0)], Err(Rejected::OutOfRange("robot id"))),
+        // As many as the ids, even of one id (a camera may mistake patterns) ...
+        (copies(16, 3), Ok(16)),
+        // ... but not more: 40 copies of one robot is no camera's view.
+        (copies(17, 3), Err(Rejected::OutOfRange("robot count"))),
+        (copies(40, 3), Err(Rejected::OutOfRange("robot count"))),
+    ];
+    for (blue, expected) in cases {
+        let what = format!(
+            "{} robots, ids {:?}",
+            blue.len(),
+            blue.iter().map(|r| r.robot_id).collect::<Vec<_>>()
+        );
+        let decoded = decode_vision(&frame(vec![], blue), 0.0, 65_000);
+        let kept = decoded.map(|p| p.detection.expect("a detection").blue.len());
+        assert_eq!(kept, expected, "{what}");
+    }
+}
+
 fn referee(command: i32, counter: u32) -> Vec<u8> {
     let team = |score| TeamInfo {
         name: "t".into(),
