@@ -212,15 +212,18 @@ impl Rig {
             if let Some(events) = &mut self.events {
                 events.push(Event::Push(d.clone(), now));
             }
-            // The estimators differ in their settings, not in what they accept or when.
-            let mut flush = Flush::default();
+            // The estimators differ in their filter settings, not in what they accept or when.
+            let mut flush = None;
             for e in &mut self.estimators {
-                flush = e.push(d.clone(), now).unwrap_or_default();
+                flush = e.push(d.clone(), now).ok();
             }
-            if flush.publish.is_some() {
-                published.push(self.publish(now));
+            // A rejected frame changes nothing: the deadline stays.
+            if let Some(flush) = flush {
+                if flush.publish.is_some() {
+                    published.push(self.publish(now));
+                }
+                self.deadline = flush.wait_until;
             }
-            self.deadline = flush.wait_until;
         }
         if self.deadline.is_some_and(|d| now >= d) {
             if let Some(events) = &mut self.events {
