@@ -2,9 +2,10 @@
 //! capture instant out. Pure: time is passed in (stack seconds), nothing here does I/O.
 //!
 //! - Only frames that can be real are used (`cameras.rs`): camera ids beyond `cameras`, capture
-//!   times that do not fit their camera's clock, and copies or conflicting twins of a frame are
-//!   rejected and counted ([`Counters`]); a vision restart (its clock went back) is believed
-//!   once consistent over `confirm_frames` frames.
+//!   times that do not fit their camera's clock, and copies or the worse of two twins of a
+//!   frame are rejected and counted ([`Counters`]). A camera is used once `confirm_frames`
+//!   frames in a row fit its clock, and a vision restart (its clock went back) is believed once
+//!   consistent over as many.
 //! - Frames are grouped by capture instant, one frame of every camera (`instants.rs`): one world
 //!   is published per instant, as soon as every camera waited for has reported it, or
 //!   `camera_wait_ms` after its first frame, so a late or missing camera delays a world by a
