@@ -140,8 +140,8 @@ fn address(text: &str, key: &str) -> String {
 }
 
 /// Runs a stack fed by the test's cameras; returns (instants sent, worlds published) over
-/// `MEASURED` instants once it runs.
-fn worlds_per_instant(name: &str, hostile_seed: Option<u64>) -> (u64, u64) {
+/// `MEASURED` instants once it runs, and the inputs vision and the estimator rejected.
+fn worlds_per_instant(name: &str, hostile_seed: Option<u64>) -> (u64, u64, u64) {
     let mut text = config_text(name, &[("simulator", "enabled = false")]);
     text.push_str("\n[estimator]\ncameras = 4\n");
     let vision = address(&text, "vision_bind");
@@ -158,9 +158,17 @@ fn worlds_per_instant(name: &str, hostile_seed: Option<u64>) -> (u64, u64) {
         cameras.sent() >= sent_first + MEASURED
     });
     let (sent, published) = (cameras.sent() - sent_first, worlds(&last) - worlds_first);
+    let rejected = ["vision", "estimator"]
+        .iter()
+        .map(|s| {
+            stage(&last, s)["rejected"]
+                .as_u64()
+                .expect("status reports rejected inputs")
+        })
+        .sum();
     drop(cameras);
     stack.stop();
-    (sent, published)
+    (sent, published, rejected)
 }
 
 /// Worlds within 5% of the instants sent: the status is sampled every 50 ms, and a stall of
@@ -168,10 +176,14 @@ fn worlds_per_instant(name: &str, hostile_seed: Option<u64>) -> (u64, u64) {
 /// worlds in between. Before the fix: 65-85 worlds a second for 60 instants without junk, 3
 /// times as many with it.
 fn check(name: &str, hostile_seed: Option<u64>) {
-    let (sent, published) = worlds_per_instant(name, hostile_seed);
+    let (sent, published, rejected) = worlds_per_instant(name, hostile_seed);
     let ratio = published as f64 / sent as f64;
-    println!("{name}: {published} worlds for {sent} instants ({ratio:.3})");
+    println!("{name}: {published} worlds for {sent} instants ({ratio:.3}), {rejected} inputs rejected");
     assert!((0.95..=1.05).contains(&ratio), "{published} worlds for {sent} instants");
+    if hostile_seed.is_some() {
+        // Ten junk packets an instant: the status shows them rejected.
+        assert!(rejected > sent, "only {rejected} rejected beside {sent} instants");
+    }
 }
 
 #[test]

@@ -17,6 +17,10 @@ pub struct StageStatus {
     pub frame_rate_hz: f64,
     /// Frames published by the current process.
     pub frames: u64,
+    /// Inputs the current process rejected: malformed or impossible packets and frames,
+    /// entities with non-finite numbers.
+    #[serde(default)]
+    pub rejected: u64,
     /// Stage latency (origin to publish), or radio's end-to-end p50 (ms).
     pub latency_ms: Option<f64>,
 }
@@ -84,13 +88,13 @@ impl StatusReport {
         );
         let _ = writeln!(
             out,
-            "{:<10} {:>8} {:<9} {:>8} {:>9} {:>8} {:>10}",
-            "stage", "pid", "state", "restarts", "uptime_s", "rate_hz", "latency_ms"
+            "{:<10} {:>8} {:<9} {:>8} {:>9} {:>8} {:>10} {:>9}",
+            "stage", "pid", "state", "restarts", "uptime_s", "rate_hz", "latency_ms", "rejected"
         );
         for s in &self.stages {
             let _ = writeln!(
                 out,
-                "{:<10} {:>8} {:<9} {:>8} {:>9.1} {:>8.1} {:>10}",
+                "{:<10} {:>8} {:<9} {:>8} {:>9.1} {:>8.1} {:>10} {:>9}",
                 s.stage,
                 s.pid.map_or("-".to_string(), |p| p.to_string()),
                 s.state,
@@ -98,6 +102,7 @@ impl StatusReport {
                 s.uptime_s,
                 s.frame_rate_hz,
                 s.latency_ms.map_or("-".to_string(), |l| format!("{l:.2}")),
+                s.rejected,
             );
         }
         let l = &self.summary.latency_us;

@@ -523,6 +523,7 @@ impl Supervisor {
                 },
                 frame_rate_hz: rate,
                 frames,
+                rejected: p.last_status.map_or(0, |s| s.rejected),
                 latency_ms: stage_latency,
             });
         }
