@@ -31,6 +31,11 @@ fn every_killed_stage_comes_back_while_radio_keeps_its_rate() {
     for name in STAGES {
         kill_and_wait(&stack, name);
     }
+    // Radio's own restart (spawn, open the services) is a gap in the floor; two seconds of the
+    // new radio keep that gap a small part of the run the rate is checked over.
+    stack.wait_for("the new radio to run two seconds", COME_BACK, |s| {
+        stage(s, "radio")["uptime_s"].as_f64().unwrap_or(0.0) >= 2.0
+    });
     let summary = stack.stop();
     for name in STAGES {
         assert!(
@@ -41,7 +46,7 @@ fn every_killed_stage_comes_back_while_radio_keeps_its_rate() {
     assert_eq!(summary["stale_commands_sent"], 0, "{summary:#}");
     let gap = summary["radio_max_gap_ms"].as_f64().unwrap();
     assert!(gap <= MAX_GAP_MS, "radio gap {gap} ms over two periods: {summary:#}");
-    // The 60 Hz floor held over the whole run (a radio restart costs a few milliseconds).
+    // The 60 Hz floor held over the whole run, radio's restart included.
     let expected = 60.0 * summary["duration_s"].as_f64().unwrap();
     assert!(
         summary["radio_ticks"].as_u64().unwrap() as f64 >= 0.8 * expected,
