@@ -5,8 +5,11 @@ use integration_tests::{now_ns, pid, stage, Stack};
 use std::time::Duration;
 
 const STAGES: [&str; 5] = ["vision", "estimator", "strategy", "motion", "radio"];
-/// Two periods of the 60 Hz floor.
-const MAX_GAP_MS: f64 = 2.0 * 1000.0 / 60.0;
+/// Three periods of the 60 Hz floor: a repeat comes a period and the repeat margin (4 ms) after
+/// the last fresh command, late by however long a shared two-core machine takes to wake the
+/// radio (up to 10 ms seen). A floor that waited for upstream would show a stage's restart
+/// (hundreds of milliseconds).
+const MAX_GAP_MS: f64 = 3.0 * 1000.0 / 60.0;
 const COME_BACK: Duration = Duration::from_secs(15);
 
 /// Kills `name` and waits until a new process of it publishes again.
@@ -45,7 +48,7 @@ fn every_killed_stage_comes_back_while_radio_keeps_its_rate() {
     }
     assert_eq!(summary["stale_commands_sent"], 0, "{summary:#}");
     let gap = summary["radio_max_gap_ms"].as_f64().unwrap();
-    assert!(gap <= MAX_GAP_MS, "radio gap {gap} ms over two periods: {summary:#}");
+    assert!(gap <= MAX_GAP_MS, "radio gap {gap} ms over three periods: {summary:#}");
     // The 60 Hz floor held over the whole run, radio's restart included.
     let expected = 60.0 * summary["duration_s"].as_f64().unwrap();
     assert!(
