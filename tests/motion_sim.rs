@@ -95,6 +95,7 @@ fn during_stop_no_robot_exceeds_the_speed_limit_or_comes_near_the_ball() {
             seconds: 8.0,
             situation: None,
             plans: &|w| plans_through(&targets, w),
+            latency_error: 0.0,
         },
         &mut |sim, _| {
             let ours: Vec<&Robot> = sim.robots().iter().filter(|r| r.present).collect();
@@ -165,6 +166,7 @@ impl AsTheStack {
                 seconds: next_control - sim.time(),
                 situation: Some(situation),
                 plans,
+                latency_error: 0.0,
             };
             run_ours(sim, &mut self.motion, frame, &mut |sim, _| observe(sim));
         }
@@ -277,6 +279,7 @@ fn a_robot_collects_the_ball_and_carries_it_to_the_target() {
                 seconds: 10.0,
                 situation: Some(Situation::Play),
                 plans: &plan,
+                latency_error: 0.0,
             },
             &mut |sim, _| {
                 let held = matches!(sim.ball().motion, BallMotion::Held { id: 1, .. });
@@ -346,6 +349,7 @@ fn a_robot_kicks_the_ball_toward_the_target_from_any_side() {
                 seconds: 6.0,
                 situation: Some(Situation::Play),
                 plans: &plan,
+                latency_error: 0.0,
             },
             &mut |sim, _| {
                 if kick.is_some() {

@@ -28,14 +28,30 @@ pub const CONTROL_DT: f64 = 1.0 / 60.0;
 pub const PHYSICS_DT: f64 = 0.001;
 
 pub fn simulator(seed: u64) -> Simulator {
+    simulator_with(seed, SimulatorConfig::default())
+}
+
+/// `simulator(seed)` from another configuration (e.g. another command latency).
+pub fn simulator_with(seed: u64, config: SimulatorConfig) -> Simulator {
     let config = SimulatorConfig {
         scripted_opponent: false,
-        ..SimulatorConfig::default()
+        ..config
     };
     let mut sim = Simulator::new(SimulatorSetup::new(config, TeamColor::Blue), seed);
     // The referee holds still (no automatic kickoff, placement or restarts) unless a test asks.
     sim.operator_request(OperatorRequest::Halt);
     sim
+}
+
+/// Motion's inputs for `world` under `plan`, with the simulator's command latency (motion is
+/// configured with the robots' true latency, as a team calibrates it).
+pub fn inputs<'a>(sim: &Simulator, world: &'a World, plan: &'a Plan) -> Inputs<'a> {
+    Inputs {
+        world,
+        plan: Some(plan),
+        dt: CONTROL_DT,
+        command_latency: sim.physics_params().robot.command_latency_us as f64 * 1e-6,
+    }
 }
 
 pub fn robot_state(r: &Robot) -> RobotState {
@@ -145,6 +161,7 @@ pub struct Placement {
     pub pos: Vec2,
     pub orientation: f64,
     pub vel: Vec2,
+    pub angular_vel: f64,
 }
 
 impl Placement {
@@ -155,11 +172,16 @@ impl Placement {
             pos,
             orientation,
             vel: Vec2::zeros(),
+            angular_vel: 0.0,
         }
     }
 
     pub fn moving(self, vel: Vec2) -> Placement {
         Placement { vel, ..self }
+    }
+
+    pub fn spinning(self, angular_vel: f64) -> Placement {
+        Placement { angular_vel, ..self }
     }
 }
 
@@ -171,6 +193,7 @@ pub fn teleport(sim: &mut Simulator, placement: Placement) {
         pos,
         orientation,
         vel,
+        angular_vel,
     } = placement;
     let team = match team {
         TeamColor::Blue => Team::Blue,
@@ -189,7 +212,7 @@ pub fn teleport(sim: &mut Simulator, placement: Placement) {
                 orientation: Some(orientation as f32),
                 v_x: Some(vel.x as f32),
                 v_y: Some(vel.y as f32),
-                v_angular: Some(0.0),
+                v_angular: Some(angular_vel as f32),
                 present: Some(true),
                 by_force: None,
             }],
@@ -228,23 +251,9 @@ pub struct ControlTimer {
 }
 
 impl ControlTimer {
-    pub fn run(
-        &mut self,
-        state: &mut MotionState,
-        world: &World,
-        plan: &Plan,
-        config: &MotionConfig,
-    ) -> Vec<RobotCommand> {
+    pub fn run(&mut self, state: &mut MotionState, inputs: Inputs<'_>, config: &MotionConfig) -> Vec<RobotCommand> {
         let began = std::time::Instant::now();
-        let commands = control(
-            state,
-            Inputs {
-                world,
-                plan: Some(plan),
-                dt: CONTROL_DT,
-            },
-            config,
-        );
+        let commands = control(state, inputs, config);
         self.time += began.elapsed();
         self.calls += 1;
         commands
@@ -512,7 +521,7 @@ pub fn drive_to_random_poses(seed: u64, goals: usize) -> PosesReport {
             if sim.time() >= next_control - 1e-9 {
                 next_control += CONTROL_DT;
                 let world = world_of(&sim, Situation::Play);
-                let commands = control.run(&mut state, &world, &plan, &config);
+                let commands = control.run(&mut state, inputs(&sim, &world, &plan), &config);
                 let blue = commands
                     .iter()
                     .filter(|c| u32::from(c.id) == DRIVER)
@@ -563,6 +572,9 @@ pub struct Run<'a> {
     pub situation: Option<Situation>,
     /// The plan for the world of each frame.
     pub plans: &'a dyn Fn(&World) -> Plan,
+    /// Motion is told a command latency this much off the simulator's (s): a latency
+    /// misjudged in calibration.
+    pub latency_error: f64,
 }
 
 /// Runs our blue robots under `motion`, observing every physics step with
@@ -584,7 +596,10 @@ pub fn run_ours(
                 .situation
                 .unwrap_or_else(|| Situation::from_referee(&sim.referee_state(), Color::Blue));
             let world = world_of(sim, situation);
-            let commands = timer.run(state, &world, &(run.plans)(&world), &config);
+            let plan = (run.plans)(&world);
+            let mut inputs = inputs(sim, &world, &plan);
+            inputs.command_latency = (inputs.command_latency + run.latency_error).max(0.0);
+            let commands = timer.run(state, inputs, &config);
             send_ours(sim, &commands);
         }
         sim.step(PHYSICS_DT);
@@ -770,7 +785,7 @@ pub fn receive_passes(seed: u64, passes: usize, skill: Skill) -> PassReport {
             if sim.time() >= next_control - 1e-9 {
                 next_control += CONTROL_DT;
                 let world = world_of(&sim, Situation::Play);
-                let commands = report.control.run(&mut state, &world, &plan, &config);
+                let commands = report.control.run(&mut state, inputs(&sim, &world, &plan), &config);
                 send_ours(&mut sim, &commands);
             }
             let ball_speed = sim.ball().vel.norm();

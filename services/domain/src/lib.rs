@@ -5,6 +5,7 @@
 pub mod ball;
 pub mod calc_motion;
 pub mod field;
+pub mod firmware;
 pub mod game;
 pub mod geometry;
 pub mod intercept;

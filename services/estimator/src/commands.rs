@@ -8,8 +8,8 @@
 //! does), and the robot-local command is turned into the field frame with the orientation
 //! predicted along (vision coordinates, before any mirroring).
 
-use domain::geometry::{rotate, wrap_angle};
-use domain::{RobotCommand, Vec2};
+use domain::firmware::{self, LocalVelocity, Tracking};
+use domain::RobotCommand;
 
 /// Commands kept per robot: at 60 Hz, 16 cover 0.27 s, more than the longest prediction
 /// (0.2 s) plus the command timeout.
@@ -40,10 +40,10 @@ impl Default for CommandModel {
     /// `simulator.vision_latency_ms`), motion's default limits and radio's timeout.
     fn default() -> Self {
         CommandModel {
-            command_latency: 0.005,
+            command_latency: 0.015,
             vision_latency: 0.004,
             max_accel: 3.0,
-            max_angular_accel: 4.0 * std::f64::consts::PI,
+            max_angular_accel: 30.0,
             timeout: 0.1,
         }
     }
@@ -97,13 +97,7 @@ impl Ring {
 }
 
 /// The kinematic state of a robot, in vision coordinates.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Kinematics {
-    pub pos: Vec2,
-    pub vel: Vec2,
-    pub orientation: f64,
-    pub angular_vel: f64,
-}
+pub use domain::firmware::Kinematics;
 
 /// Our robots' recent commands.
 #[derive(Debug, Clone, Default)]
@@ -221,32 +215,16 @@ impl CommandHistory {
     }
 }
 
-/// One step of the firmware's velocity control: toward the target (robot-local) velocity
-/// within the acceleration limits, constant acceleration over the step.
+/// One step of the firmware's velocity control (`domain::firmware`).
 fn step(s: Kinematics, target: Option<Sent>, dt: f64, model: &CommandModel) -> Kinematics {
-    let Some(c) = target else {
-        return Kinematics {
-            pos: s.pos + s.vel * dt,
-            orientation: wrap_angle(s.orientation + s.angular_vel * dt),
-            ..s
-        };
+    let command = target.map(|c| LocalVelocity {
+        forward: c.forward,
+        left: c.left,
+        angular: c.angular,
+    });
+    let tracking = Tracking {
+        max_accel: model.max_accel,
+        max_angular_accel: model.max_angular_accel,
     };
-    // The command is turned with the orientation in the middle of the step.
-    let heading = s.orientation + 0.5 * s.angular_vel * dt;
-    let wanted = rotate(Vec2::new(c.forward, c.left), heading);
-    let change = wanted - s.vel;
-    let max_change = model.max_accel.abs() * dt;
-    let vel = if change.norm() > max_change {
-        s.vel + change * (max_change / change.norm())
-    } else {
-        wanted
-    };
-    let max_angular_change = model.max_angular_accel.abs() * dt;
-    let angular_vel = s.angular_vel + (c.angular - s.angular_vel).clamp(-max_angular_change, max_angular_change);
-    Kinematics {
-        pos: s.pos + (s.vel + vel) * (0.5 * dt),
-        vel,
-        orientation: wrap_angle(s.orientation + (s.angular_vel + angular_vel) * (0.5 * dt)),
-        angular_vel,
-    }
+    firmware::step(s, command, dt, &tracking)
 }

@@ -4,7 +4,9 @@
 //! (`rules`), then the way there avoids the other robots, the ball when the rules ask, the
 //! defense areas and the walls (`avoidance`: sampled intermediate destinations, the fastest
 //! collision-free one wins, the direct trajectory whenever it is free), and a last safeguard
-//! takes any imminent collision course out of the command. Pure and deterministic:
+//! takes any imminent collision course out of the command. All of it is planned from the world
+//! predicted to the moment the command acts (`prediction`: the commands still on their way,
+//! the configured command latency). Pure and deterministic:
 //! no I/O, no clock, no global random source; what carries over between frames is in
 //! `MotionState`.
 
@@ -15,6 +17,7 @@ use stack_config::MotionConfig;
 
 pub mod avoidance;
 pub mod ball_skills;
+pub mod prediction;
 /// The process adapter: iceoryx2, sockets and the stage loop around this library's logic.
 pub mod process;
 pub mod rules;
@@ -23,8 +26,10 @@ use avoidance::{choose, Disc, Obstacles, Request};
 use ball_skills::{
     carry_limits, comes_toward, dribble, give_way, holding, kick, meet, GiveWay, Meeting, MeetingRequest,
 };
+use domain::firmware::Tracking;
 use domain::geometry::Pose;
 use domain::intercept::InterceptKind;
+use prediction::{predicted_world, InFlight};
 use rules::{Rules, BALL_KEEP_OFF, ROBOT_RADIUS};
 
 pub use rules::legal_target;
@@ -50,14 +55,14 @@ pub const BALL_CLEARANCE: f64 = BALL_KEEP_OFF + 0.02;
 const KEEP_OFF_LINE_SPACING: f64 = 0.2;
 /// The command's safeguard keeps other robots' centres this far (contact plus a margin).
 pub const REACTIVE_FLOOR: f64 = ROBOT_CONTACT + 0.02;
-/// A command acts this long after the world it was computed from was true (radio and robot
-/// firmware; the simulator's default command latency).
-pub const ACTUATION_DELAY: f64 = 0.005;
 /// The command asks for the velocity the trajectory has this long after the control period:
 /// a robot ramps to a commanded velocity only after the actuation delay, and without the lead
 /// it falls behind its trajectory (about 2.8 instead of 3 m/s^2 in the simulator) and
 /// overshoots the target. Tuned so that the simulated robot accelerates as planned.
 pub const VELOCITY_LEAD: f64 = 0.002;
+/// The gain (1/s) of a turn's proportional end: with a command delay of tau the loop is well
+/// damped while `TURN_GAIN * tau` stays below about 0.5, so up to 3 frames of delay.
+const TURN_GAIN: f64 = 10.0;
 /// A receiver with a pass time sets off so as to be at the pass target this long (s) before it.
 pub const RECEIVE_EARLY: f64 = 0.3;
 /// ... a receiver slower than this (m/s) is waiting, not on its way.
@@ -73,11 +78,14 @@ pub struct Inputs<'a> {
     pub plan: Option<&'a Plan>,
     /// Control period (s): the command holds until the next world frame.
     pub dt: f64,
+    /// From this frame's world to the moment its commands act (s): radio, firmware and motors
+    /// (`estimator.command_latency_ms`, which the estimator predicts our robots with too).
+    pub command_latency: f64,
 }
 
 /// What motion remembers from one frame to the next: each robot's last detour (so the choice
-/// does not flip between frames), the meetings with the ball and who gave way to it, and the
-/// frame count that seeds the sampled waypoints.
+/// does not flip between frames), the meetings with the ball and who gave way to it, the
+/// commands still on their way, and the frame count that seeds the sampled waypoints.
 #[derive(Debug, Clone, PartialEq)]
 pub struct MotionState {
     seed: u64,
@@ -88,6 +96,7 @@ pub struct MotionState {
     meetings: Vec<(u8, Vec2)>,
     /// The robots that gave way to the ball.
     giving_way: Vec<u8>,
+    in_flight: InFlight,
 }
 
 impl Default for MotionState {
@@ -104,6 +113,7 @@ impl MotionState {
             detours: Vec::new(),
             meetings: Vec::new(),
             giving_way: Vec::new(),
+            in_flight: InFlight::default(),
         }
     }
 
@@ -125,7 +135,12 @@ impl MotionState {
 /// Commands for every robot we see; robots without a usable plan brake. Deterministic: the
 /// same state and inputs give the same commands and the same next state.
 pub fn control(state: &mut MotionState, inputs: Inputs<'_>, config: &MotionConfig) -> Vec<RobotCommand> {
-    let world = inputs.world;
+    let tracking = Tracking {
+        max_accel: config.max_accel,
+        max_angular_accel: config.max_angular_accel,
+    };
+    let ahead = predicted_world(inputs.world, &state.in_flight, inputs.command_latency, &tracking);
+    let world = &ahead;
     let frame = Frame {
         world,
         rules: Rules::new(world),
@@ -135,7 +150,7 @@ pub fn control(state: &mut MotionState, inputs: Inputs<'_>, config: &MotionConfi
     let mut detours = Vec::with_capacity(world.ours.len());
     let mut meetings = Vec::new();
     let mut giving_way = Vec::new();
-    let commands = world
+    let commands: Vec<RobotCommand> = world
         .ours
         .iter()
         .map(|robot| {
@@ -166,6 +181,9 @@ pub fn control(state: &mut MotionState, inputs: Inputs<'_>, config: &MotionConfi
     state.detours = detours;
     state.meetings = meetings;
     state.giving_way = giving_way;
+    state
+        .in_flight
+        .record(&commands, inputs.world.time, inputs.command_latency);
     state.frame = state.frame.wrapping_add(1);
     commands
 }
@@ -447,14 +465,11 @@ fn drive(robot: &RobotState, aim: &Aim, frame: &Frame<'_>, state: &MotionState) 
     } else {
         velocity
     };
-    let rotation = calc_rotation(robot.orientation, robot.angular_vel, aim.orientation, &limits);
-    let angular = rotation
-        .velocity_at(dt)
-        .clamp(-limits.max_angular_speed, limits.max_angular_speed);
+    let angular = turn(robot, aim.orientation, &limits, dt);
     // The command is in the robot's frame while the robot turns: convert it with the heading
-    // the robot has halfway through the period in which the command acts (turning at up to
-    // 4 pi rad/s, the heading now is up to 0.2 rad off by then).
-    let heading = robot.orientation + robot.angular_vel * ACTUATION_DELAY + angular * (dt / 2.0);
+    // the robot has halfway through the period in which the command acts (`robot` is as
+    // predicted to the start of that period).
+    let heading = robot.orientation + angular * (dt / 2.0);
     let (sin, cos) = heading.sin_cos();
     let command = RobotCommand {
         id: robot.id,
@@ -470,6 +485,23 @@ fn drive(robot: &RobotState, aim: &Aim, frame: &Frame<'_>, state: &MotionState) 
         .filter(|_| choice.switch_time > dt)
         .map(|w| (w, choice.switch_time));
     (command, detour)
+}
+
+/// The angular velocity to command: CalcMotion's rotation, re-planned every frame, but no
+/// faster toward the target than `TURN_GAIN` times the error. A bang-bang profile re-planned
+/// every frame is a relay, and a relay with any delay it does not know of (the latency
+/// misjudged by a frame) overshoots and swings for ever; the proportional end settles.
+fn turn(robot: &RobotState, orientation: f64, limits: &MotionLimits, dt: f64) -> f64 {
+    let rotation = calc_rotation(robot.orientation, robot.angular_vel, orientation, limits);
+    let planned = rotation.velocity_at(dt);
+    let error = rotation.end_position() - robot.orientation;
+    let towards = planned * error > 0.0;
+    let angular = if towards {
+        planned.signum() * planned.abs().min(TURN_GAIN * error.abs())
+    } else {
+        planned
+    };
+    angular.clamp(-limits.max_angular_speed, limits.max_angular_speed)
 }
 
 #[cfg(test)]

@@ -21,6 +21,7 @@ fn run(rt: &Runtime) -> Result<(), RuntimeError> {
     let mut stage = MotionStage {
         config: rt.config.motion.clone(),
         dt: 1.0 / rt.config.stack.frame_rate_hz,
+        command_latency: rt.config.estimator.command_latency_ms * 1e-3,
         world: &world,
         plans: &plan,
         plan: None,
@@ -37,6 +38,8 @@ fn run(rt: &Runtime) -> Result<(), RuntimeError> {
 struct MotionStage<'a> {
     config: MotionConfig,
     dt: f64,
+    /// `estimator.command_latency_ms`, in seconds.
+    command_latency: f64,
     world: &'a Input<WorldFrame>,
     plans: &'a Input<PlanFrame>,
     /// The newest plan and the time it arrived.
@@ -79,6 +82,7 @@ impl Stage for MotionStage<'_> {
                 world: &world,
                 plan: fresh_plan,
                 dt: self.dt,
+                command_latency: self.command_latency,
             },
             &self.config,
         );

@@ -42,6 +42,7 @@ fn command(world: &World, plan: Option<&Plan>) -> RobotCommand {
             world,
             plan,
             dt: 1.0 / 60.0,
+            command_latency: 0.0,
         },
         &MotionConfig::default(),
     )[0]
@@ -145,6 +146,7 @@ fn closed_loop(mut w: World, plan: &Plan, seconds: f64) -> Vec<Vec2> {
                 world: &w,
                 plan: Some(plan),
                 dt,
+                command_latency: 0.0,
             },
             &MotionConfig::default(),
         )[0];
@@ -587,6 +589,7 @@ fn control_is_deterministic_for_the_same_state_and_inputs() {
                         world: &w,
                         plan: Some(&plan),
                         dt: 1.0 / 60.0,
+                        command_latency: 0.0,
                     },
                     &MotionConfig::default(),
                 )[0]

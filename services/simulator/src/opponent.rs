@@ -117,6 +117,9 @@ pub struct ScriptedOpponent {
     tactics: Vec<(u32, Tactic)>,
     /// Marker id -> marked rival id, kept while still sensible so markers do not swap.
     marks: BTreeMap<u32, u32>,
+    /// The robots' command latency (s): every robot is seen where it will be when the command
+    /// acts (at its velocity), so that the proportional control does not swing.
+    latency: f64,
 }
 
 impl ScriptedOpponent {
@@ -128,6 +131,7 @@ impl ScriptedOpponent {
             touch_distance: robot_front_touch_distance(params),
             tactics: Vec::new(),
             marks: BTreeMap::new(),
+            latency: params.robot.command_latency_us as f64 * 1e-6,
         }
     }
 
@@ -440,7 +444,8 @@ impl ScriptedOpponent {
         let behind = -from_ball.dot(&direction);
         let lateral = cross(direction, from_ball).abs();
         let facing_error = wrap_angle(robot.orientation - orientation).abs();
-        if behind > 0.0 && lateral < 0.035 && facing_error < 0.12 && behind < self.touch_distance + 0.15 {
+        // Lined up as closely as a robot acting 15 ms after its command holds a line.
+        if behind > 0.0 && lateral < 0.045 && facing_error < 0.2 && behind < self.touch_distance + 0.15 {
             return Intent {
                 target: ball + direction * 0.1,
                 orientation,
@@ -592,8 +597,8 @@ impl ScriptedOpponent {
     fn body(&self, robot: &Robot) -> Body {
         Body {
             id: robot.id,
-            pos: self.to_team(robot.pos),
-            orientation: self.angle_to_team(robot.orientation),
+            pos: self.to_team(robot.pos + robot.vel * self.latency),
+            orientation: self.angle_to_team(robot.orientation + robot.angular_vel * self.latency),
         }
     }
 }

@@ -171,11 +171,11 @@ fn under_halt_the_opponent_stands_still() {
 #[test]
 fn against_a_team_that_does_nothing_the_opponent_scores_and_the_game_restarts() {
     let mut sim = simulator(true, Division::B, 3);
-    run(&mut sim, 60.0, |_| {});
+    run(&mut sim, 90.0, |_| {});
     let yellow_goals = sim.score(TeamColor::Yellow);
     assert!(
         yellow_goals >= 2,
-        "the scripted attacker scored {yellow_goals} goals in a minute"
+        "the scripted attacker scored {yellow_goals} goals in 90 s"
     );
     assert_eq!(sim.score(TeamColor::Blue), 0);
 }

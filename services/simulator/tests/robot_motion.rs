@@ -59,7 +59,7 @@ fn a_robot_accelerates_within_its_limits_up_to_its_speed_limit() {
         "should use the full acceleration, got {max_accel}"
     );
     assert!(max_speed <= limits.robot_max_speed + 1e-9, "reached {max_speed} m/s");
-    // Nothing moves during the command latency (5 ms), then the speed grows linearly.
+    // Nothing moves during the command latency, then the speed grows linearly.
     let latency_steps = (limits.command_latency_ms / 1000.0 / STEP).round() as usize;
     assert!(
         speeds[..latency_steps].iter().all(|&s| s == 0.0),

@@ -119,7 +119,8 @@ impl Default for SimulatorConfig {
             robot_max_accel: 4.0,
             robot_max_angular_speed: 15.0,
             robot_max_angular_accel: 50.0,
-            command_latency_ms: 5.0,
+            // Real robots act 10-30 ms after the command is sent (radio, firmware, motors).
+            command_latency_ms: 15.0,
             robot_watchdog_ms: 100.0,
             max_kick_speed: 6.5,
             ball_acc_slide: -3.0,

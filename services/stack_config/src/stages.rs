@@ -120,7 +120,7 @@ impl Default for EstimatorConfig {
             robot_accel_noise: 6.0,
             ball_accel_noise: 1.0,
             // The built-in simulator's `command_latency_ms` and `vision_latency_ms`.
-            command_latency_ms: 5.0,
+            command_latency_ms: 15.0,
             vision_latency_ms: 4.0,
             gate_m: 0.5,
             confirm_detections: 3,
@@ -199,7 +199,9 @@ impl Default for MotionConfig {
             max_speed: 3.0,
             max_accel: 3.0,
             max_angular_speed: 4.0 * std::f64::consts::PI,
-            max_angular_accel: 4.0 * std::f64::consts::PI,
+            // Braking from the full angular speed takes 0.4 s: a turn from any start settles
+            // within a second (at 4 pi rad/s^2 the braking alone took one).
+            max_angular_accel: 30.0,
             plan_timeout_ms: 1000.0,
             position_gain: 2.0,
         }

@@ -465,7 +465,9 @@ mod tests {
                 ..ActuatorCommand::default()
             },
         );
-        let touches = run(&mut physics, 10);
+        // The kick acts after the command latency.
+        let steps = (physics.params.robot.command_latency_us / 1000) as usize + 5;
+        let touches = run(&mut physics, steps);
         assert_eq!(touches.first().map(|t| t.kind), Some(TouchKind::Kick));
         let v = physics.ball.vel;
         assert!((v.y.atan2(v.x) - heading).abs() < 1e-9);

@@ -36,7 +36,7 @@ impl Default for RobotParams {
             max_accel: 4.0,
             max_angular_speed: 15.0,
             max_angular_accel: 50.0,
-            command_latency_us: 5_000,
+            command_latency_us: 15_000,
             watchdog_us: 100_000,
             max_kick_speed: 6.5,
             kick_reach: 0.03,
@@ -298,13 +298,14 @@ mod tests {
             ..ActuatorCommand::default()
         };
         r.receive(go, 1_000, &params);
-        r.update_firmware(5_999, &params);
+        let acts = 1_000 + params.command_latency_us;
+        r.update_firmware(acts - 1, &params);
         assert_eq!(r.active_command().kick_speed, 0.0);
-        r.update_firmware(6_000, &params);
+        r.update_firmware(acts, &params);
         assert_eq!(r.active_command().kick_speed, 3.0);
-        r.update_firmware(6_000 + params.watchdog_us, &params);
+        r.update_firmware(acts + params.watchdog_us, &params);
         assert_eq!(r.active_command().kick_speed, 3.0);
-        r.update_firmware(6_001 + params.watchdog_us, &params);
+        r.update_firmware(acts + 1 + params.watchdog_us, &params);
         assert_eq!(r.active_command().kick_speed, 0.0);
     }
 

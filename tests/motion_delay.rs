@@ -1,0 +1,140 @@
+//! Motion on a loop with command delay, in closed loop with the built-in simulator
+//! (`integration_tests::closed_loop`): the simulator's robots act on a command only after its
+//! command latency, as real robots do (radio, firmware, motors), and motion is configured with
+//! that latency.
+
+use domain::random::SplitMix64;
+use domain::{Plan, RobotPlan, Skill, Vec2};
+use integration_tests::closed_loop::*;
+use motion::MotionState;
+use simulator::{Simulator, TeamColor};
+use stack_config::{MotionConfig, SimulatorConfig};
+use std::f64::consts::PI;
+
+/// The robot's orientation is settled when it stays this close to its target (rad) ...
+const SETTLED_ERROR: f64 = 0.05;
+/// ... turning slower than this (rad/s).
+const SETTLED_SPEED: f64 = 0.5;
+
+/// A start of the turn: the orientation error and the angular speed the robot has.
+#[derive(Debug, Clone, Copy)]
+struct TurnStart {
+    error: f64,
+    angular_vel: f64,
+}
+
+/// How a turn went: the first time (s) from which the robot stayed settled to the end of the
+/// run, if it did.
+fn settle_time(sim: &mut Simulator, start: TurnStart, seconds: f64, latency_error: f64) -> Option<f64> {
+    let target_orientation = 0.3;
+    let pos = Vec2::new(-1.0, 0.5);
+    teleport(
+        sim,
+        Placement::at_rest(TeamColor::Blue, 0, pos, target_orientation + start.error).spinning(start.angular_vel),
+    );
+    let plans = move |world: &domain::World| Plan {
+        time: world.time,
+        robots: vec![RobotPlan {
+            id: 0,
+            skill: Skill::GoTo,
+            target: pos,
+            orientation: target_orientation,
+            ..RobotPlan::default()
+        }],
+    };
+    let began = sim.time();
+    let mut settled_since: Option<f64> = None;
+    let mut state = MotionState::default();
+    run_ours(
+        sim,
+        &mut state,
+        Run {
+            seconds,
+            situation: Some(domain::Situation::Play),
+            plans: &plans,
+            latency_error,
+        },
+        &mut |sim, _| {
+            let robot = sim.robot(TeamColor::Blue, 0).unwrap();
+            let error = domain::geometry::wrap_angle(robot.orientation - target_orientation);
+            let settled = error.abs() < SETTLED_ERROR && robot.angular_vel.abs() < SETTLED_SPEED;
+            match (settled, settled_since) {
+                (true, None) => settled_since = Some(sim.time() - began),
+                (false, Some(_)) => settled_since = None,
+                _ => {}
+            }
+        },
+    );
+    settled_since
+}
+
+/// The simulator with a command latency of `frames` control periods.
+fn with_delay(frames: u32) -> Simulator {
+    let sim = simulator_with(
+        9,
+        SimulatorConfig {
+            command_latency_ms: f64::from(frames) * 1000.0 * CONTROL_DT,
+            ..SimulatorConfig::default()
+        },
+    );
+    let mut sim = sim;
+    keep_only(&mut sim, &[0], &[]);
+    sim
+}
+
+/// 100 random starts: orientation error up to pi, angular speed up to motion's limit either way.
+fn random_starts() -> Vec<TurnStart> {
+    let limit = MotionConfig::default().max_angular_speed;
+    let mut rng = SplitMix64::new(2026);
+    (0..100)
+        .map(|_| TurnStart {
+            error: rng.uniform(-PI, PI),
+            angular_vel: rng.uniform(-limit, limit),
+        })
+        .collect()
+}
+
+/// Every start settles within `within` seconds with `frames` of command delay, motion told
+/// the delay less `misjudged_frames`.
+fn check(frames: u32, misjudged_frames: u32, within: f64) {
+    let mut sim = with_delay(frames);
+    let starts = random_starts();
+    let latency_error = -f64::from(misjudged_frames) * CONTROL_DT;
+    let times: Vec<Option<f64>> = starts
+        .iter()
+        .map(|&s| settle_time(&mut sim, s, within + 1.0, latency_error))
+        .collect();
+    let late: Vec<_> = starts
+        .iter()
+        .zip(&times)
+        .filter(|(_, t)| t.is_none_or(|t| t > within))
+        .collect();
+    let worst = times.iter().map(|t| t.unwrap_or(f64::INFINITY)).fold(0.0, f64::max);
+    println!("{frames} frames of delay, {misjudged_frames} unknown to motion: worst settle time {worst:.3} s");
+    assert!(
+        late.is_empty(),
+        "{frames} frames of delay, {misjudged_frames} unknown: {} of 100 starts not settled within {within} s, e.g. {:?}",
+        late.len(),
+        &late[..late.len().min(3)]
+    );
+}
+
+/// From any start the orientation settles within 1 s, with 0, 1, 2 and 3 frames of command
+/// delay that motion knows of (its configured latency). Planned from the world as seen instead
+/// (no prediction), 24 of the 100 starts take longer than 1 s with one frame.
+#[test]
+fn the_orientation_settles_within_a_second_from_any_start_with_up_to_three_frames_of_delay() {
+    for frames in 0..=3 {
+        check(frames, 0, 1.0);
+    }
+}
+
+/// With the latency misjudged by a frame the turn still settles, a little later: the turn's
+/// proportional end (with the plain bang-bang profile, 85 of the 100 starts are still swinging
+/// after 1.5 s with one frame of delay motion does not know of).
+#[test]
+fn the_orientation_still_settles_when_the_latency_is_misjudged_by_a_frame() {
+    for frames in 1..=3 {
+        check(frames, 1, 1.5);
+    }
+}
