@@ -138,3 +138,58 @@ fn the_orientation_still_settles_when_the_latency_is_misjudged_by_a_frame() {
         check(frames, 1, 1.5);
     }
 }
+
+/// A game of 11 against 11 (division A, the scripted opponent, the simulator's referee) with
+/// strategy and motion in closed loop at the simulator's default 15 ms command latency: the
+/// longest time (s) any of our robots turned faster than half motion's angular limit, from
+/// the simulator's truth at every physics step.
+fn longest_fast_turn(seconds: f64, seed: u64) -> (f64, u8) {
+    let config = SimulatorConfig {
+        division: stack_config::Division::A,
+        robots_per_team: 11,
+        ..SimulatorConfig::default()
+    };
+    let mut sim = Simulator::new(simulator::SimulatorSetup::new(config, TeamColor::Blue), seed);
+    let strategy_config = stack_config::StrategyConfig::default();
+    let motion_config = MotionConfig::default();
+    let fast = motion_config.max_angular_speed / 2.0;
+    let mut ball_in_play = domain::BallInPlay::default();
+    let mut state = MotionState::default();
+    let mut fast_since = [None::<f64>; 16];
+    let mut longest = (0.0, 0u8);
+    let mut next_control = sim.time();
+    while sim.time() < seconds {
+        if sim.time() >= next_control - 1e-9 {
+            next_control += CONTROL_DT;
+            let referee = domain::Situation::from_referee(&sim.referee_state(), domain::game::Color::Blue);
+            let mut world = world_of(&sim, referee);
+            world.game.situation = ball_in_play.follow(&world);
+            let plan = strategy::plan(&world, &strategy_config);
+            let commands = motion::control(&mut state, inputs(&sim, &world, &plan), &motion_config);
+            send_ours(&mut sim, &commands);
+        }
+        sim.step(PHYSICS_DT);
+        for r in sim.robots().iter().filter(|r| r.present && r.team == TeamColor::Blue) {
+            let since = &mut fast_since[r.id as usize % 16];
+            if r.angular_vel.abs() > fast {
+                let start = *since.get_or_insert(sim.time());
+                if sim.time() - start > longest.0 {
+                    longest = (sim.time() - start, r.id as u8);
+                }
+            } else {
+                *since = None;
+            }
+        }
+    }
+    longest
+}
+
+/// The robots that spun for tens of seconds against opponents: in a 60 s game none of ours
+/// turns faster than half its angular limit for more than a second (a half turn at that speed
+/// takes a quarter of one).
+#[test]
+fn in_a_game_of_11_against_11_no_robot_spins() {
+    let (longest, id) = longest_fast_turn(60.0, 14);
+    println!("longest turn above half the angular limit: {longest:.3} s (robot {id})");
+    assert!(longest <= 1.0, "robot {id} turned fast for {longest} s");
+}

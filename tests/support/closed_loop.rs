@@ -115,7 +115,7 @@ pub fn world_of(sim: &Simulator, situation: Situation) -> World {
             their_goalkeeper: referee.yellow_goalkeeper,
             ..TeamGame::default()
         },
-        field: Field::division_b(),
+        field: *sim.field(),
         ball_model: ball_model(),
         stale: false,
     }
