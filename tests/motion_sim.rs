@@ -383,3 +383,69 @@ fn a_robot_kicks_the_ball_toward_the_target_from_any_side() {
         );
     }
 }
+
+/// One robot 0.25 m from the ball in STOP, its spot 0.65 m beyond the ball on the other side
+/// (`toward`): the closest its centre comes to the ball after the first second, and where it
+/// ends. Before issue 9 it passed the ball at 0.43 m (centre; hull 0.32 m) in the open field.
+fn leaving_the_ball(ball: Vec2, toward: Vec2) -> (f64, Vec2) {
+    let mut sim = simulator(5);
+    keep_only(&mut sim, &[0], &[]);
+    sim.teleport_ball(ball, Vec2::zeros());
+    let toward = toward.normalize();
+    teleport(
+        &mut sim,
+        Placement::at_rest(TeamColor::Blue, 0, ball - toward * 0.25, 0.0),
+    );
+    let spot = ball + toward * 0.65;
+    let plans = move |w: &World| Plan {
+        time: w.time,
+        robots: vec![RobotPlan {
+            id: 0,
+            skill: Skill::GoTo,
+            target: spot,
+            ..RobotPlan::default()
+        }],
+    };
+    let mut closest = f64::INFINITY;
+    run_ours(
+        &mut sim,
+        &mut MotionState::default(),
+        Run {
+            seconds: 6.0,
+            situation: Some(Situation::Stop),
+            plans: &plans,
+            latency_error: 0.0,
+        },
+        &mut |sim, _| {
+            if sim.time() >= 1.0 {
+                let r = sim.robot(TeamColor::Blue, 0).unwrap();
+                closest = closest.min((r.pos - sim.ball().pos).norm());
+            }
+        },
+    );
+    (closest, sim.robot(TeamColor::Blue, 0).unwrap().pos)
+}
+
+/// Leaving the ball in STOP goes outward first, then around, wherever the ball lies: in the
+/// open, by a line, in a corner, by their defense area. After the first second no hull is
+/// within 0.5 m of the ball, and the robot ends at its (legal) spot.
+#[test]
+fn a_robot_leaving_the_ball_in_stop_goes_out_first_then_around() {
+    let cases = [
+        ("open field", Vec2::new(0.5, 0.3), Vec2::new(1.0, 0.0)),
+        ("by the touch line", Vec2::new(-1.0, 2.85), Vec2::new(0.3, -1.0)),
+        ("in a corner", Vec2::new(4.35, -2.85), Vec2::new(-1.0, 1.0)),
+        ("along the goal line", Vec2::new(4.4, 2.0), Vec2::new(0.0, -1.0)),
+        ("by their defense area", Vec2::new(3.2, 0.3), Vec2::new(-1.0, -0.2)),
+    ];
+    for (name, ball, toward) in cases {
+        let (closest, end) = leaving_the_ball(ball, toward);
+        println!("{name}: closest centre to the ball after 1 s {closest:.3} m, ends at {end:?}");
+        assert!(
+            closest >= BALL_KEEP_OFF,
+            "{name}: came within {closest} m of the ball (centre)"
+        );
+        let spot = ball + toward.normalize() * 0.65;
+        assert!((end - spot).norm() < 0.05, "{name}: ended at {end:?}, not at {spot:?}");
+    }
+}

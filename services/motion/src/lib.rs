@@ -432,7 +432,7 @@ fn drive(robot: &RobotState, aim: &Aim, frame: &Frame<'_>, state: &MotionState) 
     } else {
         frame.limits()
     };
-    let target = legal_target(aim.target, robot, world, rules);
+    let target = rules::way_out(legal_target(aim.target, robot, world, rules), robot, world, rules);
     let mut obstacles = obstacles(robot, world, rules, aim.avoid_ball);
     obstacles.relax(robot.pos, target, ROBOT_CONTACT + 0.005);
     let choice = choose(&Request {

@@ -127,6 +127,29 @@ pub fn legal_target(target: Vec2, robot: &RobotState, world: &World, rules: &Rul
         .unwrap_or(pushed)
 }
 
+/// Where a robot inside the kept-off zone heads first: straight out of it, away from the ball
+/// (or their placement's line), to the nearest legal point at the target distance; by a line
+/// or in a corner, the legal point nearest to straight out. Outside the zone, `target` itself.
+/// Going for a target on the far side from inside would pass the ball closer than the rules
+/// allow; from outside, the trajectories keep off the zone all the way round.
+pub fn way_out(target: Vec2, robot: &RobotState, world: &World, rules: &Rules) -> Vec2 {
+    let (a, b) = match (rules.keep_off_line, rules.keep_off_ball) {
+        (Some(line), _) => line,
+        (None, Some(ball)) => (ball.pos, ball.pos),
+        (None, None) => return target,
+    };
+    let nearest = closest_point_on_segment(robot.pos, a, b);
+    let from_zone = robot.pos - nearest;
+    if from_zone.norm() >= crate::BALL_CLEARANCE {
+        return target;
+    }
+    let away = from_zone
+        .try_normalize(1e-9)
+        .or_else(|| (nearest - target).try_normalize(1e-9))
+        .unwrap_or(Vec2::new(-1.0, 0.0));
+    legal_target(nearest + away * BALL_TARGET_DISTANCE, robot, world, rules)
+}
+
 /// Whether the robot may stand at `p`: `legal_target` leaves it where it is (walls, defense
 /// areas; the ball is not considered).
 pub fn may_stand(p: Vec2, robot: &RobotState, world: &World) -> bool {

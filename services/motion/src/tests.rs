@@ -290,6 +290,39 @@ fn a_ball_next_to_an_area_corner_still_gives_a_legal_target() {
 }
 
 #[test]
+fn inside_the_kept_off_zone_the_way_out_comes_first() {
+    // (robot, ball, wanted target, where the robot heads)
+    let d = rules::BALL_TARGET_DISTANCE;
+    let cases = [
+        // Inside: straight out, away from the ball, whatever the target.
+        ((0.25, 0.0), (0.5, 0.0), (1.2, 0.0), Vec2::new(0.5 - d, 0.0)),
+        ((0.5, 0.3), (0.5, 0.0), (0.5, -1.0), Vec2::new(0.5, d)),
+        // Outside: the target itself (the trajectory goes round).
+        ((-0.5, 0.0), (0.5, 0.0), (1.2, 0.0), Vec2::new(1.2, 0.0)),
+    ];
+    for ((rx, ry), (bx, by), (tx, ty), expect) in cases {
+        let w = with_ball(world(Situation::Stop, robot(1, rx, ry)), bx, by);
+        let got = rules::way_out(Vec2::new(tx, ty), &w.ours[0], &w, &rules_of(&w));
+        assert!(
+            (got - expect).norm() < 1e-9,
+            "robot ({rx}, {ry}): {got:?}, expected {expect:?}"
+        );
+    }
+    // In a corner straight out is beyond the walls: the legal point nearest to it, out of the zone.
+    let w = with_ball(world(Situation::Stop, robot(1, 4.6, 2.95)), 4.4, 2.8);
+    let got = rules::way_out(Vec2::new(3.0, 1.0), &w.ours[0], &w, &rules_of(&w));
+    assert!((got - Vec2::new(4.4, 2.8)).norm() >= d - 1e-9, "{got:?}");
+    assert!(
+        w.field.contains(got, -(w.field.boundary_width - ROBOT_RADIUS)),
+        "{got:?}"
+    );
+    // In open play nothing is kept off.
+    let w = with_ball(world(Situation::Play, robot(1, 0.25, 0.0)), 0.5, 0.0);
+    let target = Vec2::new(1.2, 0.0);
+    assert_eq!(rules::way_out(target, &w.ours[0], &w, &rules_of(&w)), target);
+}
+
+#[test]
 fn each_situation_sets_its_rules() {
     use Situation::*;
     // (situation, halt, speed cap, keep off the ball)
