@@ -449,3 +449,90 @@ fn a_robot_leaving_the_ball_in_stop_goes_out_first_then_around() {
         assert!((end - spot).norm() < 0.05, "{name}: ended at {end:?}, not at {spot:?}");
     }
 }
+
+/// Where the ball rests, and where it is to be kicked to.
+struct Blocked {
+    name: &'static str,
+    ball: Vec2,
+    kick_target: Vec2,
+}
+
+/// Our robot told to kick the resting ball, starting 1 m off: when it first touched the ball
+/// (s), if within `seconds`.
+fn first_touch(case: &Blocked, seconds: f64) -> Option<f64> {
+    let mut sim = simulator(3);
+    keep_only(&mut sim, &[0], &[]);
+    sim.teleport_ball(case.ball, Vec2::zeros());
+    let field = *sim.field();
+    let start = Vec2::new(
+        (case.ball.x - 1.0).clamp(-field.half_length(), field.half_length()),
+        (case.ball.y * 0.7).clamp(-field.half_width(), field.half_width()),
+    );
+    teleport(&mut sim, Placement::at_rest(TeamColor::Blue, 0, start, 0.0));
+    let kick_target = case.kick_target;
+    let plans = move |w: &World| Plan {
+        time: w.time,
+        robots: vec![RobotPlan {
+            id: 0,
+            skill: Skill::Kick,
+            kick_target,
+            kick_speed: 4.0,
+            ..RobotPlan::default()
+        }],
+    };
+    let began = sim.time();
+    let mut touched = None;
+    run_ours(
+        &mut sim,
+        &mut MotionState::default(),
+        Run {
+            seconds,
+            situation: Some(Situation::Play),
+            plans: &plans,
+            latency_error: 0.0,
+        },
+        &mut |sim, _| {
+            let ours = sim.last_touch().filter(|(t, _)| t.team == TeamColor::Blue && t.id == 0);
+            if let (None, Some((_, at))) = (touched, ours) {
+                touched = Some(at - began);
+            }
+        },
+    );
+    touched
+}
+
+/// The attacker gets to a ball whose approach is blocked: with the point behind it beyond a
+/// wall, in the walls' corner, or in their defense area, it comes another way and touches the
+/// ball within 3 s (before issue 9 it waited behind the ball in all three). Still open: the
+/// ball resting against an opponent (see `motion::kick_way`).
+#[test]
+fn the_attacker_gets_to_a_ball_whose_approach_is_blocked() {
+    let goal = Vec2::new(4.5, 0.0);
+    let cases = [
+        Blocked {
+            name: "against the wall",
+            ball: Vec2::new(1.0, 3.28),
+            kick_target: goal,
+        },
+        Blocked {
+            name: "in the walls' corner",
+            ball: Vec2::new(4.77, 3.27),
+            kick_target: goal,
+        },
+        Blocked {
+            name: "before their defense area, passed back",
+            ball: Vec2::new(3.45, 0.3),
+            kick_target: Vec2::new(0.0, 0.3),
+        },
+    ];
+    let untouched: Vec<&str> = cases
+        .iter()
+        .filter(|case| {
+            let touched = first_touch(case, 3.0);
+            println!("{}: first touch {touched:?}", case.name);
+            touched.is_none()
+        })
+        .map(|case| case.name)
+        .collect();
+    assert!(untouched.is_empty(), "the ball untouched after 3 s: {untouched:?}");
+}

@@ -333,7 +333,7 @@ pub fn carry_limits(limits: &MotionLimits) -> MotionLimits {
 }
 
 /// Kick: the approach point is this far behind the ball's contact point (m) ...
-const KICK_APPROACH: f64 = 0.15;
+pub const KICK_APPROACH: f64 = 0.15;
 /// ... lined up means within this of the kick line (m) and heading (rad), hardly moving
 /// across the line (m/s) ...
 const KICK_LINE_TOLERANCE: f64 = 0.04;

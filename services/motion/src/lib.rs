@@ -358,7 +358,7 @@ fn aim(robot: &RobotState, plan: &RobotPlan, frame: &Frame<'_>, memory: Memory) 
         Skill::Intercept => match meet_ball(InterceptKind::Redirect) {
             Some(m) => Aim::meeting(&m, plan.dribbler),
             // A slow ball: take it like a kick (or, without a kick, collect it).
-            None if plan.kick_speed > 0.0 => kick_aim(robot, plan, &ball),
+            None if plan.kick_speed > 0.0 => kick_aim(robot, plan, &ball, world),
             None => {
                 let step = dribble(robot, &ball, Pose::new(ball.pos, plan.orientation), COLLECT_DISTANCE);
                 Aim::at(step.target, step.orientation, dribbler)
@@ -410,18 +410,114 @@ fn aim(robot: &RobotState, plan: &RobotPlan, frame: &Frame<'_>, memory: Memory) 
                 ..Aim::at(step.target, step.orientation, dribbler)
             }
         }
-        Skill::Kick => kick_aim(robot, plan, &ball),
+        Skill::Kick => kick_aim(robot, plan, &ball, world),
         Skill::GoTo | Skill::Stop => Aim::at(plan.target, plan.orientation, plan.dribbler),
     }
 }
 
-fn kick_aim(robot: &RobotState, plan: &RobotPlan, ball: &BallState) -> Aim {
-    let step = kick(robot, ball.pos, plan.kick_target, plan.kick_speed);
+fn kick_aim(robot: &RobotState, plan: &RobotPlan, ball: &BallState, world: &World) -> Aim {
+    let way = kick_way(robot, plan, ball.pos, world);
+    let direction = (way.target - ball.pos).try_normalize(1e-9).unwrap_or(Vec2::zeros());
+    let step = kick(robot, ball.pos, way.target, way.speed);
+    // A touch pushes the ball just off its place: the robot goes no further than the contact
+    // and a little, not through the ball toward what blocked the way.
+    let target = if way.touch && step.kick > 0.0 {
+        ball.pos - direction * (domain::intercept::KICKER_OFFSET - TOUCH_PRESS)
+    } else {
+        step.target
+    };
     Aim {
         kick: step.kick,
         avoid_ball: step.avoid_ball,
-        ..Aim::at(step.target, step.orientation, plan.dribbler)
+        ..Aim::at(target, step.orientation, plan.dribbler)
     }
+}
+
+/// A kick as it is made: toward `target` at `speed`; `touch` when it is a touch toward open
+/// space instead of the plan's kick.
+#[derive(Debug, Clone, Copy)]
+struct KickWay {
+    target: Vec2,
+    speed: f64,
+    touch: bool,
+}
+
+/// Kick directions tried when the plan's is blocked: every `KICK_WAY_STEP` either way.
+const KICK_WAY_STEP: f64 = std::f64::consts::PI / 12.0;
+/// Within this of the plan's direction (rad) the kick keeps the plan's speed; further round,
+/// it is a touch toward open space at `TOUCH_SPEED` (m/s), after which the ball is free.
+const KICK_WAY_KEEPS_SPEED: f64 = std::f64::consts::PI / 6.0;
+const TOUCH_SPEED: f64 = 1.5;
+/// A touch presses the robot's front this far (m) into the ball.
+const TOUCH_PRESS: f64 = 0.03;
+/// The contact point of a blocked kick's way round keeps this far (m) inside where
+/// trajectories may go.
+const TOUCH_INSET: f64 = 0.02;
+
+/// Where to kick to, and how hard: the plan's kick, unless no robot can stand behind the ball
+/// for it (a wall, the walls' corner, a defense area, another robot); then the nearest
+/// direction round the ball whose approach is free. Waiting for the way to clear would leave
+/// the ball where it is for as long as the opponent likes. (A ball resting against an
+/// opponent is not solved yet: the free ways are then from the far side, where a touch
+/// pushes it back into the opponent; pulling it off with the dribbler is still to come.)
+fn kick_way(robot: &RobotState, plan: &RobotPlan, ball: Vec2, world: &World) -> KickWay {
+    let planned = KickWay {
+        target: plan.kick_target,
+        speed: plan.kick_speed,
+        touch: false,
+    };
+    let Some(wanted) = (plan.kick_target - ball).try_normalize(1e-9) else {
+        return planned;
+    };
+    let others: Vec<Vec2> = world
+        .ours
+        .iter()
+        .filter(|o| o.id != robot.id)
+        .chain(&world.theirs)
+        .map(|o| o.pos)
+        .collect();
+    // Where trajectories may go: inside the walls' margin, out of the areas it may not enter.
+    let (low, high) = rules::allowed_region(world);
+    let areas: Vec<(Vec2, Vec2)> = rules::forbidden_areas(robot, world).collect();
+    let reachable = |p: Vec2, inset: f64| {
+        let within = |(a, b): (Vec2, Vec2)| p.x > a.x && p.x < b.x && p.y > a.y && p.y < b.y;
+        let inset = Vec2::new(inset, inset);
+        within((low + inset, high - inset))
+            && !areas.iter().any(|&area| within(area))
+            && others.iter().all(|o| (o - p).norm() >= ROBOT_CLEARANCE)
+    };
+    let approach_free = |direction: Vec2, inset: f64| {
+        let contact = ball - direction * domain::intercept::KICKER_OFFSET;
+        reachable(contact, inset) && reachable(contact - direction * ball_skills::KICK_APPROACH, 0.0)
+    };
+    let turns = (1..=12)
+        .flat_map(|k| [k as f64, -(k as f64)])
+        .map(|k| k * KICK_WAY_STEP);
+    // With room to spare first; in a corner, wherever it fits at all.
+    let mut tries = [TOUCH_INSET, 0.0]
+        .into_iter()
+        .flat_map(|inset| std::iter::once(0.0).chain(turns.clone()).map(move |turn| (inset, turn)));
+    tries
+        .find_map(|(inset, turn)| {
+            let direction = domain::geometry::rotate(wanted, turn);
+            approach_free(direction, inset).then(|| {
+                if turn == 0.0 {
+                    planned
+                } else if turn.abs() <= KICK_WAY_KEEPS_SPEED {
+                    KickWay {
+                        target: ball + direction * (plan.kick_target - ball).norm(),
+                        ..planned
+                    }
+                } else {
+                    KickWay {
+                        target: ball + direction,
+                        speed: TOUCH_SPEED,
+                        touch: true,
+                    }
+                }
+            })
+        })
+        .unwrap_or(planned)
 }
 
 /// The command of one robot, and the detour it chose (to try first next frame).
@@ -432,7 +528,11 @@ fn drive(robot: &RobotState, aim: &Aim, frame: &Frame<'_>, state: &MotionState) 
     } else {
         frame.limits()
     };
-    let target = rules::way_out(legal_target(aim.target, robot, world, rules), robot, world, rules);
+    let target = if aim.kick > 0.0 && rules.keep_off_ball.is_none() {
+        rules::through_ball_target(aim.target, robot, world)
+    } else {
+        rules::way_out(legal_target(aim.target, robot, world, rules), robot, world, rules)
+    };
     let mut obstacles = obstacles(robot, world, rules, aim.avoid_ball);
     obstacles.relax(robot.pos, target, ROBOT_CONTACT + 0.005);
     let choice = choose(&Request {

@@ -78,23 +78,12 @@ fn may_enter_our_area(robot: &RobotState, world: &World) -> bool {
 /// constraints conflict (a ball near an area corner), the legal point nearest to the target
 /// on the circle around the kept-off point is taken.
 pub fn legal_target(target: Vec2, robot: &RobotState, world: &World, rules: &Rules) -> Vec2 {
-    let field = &world.field;
     let target = if target.x.is_finite() && target.y.is_finite() {
         target
     } else {
         robot.pos
     };
-    let keeper = may_enter_our_area(robot, world);
-    let (wall_x, wall_y) = (field.wall_x() - WALL_TARGET_MARGIN, field.wall_y() - WALL_TARGET_MARGIN);
-    let bounded = |p: Vec2| {
-        let p = Vec2::new(p.x.clamp(-wall_x, wall_x), p.y.clamp(-wall_y, wall_y));
-        if keeper && field.in_our_defense_area(p, 0.0) {
-            // The goalkeeper keeps its place in our area (never in theirs).
-            p
-        } else {
-            field.outside_defense_areas(p, DEFENSE_TARGET_MARGIN)
-        }
-    };
+    let bounded = |p: Vec2| bounded(p, robot, world, WALL_TARGET_MARGIN);
     let t = bounded(target);
     // What is kept off: a point (the ball) or a segment (their placement).
     let (a, b) = match (rules.keep_off_line, rules.keep_off_ball) {
@@ -125,6 +114,31 @@ pub fn legal_target(target: Vec2, robot: &RobotState, world: &World, rules: &Rul
         .filter(|p| far_enough(*p))
         .min_by(|a, b| (a - target).norm().total_cmp(&(b - target).norm()))
         .unwrap_or(pushed)
+}
+
+/// `p` within the walls less `wall_margin` and out of the defense areas it may not enter.
+fn bounded(p: Vec2, robot: &RobotState, world: &World, wall_margin: f64) -> Vec2 {
+    let field = &world.field;
+    let (wall_x, wall_y) = (field.wall_x() - wall_margin, field.wall_y() - wall_margin);
+    let p = Vec2::new(p.x.clamp(-wall_x, wall_x), p.y.clamp(-wall_y, wall_y));
+    if may_enter_our_area(robot, world) && field.in_our_defense_area(p, 0.0) {
+        // The goalkeeper keeps its place in our area (never in theirs).
+        p
+    } else {
+        field.outside_defense_areas(p, DEFENSE_TARGET_MARGIN)
+    }
+}
+
+/// The target of a robot driving through the ball (a kick, a touch): as near the walls as its
+/// trajectories may go, so that a ball by a wall is reached, where `legal_target`'s wider
+/// margin would stop it short.
+pub fn through_ball_target(target: Vec2, robot: &RobotState, world: &World) -> Vec2 {
+    let target = if target.x.is_finite() && target.y.is_finite() {
+        target
+    } else {
+        robot.pos
+    };
+    bounded(target, robot, world, WALL_PATH_MARGIN)
 }
 
 /// Where a robot inside the kept-off zone heads first: straight out of it, away from the ball
