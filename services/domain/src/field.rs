@@ -2,6 +2,9 @@
 
 use crate::Vec2;
 
+/// Thickness of the goal walls (m).
+pub const GOAL_WALL_THICKNESS: f64 = 0.02;
+
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Field {
     /// Playing area between the goal lines (m).
@@ -91,6 +94,20 @@ impl Field {
     /// ... and |y| = `wall_y()`.
     pub fn wall_y(&self) -> f64 {
         self.half_width() + self.boundary_width
+    }
+
+    /// The walls of the goal on the side of `sign` (-1: ours, +1: theirs) as segments along
+    /// their middles, `GOAL_WALL_THICKNESS` thick: the two side walls (whose field ends are
+    /// the posts) and the back wall.
+    pub fn goal_walls(&self, sign: f64) -> [(Vec2, Vec2); 3] {
+        let front = sign * self.half_length();
+        let back = sign * (self.half_length() + self.goal_depth);
+        let half = self.goal_width / 2.0;
+        [
+            (Vec2::new(front, half), Vec2::new(back, half)),
+            (Vec2::new(front, -half), Vec2::new(back, -half)),
+            (Vec2::new(back, -half), Vec2::new(back, half)),
+        ]
     }
 
     pub fn our_goal(&self) -> Vec2 {

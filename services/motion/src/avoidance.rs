@@ -18,11 +18,20 @@
 //! random ones) times `SWITCH_TIMES.len() + 1` switch times (`MAX_CANDIDATES` in all), each
 //! checked at `HORIZON / CHECK_STEP` intervals. No clock, no global random source: the random
 //! waypoints come from a seed the caller passes.
+//!
+//! Cheap where it can be without changing the choice: the candidates are planned lazily in the
+//! order of their time (`Ranking`: a lower bound first, the CalcMotion2D only once the bound is
+//! the smallest left), one whose first leg is blocked before its switch is passed over unplanned,
+//! a check first tries the robot that blocked the latest ones (`Hints`), and a sweep samples a
+//! chunk at a time with the discs near that chunk (`Checks`), so a check that hits early stops
+//! early.
 
-use domain::calc_motion::{calc_motion_2d, MotionLimits, Trajectory2D};
+use domain::calc_motion::{calc_motion_2d, time_2d_lower_bound, MotionLimits, TargetRegion, Trajectory2D};
 use domain::geometry::distance_to_segment;
 use domain::random::SplitMix64;
 use domain::Vec2;
+use std::cmp::{Ordering, Reverse};
+use std::collections::BinaryHeap;
 
 /// Trajectories are checked this far into the future (s); further collisions are left to the
 /// re-planning of later frames (constant-velocity predictions fade).
@@ -114,11 +123,24 @@ impl Disc {
         }
     }
 
-    /// Whether the disc may come within its (grown) radius of the box at all over the horizon.
-    fn may_meet(&self, min: Vec2, max: Vec2) -> bool {
-        let reach = self.radius + self.growth;
+    /// The box the disc's centre sweeps over the horizon, grown by its largest radius: no
+    /// check can find it outside.
+    fn swept_box(&self) -> (Vec2, Vec2) {
+        let reach = Vec2::repeat(self.radius + self.growth);
         let end = self.at(self.until.min(HORIZON));
-        let (lo, hi) = (self.pos.inf(&end), self.pos.sup(&end));
+        (self.pos.inf(&end) - reach, self.pos.sup(&end) + reach)
+    }
+
+    /// Whether the disc may come within its (grown) radius of the box (min, max) between the
+    /// times `ta` and `tb` (s from now). Its centre moves along a straight line without turning
+    /// back, so it stays between its positions at the two times.
+    fn may_meet_between(&self, (min, max): (Vec2, Vec2), ta: f64, tb: f64) -> bool {
+        if ta > self.until {
+            return false;
+        }
+        let reach = self.radius + self.growth;
+        let (a, b) = (self.at(ta), self.at(tb));
+        let (lo, hi) = (a.inf(&b), a.sup(&b));
         lo.x - reach <= max.x && hi.x + reach >= min.x && lo.y - reach <= max.y && hi.y + reach >= min.y
     }
 
@@ -148,52 +170,12 @@ pub struct Obstacles {
     pub region: Option<(Vec2, Vec2)>,
 }
 
-/// The states of a trajectory at the checked times (at most `MAX_SAMPLES`), and their bounding
-/// box.
-struct Samples {
-    points: [(f64, Vec2); MAX_SAMPLES],
-    len: usize,
-    min: Vec2,
-    max: Vec2,
-}
-
 /// `HORIZON / CHECK_STEP` intervals and their ends, plus one for rounding.
 const MAX_SAMPLES: usize = (HORIZON / CHECK_STEP) as usize + 2;
-
-impl Samples {
-    /// The positions of `trajectory` at its own times 0, `CHECK_STEP`, ... up to `until`
-    /// (clamped to `HORIZON`), with times counted from now (`offset` added).
-    fn of(trajectory: &Trajectory2D, offset: f64, until: f64) -> Samples {
-        let until = until.min(HORIZON);
-        let start = trajectory.position_at(0.0);
-        let mut samples = Samples {
-            points: [(0.0, Vec2::zeros()); MAX_SAMPLES],
-            len: 1,
-            min: start,
-            max: start,
-        };
-        samples.points[0] = (offset, start);
-        let mut t = 0.0;
-        while t < until && samples.len < MAX_SAMPLES {
-            t = (t + CHECK_STEP).min(until);
-            let p = trajectory.position_at(t);
-            samples.points[samples.len] = (offset + t, p);
-            samples.len += 1;
-            samples.min = samples.min.inf(&p);
-            samples.max = samples.max.sup(&p);
-        }
-        samples
-    }
-
-    fn segments(&self) -> impl Iterator<Item = Stretch> + '_ {
-        self.points[..self.len].windows(2).map(|w| Stretch {
-            ta: w[0].0,
-            a: w[0].1,
-            tb: w[1].0,
-            b: w[1].1,
-        })
-    }
-}
+/// A trajectory is sampled and checked this many intervals at a time: the discs that may come
+/// near the chunk's box are found once per chunk, and a check that hits early stops before the
+/// rest of the trajectory is sampled.
+const CHUNK: usize = 8;
 
 /// The straight motion between two samples: from `a` at time `ta` to `b` at `tb` (s from now).
 #[derive(Debug, Clone, Copy)]
@@ -242,86 +224,17 @@ impl Obstacles {
         }
     }
 
-    /// The start (s from now) of the first checked interval in which `trajectory`, begun
-    /// `offset` s from now, touches an obstacle, over its own times `[0, until]`.
+    /// Made ready for many checks (each disc's swept box computed once).
+    pub fn checks(&self) -> Checks<'_> {
+        Checks {
+            obstacles: self,
+            swept: self.discs.iter().take(64).map(Disc::swept_box).collect(),
+        }
+    }
+
+    /// See `Checks::first_hit`.
     pub fn first_hit(&self, trajectory: &Trajectory2D, offset: f64, until: f64, margin: Margin) -> Option<f64> {
-        let samples = Samples::of(trajectory, offset, until);
-        let start = samples.points[0].1;
-        if self.region.is_some_and(|r| !inside(start, r)) || self.boxes.iter().any(|b| inside(start, *b)) {
-            return Some(offset);
-        }
-        let near = self.near(&samples);
-        let hit = samples
-            .segments()
-            .find(|s| self.segment_hits(s, margin, &near))
-            .map(|s| s.ta);
-        hit
-    }
-
-    /// How deep `trajectory` (begun `offset` s from now) gets into the obstacles over its own
-    /// times `[0, until]`: per checked interval (its start time and overlap), each weighted by
-    /// its urgency (full within `URGENT` s from now, a quarter at the horizon: later frames can
-    /// still fix a late one).
-    pub fn assess(&self, trajectory: &Trajectory2D, offset: f64, until: f64) -> Vec<(f64, Overlap)> {
-        let mut parts = Vec::with_capacity(MAX_SAMPLES);
-        self.assess_into(trajectory, offset, until, None, |t, o| parts.push((t, o)));
-        parts
-    }
-
-    /// The overlap of `trajectory` over its whole checked time (see `assess`), or `None` as
-    /// soon as it is known to miss the base clearances and be worse than `bound`.
-    pub fn total_overlap(
-        &self,
-        trajectory: &Trajectory2D,
-        offset: f64,
-        until: f64,
-        bound: Option<Overlap>,
-    ) -> Option<Overlap> {
-        let mut total = Overlap::default();
-        let complete = self.assess_into(trajectory, offset, until, bound, |_, o| total = total.and(o));
-        complete.then_some(total)
-    }
-
-    /// Feeds the weighted overlap of every checked interval to `sink`; stops (returning false)
-    /// once the running total misses the base clearances and is worse than `bound`.
-    fn assess_into(
-        &self,
-        trajectory: &Trajectory2D,
-        offset: f64,
-        until: f64,
-        bound: Option<Overlap>,
-        mut sink: impl FnMut(f64, Overlap),
-    ) -> bool {
-        let samples = Samples::of(trajectory, offset, until);
-        let near = self.near(&samples);
-        let mut running = Overlap::default();
-        for s in samples.segments() {
-            let o = self.segment_overlap(&s, &near);
-            let urgency = urgency(s.ta);
-            let weighted = Overlap {
-                rules: o.rules * urgency,
-                predictions: o.predictions * urgency,
-                ..o
-            };
-            sink(s.ta, weighted);
-            running = running.and(weighted);
-            if bound.is_some_and(|b| !running.base_clear && running.compare(b) == std::cmp::Ordering::Greater) {
-                return false;
-            }
-        }
-        true
-    }
-
-    /// The discs that may come near the samples at all (a bit per disc; discs past the 64th
-    /// are always checked).
-    fn near(&self, samples: &Samples) -> Near {
-        let mut mask = 0u64;
-        for (k, d) in self.discs.iter().enumerate().take(64) {
-            if d.may_meet(samples.min, samples.max) {
-                mask |= 1 << k;
-            }
-        }
-        Near(mask)
+        self.checks().first_hit(trajectory, offset, until, margin)
     }
 
     fn near_discs<'a>(&'a self, near: &'a Near) -> impl Iterator<Item = &'a Disc> + 'a {
@@ -371,30 +284,264 @@ impl Obstacles {
         o
     }
 
-    /// Whether the stretch touches an obstacle.
-    fn segment_hits(&self, stretch: &Stretch, margin: Margin, near: &Near) -> bool {
-        let Stretch { ta, a, tb, b } = *stretch;
+    /// What the stretch touches first: the walls or an area, else the first disc (by index).
+    fn segment_hits(&self, stretch: &Stretch, margin: Margin, near: &Near) -> Option<Blocker> {
+        let Stretch { a, b, .. } = *stretch;
         if self.region.is_some_and(|r| !inside(b, r)) {
-            return true;
+            return Some(Blocker::Area);
         }
         if self.boxes.iter().any(|&(min, max)| segment_meets_box(a, b, min, max)) {
-            return true;
+            return Some(Blocker::Area);
         }
-        let step = (b - a).norm();
-        self.near_discs(near).filter(|d| ta <= d.until).any(|d| {
-            let ra = a - d.at(ta);
-            let radius = d.radius_at(0.5 * (ta + tb), margin);
-            // Every point of the relative segment lies within its length of its start.
-            let reach = radius + step + d.vel.norm() * (tb - ta);
-            if ra.norm_squared() > reach * reach {
-                return false;
-            }
-            distance_to_segment(Vec2::zeros(), ra, b - d.at(tb)) < radius
-        })
+        self.discs
+            .iter()
+            .enumerate()
+            .filter(|(k, _)| *k >= 64 || near.0 & (1 << k) != 0)
+            .find(|(_, d)| d.hits(stretch, margin))
+            .map(|(k, _)| Blocker::Disc(k))
     }
 }
 
-/// Which discs a check looks at (see `Obstacles::near`).
+/// What a checked interval touched.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Blocker {
+    /// The walls or a forbidden area.
+    Area,
+    /// The disc of this index.
+    Disc(usize),
+}
+
+impl Disc {
+    /// Whether the stretch comes within the disc's radius (as of the margin).
+    fn hits(&self, stretch: &Stretch, margin: Margin) -> bool {
+        let Stretch { ta, a, tb, b } = *stretch;
+        if ta > self.until {
+            return false;
+        }
+        let ra = a - self.at(ta);
+        let radius = self.radius_at(0.5 * (ta + tb), margin);
+        // Every point of the relative segment lies within its length of its start.
+        let reach = radius + (b - a).norm() + self.vel.norm() * (tb - ta);
+        if ra.norm_squared() > reach * reach {
+            return false;
+        }
+        distance_to_segment(Vec2::zeros(), ra, b - self.at(tb)) < radius
+    }
+}
+
+/// The discs that blocked the latest checks of one `choose`, and when (s from now): the many
+/// candidates near one another mostly hit the same robot at about the same time, so it is
+/// tried first (one interval instead of a sweep).
+#[derive(Debug, Clone, Copy, Default)]
+pub struct Hints {
+    recent: [Option<(usize, f64)>; HINTS],
+    next: usize,
+}
+
+const HINTS: usize = 4;
+
+impl Hints {
+    fn remember(&mut self, disc: usize, time: f64) {
+        if self
+            .recent
+            .iter()
+            .flatten()
+            .any(|&(k, t)| k == disc && (t - time).abs() < CHECK_STEP)
+        {
+            return;
+        }
+        self.recent[self.next] = Some((disc, time));
+        self.next = (self.next + 1) % HINTS;
+    }
+}
+
+/// The obstacles of one robot's frame, ready for the many checks of `choose`: what does not
+/// depend on the trajectory checked is computed once.
+pub struct Checks<'a> {
+    obstacles: &'a Obstacles,
+    /// The first 64 discs' swept boxes (`Disc::swept_box`).
+    swept: Vec<(Vec2, Vec2)>,
+}
+
+impl Checks<'_> {
+    /// The start (s from now) of the first checked interval in which `trajectory`, begun
+    /// `offset` s from now, touches an obstacle, over its own times `[0, until]`.
+    pub fn first_hit(&self, trajectory: &Trajectory2D, offset: f64, until: f64, margin: Margin) -> Option<f64> {
+        let obstacles = self.obstacles;
+        let start = trajectory.position_at(0.0);
+        if obstacles.region.is_some_and(|r| !inside(start, r)) || obstacles.boxes.iter().any(|b| inside(start, *b)) {
+            return Some(offset);
+        }
+        self.first_blocker(trajectory, offset, until, margin).map(|(t, _)| t)
+    }
+
+    /// When and by what `trajectory` is first blocked (see `first_hit`), after the start.
+    fn first_blocker(
+        &self,
+        trajectory: &Trajectory2D,
+        offset: f64,
+        until: f64,
+        margin: Margin,
+    ) -> Option<(f64, Blocker)> {
+        let mut hit = None;
+        self.sweep(trajectory, offset, until, |s, near| {
+            hit = self.obstacles.segment_hits(s, margin, near).map(|b| (s.ta, b));
+            hit.is_none()
+        });
+        hit
+    }
+
+    /// Whether `trajectory` touches an obstacle (`first_hit(..).is_some()`), trying the discs
+    /// of `hints` first, at the interval of this trajectory's own checks that holds the time
+    /// they blocked another.
+    pub fn blocked(
+        &self,
+        trajectory: &Trajectory2D,
+        offset: f64,
+        until: f64,
+        margin: Margin,
+        hints: &mut Hints,
+    ) -> bool {
+        let end = until.min(HORIZON);
+        for &(k, time) in hints.recent.iter().flatten() {
+            let steps = ((time - offset) / CHECK_STEP).floor();
+            if steps < 0.0 || steps * CHECK_STEP >= end {
+                continue;
+            }
+            let (ta, tb) = (steps * CHECK_STEP, (steps * CHECK_STEP + CHECK_STEP).min(end));
+            let stretch = Stretch {
+                ta: offset + ta,
+                a: trajectory.position_at(ta),
+                tb: offset + tb,
+                b: trajectory.position_at(tb),
+            };
+            if self.obstacles.discs[k].hits(&stretch, margin) {
+                return true;
+            }
+        }
+        let start = trajectory.position_at(0.0);
+        let obstacles = self.obstacles;
+        if obstacles.region.is_some_and(|r| !inside(start, r)) || obstacles.boxes.iter().any(|b| inside(start, *b)) {
+            return true;
+        }
+        match self.first_blocker(trajectory, offset, until, margin) {
+            Some((time, Blocker::Disc(k))) => {
+                hints.remember(k, time);
+                true
+            }
+            Some((_, Blocker::Area)) => true,
+            None => false,
+        }
+    }
+
+    /// How deep `trajectory` (begun `offset` s from now) gets into the obstacles over its own
+    /// times `[0, until]`: per checked interval (its start time and overlap), each weighted by
+    /// its urgency (full within `URGENT` s from now, a quarter at the horizon: later frames can
+    /// still fix a late one).
+    pub fn assess(&self, trajectory: &Trajectory2D, offset: f64, until: f64) -> Vec<(f64, Overlap)> {
+        let mut parts = Vec::with_capacity(MAX_SAMPLES);
+        self.assess_into(trajectory, offset, until, None, |t, o| parts.push((t, o)));
+        parts
+    }
+
+    /// The overlap of `trajectory` over its whole checked time (see `assess`), or `None` as
+    /// soon as it is known to miss the base clearances and be worse than `bound`.
+    pub fn total_overlap(
+        &self,
+        trajectory: &Trajectory2D,
+        offset: f64,
+        until: f64,
+        bound: Option<Overlap>,
+    ) -> Option<Overlap> {
+        let mut total = Overlap::default();
+        let complete = self.assess_into(trajectory, offset, until, bound, |_, o| total = total.and(o));
+        complete.then_some(total)
+    }
+
+    /// Feeds the weighted overlap of every checked interval to `sink`; stops (returning false)
+    /// once the running total misses the base clearances and is worse than `bound`.
+    fn assess_into(
+        &self,
+        trajectory: &Trajectory2D,
+        offset: f64,
+        until: f64,
+        bound: Option<Overlap>,
+        mut sink: impl FnMut(f64, Overlap),
+    ) -> bool {
+        let mut running = Overlap::default();
+        self.sweep(trajectory, offset, until, |s, near| {
+            let o = self.obstacles.segment_overlap(s, near);
+            let urgency = urgency(s.ta);
+            let weighted = Overlap {
+                rules: o.rules * urgency,
+                predictions: o.predictions * urgency,
+                ..o
+            };
+            sink(s.ta, weighted);
+            running = running.and(weighted);
+            !bound.is_some_and(|b| !running.base_clear && running.compare(b) == Ordering::Greater)
+        })
+    }
+
+    /// Visits the checked intervals of `trajectory` (its own times 0, `CHECK_STEP`, ... up to
+    /// `until`, clamped to `HORIZON`; times from now with `offset` added) in order, each with
+    /// the discs that may come near its chunk, while `visit` returns true. Whether every
+    /// interval was visited.
+    fn sweep(
+        &self,
+        trajectory: &Trajectory2D,
+        offset: f64,
+        until: f64,
+        mut visit: impl FnMut(&Stretch, &Near) -> bool,
+    ) -> bool {
+        let until = until.min(HORIZON);
+        let mut points = [(offset, trajectory.position_at(0.0)); CHUNK + 1];
+        let mut t = 0.0;
+        let mut samples = 1;
+        while t < until && samples < MAX_SAMPLES {
+            let mut n = 1;
+            let (mut min, mut max) = (points[0].1, points[0].1);
+            while n <= CHUNK && t < until && samples < MAX_SAMPLES {
+                t = (t + CHECK_STEP).min(until);
+                let p = trajectory.position_at(t);
+                points[n] = (offset + t, p);
+                min = min.inf(&p);
+                max = max.sup(&p);
+                n += 1;
+                samples += 1;
+            }
+            let near = self.near((min, max), points[0].0, points[n - 1].0);
+            for w in points[..n].windows(2) {
+                let stretch = Stretch {
+                    ta: w[0].0,
+                    a: w[0].1,
+                    tb: w[1].0,
+                    b: w[1].1,
+                };
+                if !visit(&stretch, &near) {
+                    return false;
+                }
+            }
+            points[0] = points[n - 1];
+        }
+        true
+    }
+
+    /// The discs that may come near the box between the times `ta` and `tb` (a bit per disc;
+    /// discs past the 64th are always checked).
+    fn near(&self, (min, max): (Vec2, Vec2), ta: f64, tb: f64) -> Near {
+        let mut mask = 0u64;
+        for (k, (d, swept)) in self.obstacles.discs.iter().zip(&self.swept).enumerate() {
+            let overlaps = swept.0.x <= max.x && swept.1.x >= min.x && swept.0.y <= max.y && swept.1.y >= min.y;
+            if overlaps && d.may_meet_between((min, max), ta, tb) {
+                mask |= 1 << k;
+            }
+        }
+        Near(mask)
+    }
+}
+
+/// Which discs a check looks at (see `Checks::near`).
 struct Near(u64);
 
 /// How deep a trajectory gets into what the rules forbid and into the predicted robots' grown
@@ -632,7 +779,6 @@ pub fn choose(request: &Request<'_>) -> Choice {
         target,
         limits,
         obstacles,
-        dt,
         lead,
         ..
     } = *request;
@@ -644,45 +790,15 @@ pub fn choose(request: &Request<'_>) -> Choice {
         free,
         velocity: direct.velocity_at(lead),
     };
+    let checks = obstacles.checks();
     let direct_until = checked_time(0.0, &direct);
-    if obstacles.first_hit(&direct, 0.0, direct_until, Margin::Grown).is_none() {
+    if checks.first_hit(&direct, 0.0, direct_until, Margin::Grown).is_none() {
         return direct_choice(true);
     }
     // Waypoints and their first legs (the trajectory from the robot's state to rest at W).
     let waypoints = waypoints(request);
     let legs: Vec<Trajectory2D> = waypoints.iter().map(|&w| calc_motion_2d(pos, vel, w, limits)).collect();
-    // Candidates: (total time for ranking, waypoint index, switch time, the second leg).
-    let mut candidates: Vec<(f64, usize, f64, Trajectory2D)> = Vec::with_capacity(MAX_CANDIDATES);
-    for (i, leg) in legs.iter().enumerate() {
-        let reach = leg.duration();
-        let previous_switch = request
-            .previous
-            .filter(|_| i == 0)
-            .map(|(_, ts)| ts - dt)
-            .filter(|ts| *ts > 0.0);
-        let switches = SWITCH_TIMES
-            .iter()
-            .copied()
-            .filter(|&ts| ts < reach)
-            .chain(std::iter::once(reach))
-            .chain(previous_switch);
-        for ts in switches {
-            let (p, v) = leg.state_at(ts);
-            let second = calc_motion_2d(p, v, target, limits);
-            let mut total = ts + second.duration();
-            if Some(ts) == previous_switch {
-                total -= HYSTERESIS;
-            }
-            candidates.push((total, i, ts, second));
-        }
-    }
-    let mut order: Vec<usize> = (0..candidates.len()).collect();
-    order.sort_by(|&a, &b| {
-        let (a, b) = (&candidates[a], &candidates[b]);
-        a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)).then(a.2.total_cmp(&b.2))
-    });
-    let candidates: Vec<&(f64, usize, f64, Trajectory2D)> = order.iter().map(|&k| &candidates[k]).collect();
-
+    let mut ranking = Ranking::new(&legs, request);
     let choice_of = |i: usize, ts: f64, second: &Trajectory2D| Choice {
         waypoint: Some(waypoints[i]),
         switch_time: ts,
@@ -695,29 +811,34 @@ pub fn choose(request: &Request<'_>) -> Choice {
         },
     };
     // Whether a candidate keeps the grown clearances; the first legs' first hits are computed
-    // once per waypoint.
+    // once per waypoint, and a candidate whose first leg is blocked before its switch time is
+    // passed over before its second leg is planned.
     let mut leg_hits: Vec<Option<Option<f64>>> = vec![None; legs.len()];
-    let mut first_hit = |i: usize, ts: f64, second: &Trajectory2D| {
+    let mut leg_blocked = |i: usize, ts: f64| {
         let leg = &legs[i];
-        let leg_hit = *leg_hits[i]
-            .get_or_insert_with(|| obstacles.first_hit(leg, 0.0, leg.duration().min(HORIZON), Margin::Grown));
-        match leg_hit {
-            Some(h) if h < ts => false,
-            _ if ts >= HORIZON => true,
-            _ => obstacles
-                .first_hit(second, ts, checked_time(ts, second), Margin::Grown)
-                .is_none(),
-        }
+        let hit =
+            *leg_hits[i].get_or_insert_with(|| checks.first_hit(leg, 0.0, leg.duration().min(HORIZON), Margin::Grown));
+        hit.is_some_and(|h| h < ts)
     };
+    let mut hints = Hints::default();
     // The fastest candidate that keeps the grown clearances wins.
-    for &&(_, i, ts, ref second) in &candidates {
-        if first_hit(i, ts, second) {
+    while let Some(candidate) = ranking.next(&mut leg_blocked) {
+        let Candidate {
+            waypoint,
+            switch,
+            ref second,
+            ..
+        } = *candidate;
+        let free = switch >= HORIZON
+            || !checks.blocked(second, switch, checked_time(switch, second), Margin::Grown, &mut hints);
+        if free {
             return Choice {
                 free: true,
-                ..choice_of(i, ts, second)
+                ..choice_of(waypoint, switch, second)
             };
         }
     }
+    let candidates = ranking.into_all();
 
     // Else the fastest that keeps the base clearances (the direct trajectory first); else,
     // nothing being free (an execution error left no margin, or a robot does not keep its
@@ -725,34 +846,45 @@ pub fn choose(request: &Request<'_>) -> Choice {
     // predicted robots' grown clearances, an overlap soon weighing more than a late one; ties
     // go to the faster. The command's safeguard (`keep_clear`) then takes out an imminent
     // collision course. One sweep per candidate; the first legs once per waypoint.
-    let direct_overlap = obstacles
+    let direct_overlap = checks
         .total_overlap(&direct, 0.0, direct_until, None)
         .unwrap_or_default();
     if direct_overlap.base_clear {
         return direct_choice(true);
     }
-    let mut leg_parts: Vec<Option<Vec<(f64, Overlap)>>> = vec![None; legs.len()];
-    let mut best = (direct_overlap, direct_choice(false));
     // The fastest `FALLBACK_CANDIDATES`, and every way by the braking point (waypoint 1).
     let fallback = candidates
         .iter()
         .enumerate()
-        .filter(|(rank, c)| *rank < FALLBACK_CANDIDATES || c.1 == 1)
-        .map(|(_, c)| *c);
-    for &(_, i, ts, ref second) in fallback {
+        .filter(|(rank, c)| *rank < FALLBACK_CANDIDATES || c.waypoint == 1)
+        .map(|(_, c)| c);
+    let mut leg_parts: Vec<Option<Vec<(f64, Overlap)>>> = vec![None; legs.len()];
+    // A first leg is assessed up to the latest switch time of its candidates in the sweep.
+    let mut latest_switch = vec![0.0_f64; legs.len()];
+    for c in fallback.clone() {
+        latest_switch[c.waypoint] = latest_switch[c.waypoint].max(c.switch.min(HORIZON));
+    }
+    let mut best = (direct_overlap, direct_choice(false));
+    for &Candidate {
+        waypoint: i,
+        switch: ts,
+        ref second,
+        ..
+    } in fallback
+    {
         let leg = &legs[i];
-        let parts = leg_parts[i].get_or_insert_with(|| obstacles.assess(leg, 0.0, leg.duration().min(HORIZON)));
+        let parts = leg_parts[i].get_or_insert_with(|| checks.assess(leg, 0.0, leg.duration().min(latest_switch[i])));
         let choice = choice_of(i, ts, second);
         let mut overlap = parts
             .iter()
             .take_while(|(start, _)| *start < ts)
             .fold(Overlap::default(), |o, (_, p)| o.and(*p));
-        if !overlap.base_clear && overlap.compare(best.0) == std::cmp::Ordering::Greater {
+        if !overlap.base_clear && overlap.compare(best.0) == Ordering::Greater {
             continue;
         }
         if ts < HORIZON {
             // Only while it can still be clear or beat the best: a bounded sweep.
-            match obstacles.total_overlap(second, ts, checked_time(ts, second), Some(best.0)) {
+            match checks.total_overlap(second, ts, checked_time(ts, second), Some(best.0)) {
                 Some(o) => overlap = overlap.and(o),
                 None => continue,
             }
@@ -763,11 +895,181 @@ pub fn choose(request: &Request<'_>) -> Choice {
         let better = overlap
             .compare(best.0)
             .then(choice.total_time.total_cmp(&best.1.total_time));
-        if better == std::cmp::Ordering::Less {
+        if better == Ordering::Less {
             best = (overlap, choice);
         }
     }
     best.1
+}
+
+/// A way via a waypoint: its first leg up to the switch time, then the second leg from there.
+#[derive(Debug, Clone, Copy)]
+struct Candidate {
+    /// What it is ranked by (s): its total time, less `HYSTERESIS` for last frame's choice.
+    total: f64,
+    waypoint: usize,
+    switch: f64,
+    second: Trajectory2D,
+}
+
+impl Candidate {
+    fn key(&self) -> (f64, usize, f64) {
+        (self.total, self.waypoint, self.switch)
+    }
+}
+
+/// A planned candidate in the heap.
+#[derive(Debug, Clone, Copy)]
+struct Planned {
+    key: (f64, usize, f64),
+    index: usize,
+}
+
+impl PartialEq for Planned {
+    fn eq(&self, other: &Self) -> bool {
+        self.cmp(other) == Ordering::Equal
+    }
+}
+
+impl Eq for Planned {}
+
+impl PartialOrd for Planned {
+    fn partial_cmp(&self, other: &Self) -> Option<Ordering> {
+        Some(self.cmp(other))
+    }
+}
+
+impl Ord for Planned {
+    /// Faster first; ties by waypoint, then switch time.
+    fn cmp(&self, other: &Self) -> Ordering {
+        by_key(self.key, other.key)
+    }
+}
+
+fn by_key(a: (f64, usize, f64), b: (f64, usize, f64)) -> Ordering {
+    a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)).then(a.2.total_cmp(&b.2))
+}
+
+/// The candidates in the order of their total time, each planned only when the order needs
+/// it: until then it waits with a lower bound of its time (`time_2d_lower_bound`: three 1D
+/// solves instead of a CalcMotion2D), and it is planned once that bound is the smallest left.
+/// The order is that of planning every candidate and sorting, but when an early one is free,
+/// most are never planned.
+struct Ranking<'a> {
+    legs: &'a [Trajectory2D],
+    target: Vec2,
+    limits: &'a MotionLimits,
+    /// (bound, waypoint, switch time, whether it is last frame's choice), the smallest last.
+    waiting: Vec<((f64, usize, f64), bool)>,
+    /// Planned, not handed out yet: (key, index into `store`), the smallest key first.
+    planned: BinaryHeap<Reverse<Planned>>,
+    /// The planned candidates (their trajectories are too large to move about in the heap).
+    store: Vec<Candidate>,
+    /// Handed out, in order.
+    ranked: Vec<Candidate>,
+    /// Passed over unplanned (their first leg is blocked before the switch).
+    passed: Vec<(usize, f64, bool)>,
+}
+
+impl<'a> Ranking<'a> {
+    fn new(legs: &'a [Trajectory2D], request: &Request<'a>) -> Ranking<'a> {
+        let mut waiting = Vec::with_capacity(MAX_CANDIDATES);
+        for (i, leg) in legs.iter().enumerate() {
+            let reach = leg.duration();
+            let previous_switch = request
+                .previous
+                .filter(|_| i == 0)
+                .map(|(_, ts)| ts - request.dt)
+                .filter(|ts| *ts > 0.0);
+            let switches = SWITCH_TIMES
+                .iter()
+                .copied()
+                .filter(|&ts| ts < reach)
+                .chain(std::iter::once(reach))
+                .map(|ts| (ts, false))
+                .chain(previous_switch.map(|ts| (ts, true)));
+            for (ts, previous) in switches {
+                let (p, v) = leg.state_at(ts);
+                let region = TargetRegion::around_segment(p, request.target, request.target, 0.0);
+                let bound = ts + time_2d_lower_bound(v, &region, request.limits) - hysteresis(previous);
+                waiting.push(((bound, i, ts), previous));
+            }
+        }
+        waiting.sort_by(|a, b| by_key(b.0, a.0));
+        Ranking {
+            legs,
+            target: request.target,
+            limits: request.limits,
+            waiting,
+            planned: BinaryHeap::with_capacity(MAX_CANDIDATES),
+            store: Vec::with_capacity(MAX_CANDIDATES),
+            ranked: Vec::with_capacity(MAX_CANDIDATES),
+            passed: Vec::new(),
+        }
+    }
+
+    fn plan(&self, i: usize, ts: f64, previous: bool) -> Candidate {
+        let (p, v) = self.legs[i].state_at(ts);
+        let second = calc_motion_2d(p, v, self.target, self.limits);
+        Candidate {
+            total: ts + second.duration() - hysteresis(previous),
+            waypoint: i,
+            switch: ts,
+            second,
+        }
+    }
+
+    /// Every candidate in order, those passed over included.
+    fn into_all(mut self) -> Vec<Candidate> {
+        while self.next(&mut |_, _| false).is_some() {}
+        if self.passed.is_empty() {
+            return self.ranked;
+        }
+        let mut all = std::mem::take(&mut self.ranked);
+        all.extend(self.passed.iter().map(|&(i, ts, previous)| self.plan(i, ts, previous)));
+        all.sort_by(|a, b| by_key(a.key(), b.key()));
+        all
+    }
+
+    /// The fastest candidate not handed out yet, passing over (unplanned) those for which
+    /// `pass(waypoint, switch time)` holds.
+    fn next(&mut self, pass: &mut dyn FnMut(usize, f64) -> bool) -> Option<&Candidate> {
+        loop {
+            let waiting = self.waiting.last().map(|w| w.0);
+            let planned = self.planned.peek().map(|c| c.0.key);
+            match (waiting, planned) {
+                (Some(w), Some(p)) if by_key(w, p) == Ordering::Greater => break,
+                (Some(_), _) => {
+                    let Some(((_, i, ts), previous)) = self.waiting.pop() else {
+                        break;
+                    };
+                    if pass(i, ts) {
+                        self.passed.push((i, ts, previous));
+                    } else {
+                        let candidate = self.plan(i, ts, previous);
+                        self.planned.push(Reverse(Planned {
+                            key: candidate.key(),
+                            index: self.store.len(),
+                        }));
+                        self.store.push(candidate);
+                    }
+                }
+                (None, _) => break,
+            }
+        }
+        let Reverse(fastest) = self.planned.pop()?;
+        self.ranked.push(self.store[fastest.index]);
+        self.ranked.last()
+    }
+}
+
+/// What last frame's choice is ahead by.
+fn hysteresis(previous: bool) -> f64 {
+    if previous {
+        HYSTERESIS
+    } else {
+        0.0
+    }
 }
 
 /// How long a trajectory begun `offset` s from now is checked: to the horizon, but at rest at
@@ -816,4 +1118,127 @@ pub(crate) fn waypoints(request: &Request<'_>) -> Vec<Vec2> {
         points.push(at(along, lateral));
     }
     points
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use domain::random::SplitMix64;
+
+    /// A crowded scene: `n` robots within 2 m of the origin, moving at up to 2.5 m/s.
+    fn crowd(rng: &mut SplitMix64, n: usize) -> Obstacles {
+        let discs = (0..n)
+            .flat_map(|_| {
+                let pos = Vec2::new(rng.uniform(-2.0, 2.0), rng.uniform(-2.0, 2.0));
+                let vel = Vec2::new(rng.uniform(-2.5, 2.5), rng.uniform(-2.5, 2.5));
+                Disc::robot(pos, vel, 0.23, 0.06)
+            })
+            .collect();
+        Obstacles {
+            discs,
+            ..Obstacles::default()
+        }
+    }
+
+    fn request<'a>(rng: &mut SplitMix64, limits: &'a MotionLimits, obstacles: &'a Obstacles) -> Request<'a> {
+        Request {
+            pos: Vec2::new(rng.uniform(-2.5, 2.5), rng.uniform(-2.5, 2.5)),
+            vel: Vec2::new(rng.uniform(-2.0, 2.0), rng.uniform(-2.0, 2.0)),
+            target: Vec2::new(rng.uniform(-3.0, 3.0), rng.uniform(-3.0, 3.0)),
+            limits,
+            obstacles,
+            dt: 1.0 / 60.0,
+            lead: 0.02,
+            previous: (rng.uniform(0.0, 1.0) < 0.5).then(|| (Vec2::new(rng.uniform(-1.0, 1.0), 0.5), 0.4)),
+            seed: rng.next_u64(),
+        }
+    }
+
+    /// What `Ranking` must hand out: every candidate planned, sorted.
+    fn planned_and_sorted(legs: &[Trajectory2D], request: &Request<'_>) -> Vec<(usize, f64, f64)> {
+        let ranking = Ranking::new(legs, request);
+        let mut all: Vec<Candidate> = ranking
+            .waiting
+            .iter()
+            .map(|&((_, i, ts), previous)| ranking.plan(i, ts, previous))
+            .collect();
+        all.sort_by(|a, b| by_key(a.key(), b.key()));
+        all.iter().map(|c| (c.waypoint, c.switch, c.total)).collect()
+    }
+
+    #[test]
+    fn the_ranking_plans_lazily_in_the_order_of_planning_everything() {
+        let limits = MotionLimits::default();
+        let mut rng = SplitMix64::new(9);
+        let obstacles = Obstacles::default();
+        for _ in 0..200 {
+            let request = request(&mut rng, &limits, &obstacles);
+            let legs: Vec<Trajectory2D> = waypoints(&request)
+                .iter()
+                .map(|&w| calc_motion_2d(request.pos, request.vel, w, &limits))
+                .collect();
+            let expected = planned_and_sorted(&legs, &request);
+            // Handed out one by one ...
+            let mut ranking = Ranking::new(&legs, &request);
+            let mut handed = Vec::new();
+            while let Some(c) = ranking.next(&mut |_, _| false) {
+                handed.push((c.waypoint, c.switch, c.total));
+            }
+            assert_eq!(handed, expected);
+            // ... and with some passed over unplanned, then all of them.
+            let mut ranking = Ranking::new(&legs, &request);
+            let mut first = Vec::new();
+            for _ in 0..20 {
+                let Some(c) = ranking.next(&mut |i, _| i % 3 == 0) else {
+                    break;
+                };
+                first.push((c.waypoint, c.switch, c.total));
+            }
+            let kept: Vec<_> = expected
+                .iter()
+                .filter(|c| c.0 % 3 != 0)
+                .take(first.len())
+                .copied()
+                .collect();
+            assert_eq!(first, kept);
+            let all: Vec<_> = ranking
+                .into_all()
+                .iter()
+                .map(|c| (c.waypoint, c.switch, c.total))
+                .collect();
+            assert_eq!(all, expected);
+        }
+    }
+
+    #[test]
+    fn a_check_tried_with_hints_first_agrees_with_a_full_sweep() {
+        let limits = MotionLimits::default();
+        let mut rng = SplitMix64::new(10);
+        let (mut blocked, mut free) = (0, 0);
+        for _ in 0..100 {
+            let obstacles = crowd(&mut rng, 8);
+            let checks = obstacles.checks();
+            let mut hints = Hints::default();
+            for _ in 0..20 {
+                let request = request(&mut rng, &limits, &obstacles);
+                let offset = rng.uniform(0.0, 1.0);
+                let trajectory = calc_motion_2d(request.pos, request.vel, request.target, &limits);
+                let until = checked_time(offset, &trajectory);
+                let margin = if rng.uniform(0.0, 1.0) < 0.5 {
+                    Margin::Grown
+                } else {
+                    Margin::Base
+                };
+                let full = checks.first_hit(&trajectory, offset, until, margin).is_some();
+                assert_eq!(checks.blocked(&trajectory, offset, until, margin, &mut hints), full);
+                if full {
+                    blocked += 1;
+                } else {
+                    free += 1;
+                }
+            }
+        }
+        // Both answers are exercised.
+        assert!(blocked > 200 && free > 200, "{blocked} blocked, {free} free");
+    }
 }

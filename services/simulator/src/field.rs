@@ -5,8 +5,7 @@
 use domain::{Field, Vec2};
 use stack_config::Division;
 
-/// Thickness of the goal walls (m).
-pub const GOAL_WALL_THICKNESS: f64 = 0.02;
+pub use domain::field::GOAL_WALL_THICKNESS;
 
 /// The field of a division, as the rules give it.
 pub fn for_division(division: Division) -> Field {
@@ -26,28 +25,9 @@ pub struct WallSegment {
 /// The goal walls of both goals: for each goal two side walls (whose field ends are the posts)
 /// and the back wall.
 pub fn goal_walls(field: &Field) -> [WallSegment; 6] {
-    let wall = |sign: f64| {
-        let front = sign * field.half_length();
-        let back = sign * (field.half_length() + field.goal_depth);
-        let half = field.goal_width / 2.0;
-        [
-            WallSegment {
-                a: Vec2::new(front, half),
-                b: Vec2::new(back, half),
-            },
-            WallSegment {
-                a: Vec2::new(front, -half),
-                b: Vec2::new(back, -half),
-            },
-            WallSegment {
-                a: Vec2::new(back, -half),
-                b: Vec2::new(back, half),
-            },
-        ]
-    };
-    let [a, b, c] = wall(1.0);
-    let [d, e, f] = wall(-1.0);
-    [a, b, c, d, e, f]
+    let [a, b, c] = field.goal_walls(1.0);
+    let [d, e, f] = field.goal_walls(-1.0);
+    [a, b, c, d, e, f].map(|(a, b)| WallSegment { a, b })
 }
 
 /// Inside the defense area on the side of `sign` (+1: positive x), grown by `margin`; it ends

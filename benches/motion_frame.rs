@@ -1,0 +1,118 @@
+//! Motion's frame time in a game of 11 against 11: the built-in simulator (division A, the
+//! scripted opponent moving all of its robots, the simulator's referee), strategy and
+//! `motion::control` in closed loop at 60 Hz on one thread. Only the `motion::control` call is
+//! timed. Prints p50, p99 and max per seed, and the closed-loop figures that must not get
+//! worse while motion gets faster (collisions between our robots and theirs, the nearest
+//! approach, the goals).
+//!
+//! `cargo bench -p benches --bench motion_frame -- [SECONDS] [SEEDS]` (default 60 s, 3 seeds).
+//! Under `valgrind --tool=callgrind` a short run (`-- 5 1`) is enough for a profile.
+
+use domain::{BallInPlay, Situation};
+use integration_tests::closed_loop::{inputs, percentile, send_ours, world_of, CONTROL_DT, PHYSICS_DT};
+use motion::{MotionState, ROBOT_CONTACT};
+use simulator::{Simulator, SimulatorSetup, TeamColor};
+use stack_config::{Division, MotionConfig, SimulatorConfig, StrategyConfig};
+use std::time::Instant;
+
+/// One seeded game's figures.
+struct Game {
+    /// Wall time of every `motion::control` call (us).
+    frame_us: Vec<f64>,
+    /// Physics steps at which one of ours touched another robot (centres closer than contact),
+    /// counted once per contact.
+    contacts: usize,
+    /// The nearest any of ours came to another robot (centre to centre, m).
+    nearest: f64,
+    goals: (u32, u32),
+}
+
+fn play(seconds: f64, seed: u64) -> Game {
+    let config = SimulatorConfig {
+        division: Division::A,
+        robots_per_team: 11,
+        ..SimulatorConfig::default()
+    };
+    let mut sim = Simulator::new(SimulatorSetup::new(config, TeamColor::Blue), seed);
+    let strategy_config = StrategyConfig::default();
+    let motion_config = MotionConfig::default();
+    let mut ball_in_play = BallInPlay::default();
+    let mut state = MotionState::new(motion::DEFAULT_SEED ^ seed);
+    let mut game = Game {
+        frame_us: Vec::new(),
+        contacts: 0,
+        nearest: f64::INFINITY,
+        goals: (0, 0),
+    };
+    let mut touching = std::collections::HashSet::new();
+    let mut next_control = sim.time();
+    while sim.time() < seconds {
+        if sim.time() >= next_control - 1e-9 {
+            next_control += CONTROL_DT;
+            let referee = Situation::from_referee(&sim.referee_state(), domain::game::Color::Blue);
+            let mut world = world_of(&sim, referee);
+            world.game.situation = ball_in_play.follow(&world);
+            let plan = strategy::plan(&world, &strategy_config);
+            let start = Instant::now();
+            let commands = motion::control(&mut state, inputs(&sim, &world, &plan), &motion_config);
+            game.frame_us.push(start.elapsed().as_secs_f64() * 1e6);
+            send_ours(&mut sim, &commands);
+        }
+        sim.step(PHYSICS_DT);
+        let robots: Vec<_> = sim.robots().iter().filter(|r| r.present).cloned().collect();
+        for ours in robots.iter().filter(|r| r.team == TeamColor::Blue) {
+            for other in robots.iter().filter(|o| o.team != TeamColor::Blue || o.id > ours.id) {
+                let gap = (ours.pos - other.pos).norm();
+                game.nearest = game.nearest.min(gap);
+                let pair = (ours.id, other.team == TeamColor::Blue, other.id);
+                if gap < ROBOT_CONTACT {
+                    if touching.insert(pair) {
+                        game.contacts += 1;
+                    }
+                } else {
+                    touching.remove(&pair);
+                }
+            }
+        }
+    }
+    game.goals = (sim.score(TeamColor::Blue), sim.score(TeamColor::Yellow));
+    game
+}
+
+fn main() {
+    let args: Vec<f64> = std::env::args().skip(1).filter_map(|a| a.parse().ok()).collect();
+    let seconds = args.first().copied().unwrap_or(60.0);
+    let seeds = args.get(1).copied().unwrap_or(3.0) as u64;
+    println!(
+        "# motion's frame, 11 against 11 (built-in simulator, default preset), {seconds} s a game\n\n{}, {}\n",
+        benches::machine(),
+        benches::date()
+    );
+    println!("| seed | frames | p50 (us) | p99 (us) | max (us) | contacts | nearest (m) | goals (us:them) |");
+    println!("|---|---|---|---|---|---|---|---|");
+    let mut all = Vec::new();
+    for seed in 1..=seeds {
+        let mut game = play(seconds, seed);
+        game.frame_us.sort_by(f64::total_cmp);
+        println!(
+            "| {seed} | {} | {:.0} | {:.0} | {:.0} | {} | {:.3} | {}:{} |",
+            game.frame_us.len(),
+            percentile(&game.frame_us, 0.5),
+            percentile(&game.frame_us, 0.99),
+            game.frame_us.last().copied().unwrap_or(0.0),
+            game.contacts,
+            game.nearest,
+            game.goals.0,
+            game.goals.1
+        );
+        all.extend(game.frame_us);
+    }
+    all.sort_by(f64::total_cmp);
+    println!(
+        "| all | {} | {:.0} | {:.0} | {:.0} | | | |",
+        all.len(),
+        percentile(&all, 0.5),
+        percentile(&all, 0.99),
+        all.last().copied().unwrap_or(0.0)
+    );
+}
