@@ -44,7 +44,8 @@ fn play(seconds: f64, seed: u64) -> Game {
         nearest: f64::INFINITY,
         goals: (0, 0),
     };
-    let mut touching = std::collections::HashSet::new();
+    // Pairs in contact at the last step: [our id][their team][their id].
+    let mut touching = [[[false; 16]; 2]; 16];
     let mut next_control = sim.time();
     while sim.time() < seconds {
         if sim.time() >= next_control - 1e-9 {
@@ -64,14 +65,12 @@ fn play(seconds: f64, seed: u64) -> Game {
             for other in robots.iter().filter(|o| o.team != TeamColor::Blue || o.id > ours.id) {
                 let gap = (ours.pos - other.pos).norm();
                 game.nearest = game.nearest.min(gap);
-                let pair = (ours.id, other.team == TeamColor::Blue, other.id);
-                if gap < ROBOT_CONTACT {
-                    if touching.insert(pair) {
-                        game.contacts += 1;
-                    }
-                } else {
-                    touching.remove(&pair);
+                let pair = &mut touching[ours.id as usize % 16][usize::from(other.team == TeamColor::Blue)]
+                    [other.id as usize % 16];
+                if gap < ROBOT_CONTACT && !*pair {
+                    game.contacts += 1;
                 }
+                *pair = gap < ROBOT_CONTACT;
             }
         }
     }

@@ -237,12 +237,14 @@ impl Obstacles {
         self.checks().first_hit(trajectory, offset, until, margin)
     }
 
-    fn near_discs<'a>(&'a self, near: &'a Near) -> impl Iterator<Item = &'a Disc> + 'a {
-        self.discs
-            .iter()
-            .enumerate()
-            .filter(move |(k, _)| *k >= 64 || near.0 & (1 << k) != 0)
-            .map(|(_, d)| d)
+    /// The discs of the mask with their indices: its set bits, then every disc past the 64th.
+    fn near_discs<'a>(&'a self, near: &'a Near) -> impl Iterator<Item = (usize, &'a Disc)> + 'a {
+        let bits = std::iter::successors((near.0 != 0).then_some(near.0), |m| {
+            let rest = m & (m - 1);
+            (rest != 0).then_some(rest)
+        })
+        .map(|m| m.trailing_zeros() as usize);
+        bits.chain(64..self.discs.len().max(64)).map(|k| (k, &self.discs[k]))
     }
 
     /// How deep the stretch gets into the obstacles (m; the robots' grown clearances), and
@@ -261,7 +263,7 @@ impl Obstacles {
             }
         }
         let step = (b - a).norm();
-        for d in self.near_discs(near).filter(|d| ta <= d.until) {
+        for (_, d) in self.near_discs(near).filter(|(_, d)| ta <= d.until) {
             let ra = a - d.at(ta);
             let grown = d.radius_at(0.5 * (ta + tb), Margin::Grown);
             // Every point of the relative segment lies within its length of its start.
@@ -293,10 +295,7 @@ impl Obstacles {
         if self.boxes.iter().any(|&(min, max)| segment_meets_box(a, b, min, max)) {
             return Some(Blocker::Area);
         }
-        self.discs
-            .iter()
-            .enumerate()
-            .filter(|(k, _)| *k >= 64 || near.0 & (1 << k) != 0)
+        self.near_discs(near)
             .find(|(_, d)| d.hits(stretch, margin))
             .map(|(k, _)| Blocker::Disc(k))
     }
