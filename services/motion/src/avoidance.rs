@@ -858,11 +858,6 @@ pub fn choose(request: &Request<'_>) -> Choice {
         .filter(|(rank, c)| *rank < FALLBACK_CANDIDATES || c.waypoint == 1)
         .map(|(_, c)| c);
     let mut leg_parts: Vec<Option<Vec<(f64, Overlap)>>> = vec![None; legs.len()];
-    // A first leg is assessed up to the latest switch time of its candidates in the sweep.
-    let mut latest_switch = vec![0.0_f64; legs.len()];
-    for c in fallback.clone() {
-        latest_switch[c.waypoint] = latest_switch[c.waypoint].max(c.switch.min(HORIZON));
-    }
     let mut best = (direct_overlap, direct_choice(false));
     for &Candidate {
         waypoint: i,
@@ -872,7 +867,7 @@ pub fn choose(request: &Request<'_>) -> Choice {
     } in fallback
     {
         let leg = &legs[i];
-        let parts = leg_parts[i].get_or_insert_with(|| checks.assess(leg, 0.0, leg.duration().min(latest_switch[i])));
+        let parts = leg_parts[i].get_or_insert_with(|| checks.assess(leg, 0.0, leg.duration().min(HORIZON)));
         let choice = choice_of(i, ts, second);
         let mut overlap = parts
             .iter()
