@@ -16,6 +16,9 @@ use std::time::Instant;
 
 use benches::{date, machine};
 
+#[path = "calc_motion_before.rs"]
+mod before;
+
 use domain::calc_motion::{calc_motion_2d, time_1d, time_2d, Limits1D, MotionLimits};
 use domain::geometry::{distance_to_segment, from_polar};
 use domain::intercept::{max_slack_intercept, min_time_intercept, FRAME};
@@ -641,6 +644,8 @@ fn trajectory_section() {
     // Trajectories starting below V: the largest |v| / V and how many exceed V by > 1%.
     let (mut below_v, mut below_v_ratio, mut below_v_exceeding) = (0usize, 0.0f64, 0usize);
     let mut below_v_worst = (Vec2::zeros(), Vec2::zeros(), Vec2::zeros());
+    let old_limits = before_limits(&limits);
+    let (mut before_ratio, mut before_below_v_ratio) = (0.0f64, 0.0f64);
     for _ in 0..TRAJECTORIES {
         let p0 = in_field(&mut rng);
         let target = if rng.chance(0.2) {
@@ -657,7 +662,7 @@ fn trajectory_section() {
             None => axis.start_state(),
         };
         let ((x, vx), (y, vy)) = (axis_end(&traj.x), axis_end(&traj.y));
-        let (end, end_velocity) = (Vec2::new(x, y), Vec2::new(vx, vy));
+        let (end, end_velocity) = (traj.to_field(x, y), traj.to_field(vx, vy));
         position_error = position_error.max((end - target).norm());
         final_speed = final_speed.max(end_velocity.norm());
         let speed_bound = limits.max_speed.max(v0.norm());
@@ -679,7 +684,22 @@ fn trajectory_section() {
             }
         }
         speed_ratio = speed_ratio.max(trajectory_speed / speed_bound);
+        // The planner before, sampled the same way (its axes are the field's).
+        let old = before::calc_motion_2d(p0, v0, target, &old_limits);
+        let mut old_speed = 0.0f64;
+        let mut old_check = |t: f64| old_speed = old_speed.max(old.velocity_at(t).norm());
+        for i in 0..=SAMPLES {
+            old_check(old.duration() * i as f64 / SAMPLES as f64);
+        }
+        for axis in [&old.x, &old.y] {
+            for phase in axis.phases() {
+                old_check(phase.start_time);
+                old_check(phase.start_time + phase.duration * (1.0 - 1e-12));
+            }
+        }
+        before_ratio = before_ratio.max(old_speed / speed_bound);
         if v0.norm() <= limits.max_speed {
+            before_below_v_ratio = before_below_v_ratio.max(old_speed / limits.max_speed);
             below_v += 1;
             if trajectory_speed / limits.max_speed > below_v_ratio {
                 below_v_ratio = trajectory_speed / limits.max_speed;
@@ -699,15 +719,15 @@ fn trajectory_section() {
     println!("| final position error (end of the phases) | {position_error:.2e} m | 0 |");
     println!("| final speed (end of the phases) | {final_speed:.2e} m/s | 0 |");
     println!("| \\|a\\| / A | {accel_ratio:.12} | 1 |");
-    println!("| \\|v\\| / max(V, \\|v0\\|) | {speed_ratio:.6} | 1 |");
+    println!("| \\|v\\| / max(V, \\|v0\\|) | {speed_ratio:.6} (before: {before_ratio:.6}) | 1 |");
     println!(
-        "| \\|v\\| / V, the {below_v} trajectories with \\|v0\\| <= V | {below_v_ratio:.6} ({below_v_exceeding} above 1.01) | 1 |"
+        "| \\|v\\| / V, the {below_v} trajectories with \\|v0\\| <= V | {below_v_ratio:.6} ({below_v_exceeding} above 1.01; before: {before_below_v_ratio:.6}) | 1 |"
     );
     let (p0, v0, target) = below_v_worst;
     println!(
-        "\nThe speed limit is per axis (V cos alpha, V sin alpha): an axis that starts above its share \
-         brakes at its share of A while the other accelerates to its share of V, so |v| can exceed V. \
-         Worst case above: p0 ({:.3}, {:.3}), v0 ({:.3}, {:.3}), target ({:.3}, {:.3}).",
+        "\nThe speed limit holds for the vector: an axis that starts above its share of V sheds it while \
+         the other axis' speed cap is lowered so that |v| stays within max(V, |v0|) (before, the limit held \
+         per axis only). Fastest start within V: p0 ({:.3}, {:.3}), v0 ({:.3}, {:.3}), target ({:.3}, {:.3}).",
         p0.x, p0.y, v0.x, v0.y, target.x, target.y
     );
     println!();
@@ -721,38 +741,59 @@ fn timing_section() {
     const CALLS_PER_BATCH: usize = 1 << 20;
     const BATCHES: usize = 9;
     let limits = MotionLimits::default();
+    let old_limits = before_limits(&limits);
     let mut rng = SplitMix64(0x713E);
     let cases: Vec<(Vec2, Vec2, Vec2)> = (0..CASES)
         .map(|_| (in_field(&mut rng), in_disc(&mut rng, 2.0), in_field(&mut rng)))
         .collect();
-    let mut per_call = Vec::with_capacity(BATCHES);
+    // The two planners' batches alternate, so both see the same load on a noisy machine.
+    let (mut per_call, mut per_call_before) = (Vec::with_capacity(BATCHES), Vec::with_capacity(BATCHES));
     let mut checksum = 0.0;
     for _ in 0..BATCHES {
-        let start = Instant::now();
-        let mut sum = 0.0;
-        for i in 0..CALLS_PER_BATCH {
-            let (p0, v0, target) = cases[i % CASES];
-            sum += time_2d(black_box(p0), black_box(v0), black_box(target), black_box(&limits));
+        for current in [true, false] {
+            let start = Instant::now();
+            let mut sum = 0.0;
+            for i in 0..CALLS_PER_BATCH {
+                let (p0, v0, target) = cases[i % CASES];
+                let (p0, v0, target) = (black_box(p0), black_box(v0), black_box(target));
+                sum += if current {
+                    time_2d(p0, v0, target, black_box(&limits))
+                } else {
+                    before::time_2d(p0, v0, target, black_box(&old_limits))
+                };
+            }
+            let elapsed = start.elapsed().as_secs_f64() / CALLS_PER_BATCH as f64;
+            if current {
+                per_call.push(elapsed);
+            } else {
+                per_call_before.push(elapsed);
+            }
+            checksum += black_box(sum);
         }
-        per_call.push(start.elapsed().as_secs_f64() / CALLS_PER_BATCH as f64);
-        checksum += black_box(sum);
     }
     let per_call = sorted(per_call);
+    let per_call_before = sorted(per_call_before);
     println!("## time_2d cost\n");
     println!(
         "{BATCHES} batches of {CALLS_PER_BATCH} calls over {CASES} random cases (default limits, v0 up to \
-         2 m/s); std::time::Instant around each batch (checksum {checksum:.3e}).\n"
+         2 m/s) for each planner, the batches of the two alternating; std::time::Instant around each \
+         batch (checksum {checksum:.3e}).\n"
     );
-    println!("| metric | value | goal |");
-    println!("|---|---|---|");
+    println!("| metric | now | before (field frame) | ratio | goal |");
+    println!("|---|---|---|---|---|");
+    let (now, old) = (quantile(&per_call, 0.5), quantile(&per_call_before, 0.5));
     println!(
-        "| time per call, median of batches | {:.0} ns | 2000 ns |",
-        1e9 * quantile(&per_call, 0.5)
+        "| time per call, median of batches | {:.0} ns | {:.0} ns | {:.2} | 2000 ns |",
+        1e9 * now,
+        1e9 * old,
+        now / old
     );
     println!(
-        "| time per call, fastest / slowest batch | {:.0} / {:.0} ns | |",
+        "| time per call, fastest / slowest batch | {:.0} / {:.0} ns | {:.0} / {:.0} ns | | |",
         1e9 * per_call[0],
-        1e9 * per_call[BATCHES - 1]
+        1e9 * per_call[BATCHES - 1],
+        1e9 * per_call_before[0],
+        1e9 * per_call_before[BATCHES - 1]
     );
     println!();
 }
@@ -883,6 +924,132 @@ fn intercept_section() {
     println!();
 }
 
+/// The same limits for the planner before issue 9 item 5.
+fn before_limits(limits: &MotionLimits) -> before::MotionLimits {
+    before::MotionLimits {
+        max_speed: limits.max_speed,
+        max_accel: limits.max_accel,
+        max_angular_speed: limits.max_angular_speed,
+        max_angular_accel: limits.max_angular_accel,
+    }
+}
+
+/// Quantiles of `T / T_opt - 1` (or of any ratio - 1), as a table row's cells.
+fn ratio_cells(values: Vec<f64>) -> String {
+    let v = sorted(values);
+    format!(
+        "{:.3}% | {:.3}% | {:.3}% | {:.3}%",
+        100.0 * quantile(&v, 0.5),
+        100.0 * quantile(&v, 0.95),
+        100.0 * quantile(&v, 0.99),
+        100.0 * quantile(&v, 1.0)
+    )
+}
+
+/// Issue 9 item 5: the planner before (budget split synchronised in the field frame, speed
+/// limit per axis) and now, on the distribution of the independent check (2000 field-wide
+/// cases and 500 moves under 1 m, v0 up to 3 m/s in any direction, A = 3 m/s^2), against the
+/// exact optimum without a speed limit, under rotations of the whole problem, and with the
+/// stack's V = 3 m/s.
+fn frame_section() {
+    let reference = optimum::Reference::new();
+    let accel = 3.0;
+    let unlimited = MotionLimits {
+        max_accel: accel,
+        max_speed: f64::INFINITY,
+        ..MotionLimits::default()
+    };
+    let limited = MotionLimits {
+        max_accel: accel,
+        max_speed: 3.0,
+        ..MotionLimits::default()
+    };
+    let (old_unlimited, old_limited) = (before_limits(&unlimited), before_limits(&limited));
+    println!("## CalcMotion2D before / after issue 9 item 5 (planning frame, vector speed limit)\n");
+    println!(
+        "p0 uniform in the field, target uniform in the field (2000 cases) or within 1 m (500 \
+         cases), A = 3 m/s^2; v0 up to 3 m/s in any direction, its magnitude uniform or uniform in \
+         the disc (more fast starts). Before: the budget split synchronised in the field frame \
+         (the code of commit 7deac84, benches/calc_motion_before.rs); now: in the frames along v0 \
+         and along the displacement, the faster plan. Rotation: |T(problem turned by a random \
+         angle) - T| in the same cases.\n"
+    );
+    println!("| cases | v0 | planner | median | p95 | p99 | max | max rotation change |");
+    println!("|---|---|---|---|---|---|---|---|");
+    let mut limited_rows = Vec::new();
+    for (name, seed, cases, near) in [
+        ("field-wide", 0x155E_0009u64, 2000, false),
+        ("under 1 m", 0x155E_0005, 500, true),
+    ] {
+        for disc in [false, true] {
+            let mut rng = SplitMix64(seed);
+            let (mut now, mut old) = (Vec::new(), Vec::new());
+            let (mut turned_now, mut turned_old) = (0.0f64, 0.0f64);
+            let (mut slower, mut slower_cases) = (Vec::new(), 0);
+            while now.len() < cases {
+                let p0 = in_field(&mut rng);
+                let target = if near {
+                    p0 + in_disc(&mut rng, 1.0)
+                } else {
+                    in_field(&mut rng)
+                };
+                let v0 = if disc {
+                    in_disc(&mut rng, 3.0)
+                } else {
+                    from_polar(rng.uniform(0.0, 3.0), rng.uniform(-PI, PI))
+                };
+                let angle = rng.uniform(-PI, PI);
+                if (target - p0).norm() < 1e-3 && v0.norm() < 1e-3 {
+                    continue;
+                }
+                let t_now = time_2d(p0, v0, target, &unlimited);
+                let t_old = before::time_2d(p0, v0, target, &old_unlimited);
+                let opt = reference.solve(p0, v0, target, accel, t_now.min(t_old));
+                now.push(t_now / opt.time - 1.0);
+                old.push(t_old / opt.time - 1.0);
+                let turn = |v: Vec2| domain::geometry::rotate(v, angle);
+                let (tp0, tv0, ttarget) = (turn(p0), turn(v0), turn(target));
+                turned_now = turned_now.max((time_2d(tp0, tv0, ttarget, &unlimited) - t_now).abs());
+                turned_old = turned_old.max((before::time_2d(tp0, tv0, ttarget, &old_unlimited) - t_old).abs());
+                // With the stack's speed limit, now against before.
+                let ratio = time_2d(p0, v0, target, &limited) / before::time_2d(p0, v0, target, &old_limited) - 1.0;
+                slower.push(ratio);
+                slower_cases += usize::from(ratio > 0.01);
+            }
+            let v0_name = if disc {
+                "uniform in the disc"
+            } else {
+                "magnitude uniform"
+            };
+            println!(
+                "| {name} | {v0_name} | before | {} | {turned_old:.1e} s |",
+                ratio_cells(old)
+            );
+            println!(
+                "| {name} | {v0_name} | now | {} | {turned_now:.1e} s |",
+                ratio_cells(now)
+            );
+            let sorted_slower = sorted(slower);
+            limited_rows.push((name, v0_name, sorted_slower, slower_cases));
+        }
+    }
+    println!("\nGoals: p99 within 5 % field-wide, within 8 % under 1 m.\n");
+    println!("With V = 3 m/s (the stack's limits), T_now / T_before - 1 on the same cases (now keeps |v| <= V, before only per axis):\n");
+    println!("| cases | v0 | min | median | p99 | max | slower by > 1 % |");
+    println!("|---|---|---|---|---|---|---|");
+    for (name, v0_name, v, slower_cases) in limited_rows {
+        println!(
+            "| {name} | {v0_name} | {:.3}% | {:.3}% | {:.3}% | {:.3}% | {slower_cases} / {} |",
+            100.0 * quantile(&v, 0.0),
+            100.0 * quantile(&v, 0.5),
+            100.0 * quantile(&v, 0.99),
+            100.0 * quantile(&v, 1.0),
+            v.len()
+        );
+    }
+    println!();
+}
+
 fn main() {
     println!("# Motion quality\n");
     println!("- machine: {}", machine());
@@ -896,6 +1063,7 @@ fn main() {
         }
     );
     optimum_section();
+    frame_section();
     trajectory_section();
     timing_section();
     intercept_section();

@@ -176,7 +176,9 @@ impl AsTheStack {
 
 /// Their direct free kick from the simulator's referee, the same robots and plans: no hull
 /// within 0.5 m of the ball until it is in play; once it has rolled off (the command stays
-/// DIRECT_FREE, the worlds say normal play), the robot told to go to the ball gets to it.
+/// DIRECT_FREE, the worlds say normal play), our robots go for it: one of them touches it
+/// within 3 s, while the referee still says DIRECT_FREE. (Robot 5, told to kick at their
+/// goal, may score soon after; the referee then moves on, so the touch is where it is judged.)
 #[test]
 fn during_their_free_kick_our_robots_keep_off_the_ball_until_it_is_in_play() {
     let mut sim = simulator(13);
@@ -197,25 +199,29 @@ fn during_their_free_kick_our_robots_keep_off_the_ball_until_it_is_in_play() {
     });
     assert_eq!(before, Situation::FreeKick { ours: false });
     // The kick: the ball rolls off; the command stays DIRECT_FREE.
+    let kicked_at = stack.sim.time();
     stack.sim.teleport_ball(stack.sim.ball().pos, Vec2::new(-0.6, 0.0));
-    let mut min_ball_after = f64::INFINITY;
-    let after = stack.run(3.0, &plans, &mut |sim| {
-        let ball = sim.ball().pos;
-        let r = sim.robot(TeamColor::Blue, 4).unwrap();
-        min_ball_after = min_ball_after.min((r.pos - ball).norm());
-    });
-    let referee = Situation::from_referee(&stack.sim.referee_state(), Color::Blue);
+    let ours_since_kick = |sim: &Simulator| {
+        sim.last_touch()
+            .filter(|(touch, at)| touch.team == TeamColor::Blue && *at > kicked_at)
+            .map(|(touch, at)| (touch.id, at - kicked_at))
+    };
+    let mut touched = None;
+    while touched.is_none() && stack.sim.time() < kicked_at + 3.0 {
+        let worlds = stack.run(CONTROL_DT, &plans, &mut |_| {});
+        let referee = Situation::from_referee(&stack.sim.referee_state(), Color::Blue);
+        touched = ours_since_kick(&stack.sim).map(|touch| (touch, referee, worlds));
+    }
     println!(
-        "their free kick: closest centre to the ball {min_ball_before:.3} m before the kick, robot 4 (told to go to \
-         the ball) {min_ball_after:.3} m after; the referee still says {referee:?}, the worlds {after:?}"
+        "their free kick: closest centre to the ball {min_ball_before:.3} m before the kick; after it, our first \
+         touch (robot, s after the kick), the referee and the worlds then: {touched:?}"
     );
-    assert_eq!(referee, Situation::FreeKick { ours: false });
-    assert_eq!(after, Situation::Play);
     assert!(min_ball_before >= BALL_KEEP_OFF, "{min_ball_before}");
-    assert!(
-        min_ball_after < 0.3,
-        "after the kick the ball is free: {min_ball_after}"
-    );
+    let Some((_, referee, worlds)) = touched else {
+        panic!("after the kick the ball is free, yet none of ours touched it within 3 s");
+    };
+    assert_eq!(referee, Situation::FreeKick { ours: false });
+    assert_eq!(worlds, Situation::Play);
 }
 
 /// 50 passes of random speed and direction, each to a receiver standing off the ball's path

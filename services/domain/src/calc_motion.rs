@@ -2,32 +2,34 @@
 //!
 //! Each axis is a double integrator with |a| <= A and |v| <= V. The 1D problem (reach `xf` with
 //! zero velocity) is solved exactly as a sequence of at most three constant-acceleration phases.
-//! The 2D problem splits the budgets between the axes, (A cos alpha, V cos alpha) for x and
-//! (A sin alpha, V sin alpha) for y, and bisects alpha until both axes take the same time
-//! (Kalmar-Nagy et al., 2004). Orientation is a separate 1D profile on the wrapped angle.
+//! The 2D problem splits the budgets between the two axes of a planning frame,
+//! (A cos alpha, V cos alpha) for x and (A sin alpha, V sin alpha) for y, and searches alpha
+//! until both axes take the same time (Kalmar-Nagy et al., 2004). The frame is not the field's:
+//! the planner tries two frames defined by the problem (along the start velocity, along the
+//! displacement) and keeps the faster plan, so the time does not depend on
+//! how the problem lies on the field. An axis that starts above its share of V lowers the
+//! other axis' speed cap, so |v| <= max(V, |v0|) holds for the vector. Orientation is a
+//! separate 1D profile on the wrapped angle.
 //!
 //! Everything here is pure, deterministic and allocation-free: a trajectory is a small `Copy`
 //! value holding its phases in a fixed array.
 
 use crate::geometry::{wrap_angle, Vec2};
-use std::f64::consts::{FRAC_1_SQRT_2, FRAC_PI_2, FRAC_PI_4, FRAC_PI_8, PI, TAU};
+use std::f64::consts::{FRAC_1_SQRT_2, PI, TAU};
 
 /// Limits are clamped to at least this, so a zero or NaN limit gives a very slow but finite
 /// trajectory instead of a division by zero.
 const MIN_LIMIT: f64 = 1e-9;
 /// An infinite acceleration would make every phase 0 * inf; no robot comes near this.
 const MAX_ACCEL: f64 = 1e6;
-/// Bisection stops once the two axis times agree to this (s), as in algorithms.md section 1.
-const BISECTION_TOLERANCE: f64 = 1e-4;
-/// Hard cap on bisection iterations (the doc's 20-25 suffice when the axis times cross; more
-/// only happen where an axis time jumps). The last step is pi/8 * 2^-29, about 7e-10 rad.
-const MAX_BISECTION_ITERATIONS: usize = 30;
-/// After the bisection, a few Illinois (safeguarded regula falsi) steps inside its final
-/// bracket bring the two axis times together to this (s); the bisection alone would need about
-/// 20 more iterations (~1 us) for it. This makes a straight line from rest match the exact
-/// reference to 1e-9 s, and never makes a plan slower: the best alpha seen is kept.
-const POLISH_TOLERANCE: f64 = 1e-10;
-const MAX_POLISH_STEPS: usize = 6;
+/// The search stops once the two axis times agree to this (s). This makes a straight line
+/// from rest match the exact reference to 1e-9 s.
+const SYNC_TOLERANCE: f64 = 1e-9;
+/// Hard cap on evaluated splits per frame (typically 4-7 are needed).
+const MAX_SYNC_STEPS: usize = 16;
+/// The split is searched as s = ln tan alpha, clamped to this: shares down to 1e-17 of the
+/// budget, far below anything a plan needs.
+const MAX_LOG_TAN: f64 = 40.0;
 
 /// Acceleration and speed limits of one axis (magnitudes).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -133,8 +135,8 @@ impl Profile {
 
 /// Solves the 1D problem for a displacement `distance` from velocity `v0` (algorithms.md
 /// section 1, "1D, time-optimal"). `accel` and `speed` must already be sanitized and
-/// `inv_accel` be `1 / accel` (the bisection calls this ~60 times per plan; multiplying by a
-/// reciprocal is much cheaper than dividing).
+/// `inv_accel` be `1 / accel` (the split search calls this about 25 times per plan;
+/// multiplying by a reciprocal is much cheaper than dividing).
 #[inline(always)]
 fn solve_profile(distance: f64, v0: f64, accel: f64, inv_accel: f64, speed: f64) -> Profile {
     // Signed distance covered by braking at full deceleration right now.
@@ -316,11 +318,17 @@ pub fn calc_motion_1d(x0: f64, v0: f64, xf: f64, limits: Limits1D) -> Trajectory
     Trajectory1D::build(x0, v0, xf - x0, limits)
 }
 
-/// A synchronised 2D trajectory: two independent axes sharing the budget.
+/// A synchronised 2D trajectory: two independent 1D motions along the axes of a planning
+/// frame, sharing the budget. The frame is chosen per problem (see `plan`), so `x` and `y`
+/// are coordinates along `frame` and along `frame` turned by +90 degrees, not field axes.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Trajectory2D {
+    /// The motion along `frame`.
     pub x: Trajectory1D,
+    /// The motion along `frame` turned counter-clockwise by 90 degrees.
     pub y: Trajectory1D,
+    /// The unit vector of the first planning axis, in field coordinates.
+    pub frame: Vec2,
 }
 
 impl Trajectory2D {
@@ -329,203 +337,309 @@ impl Trajectory2D {
         self.x.duration().max(self.y.duration())
     }
 
+    /// The field vector with coordinates (`along`, `across`) in the planning frame.
+    #[inline]
+    pub fn to_field(&self, along: f64, across: f64) -> Vec2 {
+        let f = self.frame;
+        Vec2::new(f.x * along - f.y * across, f.y * along + f.x * across)
+    }
+
     pub fn position_at(&self, t: f64) -> Vec2 {
-        Vec2::new(self.x.position_at(t), self.y.position_at(t))
+        self.to_field(self.x.position_at(t), self.y.position_at(t))
     }
 
     pub fn velocity_at(&self, t: f64) -> Vec2 {
-        Vec2::new(self.x.velocity_at(t), self.y.velocity_at(t))
+        self.to_field(self.x.velocity_at(t), self.y.velocity_at(t))
     }
 
     pub fn acceleration_at(&self, t: f64) -> Vec2 {
-        Vec2::new(self.x.accel_at(t), self.y.accel_at(t))
+        self.to_field(self.x.accel_at(t), self.y.accel_at(t))
     }
 
     /// (position, velocity) at `t`.
     pub fn state_at(&self, t: f64) -> (Vec2, Vec2) {
         let (x, vx) = self.x.state_at(t);
         let (y, vy) = self.y.state_at(t);
-        (Vec2::new(x, y), Vec2::new(vx, vy))
+        (self.to_field(x, y), self.to_field(vx, vy))
     }
 
     pub fn end_position(&self) -> Vec2 {
-        Vec2::new(self.x.end_position(), self.y.end_position())
+        self.to_field(self.x.end_position(), self.y.end_position())
     }
 }
 
-/// The per-axis limits for the budget split `(cos alpha, sin alpha)`.
-#[inline(always)]
-fn split_limits(accel: f64, speed: f64, cos: f64, sin: f64) -> (Limits1D, Limits1D) {
-    (
-        Limits1D::new(accel * cos, speed * cos),
-        Limits1D::new(accel * sin, speed * sin),
-    )
-}
-
-/// (step, cos step, sin step) of the bisection steps pi/8 * 2^-k. The search rotates
-/// (cos alpha, sin alpha) by these with the angle-addition formulas instead of calling
-/// `sin_cos` every iteration, which would cost about half of the time of a plan.
-const BISECTION_STEPS: [(f64, f64, f64); MAX_BISECTION_ITERATIONS] = bisection_steps();
-
-/// Taylor series of (cos x, sin x), for |x| <= pi/8 (terms below 1e-19 after 10).
-const fn cos_sin_series(x: f64) -> (f64, f64) {
-    let x2 = x * x;
-    let (mut cos, mut sin) = (0.0, 0.0);
-    let (mut cos_term, mut sin_term) = (1.0, x);
-    let mut n = 1.0;
-    let mut i = 0;
-    while i < 12 {
-        cos += cos_term;
-        sin += sin_term;
-        cos_term *= -x2 / (n * (n + 1.0));
-        sin_term *= -x2 / ((n + 1.0) * (n + 2.0));
-        n += 2.0;
-        i += 1;
-    }
-    (cos, sin)
-}
-
-const fn bisection_steps() -> [(f64, f64, f64); MAX_BISECTION_ITERATIONS] {
-    let mut table = [(0.0, 0.0, 0.0); MAX_BISECTION_ITERATIONS];
-    let mut step = FRAC_PI_8;
-    let mut k = 0;
-    while k < MAX_BISECTION_ITERATIONS {
-        let (cos, sin) = cos_sin_series(step);
-        table[k] = (step, cos, sin);
-        step *= 0.5;
-        k += 1;
-    }
-    table
-}
-
-/// One evaluated budget split.
+/// One evaluated budget split (cos alpha, sin alpha).
 #[derive(Clone, Copy)]
 struct Split {
-    alpha: f64,
+    /// ln tan alpha
+    log_tan: f64,
     cos: f64,
     sin: f64,
     /// Tx - Ty: increasing in alpha (x loses budget, y gains it).
     gap: f64,
+    /// (Tx - Ty) / (Tx + Ty), the function whose root is searched (see `synchronise`).
+    balance: f64,
+    /// min(Tx, Ty): a lower bound of the synchronised time (see `synchronise`).
+    lower: f64,
     /// max(Tx, Ty)
     time: f64,
 }
 
-/// One 2D problem: from (p0, v0) to rest at `target` within `limits`.
+/// The start of one axis, for `shared_speed_cap`: |v0| along it, its acceleration and its
+/// speed cap.
 #[derive(Clone, Copy)]
-struct Problem<'a> {
-    p0: Vec2,
-    v0: Vec2,
-    target: Vec2,
-    limits: &'a MotionLimits,
+struct AxisStart {
+    speed: f64,
+    accel: f64,
+    cap: f64,
 }
 
-impl Problem<'_> {
+/// The speed cap of the `slow` axis (starting within its cap) while the `fast` axis starts
+/// above its own and sheds the excess at full deceleration.
+///
+/// Each axis' |v| stays below max(|v0| - a t, cap) (the fast one) and min(|v0| + a t, cap)
+/// (the slow one), and the sum of their squares is convex on each piece between the corners,
+/// so |v| can only peak at t = 0 (|v0|), where the fast axis is down to its cap (fine: the
+/// shares of V^2 sum to V^2), or where the slow axis reaches its cap while the fast one still
+/// brakes. Only the last can exceed `bound_sq`; the cap is lowered just enough that it does
+/// not: the largest gain e with (u_f - e a_f / a_s)^2 + (u_s + e)^2 <= bound_sq.
+#[inline(always)]
+fn shared_speed_cap(fast: AxisStart, slow: AxisStart, bound_sq: f64) -> f64 {
+    // The slow axis reaches its cap only after the fast one is down to its own.
+    if (slow.cap - slow.speed) * fast.accel >= (fast.speed - fast.cap) * slow.accel {
+        return slow.cap;
+    }
+    let k = fast.accel / slow.accel;
+    let b = slow.speed - k * fast.speed;
+    // <= 0: |v0|^2 is within the bound.
+    let c = (fast.speed * fast.speed + slow.speed * slow.speed - bound_sq).min(0.0);
+    let q = 1.0 + k * k;
+    let root = (b * b - q * c).sqrt();
+    // The larger root of q e^2 + 2 b e + c, in the form that does not cancel.
+    let gain = if b > 0.0 { -c / (b + root) } else { (root - b) / q };
+    slow.cap.min(slow.speed + gain)
+}
+
+/// `v` (field coordinates) in the frame whose first axis is the unit vector `frame`.
+#[inline(always)]
+fn into_frame(frame: Vec2, v: Vec2) -> Vec2 {
+    Vec2::new(frame.x * v.x + frame.y * v.y, frame.x * v.y - frame.y * v.x)
+}
+
+/// One 2D problem in a planning frame: from the origin with velocity `v0` to rest at `delta`.
+#[derive(Clone, Copy)]
+struct Problem {
+    /// The unit vector of the first axis, in field coordinates.
+    frame: Vec2,
+    delta: Vec2,
+    v0: Vec2,
+    accel: f64,
+    speed: f64,
+    /// max(V, |v0|)^2: no trajectory goes faster than this (V or its start speed).
+    speed_bound_sq: f64,
+}
+
+impl Problem {
+    /// The problem `(delta, v0)` (field coordinates) seen in the frame whose first axis is the
+    /// unit vector `frame`.
+    #[inline(always)]
+    fn in_frame(frame: Vec2, delta: Vec2, v0: Vec2, limits: &MotionLimits) -> Self {
+        let speed = limits.max_speed.max(MIN_LIMIT);
+        Self {
+            frame,
+            delta: into_frame(frame, delta),
+            v0: into_frame(frame, v0),
+            accel: limits.max_accel,
+            speed,
+            speed_bound_sq: (speed * speed).max(v0.norm_squared()),
+        }
+    }
+
+    /// The axis limits for the budget split (cos alpha, sin alpha): A and V split like the
+    /// vector (cos, sin), and the speed cap of an axis lowered where the other sheds a start
+    /// speed above its share (see `shared_speed_cap`), so |v| <= max(V, |v0|) holds for the
+    /// vector, not just per axis.
+    #[inline(always)]
+    fn axis_limits(&self, cos: f64, sin: f64) -> (Limits1D, Limits1D) {
+        let (ax, sx) = Limits1D::new(self.accel * cos, self.speed * cos).sanitized();
+        let (ay, sy) = Limits1D::new(self.accel * sin, self.speed * sin).sanitized();
+        let x = AxisStart {
+            speed: self.v0.x.abs(),
+            accel: ax,
+            cap: sx,
+        };
+        let y = AxisStart {
+            speed: self.v0.y.abs(),
+            accel: ay,
+            cap: sy,
+        };
+        let (sx, sy) = if x.speed > sx && y.speed < sy {
+            (sx, shared_speed_cap(x, y, self.speed_bound_sq))
+        } else if y.speed > sy && x.speed < sx {
+            (shared_speed_cap(y, x, self.speed_bound_sq), sy)
+        } else {
+            (sx, sy)
+        };
+        (Limits1D::new(ax, sx), Limits1D::new(ay, sy))
+    }
+
     /// The axis times for the budget split (cos alpha, sin alpha).
     #[inline(always)]
-    fn split(&self, alpha: f64, cos: f64, sin: f64) -> Split {
-        let (p0, v0, target) = (self.p0, self.v0, self.target);
-        let (lx, ly) = split_limits(self.limits.max_accel, self.limits.max_speed, cos, sin);
-        let tx = time_1d(p0.x, v0.x, target.x, lx);
-        let ty = time_1d(p0.y, v0.y, target.y, ly);
+    fn split(&self, log_tan: f64, cos: f64, sin: f64) -> Split {
+        let (lx, ly) = self.axis_limits(cos, sin);
+        let tx = profile_for(self.delta.x, self.v0.x, lx).total_time();
+        let ty = profile_for(self.delta.y, self.v0.y, ly).total_time();
         Split {
-            alpha,
+            log_tan,
             cos,
             sin,
             gap: tx - ty,
+            balance: (tx - ty) / (tx + ty),
+            lower: tx.min(ty),
             time: tx.max(ty),
         }
     }
 
-    /// An axis already at rest on its target takes 0 s whatever its budget, so the bisection
+    /// The split with tan alpha = exp(log_tan).
+    #[inline(always)]
+    fn split_at(&self, log_tan: f64) -> Split {
+        let log_tan = log_tan.clamp(-MAX_LOG_TAN, MAX_LOG_TAN);
+        let tan = log_tan.exp();
+        let cos = 1.0 / (1.0 + tan * tan).sqrt();
+        self.split(log_tan, cos, tan * cos)
+    }
+
+    /// An axis already at rest on its target takes 0 s whatever its budget, so the split search
     /// would only drive alpha to its limit: the whole budget goes to the other axis directly.
     #[inline(always)]
     fn one_axis_done(&self) -> Option<Split> {
-        let (p0, v0, target) = (self.p0, self.v0, self.target);
-        let x_done = target.x - p0.x == 0.0 && v0.x == 0.0;
-        let y_done = target.y - p0.y == 0.0 && v0.y == 0.0;
+        let x_done = self.delta.x == 0.0 && self.v0.x == 0.0;
+        let y_done = self.delta.y == 0.0 && self.v0.y == 0.0;
         if y_done {
-            return Some(self.split(0.0, 1.0, 0.0));
+            return Some(self.split(f64::NEG_INFINITY, 1.0, 0.0));
         }
         if x_done {
-            return Some(self.split(FRAC_PI_2, 0.0, 1.0));
+            return Some(self.split(f64::INFINITY, 0.0, 1.0));
         }
         None
     }
+
+    /// The even split, which `synchronise` starts from.
+    #[inline(always)]
+    fn even_split(&self) -> Split {
+        self.split(0.0, FRAC_1_SQRT_2, FRAC_1_SQRT_2)
+    }
 }
 
-/// Bisection on alpha (algorithms.md section 1, "2D synchronisation"): start at pi/4 with a
-/// step of pi/8, halve the step every iteration, move budget towards the slower axis, stop when
-/// |Tx - Ty| < 1e-4 s. Then polish inside the final bracket (see `POLISH_TOLERANCE`). Returns
-/// the best split seen (smallest max(Tx, Ty)); keeping the best rather than the last also
-/// matters where an axis time jumps (the braking direction flips with the budget) and the two
-/// times never meet.
+/// Finds the split where both axes take the same time (algorithms.md section 1, "2D
+/// synchronisation", there by bisection on alpha). The root is searched on the balance
+/// b = (Tx - Ty) / (Tx + Ty) as a function of s = ln tan alpha: increasing, and near the root
+/// about (ln Tx - ln Ty) / 2, nearly linear in s (an axis from rest takes
+/// 2 sqrt(d / (A cos alpha)): slope 1/4 where acceleration dominates, about 1/2 where the
+/// cruise does). From the even split a Newton step with slope 1/4, repeated with doubled
+/// length until the root is bracketed, then Illinois steps (regula falsi halving the kept
+/// end when the same end is replaced twice in a row); typically 4-7 splits instead of the
+/// bisection's 16. Stops early once the frame cannot beat `to_beat`. Returns the best split
+/// seen (smallest max(Tx, Ty)), which matters where an axis time jumps (the braking direction
+/// flips with the budget) and the two times never meet.
 #[inline(always)]
-fn synchronise(p0: Vec2, v0: Vec2, target: Vec2, limits: &MotionLimits) -> Split {
-    let problem = Problem { p0, v0, target, limits };
-    let evaluate = |alpha: f64, cos: f64, sin: f64| problem.split(alpha, cos, sin);
+fn synchronise(problem: &Problem, to_beat: f64) -> Split {
     if let Some(done) = problem.one_axis_done() {
         return done;
     }
-
-    let mut current = evaluate(FRAC_PI_4, FRAC_1_SQRT_2, FRAC_1_SQRT_2);
+    let mut current = problem.even_split();
     let mut best = current;
-    // The latest (hence closest) splits with Tx <= Ty (below the crossing) and Tx > Ty.
-    let mut below: Option<Split> = None;
-    let mut above: Option<Split> = None;
-    for &(step, step_cos, step_sin) in &BISECTION_STEPS {
-        if current.gap > 0.0 {
-            above = Some(current);
-        } else {
-            below = Some(current);
-        }
-        // Also keep going until the crossing is bracketed, so the polish below has both ends
-        // (rarely more than one extra step: the start was already within the tolerance).
-        if current.gap.abs() < BISECTION_TOLERANCE && below.is_some() && above.is_some() {
+    // The latest splits with h < 0 (alpha too small) and h > 0.
+    let (mut low, mut high): (Option<Split>, Option<Split>) = (None, None);
+    let mut last_replaced_high = None;
+    let mut reach = 2.0;
+    let mut lower = 0.0f64;
+    for _ in 1..MAX_SYNC_STEPS {
+        // Tx grows with alpha and Ty falls, so the synchronised time is at least the faster
+        // axis' time of every split: once that reaches `to_beat`, this frame cannot win.
+        lower = lower.max(current.lower);
+        if current.gap.abs() < SYNC_TOLERANCE || !current.balance.is_finite() || lower >= to_beat {
             break;
         }
-        // The slower axis gets more budget: alpha decreases (more for x) when Tx > Ty. The
-        // direction is computed arithmetically because it is a coin flip for the branch
-        // predictor, and a mispredicted branch costs as much as the rest of the iteration.
-        let direction = -current.gap.signum();
-        let signed_sin = direction * step_sin;
-        let (cos, sin) = (
-            current.cos * step_cos - current.sin * signed_sin,
-            current.sin * step_cos + current.cos * signed_sin,
-        );
-        current = evaluate(current.alpha + direction * step, cos, sin);
+        let replaced_high = current.balance > 0.0;
+        if replaced_high {
+            high = Some(current);
+        } else {
+            low = Some(current);
+        }
+        let next = match (&mut low, &mut high) {
+            (Some(lo), Some(hi)) => {
+                if last_replaced_high == Some(replaced_high) {
+                    // Illinois: the end kept twice weighs half.
+                    if replaced_high {
+                        lo.balance *= 0.5;
+                    } else {
+                        hi.balance *= 0.5;
+                    }
+                }
+                let (lo, hi) = (*lo, *hi);
+                lo.log_tan + (hi.log_tan - lo.log_tan) * lo.balance / (lo.balance - hi.balance)
+            }
+            _ => {
+                let step = -2.0 * reach * current.balance;
+                reach *= 2.0;
+                current.log_tan + step
+            }
+        };
+        last_replaced_high = Some(replaced_high);
+        // Clamped at the ends without a root there: stop.
+        if next.abs() >= MAX_LOG_TAN && current.log_tan.abs() >= MAX_LOG_TAN {
+            break;
+        }
+        current = problem.split_at(next);
         // A NaN time (NaN input) is taken too, so it propagates instead of being ignored.
         if current.time < best.time || current.time.is_nan() {
             best = current;
         }
     }
+    best
+}
 
-    // Illinois steps: interpolate the crossing linearly in the bracket; halve the kept end's
-    // gap when the same end is replaced twice in a row, so convergence never stalls.
-    if let (Some(mut low), Some(mut high)) = (below, above) {
-        let mut last_replaced_high = None;
-        for _ in 0..MAX_POLISH_STEPS {
-            if best.gap.abs() < POLISH_TOLERANCE || low.gap >= 0.0 || high.gap <= 0.0 {
-                break;
-            }
-            let alpha = low.alpha + (high.alpha - low.alpha) * low.gap / (low.gap - high.gap);
-            let (sin, cos) = alpha.sin_cos();
-            let trial = evaluate(alpha, cos, sin);
-            if trial.time < best.time {
-                best = trial;
-            }
-            let replaced_high = trial.gap > 0.0;
-            if replaced_high {
-                high = trial;
-                if last_replaced_high == Some(true) {
-                    low.gap *= 0.5;
-                }
-            } else {
-                low = trial;
-                if last_replaced_high == Some(false) {
-                    high.gap *= 0.5;
-                }
-            }
-            last_replaced_high = Some(replaced_high);
+/// The planning frames tried, both defined by the problem itself so that rotating the problem
+/// rotates them along and the plan does not depend on the field's axes: along the start
+/// velocity (the axis across starts at rest) and along the displacement (the axis across has
+/// no distance to cover). The field frame serves only when there is neither a velocity nor a
+/// displacement (nothing to do). The component across the defining vector is exactly zero, so
+/// the collinear cases are the exact 1D solution (`Problem::one_axis_done`).
+#[inline(always)]
+fn frames(p0: Vec2, v0: Vec2, target: Vec2, limits: &MotionLimits) -> (Problem, Option<Problem>) {
+    let delta = target - p0;
+    let unit = |v: Vec2| {
+        let norm = v.norm();
+        (norm > 0.0 && norm.is_finite()).then(|| (v / norm, norm))
+    };
+    let along_v0 = unit(v0).map(|(frame, norm)| Problem {
+        v0: Vec2::new(norm, 0.0),
+        ..Problem::in_frame(frame, delta, v0, limits)
+    });
+    let along_delta = unit(delta).map(|(frame, norm)| Problem {
+        delta: Vec2::new(norm, 0.0),
+        ..Problem::in_frame(frame, delta, v0, limits)
+    });
+    match (along_v0, along_delta) {
+        (Some(first), second) => (first, second),
+        (None, Some(first)) => (first, None),
+        (None, None) => (Problem::in_frame(Vec2::new(1.0, 0.0), delta, v0, limits), None),
+    }
+}
+
+/// The faster of the two frames' plans. The second search stops as soon as it cannot beat the
+/// first (see `synchronise`). Both frames are always searched: choosing by a condition on the
+/// state would make the time jump with the target, which searches over targets (interception)
+/// do not survive.
+#[inline(always)]
+fn plan(p0: Vec2, v0: Vec2, target: Vec2, limits: &MotionLimits) -> (Problem, Split) {
+    let (first, second) = frames(p0, v0, target, limits);
+    let mut best = (first, synchronise(&first, f64::INFINITY));
+    if let Some(second) = second {
+        let split = synchronise(&second, best.1.time);
+        if split.time < best.1.time {
+            best = (second, split);
         }
     }
     best
@@ -533,30 +647,32 @@ fn synchronise(p0: Vec2, v0: Vec2, target: Vec2, limits: &MotionLimits) -> Split
 
 /// CalcMotion2D: the synchronised trajectory from (p0, v0) to rest at `target`.
 pub fn calc_motion_2d(p0: Vec2, v0: Vec2, target: Vec2, limits: &MotionLimits) -> Trajectory2D {
-    let split = synchronise(p0, v0, target, limits);
-    let (lx, ly) = split_limits(limits.max_accel, limits.max_speed, split.cos, split.sin);
+    let (problem, split) = plan(p0, v0, target, limits);
+    let (lx, ly) = problem.axis_limits(split.cos, split.sin);
+    let start = into_frame(problem.frame, p0);
     Trajectory2D {
-        x: calc_motion_1d(p0.x, v0.x, target.x, lx),
-        y: calc_motion_1d(p0.y, v0.y, target.y, ly),
+        x: Trajectory1D::build(start.x, problem.v0.x, problem.delta.x, lx),
+        y: Trajectory1D::build(start.y, problem.v0.y, problem.delta.y, ly),
+        frame: problem.frame,
     }
 }
 
 /// The duration of `calc_motion_2d(p0, v0, target, limits)` without building it.
 pub fn time_2d(p0: Vec2, v0: Vec2, target: Vec2, limits: &MotionLimits) -> f64 {
-    synchronise(p0, v0, target, limits).time
+    plan(p0, v0, target, limits).1.time
 }
 
 /// An upper bound of `time_2d(p0, v0, target, limits)` for a few percent of its cost: the
-/// time of the bisection's first split (an even one), which `time_2d` only ever improves on
-/// (it keeps the best split it sees), or `time_2d` itself when one axis has nothing to do.
-/// Computed with the same operations, so `time_2d(..) <= time_2d_upper_bound(..)` holds
+/// time of the even split in the first frame `time_2d` tries, which `time_2d` only ever
+/// improves on (it keeps the best split it sees), or its exact split when one axis has nothing
+/// to do. Computed with the same operations, so `time_2d(..) <= time_2d_upper_bound(..)` holds
 /// exactly, not just up to rounding: a caller may skip `time_2d` where this bound proves the
 /// answer (the translation under a longer rotation).
 pub fn time_2d_upper_bound(p0: Vec2, v0: Vec2, target: Vec2, limits: &MotionLimits) -> f64 {
-    let problem = Problem { p0, v0, target, limits };
-    match problem.one_axis_done() {
+    let (first, _) = frames(p0, v0, target, limits);
+    match first.one_axis_done() {
         Some(done) => done.time,
-        None => problem.split(FRAC_PI_4, FRAC_1_SQRT_2, FRAC_1_SQRT_2).time,
+        None => first.even_split().time,
     }
 }
 
@@ -618,28 +734,14 @@ impl TargetRegion {
 /// within some acceleration and speed limits; the 1D time-optimal time within those limits
 /// (minimised over the region's range along that direction, see `min_time_1d_between`) is a
 /// lower bound.
-/// - Along the x (y) axis the split gives at most the full A and V, but an axis that starts
-///   faster than its share of V only brakes to that share: |v_x| <= max(V, |v0.x|).
-/// - Along any direction, |a| <= A (the shares are A cos alpha and A sin alpha; up to the
-///   clamps of the sanitised limits) and |v|^2 <= max(|v0|^2, V^2 + max(v0.x^2, v0.y^2)) (each
-///   axis is at most max(|v0 axis|, its share of V), and the shares of V^2 sum to V^2).
+/// - Whatever the planning frame, |a| <= A (the axis shares are A cos alpha and A sin alpha,
+///   up to the clamps of the sanitised limits) and |v| <= max(V, |v0|) (see
+///   `Problem::axis_limits`), so both hold along the field's axes and along any direction.
 ///
 /// Along the line to the target this is the straight-line time, exact from rest; the result
 /// is shaved by 1e-9 relative to stay below `time_2d` despite rounding.
 pub fn time_2d_lower_bound(v0: Vec2, region: &TargetRegion, limits: &MotionLimits) -> f64 {
-    let (accel, speed) = limits.linear().sanitized();
-    let x = min_time_1d_between(
-        v0.x,
-        region.x_min,
-        region.x_max,
-        Limits1D::new(accel, speed.max(v0.x.abs())),
-    );
-    let y = min_time_1d_between(
-        v0.y,
-        region.y_min,
-        region.y_max,
-        Limits1D::new(accel, speed.max(v0.y.abs())),
-    );
+    let (_, speed) = limits.linear().sanitized();
     // The raw A, not clamped at MAX_ACCEL: each axis share is clamped separately, so |a| may
     // reach sqrt(2) MAX_ACCEL; and an axis share clamped up to MIN_LIMIT adds to |a|.
     let raw_accel = if limits.max_accel > MIN_LIMIT {
@@ -648,15 +750,17 @@ pub fn time_2d_lower_bound(v0: Vec2, region: &TargetRegion, limits: &MotionLimit
         MIN_LIMIT
     };
     let line_accel = raw_accel.hypot(MIN_LIMIT);
-    let line_speed = (v0
-        .norm_squared()
-        .max(speed * speed + v0.x.abs().max(v0.y.abs()).powi(2))
-        + 2.0 * MIN_LIMIT * MIN_LIMIT)
-        .sqrt();
-    let w = region.direction.dot(&v0);
-    let braking_point = 0.5 * w * w.abs() / line_accel;
-    let nearest = braking_point.max(region.along_min).min(region.along_max);
-    let line = solve_profile(nearest, w, line_accel, 1.0 / line_accel, line_speed).total_time();
+    // Likewise an axis speed cap clamped up to MIN_LIMIT.
+    let line_speed = (v0.norm_squared().max(speed * speed) + 2.0 * MIN_LIMIT * MIN_LIMIT).sqrt();
+    // `min_time_1d_between` without its sanitising, which could clamp line_accel.
+    let inv_accel = 1.0 / line_accel;
+    let fastest_within = |v: f64, lo: f64, hi: f64| {
+        let nearest = (0.5 * v * v.abs() * inv_accel).max(lo).min(hi);
+        solve_profile(nearest, v, line_accel, inv_accel, line_speed).total_time()
+    };
+    let x = fastest_within(v0.x, region.x_min, region.x_max);
+    let y = fastest_within(v0.y, region.y_min, region.y_max);
+    let line = fastest_within(region.direction.dot(&v0), region.along_min, region.along_max);
     let bound = x.max(y).max(line);
     bound - 1e-9 * (1.0 + bound)
 }
@@ -899,15 +1003,18 @@ mod tests {
         // |a| never above A, per axis never above its budget; speed never above the larger of
         // the axis budget and the initial speed of that axis.
         let accel_bound = lim.max_accel * (1.0 + 1e-9);
+        let speed_bound = lim.max_speed.max(v0.norm()) * (1.0 + 1e-9) + 1e-12;
         let check_at = |t: f64| {
             let a = traj.acceleration_at(t);
             assert!(a.norm() <= accel_bound, "{context}: |a| {} at {t}", a.norm());
-            assert!(a.x.abs() <= ax * (1.0 + 1e-12), "{context}");
-            assert!(a.y.abs() <= ay * (1.0 + 1e-12), "{context}");
+            assert!(traj.x.accel_at(t).abs() <= ax * (1.0 + 1e-12), "{context}");
+            assert!(traj.y.accel_at(t).abs() <= ay * (1.0 + 1e-12), "{context}");
             let v = traj.velocity_at(t);
-            let vx_bound = traj.x.limits().speed.max(v0.x.abs()) * (1.0 + 1e-9) + 1e-12;
-            let vy_bound = traj.y.limits().speed.max(v0.y.abs()) * (1.0 + 1e-9) + 1e-12;
-            assert!(v.x.abs() <= vx_bound && v.y.abs() <= vy_bound, "{context} at {t}");
+            let (vx, vy) = (traj.x.velocity_at(t), traj.y.velocity_at(t));
+            let vx_bound = traj.x.limits().speed.max(traj.x.start_state().1.abs()) * (1.0 + 1e-9) + 1e-12;
+            let vy_bound = traj.y.limits().speed.max(traj.y.start_state().1.abs()) * (1.0 + 1e-9) + 1e-12;
+            assert!(vx.abs() <= vx_bound && vy.abs() <= vy_bound, "{context} at {t}");
+            assert!(v.norm() <= speed_bound, "{context}: |v| {} at {t}", v.norm());
         };
         const SAMPLES: usize = 16;
         for i in 0..=SAMPLES {
@@ -1032,6 +1139,83 @@ mod tests {
         let (p0, target) = (Vec2::new(1.0, 2.0), Vec2::new(3.0, 2.0));
         let v0 = Vec2::new(-0.5, 0.0);
         assert_eq!(time_2d_upper_bound(p0, v0, target, &lim), time_2d(p0, v0, target, &lim));
+    }
+
+    /// Every instant where either axis changes phase, both sides: |v|^2 is convex between
+    /// them (both accelerations constant), so its maxima are among these.
+    fn corners(traj: &Trajectory2D) -> Vec<f64> {
+        let mut times = vec![0.0, traj.duration()];
+        for axis in [&traj.x, &traj.y] {
+            for phase in axis.phases() {
+                let end = phase.start_time + phase.duration;
+                times.extend([phase.start_time, end * (1.0 - 1e-12), end, end * (1.0 + 1e-12)]);
+            }
+        }
+        times
+    }
+
+    /// The speed limit holds for the vector: |v| <= V from any start within V; from a start
+    /// above V the speed never exceeds the start speed (the robot sheds it, and no axis gains
+    /// speed faster than the other loses it).
+    #[test]
+    fn speed_limit_holds_for_the_vector() {
+        let mut rng = SplitMix64(0x5_beed);
+        let mut above = 0;
+        for case in 0..200_000 {
+            let speed = [2.0, 3.0, rng.uniform(0.5, 4.0)][case % 3];
+            let lim = limits(rng.uniform(0.5, 6.0), speed);
+            let p0 = Vec2::new(rng.uniform(-6.0, 6.0), rng.uniform(-4.5, 4.5));
+            let v0 = crate::geometry::from_polar(rng.uniform(0.0, 3.0), rng.uniform(-PI, PI));
+            let target = match case % 4 {
+                0 => p0 + crate::geometry::from_polar(rng.uniform(0.0, 1.0), rng.uniform(-PI, PI)),
+                1 => p0 + v0 * rng.uniform(-1.0, 2.0),
+                _ => Vec2::new(rng.uniform(-6.0, 6.0), rng.uniform(-4.5, 4.5)),
+            };
+            let traj = calc_motion_2d(p0, v0, target, &lim);
+            let bound = speed.max(v0.norm()) * (1.0 + 1e-9) + 1e-12;
+            above += usize::from(v0.norm() > speed);
+            let even = (0..=64).map(|i| traj.duration() * i as f64 / 64.0);
+            for t in corners(&traj).into_iter().chain(even) {
+                let v = traj.velocity_at(t).norm();
+                assert!(
+                    v <= bound,
+                    "case {case}: {p0:?} {v0:?} -> {target:?} V {speed}: |v| {v} at {t}"
+                );
+            }
+        }
+        assert!(above > 10_000, "{above} starts above V");
+    }
+
+    /// The plan does not depend on the field's axes: rotating start, velocity and target
+    /// together gives the same time, with or without a speed limit.
+    #[test]
+    fn rotating_the_problem_keeps_the_time() {
+        let mut rng = SplitMix64(0x0_7a7e);
+        let mut worst = 0.0f64;
+        for case in 0..100_000 {
+            let (p0, v0, target, mut lim) = random_start_and_target(&mut rng, case);
+            if case % 2 == 0 {
+                lim.max_speed = f64::INFINITY;
+            }
+            let angle = rng.uniform(-PI, PI);
+            let turn = |v: Vec2| crate::geometry::rotate(v, angle);
+            let time = time_2d(p0, v0, target, &lim);
+            let turned = time_2d(turn(p0), turn(v0), turn(target), &lim);
+            worst = worst.max((time - turned).abs());
+            assert!(
+                (time - turned).abs() < 1e-9,
+                "case {case}: {p0:?} {v0:?} -> {target:?} {lim:?} turned by {angle}: {time} vs {turned}"
+            );
+            // The trajectory turns along.
+            let traj = calc_motion_2d(turn(p0), turn(v0), turn(target), &lim);
+            let half = 0.5 * traj.duration();
+            let straight = calc_motion_2d(p0, v0, target, &lim);
+            assert!(
+                (traj.position_at(half) - turn(straight.position_at(half))).norm() < 1e-6,
+                "case {case}"
+            );
+        }
+        assert!(worst < 1e-9, "{worst}");
     }
 
     /// The minimum over an interval is at the target nearest the braking point: no sampled

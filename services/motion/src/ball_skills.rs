@@ -340,7 +340,9 @@ const KICK_LINE_TOLERANCE: f64 = 0.04;
 const KICK_HEADING_LINED_UP: f64 = 0.2;
 const KICK_CROSSING_SPEED: f64 = 0.15;
 /// ... and a robot already driving at the ball (this fast, m/s) stays committed within this of
-/// the line (m): the ball's half-width on the kicker.
+/// the line (m): the ball's half-width on the kicker, where it is now and where its drift
+/// across the line takes it by the contact (a robot sweeping round onto the line at speed
+/// would meet the ball with its side).
 const KICK_COMMITTED_SPEED: f64 = 0.2;
 const KICK_COMMITTED_TOLERANCE: f64 = 0.06;
 /// ... and the robot then drives to this far beyond the ball (m).
@@ -371,7 +373,11 @@ pub fn kick(robot: &RobotState, ball: Vec2, kick_target: Vec2, kick_speed: f64) 
     let toward = robot.vel.dot(&aim);
     let crossing = (robot.vel - aim * toward).norm();
     let lined_up = lateral < KICK_LINE_TOLERANCE && crossing < KICK_CROSSING_SPEED;
-    let committed = toward > KICK_COMMITTED_SPEED && lateral < KICK_COMMITTED_TOLERANCE;
+    let committed = toward > KICK_COMMITTED_SPEED && lateral < KICK_COMMITTED_TOLERANCE && {
+        let across = Vec2::new(-aim.y, aim.x);
+        let to_contact = (-along - KICKER_OFFSET).max(0.0) / toward;
+        (offset.dot(&across) + robot.vel.dot(&across) * to_contact).abs() < KICK_COMMITTED_TOLERANCE
+    };
     if along < 0.0 && facing && (lined_up || committed) {
         KickStep {
             target: ball + aim * KICK_FOLLOW_THROUGH,
@@ -613,6 +619,37 @@ mod tests {
         };
         assert!(give_after(&backing, &ball, true).is_some());
         assert_eq!(give_after(&backing, &ball, false), None);
+    }
+
+    /// A robot behind the ball at (x, y) facing along the kick line (+x), driving at `vel`:
+    /// whether it goes through the ball with the kicker armed (else to the approach point,
+    /// keeping off the ball).
+    fn check_kick(x: f64, y: f64, vel: Vec2, expect_armed: bool) {
+        let robot = RobotState {
+            vel,
+            ..robot_at(x, y, 0.0)
+        };
+        let step = kick(&robot, Vec2::zeros(), Vec2::new(4.0, 0.0), 4.0);
+        assert_eq!(step.kick > 0.0, expect_armed, "at ({x}, {y}) driving {vel:?}: {step:?}");
+        assert_eq!(
+            step.avoid_ball, !expect_armed,
+            "at ({x}, {y}) driving {vel:?}: {step:?}"
+        );
+    }
+
+    #[test]
+    fn a_kick_commits_only_when_the_robot_will_meet_the_ball_on_its_kicker() {
+        // Lined up and at rest, or driving straight at it.
+        check_kick(-0.25, 0.02, Vec2::zeros(), true);
+        check_kick(-0.25, 0.02, Vec2::new(1.0, 0.0), true);
+        // 5 cm off the line: committed while its drift brings it onto the line by the contact ...
+        check_kick(-0.23, 0.05, Vec2::new(1.0, -0.2), true);
+        // ... not while it drifts further off (it would meet the ball with its side).
+        check_kick(-0.23, 0.05, Vec2::new(1.0, 0.2), false);
+        check_kick(-0.23, 0.03, Vec2::new(1.0, 0.5), false);
+        // Beyond the kicker's half-width, or in front of the ball, never.
+        check_kick(-0.25, 0.08, Vec2::new(1.0, 0.0), false);
+        check_kick(0.25, 0.0, Vec2::zeros(), false);
     }
 
     #[test]
