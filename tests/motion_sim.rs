@@ -461,13 +461,30 @@ struct Blocked {
     name: &'static str,
     ball: Vec2,
     kick_target: Vec2,
+    /// An opponent standing still there.
+    opponent: Option<Vec2>,
+    /// Expected: within 6 s the ball is 1 m or more from where it lay.
+    cleared: bool,
 }
 
-/// Our robot told to kick the resting ball, starting 1 m off: when it first touched the ball
-/// (s), if within `seconds`.
-fn first_touch(case: &Blocked, seconds: f64) -> Option<f64> {
+/// What became of a blocked ball: when our robot first touched it (s), and how far the ball
+/// is from where it lay in the end (m).
+struct Outcome {
+    first_touch: Option<f64>,
+    moved: f64,
+}
+
+/// Our robot told to kick the resting ball, starting 1 m off, for `seconds`.
+fn kick_blocked(case: &Blocked, seconds: f64) -> Outcome {
     let mut sim = simulator(3);
     keep_only(&mut sim, &[0], &[]);
+    if let Some(at) = case.opponent {
+        sim.set_robot_present(TeamColor::Yellow, 0, true);
+        teleport(
+            &mut sim,
+            Placement::at_rest(TeamColor::Yellow, 0, at, std::f64::consts::PI),
+        );
+    }
     sim.teleport_ball(case.ball, Vec2::zeros());
     let field = *sim.field();
     let start = Vec2::new(
@@ -504,13 +521,19 @@ fn first_touch(case: &Blocked, seconds: f64) -> Option<f64> {
             }
         },
     );
-    touched
+    Outcome {
+        first_touch: touched,
+        moved: (sim.ball().pos - case.ball).norm(),
+    }
 }
 
 /// The attacker gets to a ball whose approach is blocked: with the point behind it beyond a
-/// wall, in the walls' corner, or in their defense area, it comes another way and touches the
-/// ball within 3 s (before issue 9 it waited behind the ball in all three). Still open: the
-/// ball resting against an opponent (see `motion::kick_way`).
+/// wall, in the walls' corner, in their defense area, inside our goal post (our goalkeeper),
+/// or in an opponent resting against the ball, it comes another way (a turned kick, a touch,
+/// or pulling the ball off with the dribbler) and touches the ball within 3 s. Before issue 9
+/// it waited behind the ball in the first three; before the pull, in the last two. Where
+/// `cleared`, the ball is also at least 1 m away after 6 s. Still open: in the corner and before their area the
+/// robot touches the ball but does not get it out (it stays within 0.1 m of its spot).
 #[test]
 fn the_attacker_gets_to_a_ball_whose_approach_is_blocked() {
     let goal = Vec2::new(4.5, 0.0);
@@ -519,26 +542,53 @@ fn the_attacker_gets_to_a_ball_whose_approach_is_blocked() {
             name: "against the wall",
             ball: Vec2::new(1.0, 3.28),
             kick_target: goal,
+            opponent: None,
+            cleared: true,
         },
         Blocked {
             name: "in the walls' corner",
             ball: Vec2::new(4.77, 3.27),
             kick_target: goal,
+            opponent: None,
+            cleared: false,
         },
         Blocked {
             name: "before their defense area, passed back",
             ball: Vec2::new(3.45, 0.3),
             kick_target: Vec2::new(0.0, 0.3),
+            opponent: None,
+            cleared: false,
+        },
+        // Robot 0 is our goalkeeper: it may enter our area, where the ball lies at our post's
+        // end, the point behind it inside the post.
+        Blocked {
+            name: "against our goal post, cleared by the keeper",
+            ball: Vec2::new(-4.478, 0.505),
+            kick_target: Vec2::new(0.0, 2.0),
+            opponent: None,
+            cleared: true,
+        },
+        // The ball 0.14 m from an opponent's centre, on the way to their goal.
+        Blocked {
+            name: "against an opponent",
+            ball: Vec2::new(1.0, 0.0),
+            kick_target: goal,
+            opponent: Some(Vec2::new(1.14, 0.0)),
+            cleared: true,
         },
     ];
-    let untouched: Vec<&str> = cases
+    let failed: Vec<String> = cases
         .iter()
-        .filter(|case| {
-            let touched = first_touch(case, 3.0);
-            println!("{}: first touch {touched:?}", case.name);
-            touched.is_none()
+        .filter_map(|case| {
+            let outcome = kick_blocked(case, 6.0);
+            println!(
+                "{}: first touch {:?} s, the ball {:.2} m from its spot after 6 s",
+                case.name, outcome.first_touch, outcome.moved
+            );
+            let touched = outcome.first_touch.is_some_and(|t| t <= 3.0);
+            let cleared = !case.cleared || outcome.moved >= 1.0;
+            (!touched || !cleared).then(|| format!("{} (touched in 3 s: {touched}, cleared: {cleared})", case.name))
         })
-        .map(|case| case.name)
         .collect();
-    assert!(untouched.is_empty(), "the ball untouched after 3 s: {untouched:?}");
+    assert!(failed.is_empty(), "{failed:?}");
 }

@@ -269,7 +269,7 @@ const HOLD_SIDE: f64 = 0.04;
 /// A robot collects a ball when facing it within this (rad); before, it waits this far (m)
 /// short of it.
 const COLLECT_HEADING: f64 = 0.2;
-const COLLECT_STANDOFF: f64 = 0.25;
+pub const COLLECT_STANDOFF: f64 = 0.25;
 /// Carrying the ball: speed (m/s), acceleration (m/s^2) and turn rate (rad/s) that the
 /// dribbler holds it through.
 pub const CARRY_SPEED: f64 = 1.0;
@@ -346,7 +346,7 @@ const KICK_CROSSING_SPEED: f64 = 0.15;
 const KICK_COMMITTED_SPEED: f64 = 0.2;
 const KICK_COMMITTED_TOLERANCE: f64 = 0.06;
 /// ... and the robot then drives to this far beyond the ball (m).
-const KICK_FOLLOW_THROUGH: f64 = 0.1;
+pub const KICK_FOLLOW_THROUGH: f64 = 0.1;
 /// Going around the ball, the robot's centre keeps this far from the ball's (m).
 pub const BALL_AVOID_DISTANCE: f64 = KICKER_OFFSET + 0.06;
 

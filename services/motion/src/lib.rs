@@ -275,7 +275,9 @@ fn obstacles(robot: &RobotState, world: &World, rules: &Rules, avoid_ball: bool)
     }
     Obstacles {
         discs,
-        boxes: rules::forbidden_areas(robot, world).collect(),
+        boxes: rules::forbidden_areas(robot, world)
+            .chain(rules::goal_walls_grown(robot, world, rules::GOAL_WALL_PATH_MARGIN))
+            .collect(),
         region: Some(rules::allowed_region(world)),
     }
 }
@@ -295,6 +297,10 @@ struct Aim {
     carrying: bool,
     /// Keep off the ball on the way (a kicker going around it).
     avoid_ball: bool,
+    /// A pull at the ball: the target keeps only the trajectories' margins from the walls (as a
+    /// kick's does), so that a ball by a wall is reached, and the command's safeguard lets the
+    /// robot next to the one the ball rests against.
+    at_ball: bool,
 }
 
 impl Aim {
@@ -309,6 +315,7 @@ impl Aim {
             give_way: None,
             carrying: false,
             avoid_ball: false,
+            at_ball: false,
         }
     }
 
@@ -416,13 +423,32 @@ fn aim(robot: &RobotState, plan: &RobotPlan, frame: &Frame<'_>, memory: Memory) 
 }
 
 fn kick_aim(robot: &RobotState, plan: &RobotPlan, ball: &BallState, world: &World) -> Aim {
-    let way = kick_way(robot, plan, ball.pos, world);
+    let way = kick_way(robot, plan, ball, world);
+    if let Some(away) = way.pull {
+        return pull_aim(robot, ball, away);
+    }
     let direction = (way.target - ball.pos).try_normalize(1e-9).unwrap_or(Vec2::zeros());
     let step = kick(robot, ball.pos, way.target, way.speed);
     // A touch pushes the ball just off its place: the robot goes no further than the contact
     // and a little, not through the ball toward what blocked the way.
+    let pressed = -(domain::intercept::KICKER_OFFSET - TOUCH_PRESS);
     let target = if way.touch && step.kick > 0.0 {
-        ball.pos - direction * (domain::intercept::KICKER_OFFSET - TOUCH_PRESS)
+        ball.pos + direction * pressed
+    } else if step.kick > 0.0 {
+        // Through the ball, but short of a robot standing right beyond it (down to a touch's
+        // press): a target in its contact zone could not be reached, and the robot would
+        // hover. (A moving one is left to the avoidance: shortening the drive for it only
+        // makes our robot dither in its way.)
+        let clear = |p: Vec2| {
+            let others = world.ours.iter().filter(|o| o.id != robot.id).chain(&world.theirs);
+            let mut standing = others.filter(|o| o.vel.norm() < PULL_BLOCKER_SPEED);
+            standing.all(|o| (o.pos - p).norm() >= ROBOT_CONTACT + TOUCH_INSET)
+        };
+        let depth = |k: u32| {
+            ball_skills::KICK_FOLLOW_THROUGH + (pressed - ball_skills::KICK_FOLLOW_THROUGH) * f64::from(k) / 8.0
+        };
+        let through = |k: u32| ball.pos + direction * depth(k);
+        (0..8).map(through).find(|&p| clear(p)).unwrap_or(through(8))
     } else {
         step.target
     };
@@ -434,12 +460,50 @@ fn kick_aim(robot: &RobotState, plan: &RobotPlan, ball: &BallState, world: &Worl
 }
 
 /// A kick as it is made: toward `target` at `speed`; `touch` when it is a touch toward open
-/// space instead of the plan's kick.
+/// space instead of the plan's kick; `pull` when no kick that sends the ball forward can be
+/// made from where it lies: the direction (from the ball) to pull it off in first.
 #[derive(Debug, Clone, Copy)]
 struct KickWay {
     target: Vec2,
     speed: f64,
     touch: bool,
+    pull: Option<Vec2>,
+}
+
+/// A pulled ball is carried this far (m) at a time: the robot backs off with it until a kick
+/// that sends it forward is free.
+const PULL_DISTANCE: f64 = 0.4;
+/// The robot collects a ball to pull once it is within this (rad) of the pull side.
+const PULL_SIDE: f64 = 0.3;
+/// A pull's collecting point keeps this far (m) inside where trajectories may go.
+const PULL_INSET: f64 = 0.01;
+/// A ball is pulled only while the robots within this of it (m) move slower than this (m/s).
+const PULL_BLOCKER_DISTANCE: f64 = 0.4;
+const PULL_BLOCKER_SPEED: f64 = 0.2;
+
+/// Pulling the ball off what blocks every forward kick: from the free side (`away`, from the
+/// ball), facing it, the dribbler on; collected, it is carried back along `away`.
+fn pull_aim(robot: &RobotState, ball: &BallState, away: Vec2) -> Aim {
+    let facing = (-away).y.atan2(-away.x);
+    let from = (robot.pos - ball.pos).try_normalize(1e-9).unwrap_or(away);
+    let on_the_free_side = from.dot(&away) > PULL_SIDE.cos();
+    if holding(robot, ball) || on_the_free_side {
+        let step = dribble(
+            robot,
+            ball,
+            Pose::new(ball.pos + away * PULL_DISTANCE, facing),
+            COLLECT_DISTANCE,
+        );
+        return Aim {
+            carrying: step.carrying,
+            at_ball: true,
+            ..Aim::at(step.target, step.orientation, 1.0)
+        };
+    }
+    Aim {
+        avoid_ball: true,
+        ..Aim::at(ball.pos + away * ball_skills::COLLECT_STANDOFF, facing, 0.0)
+    }
 }
 
 /// Kick directions tried when the plan's is blocked: every `KICK_WAY_STEP` either way.
@@ -450,21 +514,26 @@ const KICK_WAY_KEEPS_SPEED: f64 = std::f64::consts::PI / 6.0;
 const TOUCH_SPEED: f64 = 1.5;
 /// A touch presses the robot's front this far (m) into the ball.
 const TOUCH_PRESS: f64 = 0.03;
+/// A kick's way is blocked by a robot within this (m) of the ball along it.
+const KICK_WAY_BALL_PATH: f64 = 0.12;
 /// The contact point of a blocked kick's way round keeps this far (m) inside where
 /// trajectories may go.
 const TOUCH_INSET: f64 = 0.02;
 
 /// Where to kick to, and how hard: the plan's kick, unless no robot can stand behind the ball
-/// for it (a wall, the walls' corner, a defense area, another robot); then the nearest
-/// direction round the ball whose approach is free. Waiting for the way to clear would leave
-/// the ball where it is for as long as the opponent likes. (A ball resting against an
-/// opponent is not solved yet: the free ways are then from the far side, where a touch
-/// pushes it back into the opponent; pulling it off with the dribbler is still to come.)
-fn kick_way(robot: &RobotState, plan: &RobotPlan, ball: Vec2, world: &World) -> KickWay {
+/// for it (a wall, the walls' corner, a defense area, our goal's walls for the goalkeeper,
+/// another robot) or the ball or the drive through it would meet a robot right next to it;
+/// then the nearest direction round the ball whose way is free: a kick turned a little, or
+/// a touch toward open space. With no forward way (a ball resting against an opponent or at
+/// our post), the ball is pulled off with the dribbler first. Waiting for the way to clear
+/// would leave the ball where it is for as long as the opponent likes.
+fn kick_way(robot: &RobotState, plan: &RobotPlan, ball_state: &BallState, world: &World) -> KickWay {
+    let ball = ball_state.pos;
     let planned = KickWay {
         target: plan.kick_target,
         speed: plan.kick_speed,
         touch: false,
+        pull: None,
     };
     let Some(wanted) = (plan.kick_target - ball).try_normalize(1e-9) else {
         return planned;
@@ -478,17 +547,44 @@ fn kick_way(robot: &RobotState, plan: &RobotPlan, ball: Vec2, world: &World) -> 
         .collect();
     // Where trajectories may go: inside the walls' margin, out of the areas it may not enter.
     let (low, high) = rules::allowed_region(world);
-    let areas: Vec<(Vec2, Vec2)> = rules::forbidden_areas(robot, world).collect();
-    let reachable = |p: Vec2, inset: f64| {
-        let within = |(a, b): (Vec2, Vec2)| p.x > a.x && p.x < b.x && p.y > a.y && p.y < b.y;
+    let areas: Vec<(Vec2, Vec2)> = rules::forbidden_areas(robot, world)
+        .chain(rules::goal_walls_grown(robot, world, rules::GOAL_WALL_PATH_MARGIN))
+        .collect();
+    let within = |p: Vec2, (a, b): (Vec2, Vec2)| p.x > a.x && p.x < b.x && p.y > a.y && p.y < b.y;
+    let out_of_areas = |p: Vec2| !areas.iter().any(|&area| within(p, area));
+    let reachable = |p: Vec2, inset: f64, clearance: f64| {
         let inset = Vec2::new(inset, inset);
-        within((low + inset, high - inset))
-            && !areas.iter().any(|&area| within(area))
-            && others.iter().all(|o| (o - p).norm() >= ROBOT_CLEARANCE)
+        within(p, (low + inset, high - inset)) && out_of_areas(p) && others.iter().all(|o| (o - p).norm() >= clearance)
     };
-    let approach_free = |direction: Vec2, inset: f64| {
+    // The robot's centre at the contact (`clearance` from other robots: a kick's, or a pull's
+    // as near as the command's safeguard lets a pull come), and as far as a touch presses on: the walls' margin may take the press (a
+    // ball by a wall is reached through it), an area or a goal wall not; the approach point
+    // keeps the trajectories' clearance.
+    let approach_free = |direction: Vec2, inset: f64, clearance: f64| {
         let contact = ball - direction * domain::intercept::KICKER_OFFSET;
-        reachable(contact, inset) && reachable(contact - direction * ball_skills::KICK_APPROACH, 0.0)
+        reachable(contact, inset, clearance)
+            && out_of_areas(ball - direction * (domain::intercept::KICKER_OFFSET - TOUCH_PRESS))
+            && reachable(contact - direction * ball_skills::KICK_APPROACH, 0.0, ROBOT_CLEARANCE)
+    };
+    // ... and a kick's ball gets past the robots next to it (a ball resting against one is
+    // not kicked into it).
+    let ball_gets_away = |direction: Vec2| {
+        others.iter().all(|&o| {
+            let along = (o - ball).dot(&direction);
+            along <= 0.0
+                || (o - ball - direction * along.min(KICK_WAY_BALL_PATH)).norm()
+                    >= ROBOT_RADIUS + BALL_RADIUS + TOUCH_INSET
+        })
+    };
+    // A touch's press stops short of the robots' contact.
+    let press_clear = |direction: Vec2| {
+        let pressed = ball - direction * (domain::intercept::KICKER_OFFSET - TOUCH_PRESS);
+        others
+            .iter()
+            .all(|o| (o - pressed).norm() >= ROBOT_CONTACT + TOUCH_INSET)
+    };
+    let kick_free = |direction: Vec2, inset: f64| {
+        approach_free(direction, inset, ROBOT_CLEARANCE) && press_clear(direction) && ball_gets_away(direction)
     };
     let turns = (1..=12)
         .flat_map(|k| [k as f64, -(k as f64)])
@@ -497,27 +593,49 @@ fn kick_way(robot: &RobotState, plan: &RobotPlan, ball: Vec2, world: &World) -> 
     let mut tries = [TOUCH_INSET, 0.0]
         .into_iter()
         .flat_map(|inset| std::iter::once(0.0).chain(turns.clone()).map(move |turn| (inset, turn)));
-    tries
-        .find_map(|(inset, turn)| {
-            let direction = domain::geometry::rotate(wanted, turn);
-            approach_free(direction, inset).then(|| {
-                if turn == 0.0 {
-                    planned
-                } else if turn.abs() <= KICK_WAY_KEEPS_SPEED {
-                    KickWay {
-                        target: ball + direction * (plan.kick_target - ball).norm(),
-                        ..planned
-                    }
-                } else {
-                    KickWay {
-                        target: ball + direction,
-                        speed: TOUCH_SPEED,
-                        touch: true,
-                    }
-                }
-            })
-        })
-        .unwrap_or(planned)
+    let free = tries.find(|&(inset, turn)| kick_free(domain::geometry::rotate(wanted, turn), inset));
+    match free {
+        Some((_, 0.0)) => planned,
+        Some((_, turn)) if turn.abs() <= KICK_WAY_KEEPS_SPEED => KickWay {
+            target: ball + domain::geometry::rotate(wanted, turn) * (plan.kick_target - ball).norm(),
+            ..planned
+        },
+        Some((_, turn)) if turn.abs() <= std::f64::consts::FRAC_PI_2 => KickWay {
+            target: ball + domain::geometry::rotate(wanted, turn),
+            speed: TOUCH_SPEED,
+            touch: true,
+            pull: None,
+        },
+        // Every forward way is blocked: pull the ball off toward the side nearest the wanted
+        // direction where the robot fits in front of it (a kick's approach the other way), if
+        // it rests against what blocks it (a rolling ball gets away by itself and the way
+        // changes as it rolls; next to a moving robot the ball is contested, and pulling it
+        // from under that robot's nose only makes the two collide).
+        _ => {
+            let near_ball_still = world
+                .ours
+                .iter()
+                .filter(|o| o.id != robot.id)
+                .chain(&world.theirs)
+                .filter(|o| (o.pos - ball).norm() < PULL_BLOCKER_DISTANCE)
+                .all(|o| o.vel.norm() < PULL_BLOCKER_SPEED);
+            let resting = ball_state.vel.norm() < ball_skills::MOVING_BALL_SPEED && near_ball_still;
+            let pull = std::iter::once(0.0)
+                .chain(turns)
+                .filter(|_| resting)
+                .map(|turn| domain::geometry::rotate(wanted, turn))
+                .find(|&away| approach_free(-away, PULL_INSET, REACTIVE_FLOOR));
+            match free {
+                Some((_, turn)) if pull.is_none() => KickWay {
+                    target: ball + domain::geometry::rotate(wanted, turn),
+                    speed: TOUCH_SPEED,
+                    touch: true,
+                    pull: None,
+                },
+                _ => KickWay { pull, ..planned },
+            }
+        }
+    }
 }
 
 /// The command of one robot, and the detour it chose (to try first next frame).
@@ -528,7 +646,7 @@ fn drive(robot: &RobotState, aim: &Aim, frame: &Frame<'_>, state: &MotionState) 
     } else {
         frame.limits()
     };
-    let target = if aim.kick > 0.0 && rules.keep_off_ball.is_none() {
+    let target = if (aim.kick > 0.0 || aim.at_ball) && rules.keep_off_ball.is_none() {
         rules::through_ball_target(aim.target, robot, world)
     } else {
         rules::way_out(legal_target(aim.target, robot, world, rules), robot, world, rules)
@@ -556,9 +674,17 @@ fn drive(robot: &RobotState, aim: &Aim, frame: &Frame<'_>, state: &MotionState) 
         None => velocity,
     };
     // The last safeguard: no imminent collision course with a robot (or into the ball's zone).
-    let velocity = avoidance::keep_clear(robot.pos, velocity, &obstacles.discs, REACTIVE_FLOOR);
+    // A pull collects the ball from next to the robot it rests against: closer than usual.
+    let floor = if aim.at_ball {
+        ROBOT_CONTACT + 0.005
+    } else {
+        REACTIVE_FLOOR
+    };
+    let velocity = avoidance::keep_clear(robot.pos, velocity, &obstacles.discs, floor);
     // ... and none into an area it may not enter (its hull, with a centimetre to spare).
-    let areas: Vec<_> = rules::forbidden_areas_grown(robot, world, ROBOT_RADIUS + 0.01).collect();
+    let areas: Vec<_> = rules::forbidden_areas_grown(robot, world, ROBOT_RADIUS + 0.01)
+        .chain(rules::goal_walls_grown(robot, world, ROBOT_RADIUS))
+        .collect();
     let velocity = avoidance::keep_out(robot.pos, velocity, &areas, limits.max_accel, dt);
     let velocity = if velocity.norm() > limits.max_speed {
         velocity.normalize() * limits.max_speed

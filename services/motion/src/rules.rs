@@ -28,6 +28,9 @@ pub const DEFENSE_PATH_MARGIN: f64 = ROBOT_RADIUS + 0.03;
 pub const WALL_TARGET_MARGIN: f64 = ROBOT_RADIUS + 0.05;
 /// ... and trajectories this far.
 pub const WALL_PATH_MARGIN: f64 = ROBOT_RADIUS + 0.01;
+/// Trajectories keep the centre this far from our goal's walls (the goalkeeper's), less than
+/// from the field's: a ball resting at a post is collected with the centre 0.11 m from it.
+pub const GOAL_WALL_PATH_MARGIN: f64 = ROBOT_RADIUS + 0.005;
 
 /// What the rules ask of our robots in one frame.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -193,6 +196,20 @@ pub fn forbidden_areas_grown(robot: &RobotState, world: &World, m: f64) -> impl 
     let theirs = (Vec2::new(front, -half_y), Vec2::new(far, half_y));
     let keeper = may_enter_our_area(robot, world);
     (!keeper).then_some(ours).into_iter().chain(std::iter::once(theirs))
+}
+
+/// Our goal's walls as boxes grown by `m` (m) beyond their faces, for the robot that may enter
+/// our area: for every other robot, and for their goal, the areas' boxes (which run on behind
+/// the goal lines) hold the walls already.
+pub fn goal_walls_grown(robot: &RobotState, world: &World, m: f64) -> impl Iterator<Item = (Vec2, Vec2)> {
+    let grow = domain::field::GOAL_WALL_THICKNESS / 2.0 + m;
+    let walls = may_enter_our_area(robot, world).then(|| world.field.goal_walls(-1.0));
+    walls.into_iter().flatten().map(move |(a, b)| {
+        (
+            Vec2::new(a.x.min(b.x) - grow, a.y.min(b.y) - grow),
+            Vec2::new(a.x.max(b.x) + grow, a.y.max(b.y) + grow),
+        )
+    })
 }
 
 /// The rectangle the robot's centre must stay in (the walls).

@@ -829,3 +829,81 @@ fn the_last_safeguard_keeps_a_robot_out_of_an_area_it_runs_at() {
         assert!(!w.field.in_their_defense_area(p, rules::ROBOT_RADIUS), "{p:?}");
     }
 }
+
+/// How `kick_way` takes a resting ball at `ball` toward `kick_target`, robot 1 at (0, 0) (the
+/// goalkeeper when `keeper`), with their robots `theirs` standing there.
+#[derive(Debug, PartialEq)]
+enum Way {
+    AsPlanned,
+    Turned,
+    Touch,
+    Pull,
+}
+
+fn check_kick_way(ball: Vec2, kick_target: Vec2, theirs: &[Vec2], keeper: bool, expect: Way) -> KickWay {
+    let ours = robot_at(0.0, 0.0);
+    let mut w = world(Situation::Play, ours);
+    w.theirs = theirs
+        .iter()
+        .enumerate()
+        .map(|(i, p)| robot(i as u8, p.x, p.y))
+        .collect();
+    if keeper {
+        w.game.our_goalkeeper = 1;
+    }
+    let plan = RobotPlan {
+        id: 1,
+        skill: Skill::Kick,
+        kick_target,
+        kick_speed: 4.0,
+        ..RobotPlan::default()
+    };
+    let resting = BallState {
+        pos: ball,
+        ..BallState::default()
+    };
+    let way = kick_way(&ours, &plan, &resting, &w);
+    let got = match way.pull {
+        Some(_) => Way::Pull,
+        None if way.touch => Way::Touch,
+        None if (way.target - kick_target).norm() < 1e-9 => Way::AsPlanned,
+        None => Way::Turned,
+    };
+    assert_eq!(
+        got, expect,
+        "ball {ball:?} toward {kick_target:?} among {theirs:?}: {way:?}"
+    );
+    way
+}
+
+#[test]
+fn a_kick_whose_ball_or_robot_cannot_get_through_turns_touches_or_pulls_the_ball_off() {
+    let goal = Vec2::new(4.5, 0.0);
+    // In the open, or with an opponent well ahead: as planned (the kick may hit it; strategy's
+    // choice).
+    check_kick_way(Vec2::new(1.0, 0.0), goal, &[], false, Way::AsPlanned);
+    check_kick_way(Vec2::new(1.0, 0.0), goal, &[Vec2::new(1.6, 0.0)], false, Way::AsPlanned);
+    // An opponent right ahead, a little off the line: the ball would hit it, so the kick
+    // turns away from it.
+    check_kick_way(Vec2::new(1.0, 0.0), goal, &[Vec2::new(1.15, 0.1)], false, Way::Turned);
+    // The ball resting against an opponent on the line: no kick or touch gets it past, so it
+    // is pulled off, away from the opponent.
+    let ball = Vec2::new(1.0, 0.0);
+    let opponent = Vec2::new(1.14, 0.0);
+    let way = check_kick_way(ball, goal, &[opponent], false, Way::Pull);
+    let away = way.pull.unwrap();
+    assert!(
+        away.dot(&(opponent - ball)) < 0.0,
+        "pulled toward the opponent: {away:?}"
+    );
+    // At our post's end, where the goalkeeper cannot stand behind it: pulled toward the kick.
+    let ball = Vec2::new(-4.469, 0.507);
+    let clear_to = Vec2::new(0.0, 2.0);
+    let way = check_kick_way(ball, clear_to, &[], true, Way::Pull);
+    assert!(
+        (way.pull.unwrap() - (clear_to - ball).normalize()).norm() < 1e-9,
+        "{way:?}"
+    );
+    // ... where any other robot, kept out of our area, is told nothing new.
+    check_kick_way(ball, clear_to, &[], false, Way::AsPlanned);
+}
