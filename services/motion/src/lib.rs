@@ -226,16 +226,17 @@ fn limits(config: &MotionConfig, rules: &Rules) -> MotionLimits {
     }
 }
 
+/// Every robot on the field but `robot`, ours and theirs.
+fn other_robots<'a>(robot: &RobotState, world: &'a World) -> impl Iterator<Item = &'a RobotState> {
+    let id = robot.id;
+    world.ours.iter().filter(move |o| o.id != id).chain(&world.theirs)
+}
+
 /// What the robot's trajectory must keep clear of: the other robots (keeping their velocity,
 /// and braking), the ball while the rules keep us off it (or, with `avoid_ball`, while the
 /// robot goes around it), the defense areas it may not enter, the walls.
 fn obstacles(robot: &RobotState, world: &World, rules: &Rules, avoid_ball: bool) -> Obstacles {
-    let others = world
-        .ours
-        .iter()
-        .filter(|o| o.id != robot.id)
-        .chain(world.theirs.iter())
-        .filter(|o| finite(o));
+    let others = other_robots(robot, world).filter(|o| finite(o));
     let mut discs: Vec<Disc> = others
         .flat_map(|o| Disc::robot(o.pos, o.vel, ROBOT_CLEARANCE, PREDICTION_GROWTH))
         .collect();
@@ -431,7 +432,7 @@ fn kick_aim(robot: &RobotState, plan: &RobotPlan, ball: &BallState, world: &Worl
     let step = kick(robot, ball.pos, way.target, way.speed);
     // A touch pushes the ball just off its place: the robot goes no further than the contact
     // and a little, not through the ball toward what blocked the way.
-    let pressed = -(domain::intercept::KICKER_OFFSET - TOUCH_PRESS);
+    let pressed = -PRESSED_CONTACT;
     let target = if way.touch && step.kick > 0.0 {
         ball.pos + direction * pressed
     } else if step.kick > 0.0 {
@@ -440,8 +441,7 @@ fn kick_aim(robot: &RobotState, plan: &RobotPlan, ball: &BallState, world: &Worl
         // hover. (A moving one is left to the avoidance: shortening the drive for it only
         // makes our robot dither in its way.)
         let clear = |p: Vec2| {
-            let others = world.ours.iter().filter(|o| o.id != robot.id).chain(&world.theirs);
-            let mut standing = others.filter(|o| o.vel.norm() < PULL_BLOCKER_SPEED);
+            let mut standing = other_robots(robot, world).filter(|o| o.vel.norm() < PULL_BLOCKER_SPEED);
             standing.all(|o| (o.pos - p).norm() >= ROBOT_CONTACT + TOUCH_INSET)
         };
         let depth = |k: u32| {
@@ -512,8 +512,10 @@ const KICK_WAY_STEP: f64 = std::f64::consts::PI / 12.0;
 /// it is a touch toward open space at `TOUCH_SPEED` (m/s), after which the ball is free.
 const KICK_WAY_KEEPS_SPEED: f64 = std::f64::consts::PI / 6.0;
 const TOUCH_SPEED: f64 = 1.5;
-/// A touch presses the robot's front this far (m) into the ball.
+/// A touch presses the robot's front this far (m) into the ball: its centre then comes this
+/// close to the ball's.
 const TOUCH_PRESS: f64 = 0.03;
+const PRESSED_CONTACT: f64 = domain::intercept::KICKER_OFFSET - TOUCH_PRESS;
 /// A kick's way is blocked by a robot within this (m) of the ball along it.
 const KICK_WAY_BALL_PATH: f64 = 0.12;
 /// The contact point of a blocked kick's way round keeps this far (m) inside where
@@ -538,13 +540,7 @@ fn kick_way(robot: &RobotState, plan: &RobotPlan, ball_state: &BallState, world:
     let Some(wanted) = (plan.kick_target - ball).try_normalize(1e-9) else {
         return planned;
     };
-    let others: Vec<Vec2> = world
-        .ours
-        .iter()
-        .filter(|o| o.id != robot.id)
-        .chain(&world.theirs)
-        .map(|o| o.pos)
-        .collect();
+    let others: Vec<Vec2> = other_robots(robot, world).map(|o| o.pos).collect();
     // Where trajectories may go: inside the walls' margin, out of the areas it may not enter.
     let (low, high) = rules::allowed_region(world);
     let areas: Vec<(Vec2, Vec2)> = rules::forbidden_areas(robot, world)
@@ -563,7 +559,7 @@ fn kick_way(robot: &RobotState, plan: &RobotPlan, ball_state: &BallState, world:
     let approach_free = |direction: Vec2, inset: f64, clearance: f64| {
         let contact = ball - direction * domain::intercept::KICKER_OFFSET;
         reachable(contact, inset, clearance)
-            && out_of_areas(ball - direction * (domain::intercept::KICKER_OFFSET - TOUCH_PRESS))
+            && out_of_areas(ball - direction * PRESSED_CONTACT)
             && reachable(contact - direction * ball_skills::KICK_APPROACH, 0.0, ROBOT_CLEARANCE)
     };
     // ... and a kick's ball gets past the robots next to it (a ball resting against one is
@@ -578,7 +574,7 @@ fn kick_way(robot: &RobotState, plan: &RobotPlan, ball_state: &BallState, world:
     };
     // A touch's press stops short of the robots' contact.
     let press_clear = |direction: Vec2| {
-        let pressed = ball - direction * (domain::intercept::KICKER_OFFSET - TOUCH_PRESS);
+        let pressed = ball - direction * PRESSED_CONTACT;
         others
             .iter()
             .all(|o| (o - pressed).norm() >= ROBOT_CONTACT + TOUCH_INSET)
@@ -594,29 +590,26 @@ fn kick_way(robot: &RobotState, plan: &RobotPlan, ball_state: &BallState, world:
         .into_iter()
         .flat_map(|inset| std::iter::once(0.0).chain(turns.clone()).map(move |turn| (inset, turn)));
     let free = tries.find(|&(inset, turn)| kick_free(domain::geometry::rotate(wanted, turn), inset));
+    let touch = |turn: f64| KickWay {
+        target: ball + domain::geometry::rotate(wanted, turn),
+        speed: TOUCH_SPEED,
+        touch: true,
+        pull: None,
+    };
     match free {
         Some((_, 0.0)) => planned,
         Some((_, turn)) if turn.abs() <= KICK_WAY_KEEPS_SPEED => KickWay {
             target: ball + domain::geometry::rotate(wanted, turn) * (plan.kick_target - ball).norm(),
             ..planned
         },
-        Some((_, turn)) if turn.abs() <= std::f64::consts::FRAC_PI_2 => KickWay {
-            target: ball + domain::geometry::rotate(wanted, turn),
-            speed: TOUCH_SPEED,
-            touch: true,
-            pull: None,
-        },
+        Some((_, turn)) if turn.abs() <= std::f64::consts::FRAC_PI_2 => touch(turn),
         // Every forward way is blocked: pull the ball off toward the side nearest the wanted
         // direction where the robot fits in front of it (a kick's approach the other way), if
         // it rests against what blocks it (a rolling ball gets away by itself and the way
         // changes as it rolls; next to a moving robot the ball is contested, and pulling it
         // from under that robot's nose only makes the two collide).
         _ => {
-            let near_ball_still = world
-                .ours
-                .iter()
-                .filter(|o| o.id != robot.id)
-                .chain(&world.theirs)
+            let near_ball_still = other_robots(robot, world)
                 .filter(|o| (o.pos - ball).norm() < PULL_BLOCKER_DISTANCE)
                 .all(|o| o.vel.norm() < PULL_BLOCKER_SPEED);
             let resting = ball_state.vel.norm() < ball_skills::MOVING_BALL_SPEED && near_ball_still;
@@ -626,12 +619,7 @@ fn kick_way(robot: &RobotState, plan: &RobotPlan, ball_state: &BallState, world:
                 .map(|turn| domain::geometry::rotate(wanted, turn))
                 .find(|&away| approach_free(-away, PULL_INSET, REACTIVE_FLOOR));
             match free {
-                Some((_, turn)) if pull.is_none() => KickWay {
-                    target: ball + domain::geometry::rotate(wanted, turn),
-                    speed: TOUCH_SPEED,
-                    touch: true,
-                    pull: None,
-                },
+                Some((_, turn)) if pull.is_none() => touch(turn),
                 _ => KickWay { pull, ..planned },
             }
         }
