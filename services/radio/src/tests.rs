@@ -3,9 +3,11 @@ use prost::Message;
 
 const MS: u64 = 1_000_000;
 
+/// The timings below are written for a 4 ms repeat margin.
 fn config() -> RadioConfig {
     RadioConfig {
         robot_ids: vec![0, 1],
+        repeat_margin_ms: 4.0,
         ..RadioConfig::default()
     }
 }

@@ -248,7 +248,9 @@ pub struct RadioConfig {
     /// repeated (or stops are sent) at this rate.
     pub rate_hz: f64,
     /// How late a new command may be before the floor repeats the old one (ms): more than the
-    /// jitter of the command stream, so that a repeat never goes out just before a new command.
+    /// jitter of the command stream, so that a repeat never goes out just before a new command
+    /// (4 ms was too little on a 2-core VM: 7-15 of 310 packets were such repeats, 1-3 at 8 ms).
+    /// A stalled stream is still repeated within 25 ms.
     pub repeat_margin_ms: f64,
     /// A command older than this is never sent; stop commands are sent instead.
     pub command_timeout_ms: f64,
@@ -267,7 +269,7 @@ impl Default for RadioConfig {
             target: SocketAddr::from(([127, 0, 0, 1], 10301)),
             serial_device: None,
             rate_hz: 60.0,
-            repeat_margin_ms: 4.0,
+            repeat_margin_ms: 8.0,
             command_timeout_ms: 100.0,
             max_kick_speed: 6.5,
             max_speed: 3.5,
