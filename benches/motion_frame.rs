@@ -5,7 +5,10 @@
 //! worse while motion gets faster (collisions between our robots and theirs, the nearest
 //! approach, the goals).
 //!
-//! `cargo bench -p benches --bench motion_frame -- [SECONDS] [SEEDS]` (default 60 s, 3 seeds).
+//! `cargo bench -p benches --bench motion_frame -- [SECONDS] [SEEDS] [MOTION_SEED]` (default
+//! 60 s, 3 seeds, motion seed 0). The contacts are chaotic per game: another motion seed (the
+//! seed of its random waypoints) plays equally good games that differ, which shows how far
+//! the totals spread by chance.
 //! Under `valgrind --tool=callgrind` a short run (`-- 5 1`) is enough for a profile.
 
 use domain::{BallInPlay, Situation};
@@ -27,7 +30,7 @@ struct Game {
     goals: (u32, u32),
 }
 
-fn play(seconds: f64, seed: u64) -> Game {
+fn play(seconds: f64, seed: u64, motion_seed: u64) -> Game {
     let config = SimulatorConfig {
         division: Division::A,
         robots_per_team: 11,
@@ -37,7 +40,7 @@ fn play(seconds: f64, seed: u64) -> Game {
     let strategy_config = StrategyConfig::default();
     let motion_config = MotionConfig::default();
     let mut ball_in_play = BallInPlay::default();
-    let mut state = MotionState::new(motion::DEFAULT_SEED ^ seed);
+    let mut state = MotionState::new(motion::DEFAULT_SEED ^ seed ^ motion_seed.wrapping_mul(0x9E37_79B9_7F4A_7C15));
     let mut game = Game {
         frame_us: Vec::new(),
         contacts: 0,
@@ -57,6 +60,9 @@ fn play(seconds: f64, seed: u64) -> Game {
             let start = Instant::now();
             let commands = motion::control(&mut state, inputs(&sim, &world, &plan), &motion_config);
             game.frame_us.push(start.elapsed().as_secs_f64() * 1e6);
+            if std::env::var("TRACE").is_ok() {
+                eprintln!("FRAME {}", start.elapsed().as_nanos());
+            }
             send_ours(&mut sim, &commands);
         }
         sim.step(PHYSICS_DT);
@@ -82,16 +88,20 @@ fn main() {
     let args: Vec<f64> = std::env::args().skip(1).filter_map(|a| a.parse().ok()).collect();
     let seconds = args.first().copied().unwrap_or(60.0);
     let seeds = args.get(1).copied().unwrap_or(3.0) as u64;
+    let motion_seed = args.get(2).copied().unwrap_or(0.0) as u64;
     println!(
-        "# motion's frame, 11 against 11 (built-in simulator, default preset), {seconds} s a game\n\n{}, {}\n",
+        "# motion's frame, 11 against 11 (built-in simulator, default preset), {seconds} s a game, motion seed {motion_seed}\n\n{}, {}\n",
         benches::machine(),
         benches::date()
     );
     println!("| seed | frames | p50 (us) | p99 (us) | max (us) | contacts | nearest (m) | goals (us:them) |");
     println!("|---|---|---|---|---|---|---|---|");
     let mut all = Vec::new();
+    let (mut contacts, mut conceded) = (0, 0);
     for seed in 1..=seeds {
-        let mut game = play(seconds, seed);
+        let mut game = play(seconds, seed, motion_seed);
+        contacts += game.contacts;
+        conceded += game.goals.1;
         game.frame_us.sort_by(f64::total_cmp);
         println!(
             "| {seed} | {} | {:.0} | {:.0} | {:.0} | {} | {:.3} | {}:{} |",
@@ -108,7 +118,7 @@ fn main() {
     }
     all.sort_by(f64::total_cmp);
     println!(
-        "| all | {} | {:.0} | {:.0} | {:.0} | | | |",
+        "| all | {} | {:.0} | {:.0} | {:.0} | {contacts} | | {conceded} conceded |",
         all.len(),
         percentile(&all, 0.5),
         percentile(&all, 0.99),

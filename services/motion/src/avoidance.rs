@@ -24,7 +24,8 @@
 //! the smallest left), one whose first leg is blocked before its switch is passed over unplanned,
 //! a check first tries the robot that blocked the latest ones (`Hints`), and a sweep samples a
 //! chunk at a time with the discs near that chunk (`Checks`), so a check that hits early stops
-//! early.
+//! early. When nothing keeps the grown clearances, the fallback plans only what it sweeps (the
+//! fastest `FALLBACK_CANDIDATES` and the ways by the braking point), not every candidate.
 
 use domain::calc_motion::{calc_motion_2d, time_2d_lower_bound, MotionLimits, TargetRegion, Trajectory2D};
 use domain::geometry::distance_to_segment;
@@ -491,24 +492,40 @@ impl Checks<'_> {
         trajectory: &Trajectory2D,
         offset: f64,
         until: f64,
+        visit: impl FnMut(&Stretch, &Near) -> bool,
+    ) -> bool {
+        let mut cursor = Cursor::start(trajectory);
+        self.sweep_on(trajectory, offset, until, until, &mut cursor, visit)
+    }
+
+    /// `sweep` from `cursor` on, over the intervals that begin before `stop` only; the cursor
+    /// is left where it stopped, so that a later call goes on from there with the very same
+    /// intervals a whole sweep has.
+    fn sweep_on(
+        &self,
+        trajectory: &Trajectory2D,
+        offset: f64,
+        until: f64,
+        stop: f64,
+        cursor: &mut Cursor,
         mut visit: impl FnMut(&Stretch, &Near) -> bool,
     ) -> bool {
         let until = until.min(HORIZON);
-        let mut points = [(offset, trajectory.position_at(0.0)); CHUNK + 1];
-        let mut t = 0.0;
-        let mut samples = 1;
-        while t < until && samples < MAX_SAMPLES {
+        let stop = stop.min(until);
+        let mut points = [(offset + cursor.t, cursor.point); CHUNK + 1];
+        while cursor.t < stop && cursor.samples < MAX_SAMPLES {
             let mut n = 1;
             let (mut min, mut max) = (points[0].1, points[0].1);
-            while n <= CHUNK && t < until && samples < MAX_SAMPLES {
-                t = (t + CHECK_STEP).min(until);
-                let p = trajectory.position_at(t);
-                points[n] = (offset + t, p);
+            while n <= CHUNK && cursor.t < stop && cursor.samples < MAX_SAMPLES {
+                cursor.t = (cursor.t + CHECK_STEP).min(until);
+                let p = trajectory.position_at(cursor.t);
+                points[n] = (offset + cursor.t, p);
                 min = min.inf(&p);
                 max = max.sup(&p);
                 n += 1;
-                samples += 1;
+                cursor.samples += 1;
             }
+            cursor.point = points[n - 1].1;
             let near = self.near((min, max), points[0].0, points[n - 1].0);
             for w in points[..n].windows(2) {
                 let stretch = Stretch {
@@ -524,6 +541,29 @@ impl Checks<'_> {
             points[0] = points[n - 1];
         }
         true
+    }
+
+    /// Whether `trajectory` (begun now) first touches an obstacle before `ts` (s), over its
+    /// times `[0, until]`: `first_hit(..) < ts`, but swept only as far as `ts` needs, from
+    /// where `leg`'s earlier questions left off (the first legs are asked for their switch
+    /// times one at a time, and most later ones are never asked).
+    fn leg_blocked_before(&self, trajectory: &Trajectory2D, until: f64, ts: f64, leg: &mut LegSweep) -> bool {
+        let cursor = match leg {
+            LegSweep::Hit(h) => return *h < ts,
+            LegSweep::Clear(cursor) => cursor,
+        };
+        let mut hit = None;
+        self.sweep_on(trajectory, 0.0, until, ts, cursor, |s, near| {
+            hit = self.obstacles.segment_hits(s, Margin::Grown, near).map(|_| s.ta);
+            hit.is_none()
+        });
+        match hit {
+            Some(h) => {
+                *leg = LegSweep::Hit(h);
+                h < ts
+            }
+            None => false,
+        }
     }
 
     /// The discs that may come near the box between the times `ta` and `tb` (a bit per disc;
@@ -542,6 +582,49 @@ impl Checks<'_> {
 
 /// Which discs a check looks at (see `Checks::near`).
 struct Near(u64);
+
+/// Where a sweep stands: its trajectory time, how many states it has sampled, and the state
+/// at that time.
+#[derive(Debug, Clone, Copy)]
+struct Cursor {
+    t: f64,
+    samples: usize,
+    point: Vec2,
+}
+
+impl Cursor {
+    fn start(trajectory: &Trajectory2D) -> Cursor {
+        Cursor {
+            t: 0.0,
+            samples: 1,
+            point: trajectory.position_at(0.0),
+        }
+    }
+}
+
+/// How far a first leg is checked (see `Checks::leg_blocked_before`).
+#[derive(Debug, Clone, Copy)]
+enum LegSweep {
+    /// Clear up to the cursor.
+    Clear(Cursor),
+    /// First touches an obstacle in the interval that begins at this time (s).
+    Hit(f64),
+}
+
+impl LegSweep {
+    /// Nothing swept yet: hit at once if it starts in an area or beyond the walls (as
+    /// `Checks::first_hit` has it).
+    fn start(checks: &Checks<'_>, trajectory: &Trajectory2D) -> LegSweep {
+        let cursor = Cursor::start(trajectory);
+        let obstacles = checks.obstacles;
+        let outside = obstacles.region.is_some_and(|r| !inside(cursor.point, r));
+        if outside || obstacles.boxes.iter().any(|b| inside(cursor.point, *b)) {
+            LegSweep::Hit(0.0)
+        } else {
+            LegSweep::Clear(cursor)
+        }
+    }
+}
 
 /// How deep a trajectory gets into what the rules forbid and into the predicted robots' grown
 /// clearances (m, weighted by urgency, 0 when clear; compared rules first), and whether it
@@ -809,15 +892,14 @@ pub fn choose(request: &Request<'_>) -> Choice {
             second.velocity_at(lead - ts)
         },
     };
-    // Whether a candidate keeps the grown clearances; the first legs' first hits are computed
-    // once per waypoint, and a candidate whose first leg is blocked before its switch time is
-    // passed over before its second leg is planned.
-    let mut leg_hits: Vec<Option<Option<f64>>> = vec![None; legs.len()];
+    // Whether a candidate keeps the grown clearances; the first legs are swept once per
+    // waypoint, each only as far as the switch times asked so far, and a candidate whose first
+    // leg is blocked before its switch time is passed over before its second leg is planned.
+    let mut leg_sweeps: Vec<Option<LegSweep>> = vec![None; legs.len()];
     let mut leg_blocked = |i: usize, ts: f64| {
         let leg = &legs[i];
-        let hit =
-            *leg_hits[i].get_or_insert_with(|| checks.first_hit(leg, 0.0, leg.duration().min(HORIZON), Margin::Grown));
-        hit.is_some_and(|h| h < ts)
+        let sweep = leg_sweeps[i].get_or_insert_with(|| LegSweep::start(&checks, leg));
+        checks.leg_blocked_before(leg, leg.duration().min(HORIZON), ts, sweep)
     };
     let mut hints = Hints::default();
     // The fastest candidate that keeps the grown clearances wins.
@@ -837,7 +919,7 @@ pub fn choose(request: &Request<'_>) -> Choice {
             };
         }
     }
-    let candidates = ranking.into_all();
+    let fallback = ranking.into_fallback(FALLBACK_CANDIDATES);
 
     // Else the fastest that keeps the base clearances (the direct trajectory first); else,
     // nothing being free (an execution error left no margin, or a robot does not keep its
@@ -851,12 +933,7 @@ pub fn choose(request: &Request<'_>) -> Choice {
     if direct_overlap.base_clear {
         return direct_choice(true);
     }
-    // The fastest `FALLBACK_CANDIDATES`, and every way by the braking point (waypoint 1).
-    let fallback = candidates
-        .iter()
-        .enumerate()
-        .filter(|(rank, c)| *rank < FALLBACK_CANDIDATES || c.waypoint == 1)
-        .map(|(_, c)| c);
+    // The fastest `FALLBACK_CANDIDATES`, and every way by the braking point.
     let mut leg_parts: Vec<Option<Vec<(f64, Overlap)>>> = vec![None; legs.len()];
     let mut best = (direct_overlap, direct_choice(false));
     for &Candidate {
@@ -864,7 +941,7 @@ pub fn choose(request: &Request<'_>) -> Choice {
         switch: ts,
         ref second,
         ..
-    } in fallback
+    } in &fallback
     {
         let leg = &legs[i];
         let parts = leg_parts[i].get_or_insert_with(|| checks.assess(leg, 0.0, leg.duration().min(HORIZON)));
@@ -953,16 +1030,16 @@ struct Ranking<'a> {
     legs: &'a [Trajectory2D],
     target: Vec2,
     limits: &'a MotionLimits,
-    /// (bound, waypoint, switch time, whether it is last frame's choice), the smallest last.
-    waiting: Vec<((f64, usize, f64), bool)>,
+    /// Not planned yet, the smallest bound first.
+    waiting: BinaryHeap<Waiting>,
     /// Planned, not handed out yet: (key, index into `store`), the smallest key first.
     planned: BinaryHeap<Reverse<Planned>>,
     /// The planned candidates (their trajectories are too large to move about in the heap).
     store: Vec<Candidate>,
-    /// Handed out, in order.
-    ranked: Vec<Candidate>,
+    /// Handed out, in order (indices into `store`).
+    ranked: Vec<usize>,
     /// Passed over unplanned (their first leg is blocked before the switch).
-    passed: Vec<(usize, f64, bool)>,
+    passed: Vec<Waiting>,
 }
 
 impl<'a> Ranking<'a> {
@@ -986,23 +1063,29 @@ impl<'a> Ranking<'a> {
                 let (p, v) = leg.state_at(ts);
                 let region = TargetRegion::around_segment(p, request.target, request.target, 0.0);
                 let bound = ts + time_2d_lower_bound(v, &region, request.limits) - hysteresis(previous);
-                waiting.push(((bound, i, ts), previous));
+                waiting.push(Waiting {
+                    key: (bound, i, ts),
+                    previous,
+                });
             }
         }
-        waiting.sort_by(|a, b| by_key(b.0, a.0));
         Ranking {
             legs,
             target: request.target,
             limits: request.limits,
-            waiting,
+            waiting: BinaryHeap::from(waiting),
             planned: BinaryHeap::with_capacity(MAX_CANDIDATES),
             store: Vec::with_capacity(MAX_CANDIDATES),
             ranked: Vec::with_capacity(MAX_CANDIDATES),
-            passed: Vec::new(),
+            passed: Vec::with_capacity(MAX_CANDIDATES),
         }
     }
 
-    fn plan(&self, i: usize, ts: f64, previous: bool) -> Candidate {
+    fn plan(&self, waiting: Waiting) -> Candidate {
+        let Waiting {
+            key: (_, i, ts),
+            previous,
+        } = waiting;
         let (p, v) = self.legs[i].state_at(ts);
         let second = calc_motion_2d(p, v, self.target, self.limits);
         Candidate {
@@ -1013,49 +1096,115 @@ impl<'a> Ranking<'a> {
         }
     }
 
-    /// Every candidate in order, those passed over included.
-    fn into_all(mut self) -> Vec<Candidate> {
-        while self.next(&mut |_, _| false).is_some() {}
-        if self.passed.is_empty() {
-            return self.ranked;
-        }
-        let mut all = std::mem::take(&mut self.ranked);
-        all.extend(self.passed.iter().map(|&(i, ts, previous)| self.plan(i, ts, previous)));
-        all.sort_by(|a, b| by_key(a.key(), b.key()));
-        all
-    }
-
     /// The fastest candidate not handed out yet, passing over (unplanned) those for which
     /// `pass(waypoint, switch time)` holds.
     fn next(&mut self, pass: &mut dyn FnMut(usize, f64) -> bool) -> Option<&Candidate> {
-        loop {
-            let waiting = self.waiting.last().map(|w| w.0);
-            let planned = self.planned.peek().map(|c| c.0.key);
-            match (waiting, planned) {
-                (Some(w), Some(p)) if by_key(w, p) == Ordering::Greater => break,
-                (Some(_), _) => {
-                    let Some(((_, i, ts), previous)) = self.waiting.pop() else {
-                        break;
-                    };
-                    if pass(i, ts) {
-                        self.passed.push((i, ts, previous));
-                    } else {
-                        let candidate = self.plan(i, ts, previous);
-                        self.planned.push(Reverse(Planned {
-                            key: candidate.key(),
-                            index: self.store.len(),
-                        }));
-                        self.store.push(candidate);
-                    }
-                }
-                (None, _) => break,
+        while let Some(&waiting) = self.waiting.peek() {
+            if self
+                .planned
+                .peek()
+                .is_some_and(|p| by_key(waiting.key, p.0.key) == Ordering::Greater)
+            {
+                break;
             }
+            self.waiting.pop();
+            self.plan_or_pass(waiting, pass);
         }
         let Reverse(fastest) = self.planned.pop()?;
-        self.ranked.push(self.store[fastest.index]);
-        self.ranked.last()
+        self.ranked.push(fastest.index);
+        Some(&self.store[fastest.index])
+    }
+
+    fn plan_or_pass(&mut self, waiting: Waiting, pass: &mut dyn FnMut(usize, f64) -> bool) {
+        let (_, i, ts) = waiting.key;
+        if pass(i, ts) {
+            self.passed.push(waiting);
+            return;
+        }
+        let candidate = self.plan(waiting);
+        self.planned.push(Reverse(Planned {
+            key: candidate.key(),
+            index: self.store.len(),
+        }));
+        self.store.push(candidate);
+    }
+
+    /// What the fallback sweeps: the first `count` candidates in order (those passed over
+    /// included), then every later way by the braking point (waypoint 1), in order. Only
+    /// these are planned, besides those planned already.
+    fn into_fallback(mut self, count: usize) -> Vec<Candidate> {
+        // Those passed over wait again, to be planned when their bounds come up.
+        let ranked_before = std::mem::take(&mut self.ranked);
+        let passed = std::mem::take(&mut self.passed);
+        self.waiting.extend(passed);
+        // Hand out until `count` of the known ones come before every one not handed out.
+        while let Some(last) = self.next(&mut |_, _| false).map(Candidate::key) {
+            let earlier = ranked_before
+                .iter()
+                .filter(|&&k| by_key(self.store[k].key(), last) == Ordering::Less)
+                .count();
+            if self.ranked.len() + earlier >= count {
+                break;
+            }
+        }
+        let mut known: Vec<Candidate> = ranked_before
+            .iter()
+            .chain(&self.ranked)
+            .map(|&k| self.store[k])
+            .collect();
+        known.sort_by(|a, b| by_key(a.key(), b.key()));
+        let later = known.split_off(count.min(known.len()));
+        let unplanned: Vec<Waiting> = self
+            .waiting
+            .iter()
+            .filter(|w| w.key.1 == BRAKING_WAYPOINT)
+            .copied()
+            .collect();
+        let mut braking: Vec<Candidate> = later
+            .into_iter()
+            .chain(self.planned.iter().map(|p| self.store[p.0.index]))
+            .filter(|c| c.waypoint == BRAKING_WAYPOINT)
+            .chain(unplanned.into_iter().map(|w| self.plan(w)))
+            .collect();
+        braking.sort_by(|a, b| by_key(a.key(), b.key()));
+        known.extend(braking);
+        known
     }
 }
+
+/// A candidate waiting to be planned, with the lower bound of its time: the smallest first
+/// out of the heap.
+#[derive(Debug, Clone, Copy)]
+struct Waiting {
+    /// (bound, waypoint, switch time)
+    key: (f64, usize, f64),
+    /// Whether it is last frame's choice.
+    previous: bool,
+}
+
+impl PartialEq for Waiting {
+    fn eq(&self, other: &Self) -> bool {
+        self.cmp(other) == Ordering::Equal
+    }
+}
+
+impl Eq for Waiting {}
+
+impl PartialOrd for Waiting {
+    fn partial_cmp(&self, other: &Self) -> Option<Ordering> {
+        Some(self.cmp(other))
+    }
+}
+
+impl Ord for Waiting {
+    /// Reversed: the max-heap hands out the smallest bound first.
+    fn cmp(&self, other: &Self) -> Ordering {
+        by_key(other.key, self.key)
+    }
+}
+
+/// The waypoint where braking now ends (see `waypoints`).
+const BRAKING_WAYPOINT: usize = 1;
 
 /// What last frame's choice is ahead by.
 fn hysteresis(previous: bool) -> f64 {
@@ -1151,11 +1300,7 @@ mod tests {
     /// What `Ranking` must hand out: every candidate planned, sorted.
     fn planned_and_sorted(legs: &[Trajectory2D], request: &Request<'_>) -> Vec<(usize, f64, f64)> {
         let ranking = Ranking::new(legs, request);
-        let mut all: Vec<Candidate> = ranking
-            .waiting
-            .iter()
-            .map(|&((_, i, ts), previous)| ranking.plan(i, ts, previous))
-            .collect();
+        let mut all: Vec<Candidate> = ranking.waiting.iter().map(|&w| ranking.plan(w)).collect();
         all.sort_by(|a, b| by_key(a.key(), b.key()));
         all.iter().map(|c| (c.waypoint, c.switch, c.total)).collect()
     }
@@ -1165,6 +1310,7 @@ mod tests {
         let limits = MotionLimits::default();
         let mut rng = SplitMix64::new(9);
         let obstacles = Obstacles::default();
+        let brief = |c: &Candidate| (c.waypoint, c.switch, c.total);
         for _ in 0..200 {
             let request = request(&mut rng, &limits, &obstacles);
             let legs: Vec<Trajectory2D> = waypoints(&request)
@@ -1176,32 +1322,71 @@ mod tests {
             let mut ranking = Ranking::new(&legs, &request);
             let mut handed = Vec::new();
             while let Some(c) = ranking.next(&mut |_, _| false) {
-                handed.push((c.waypoint, c.switch, c.total));
+                handed.push(brief(c));
             }
             assert_eq!(handed, expected);
-            // ... and with some passed over unplanned, then all of them.
-            let mut ranking = Ranking::new(&legs, &request);
-            let mut first = Vec::new();
-            for _ in 0..20 {
-                let Some(c) = ranking.next(&mut |i, _| i % 3 == 0) else {
-                    break;
-                };
-                first.push((c.waypoint, c.switch, c.total));
+            // ... and with some passed over unplanned, then the fallback's: the first ones
+            // of all (those passed over included), then the later ones by the braking point.
+            for count in [10, 40, expected.len()] {
+                let mut ranking = Ranking::new(&legs, &request);
+                let mut first = Vec::new();
+                for _ in 0..20 {
+                    let Some(c) = ranking.next(&mut |i, _| i % 3 == 0) else {
+                        break;
+                    };
+                    first.push(brief(c));
+                }
+                let kept: Vec<_> = expected
+                    .iter()
+                    .filter(|c| c.0 % 3 != 0)
+                    .take(first.len())
+                    .copied()
+                    .collect();
+                assert_eq!(first, kept);
+                let fallback: Vec<_> = ranking.into_fallback(count).iter().map(brief).collect();
+                let (head, tail) = expected.split_at(count.min(expected.len()));
+                let braking = tail.iter().filter(|c| c.0 == BRAKING_WAYPOINT);
+                let wanted: Vec<_> = head.iter().chain(braking).copied().collect();
+                assert_eq!(fallback, wanted, "the fallback's {count}");
             }
-            let kept: Vec<_> = expected
-                .iter()
-                .filter(|c| c.0 % 3 != 0)
-                .take(first.len())
-                .copied()
-                .collect();
-            assert_eq!(first, kept);
-            let all: Vec<_> = ranking
-                .into_all()
-                .iter()
-                .map(|c| (c.waypoint, c.switch, c.total))
-                .collect();
-            assert_eq!(all, expected);
         }
+    }
+
+    #[test]
+    fn a_first_leg_swept_as_far_as_each_switch_needs_agrees_with_a_full_sweep() {
+        let limits = MotionLimits::default();
+        let mut rng = SplitMix64::new(11);
+        let (mut blocked, mut free) = (0, 0);
+        for _ in 0..100 {
+            let mut obstacles = crowd(&mut rng, 8);
+            if rng.uniform(0.0, 1.0) < 0.2 {
+                obstacles.boxes.push((Vec2::new(-0.5, -0.5), Vec2::new(0.3, 0.2)));
+            }
+            let checks = obstacles.checks();
+            for _ in 0..10 {
+                let request = request(&mut rng, &limits, &obstacles);
+                let leg = calc_motion_2d(request.pos, request.vel, request.target, &limits);
+                let until = leg.duration().min(HORIZON);
+                let full = checks.first_hit(&leg, 0.0, until, Margin::Grown);
+                let mut sweep = LegSweep::start(&checks, &leg);
+                // Asked in any order, as the ranking asks.
+                for _ in 0..8 {
+                    let ts = rng.uniform(0.0, until * 1.1);
+                    let expected = full.is_some_and(|h| h < ts);
+                    assert_eq!(
+                        checks.leg_blocked_before(&leg, until, ts, &mut sweep),
+                        expected,
+                        "at {ts}"
+                    );
+                    if expected {
+                        blocked += 1;
+                    } else {
+                        free += 1;
+                    }
+                }
+            }
+        }
+        assert!(blocked > 500 && free > 500, "{blocked} blocked, {free} free");
     }
 
     #[test]
