@@ -289,16 +289,21 @@ impl Obstacles {
 
     /// What the stretch touches first: the walls or an area, else the first disc (by index).
     fn segment_hits(&self, stretch: &Stretch, margin: Margin, near: &Near) -> Option<Blocker> {
-        let Stretch { a, b, .. } = *stretch;
-        if self.region.is_some_and(|r| !inside(b, r)) {
-            return Some(Blocker::Area);
-        }
-        if self.boxes.iter().any(|&(min, max)| segment_meets_box(a, b, min, max)) {
+        if self.area_hit(stretch) {
             return Some(Blocker::Area);
         }
         self.near_discs(near)
             .find(|(_, d)| d.hits(stretch, margin))
             .map(|(k, _)| Blocker::Disc(k))
+    }
+}
+
+impl Obstacles {
+    /// Whether the stretch ends beyond the walls or enters a forbidden area.
+    fn area_hit(&self, stretch: &Stretch) -> bool {
+        let Stretch { a, b, .. } = *stretch;
+        self.region.is_some_and(|r| !inside(b, r))
+            || self.boxes.iter().any(|&(min, max)| segment_meets_box(a, b, min, max))
     }
 }
 
@@ -329,28 +334,30 @@ impl Disc {
     }
 }
 
-/// The discs that blocked the latest checks of one `choose`, and when (s from now): the many
-/// candidates near one another mostly hit the same robot at about the same time, so it is
-/// tried first (one interval instead of a sweep).
+/// What blocked the latest checks of one `choose` (a disc, or the areas and walls), and when
+/// (s from now): the many candidates near one another mostly hit the same robot or area at
+/// about the same time, so it is tried first (two intervals instead of a sweep).
 #[derive(Debug, Clone, Copy, Default)]
 pub struct Hints {
-    recent: [Option<(usize, f64)>; HINTS],
+    recent: [Option<(Blocker, f64)>; HINTS],
     next: usize,
 }
 
 const HINTS: usize = 4;
+/// Checked intervals tried per hint (from the one that holds its time on).
+const HINT_INTERVALS: usize = 2;
 
 impl Hints {
-    fn remember(&mut self, disc: usize, time: f64) {
+    fn remember(&mut self, blocker: Blocker, time: f64) {
         if self
             .recent
             .iter()
             .flatten()
-            .any(|&(k, t)| k == disc && (t - time).abs() < CHECK_STEP)
+            .any(|&(b, t)| b == blocker && (t - time).abs() < CHECK_STEP)
         {
             return;
         }
-        self.recent[self.next] = Some((disc, time));
+        self.recent[self.next] = Some((blocker, time));
         self.next = (self.next + 1) % HINTS;
     }
 }
@@ -403,20 +410,36 @@ impl Checks<'_> {
         hints: &mut Hints,
     ) -> bool {
         let end = until.min(HORIZON);
-        for &(k, time) in hints.recent.iter().flatten() {
-            let steps = ((time - offset) / CHECK_STEP).floor();
+        for &(blocker, time) in hints.recent.iter().flatten() {
+            // The interval that holds the time (a hair early counts as in it: the times are
+            // sums of the same steps in another order) and the next one, where most of the
+            // candidates that miss the first meet the robot, a step later.
+            let steps = ((time - offset) / CHECK_STEP + 1e-9).floor();
             if steps < 0.0 || steps * CHECK_STEP >= end {
                 continue;
             }
-            let (ta, tb) = (steps * CHECK_STEP, (steps * CHECK_STEP + CHECK_STEP).min(end));
-            let stretch = Stretch {
-                ta: offset + ta,
-                a: trajectory.position_at(ta),
-                tb: offset + tb,
-                b: trajectory.position_at(tb),
-            };
-            if self.obstacles.discs[k].hits(&stretch, margin) {
-                return true;
+            let mut ta = steps * CHECK_STEP;
+            let mut a = trajectory.position_at(ta);
+            for _ in 0..HINT_INTERVALS {
+                if ta >= end {
+                    break;
+                }
+                let tb = (ta + CHECK_STEP).min(end);
+                let b = trajectory.position_at(tb);
+                let stretch = Stretch {
+                    ta: offset + ta,
+                    a,
+                    tb: offset + tb,
+                    b,
+                };
+                let hit = match blocker {
+                    Blocker::Disc(k) => self.obstacles.discs[k].hits(&stretch, margin),
+                    Blocker::Area => self.obstacles.area_hit(&stretch),
+                };
+                if hit {
+                    return true;
+                }
+                (ta, a) = (tb, b);
             }
         }
         let start = trajectory.position_at(0.0);
@@ -425,11 +448,10 @@ impl Checks<'_> {
             return true;
         }
         match self.first_blocker(trajectory, offset, until, margin) {
-            Some((time, Blocker::Disc(k))) => {
-                hints.remember(k, time);
+            Some((time, blocker)) => {
+                hints.remember(blocker, time);
                 true
             }
-            Some((_, Blocker::Area)) => true,
             None => false,
         }
     }
@@ -1395,7 +1417,12 @@ mod tests {
         let mut rng = SplitMix64::new(10);
         let (mut blocked, mut free) = (0, 0);
         for _ in 0..100 {
-            let obstacles = crowd(&mut rng, 8);
+            let mut obstacles = crowd(&mut rng, 8);
+            // Sometimes an area and walls too: their hits are hinted as well.
+            if rng.uniform(0.0, 1.0) < 0.3 {
+                obstacles.boxes.push((Vec2::new(-0.5, -0.5), Vec2::new(0.3, 0.2)));
+                obstacles.region = Some((Vec2::new(-2.5, -2.0), Vec2::new(2.5, 2.0)));
+            }
             let checks = obstacles.checks();
             let mut hints = Hints::default();
             for _ in 0..20 {
