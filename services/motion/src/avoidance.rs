@@ -299,6 +299,12 @@ impl Obstacles {
 }
 
 impl Obstacles {
+    /// Whether a trajectory starting at `start` is blocked from its start: beyond the walls or
+    /// in a forbidden area.
+    fn blocked_at(&self, start: Vec2) -> bool {
+        self.region.is_some_and(|r| !inside(start, r)) || self.boxes.iter().any(|b| inside(start, *b))
+    }
+
     /// Whether the stretch ends beyond the walls or enters a forbidden area.
     fn area_hit(&self, stretch: &Stretch) -> bool {
         let Stretch { a, b, .. } = *stretch;
@@ -374,9 +380,7 @@ impl Checks<'_> {
     /// The start (s from now) of the first checked interval in which `trajectory`, begun
     /// `offset` s from now, touches an obstacle, over its own times `[0, until]`.
     pub fn first_hit(&self, trajectory: &Trajectory2D, offset: f64, until: f64, margin: Margin) -> Option<f64> {
-        let obstacles = self.obstacles;
-        let start = trajectory.position_at(0.0);
-        if obstacles.region.is_some_and(|r| !inside(start, r)) || obstacles.boxes.iter().any(|b| inside(start, *b)) {
+        if self.obstacles.blocked_at(trajectory.position_at(0.0)) {
             return Some(offset);
         }
         self.first_blocker(trajectory, offset, until, margin).map(|(t, _)| t)
@@ -442,9 +446,7 @@ impl Checks<'_> {
                 (ta, a) = (tb, b);
             }
         }
-        let start = trajectory.position_at(0.0);
-        let obstacles = self.obstacles;
-        if obstacles.region.is_some_and(|r| !inside(start, r)) || obstacles.boxes.iter().any(|b| inside(start, *b)) {
+        if self.obstacles.blocked_at(trajectory.position_at(0.0)) {
             return true;
         }
         match self.first_blocker(trajectory, offset, until, margin) {
@@ -638,9 +640,7 @@ impl LegSweep {
     /// `Checks::first_hit` has it).
     fn start(checks: &Checks<'_>, trajectory: &Trajectory2D) -> LegSweep {
         let cursor = Cursor::start(trajectory);
-        let obstacles = checks.obstacles;
-        let outside = obstacles.region.is_some_and(|r| !inside(cursor.point, r));
-        if outside || obstacles.boxes.iter().any(|b| inside(cursor.point, *b)) {
+        if checks.obstacles.blocked_at(cursor.point) {
             LegSweep::Hit(0.0)
         } else {
             LegSweep::Clear(cursor)
