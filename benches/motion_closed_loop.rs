@@ -3,7 +3,9 @@
 //! intercepted. Prints markdown tables; quality figures are deterministic for the seeds, the
 //! timings are not.
 //!
-//! `cargo bench -p benches --bench motion_closed_loop [-- SEEDS]` (default 8 seeds).
+//! `cargo bench -p benches --bench motion_closed_loop [-- SEEDS [MOTION_SEED]]` (default 8
+//! seeds, motion seed 0). Another motion seed (motion's random waypoints) shows how far the
+//! figures move by chance: compare a change with that spread, not with one run.
 
 use benches::{date, machine};
 use domain::Skill;
@@ -13,19 +15,23 @@ use simulator::TouchKind;
 const GOALS: usize = 100;
 const PASSES: usize = 50;
 
-fn seeds() -> u64 {
+/// The numeric arguments: seeds, then the motion seed.
+fn numbers() -> Vec<u64> {
     std::env::args()
         .skip(1)
         .filter(|a| !a.starts_with('-'))
-        .find_map(|a| a.parse().ok())
-        .unwrap_or(8)
+        .filter_map(|a| a.parse().ok())
+        .collect()
 }
 
 fn main() {
-    let seeds = seeds();
+    let numbers = numbers();
+    let seeds = numbers.first().copied().unwrap_or(8);
+    let motion_seed = numbers.get(1).copied().unwrap_or(0);
     println!("# Motion in closed loop with the simulator\n");
     println!("- machine: {}", machine());
-    println!("- date: {} (UTC)\n", date());
+    println!("- date: {} (UTC)", date());
+    println!("- motion seed: {motion_seed}\n");
     println!("## Random poses among six robots moving at 1 m/s ({GOALS} poses a seed)\n");
     println!(
         "`free`: goals whose straight CalcMotion2D path keeps clear of the movers; `ratio`: time taken / \
@@ -37,7 +43,7 @@ fn main() {
     let (mut arrived, mut total, mut contacts, mut closest) = (0, 0, 0, f64::INFINITY);
     let mut control_us = Vec::new();
     for seed in 1..=seeds {
-        let report = drive_to_random_poses(seed, GOALS);
+        let report = drive_to_random_poses(seed, GOALS, motion_seed);
         let free = report.ratios(true);
         let blocked = report.ratios(false);
         let reached = report.arrivals.iter().filter(|a| a.actual.is_some()).count();
@@ -88,7 +94,7 @@ fn main() {
         let (mut played, mut intercepted, mut caught, mut kicked, mut bounced, mut violations) = (0, 0, 0, 0, 0, 0);
         let mut control_us = Vec::new();
         for seed in 1..=seeds {
-            let report = receive_passes(seed, PASSES, skill);
+            let report = receive_passes(seed, PASSES, skill, motion_seed);
             let count = |kind| report.outcomes.iter().filter(|o| o.touch == Some(kind)).count();
             played += report.outcomes.len();
             intercepted += report.intercepted();

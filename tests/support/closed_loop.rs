@@ -421,11 +421,19 @@ impl PosesReport {
     }
 }
 
+/// Motion's state with its random waypoints drawn from `motion_seed` (0: motion's default).
+/// Another motion seed drives equally well but differently: the spread of a closed-loop figure
+/// over motion seeds is how far it moves by chance.
+pub fn motion_state(motion_seed: u64) -> MotionState {
+    MotionState::new(motion::DEFAULT_SEED ^ motion_seed.wrapping_mul(0x9E37_79B9_7F4A_7C15))
+}
+
 /// The driver (blue 1) goes to `goals` random poses (in the field, 0.2 m clear of the defense
 /// areas, off the movers' lanes, at least 0.5 m from the previous one, any heading) among six
 /// robots that move back and forth at 1 m/s; `seed` chooses the poses and where the movers
-/// start on their lines. A pose is reached within 5 cm and 0.1 rad, below 0.1 m/s.
-pub fn drive_to_random_poses(seed: u64, goals: usize) -> PosesReport {
+/// start on their lines, `motion_seed` motion's random waypoints (see `motion_state`). A pose
+/// is reached within 5 cm and 0.1 rad, below 0.1 m/s.
+pub fn drive_to_random_poses(seed: u64, goals: usize, motion_seed: u64) -> PosesReport {
     const DRIVER: u32 = 1;
     const LANE_CLEARANCE: f64 = 0.35;
     let config = MotionConfig::default();
@@ -472,7 +480,7 @@ pub fn drive_to_random_poses(seed: u64, goals: usize) -> PosesReport {
     );
 
     let field = Field::division_b();
-    let mut state = MotionState::default();
+    let mut state = motion_state(motion_seed);
     let mut arrivals: Vec<Arrival> = Vec::new();
     let mut min_clearance = f64::INFINITY;
     let mut collisions = 0usize;
@@ -686,7 +694,8 @@ pub const PASS_SLACK: f64 = 0.3;
 /// heading, and with at least `PASS_SLACK` to get on the path (`max_slack_intercept`). The
 /// receiver runs `skill` (`Receive`, or `Intercept` toward their goal at 4 m/s). A pass is
 /// intercepted when the receiver touches the ball before it leaves the field (or 8 s pass).
-pub fn receive_passes(seed: u64, passes: usize, skill: Skill) -> PassReport {
+/// `motion_seed` as in `drive_to_random_poses`.
+pub fn receive_passes(seed: u64, passes: usize, skill: Skill, motion_seed: u64) -> PassReport {
     const RECEIVER: u32 = 1;
     let config = MotionConfig::default();
     let limits = limits(&config);
@@ -696,7 +705,7 @@ pub fn receive_passes(seed: u64, passes: usize, skill: Skill) -> PassReport {
     let mut rng = SplitMix64::new(seed);
     let mut sim = simulator(seed);
     keep_only(&mut sim, &[RECEIVER], &[]);
-    let mut state = MotionState::default();
+    let mut state = motion_state(motion_seed);
     let mut report = PassReport {
         outcomes: Vec::new(),
         rejected: 0,
