@@ -22,10 +22,11 @@
 //! Cheap where it can be without changing the choice: the candidates are planned lazily in the
 //! order of their time (`Ranking`: a lower bound first, the CalcMotion2D only once the bound is
 //! the smallest left), one whose first leg is blocked before its switch is passed over unplanned,
-//! a check first tries the robot that blocked the latest ones (`Hints`), and a sweep samples a
+//! a check first tries what blocked the latest ones (`Hints`: a robot, or the walls and areas),
+//! a first leg is swept only as far as its switch times ask (`LegSweep`), and a sweep samples a
 //! chunk at a time with the discs near that chunk (`Checks`), so a check that hits early stops
-//! early. When nothing keeps the grown clearances, the fallback plans only what it sweeps (the
-//! fastest `FALLBACK_CANDIDATES` and the ways by the braking point), not every candidate.
+//! early. When nothing keeps the grown clearances, the fallback plans little more than what it
+//! sweeps (the fastest `FALLBACK_CANDIDATES` and the ways by the braking point).
 
 use domain::calc_motion::{calc_motion_2d, time_2d_lower_bound, MotionLimits, TargetRegion, Trajectory2D};
 use domain::geometry::distance_to_segment;
@@ -125,10 +126,11 @@ impl Disc {
     }
 
     /// The box the disc's centre sweeps over the horizon, grown by its largest radius: no
-    /// check can find it outside.
+    /// check can find it outside. A check interval that begins by `until` is checked to its
+    /// end, up to `CHECK_STEP` later, so the box reaches that far too.
     fn swept_box(&self) -> (Vec2, Vec2) {
         let reach = Vec2::repeat(self.radius + self.growth);
-        let end = self.at(self.until.min(HORIZON));
+        let end = self.at((self.until + CHECK_STEP).min(HORIZON));
         (self.pos.inf(&end) - reach, self.pos.sup(&end) + reach)
     }
 
@@ -402,9 +404,9 @@ impl Checks<'_> {
         hit
     }
 
-    /// Whether `trajectory` touches an obstacle (`first_hit(..).is_some()`), trying the discs
-    /// of `hints` first, at the interval of this trajectory's own checks that holds the time
-    /// they blocked another.
+    /// Whether `trajectory` touches an obstacle (`first_hit(..).is_some()`), trying what
+    /// `hints` holds first (a disc, or the walls and areas), at the interval of this
+    /// trajectory's own checks that holds the time it blocked another and at the next one.
     pub fn blocked(
         &self,
         trajectory: &Trajectory2D,
@@ -522,9 +524,12 @@ impl Checks<'_> {
         self.sweep_on(trajectory, offset, until, until, &mut cursor, visit)
     }
 
-    /// `sweep` from `cursor` on, over the intervals that begin before `stop` only; the cursor
-    /// is left where it stopped, so that a later call goes on from there with the very same
-    /// intervals a whole sweep has.
+    /// `sweep` from `cursor` on, over the intervals that begin before `stop` only; when every
+    /// one was visited, the cursor is left where they end, so that a later call goes on from
+    /// there with the very same intervals a whole sweep has (after a visit that stops the
+    /// sweep, it is at the end of that chunk: do not go on from there). The chunks may fall
+    /// elsewhere than a whole sweep's, which changes nothing: the discs near a chunk are all
+    /// that may touch any interval in it (`Disc::swept_box`, `Disc::may_meet_between`).
     fn sweep_on(
         &self,
         trajectory: &Trajectory2D,
@@ -1152,8 +1157,8 @@ impl<'a> Ranking<'a> {
     }
 
     /// What the fallback sweeps: the first `count` candidates in order (those passed over
-    /// included), then every later way by the braking point (waypoint 1), in order. Only
-    /// these are planned, besides those planned already.
+    /// included), then every later way by the braking point (waypoint 1), in order. Planned on
+    /// the way: these, and the few whose bounds came before the last of the first `count`.
     fn into_fallback(mut self, count: usize) -> Vec<Candidate> {
         // Those passed over wait again, to be planned when their bounds come up.
         let ranked_before = std::mem::take(&mut self.ranked);
@@ -1372,6 +1377,56 @@ mod tests {
                 assert_eq!(fallback, wanted, "the fallback's {count}");
             }
         }
+    }
+
+    #[test]
+    fn the_discs_near_an_interval_include_every_disc_that_touches_it() {
+        // A robot at 4 m/s predicted braking (checked until 0.6 s): it is met in the interval
+        // that begins at 0.6 s, beyond where it is at 0.6 s.
+        let obstacles = Obstacles {
+            discs: Disc::robot(Vec2::zeros(), Vec2::new(4.0, 0.0), 0.23, 0.06).collect(),
+            ..Obstacles::default()
+        };
+        let stretch = Stretch {
+            ta: 0.6,
+            a: Vec2::new(1.99, 0.1),
+            tb: 0.65,
+            b: Vec2::new(2.0, 0.0),
+        };
+        assert!(obstacles.discs[1].hits(&stretch, Margin::Grown));
+        let near = obstacles
+            .checks()
+            .near((stretch.a.inf(&stretch.b), stretch.a.sup(&stretch.b)), 0.6, 0.65);
+        assert!(near.0 & 0b10 != 0, "the braking prediction is near");
+        // And at random.
+        let mut rng = SplitMix64::new(12);
+        let mut touching = 0;
+        for _ in 0..200 {
+            let obstacles = crowd(&mut rng, 6);
+            let checks = obstacles.checks();
+            for _ in 0..50 {
+                // Intervals of a trajectory begun at a switch time begin anywhere.
+                let ta = rng.uniform(0.0, HORIZON - CHECK_STEP);
+                let tb = ta + CHECK_STEP;
+                // Around where one of the discs is at the interval's end, so that many touch.
+                let k = (rng.uniform(0.0, obstacles.discs.len() as f64) as usize).min(obstacles.discs.len() - 1);
+                let around = obstacles.discs[k].at(tb);
+                let a = around + Vec2::new(rng.uniform(-0.4, 0.4), rng.uniform(-0.4, 0.4));
+                let b = a + Vec2::new(rng.uniform(-0.15, 0.15), rng.uniform(-0.15, 0.15));
+                let stretch = Stretch { ta, a, tb, b };
+                let near = checks.near((a.inf(&b), a.sup(&b)), ta, tb);
+                for (k, d) in obstacles.discs.iter().enumerate() {
+                    if d.hits(&stretch, Margin::Grown) {
+                        touching += 1;
+                        assert!(
+                            near.0 & (1 << k) != 0,
+                            "disc {k} {d:?} touches {stretch:?} but is not near it"
+                        );
+                    }
+                }
+            }
+        }
+        assert!(touching > 500, "{touching} touches");
     }
 
     #[test]
