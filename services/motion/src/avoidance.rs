@@ -1011,41 +1011,44 @@ struct Candidate {
 }
 
 impl Candidate {
-    fn key(&self) -> (f64, usize, f64) {
-        (self.total, self.waypoint, self.switch)
+    fn key(&self) -> Key {
+        Key(self.total, self.waypoint, self.switch)
     }
 }
 
-/// A planned candidate in the heap.
+/// What candidates are ordered by: (time or its bound, waypoint, switch time). Faster first;
+/// ties by waypoint, then switch time.
 #[derive(Debug, Clone, Copy)]
-struct Planned {
-    key: (f64, usize, f64),
-    index: usize,
-}
+struct Key(f64, usize, f64);
 
-impl PartialEq for Planned {
+impl PartialEq for Key {
     fn eq(&self, other: &Self) -> bool {
         self.cmp(other) == Ordering::Equal
     }
 }
 
-impl Eq for Planned {}
+impl Eq for Key {}
 
-impl PartialOrd for Planned {
+impl PartialOrd for Key {
     fn partial_cmp(&self, other: &Self) -> Option<Ordering> {
         Some(self.cmp(other))
     }
 }
 
-impl Ord for Planned {
-    /// Faster first; ties by waypoint, then switch time.
+impl Ord for Key {
     fn cmp(&self, other: &Self) -> Ordering {
-        by_key(self.key, other.key)
+        self.0
+            .total_cmp(&other.0)
+            .then(self.1.cmp(&other.1))
+            .then(self.2.total_cmp(&other.2))
     }
 }
 
-fn by_key(a: (f64, usize, f64), b: (f64, usize, f64)) -> Ordering {
-    a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)).then(a.2.total_cmp(&b.2))
+/// A planned candidate in the heap (keys are unique: the index never decides).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
+struct Planned {
+    key: Key,
+    index: usize,
 }
 
 /// The candidates in the order of their total time, each planned only when the order needs
@@ -1058,7 +1061,7 @@ struct Ranking<'a> {
     target: Vec2,
     limits: &'a MotionLimits,
     /// Not planned yet, the smallest bound first.
-    waiting: BinaryHeap<Waiting>,
+    waiting: BinaryHeap<Reverse<Waiting>>,
     /// Planned, not handed out yet: (key, index into `store`), the smallest key first.
     planned: BinaryHeap<Reverse<Planned>>,
     /// The planned candidates (their trajectories are too large to move about in the heap).
@@ -1090,10 +1093,10 @@ impl<'a> Ranking<'a> {
                 let (p, v) = leg.state_at(ts);
                 let region = TargetRegion::around_segment(p, request.target, request.target, 0.0);
                 let bound = ts + time_2d_lower_bound(v, &region, request.limits) - hysteresis(previous);
-                waiting.push(Waiting {
-                    key: (bound, i, ts),
+                waiting.push(Reverse(Waiting {
+                    key: Key(bound, i, ts),
                     previous,
-                });
+                }));
             }
         }
         Ranking {
@@ -1110,7 +1113,7 @@ impl<'a> Ranking<'a> {
 
     fn plan(&self, waiting: Waiting) -> Candidate {
         let Waiting {
-            key: (_, i, ts),
+            key: Key(_, i, ts),
             previous,
         } = waiting;
         let (p, v) = self.legs[i].state_at(ts);
@@ -1126,12 +1129,8 @@ impl<'a> Ranking<'a> {
     /// The fastest candidate not handed out yet, passing over (unplanned) those for which
     /// `pass(waypoint, switch time)` holds.
     fn next(&mut self, pass: &mut dyn FnMut(usize, f64) -> bool) -> Option<&Candidate> {
-        while let Some(&waiting) = self.waiting.peek() {
-            if self
-                .planned
-                .peek()
-                .is_some_and(|p| by_key(waiting.key, p.0.key) == Ordering::Greater)
-            {
+        while let Some(&Reverse(waiting)) = self.waiting.peek() {
+            if self.planned.peek().is_some_and(|p| waiting.key > p.0.key) {
                 break;
             }
             self.waiting.pop();
@@ -1143,7 +1142,7 @@ impl<'a> Ranking<'a> {
     }
 
     fn plan_or_pass(&mut self, waiting: Waiting, pass: &mut dyn FnMut(usize, f64) -> bool) {
-        let (_, i, ts) = waiting.key;
+        let Key(_, i, ts) = waiting.key;
         if pass(i, ts) {
             self.passed.push(waiting);
             return;
@@ -1163,13 +1162,10 @@ impl<'a> Ranking<'a> {
         // Those passed over wait again, to be planned when their bounds come up.
         let ranked_before = std::mem::take(&mut self.ranked);
         let passed = std::mem::take(&mut self.passed);
-        self.waiting.extend(passed);
+        self.waiting.extend(passed.into_iter().map(Reverse));
         // Hand out until `count` of the known ones come before every one not handed out.
         while let Some(last) = self.next(&mut |_, _| false).map(Candidate::key) {
-            let earlier = ranked_before
-                .iter()
-                .filter(|&&k| by_key(self.store[k].key(), last) == Ordering::Less)
-                .count();
+            let earlier = ranked_before.iter().filter(|&&k| self.store[k].key() < last).count();
             if self.ranked.len() + earlier >= count {
                 break;
             }
@@ -1179,13 +1175,13 @@ impl<'a> Ranking<'a> {
             .chain(&self.ranked)
             .map(|&k| self.store[k])
             .collect();
-        known.sort_by(|a, b| by_key(a.key(), b.key()));
+        known.sort_by_key(Candidate::key);
         let later = known.split_off(count.min(known.len()));
         let unplanned: Vec<Waiting> = self
             .waiting
             .iter()
+            .map(|w| w.0)
             .filter(|w| w.key.1 == BRAKING_WAYPOINT)
-            .copied()
             .collect();
         let mut braking: Vec<Candidate> = later
             .into_iter()
@@ -1193,41 +1189,18 @@ impl<'a> Ranking<'a> {
             .filter(|c| c.waypoint == BRAKING_WAYPOINT)
             .chain(unplanned.into_iter().map(|w| self.plan(w)))
             .collect();
-        braking.sort_by(|a, b| by_key(a.key(), b.key()));
+        braking.sort_by_key(Candidate::key);
         known.extend(braking);
         known
     }
 }
 
-/// A candidate waiting to be planned, with the lower bound of its time: the smallest first
-/// out of the heap.
-#[derive(Debug, Clone, Copy)]
+/// A candidate waiting to be planned, with the lower bound of its time in its key.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
 struct Waiting {
-    /// (bound, waypoint, switch time)
-    key: (f64, usize, f64),
+    key: Key,
     /// Whether it is last frame's choice.
     previous: bool,
-}
-
-impl PartialEq for Waiting {
-    fn eq(&self, other: &Self) -> bool {
-        self.cmp(other) == Ordering::Equal
-    }
-}
-
-impl Eq for Waiting {}
-
-impl PartialOrd for Waiting {
-    fn partial_cmp(&self, other: &Self) -> Option<Ordering> {
-        Some(self.cmp(other))
-    }
-}
-
-impl Ord for Waiting {
-    /// Reversed: the max-heap hands out the smallest bound first.
-    fn cmp(&self, other: &Self) -> Ordering {
-        by_key(other.key, self.key)
-    }
 }
 
 /// The waypoint where braking now ends (see `waypoints`).
@@ -1327,8 +1300,8 @@ mod tests {
     /// What `Ranking` must hand out: every candidate planned, sorted.
     fn planned_and_sorted(legs: &[Trajectory2D], request: &Request<'_>) -> Vec<(usize, f64, f64)> {
         let ranking = Ranking::new(legs, request);
-        let mut all: Vec<Candidate> = ranking.waiting.iter().map(|&w| ranking.plan(w)).collect();
-        all.sort_by(|a, b| by_key(a.key(), b.key()));
+        let mut all: Vec<Candidate> = ranking.waiting.iter().map(|w| ranking.plan(w.0)).collect();
+        all.sort_by_key(Candidate::key);
         all.iter().map(|c| (c.waypoint, c.switch, c.total)).collect()
     }
 
