@@ -38,3 +38,75 @@ pub fn date() -> String {
     let year = yoe + era * 400 + i64::from(month <= 2);
     format!("{year:04}-{month:02}-{day:02}")
 }
+
+/// The 95 % Wilson score interval of a rate (`successes` of `n`), as fractions.
+pub fn wilson(successes: usize, n: usize) -> (f64, f64) {
+    if n == 0 {
+        return (0.0, 1.0);
+    }
+    let z = 1.96_f64;
+    let n = n as f64;
+    let p = successes as f64 / n;
+    let centre = p + z * z / (2.0 * n);
+    let spread = z * (p * (1.0 - p) / n + z * z / (4.0 * n * n)).sqrt();
+    let scale = 1.0 + z * z / n;
+    ((centre - spread) / scale, (centre + spread) / scale)
+}
+
+/// `job` applied to every item, on as many threads as the machine has: the results in the
+/// items' order (each job must be independent of the others, as a seeded run is).
+pub fn in_parallel<T: Sync, R: Send>(items: &[T], job: impl Fn(&T) -> R + Sync) -> Vec<R> {
+    use std::sync::atomic::{AtomicUsize, Ordering};
+    let threads = std::thread::available_parallelism()
+        .map_or(1, |n| n.get())
+        .clamp(1, items.len().max(1));
+    let next = AtomicUsize::new(0);
+    let mut results: Vec<Option<R>> = (0..items.len()).map(|_| None).collect();
+    std::thread::scope(|scope| {
+        let workers: Vec<_> = (0..threads)
+            .map(|_| {
+                scope.spawn(|| {
+                    let mut done = Vec::new();
+                    loop {
+                        let i = next.fetch_add(1, Ordering::Relaxed);
+                        let Some(item) = items.get(i) else { break done };
+                        done.push((i, job(item)));
+                    }
+                })
+            })
+            .collect();
+        for worker in workers {
+            for (i, result) in worker.join().expect("a benchmark job panicked") {
+                results[i] = Some(result);
+            }
+        }
+    });
+    results.into_iter().map(|r| r.expect("every job ran")).collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_wilson_interval_holds_the_rate_and_narrows_with_more_trials() {
+        let (lo, hi) = wilson(90, 100);
+        assert!(lo < 0.9 && 0.9 < hi, "({lo}, {hi})");
+        // Worked value: 90 of 100 gives (0.8256, 0.9448).
+        assert!((lo - 0.8256).abs() < 1e-3 && (hi - 0.9448).abs() < 1e-3, "({lo}, {hi})");
+        let (lo_more, hi_more) = wilson(900, 1000);
+        assert!(hi_more - lo_more < hi - lo);
+        assert_eq!(wilson(0, 0), (0.0, 1.0));
+        assert!(wilson(0, 10).0.abs() < 1e-12 && wilson(10, 10).1 > 1.0 - 1e-12);
+    }
+
+    #[test]
+    fn parallel_jobs_come_back_in_the_order_of_their_items() {
+        let items: Vec<u64> = (0..37).collect();
+        assert_eq!(
+            in_parallel(&items, |i| i * i),
+            items.iter().map(|i| i * i).collect::<Vec<_>>()
+        );
+        assert!(in_parallel(&[] as &[u64], |i| *i).is_empty());
+    }
+}

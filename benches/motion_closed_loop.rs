@@ -1,21 +1,26 @@
 //! Motion driving simulated robots, over many seeds (the acceptance runs of
 //! `tests/motion_sim.rs` with more statistics): random poses among six moving robots, and passes
 //! intercepted. Prints markdown tables; quality figures are deterministic for the seeds, the
-//! timings are not.
+//! timings are not (the runs share the machine's threads).
 //!
-//! `cargo bench -p benches --bench motion_closed_loop [-- SEEDS [MOTION_SEED]]` (default 8
-//! seeds, motion seed 0). Another motion seed (motion's random waypoints) shows how far the
-//! figures move by chance: compare a change with that spread, not with one run.
+//! `cargo bench -p benches --bench motion_closed_loop [-- SEEDS [MOTION_SEED [MOTION_SEEDS]]]`
+//! (default 8 seeds, motion seed 0, one motion seed). Another motion seed (motion's random
+//! waypoints) plays the same seeds differently, and the figures move by chance: with 32 seeds
+//! the free goals' p90 ranged over 1.027-1.038 for motion seeds 0-3 of one build. So compare
+//! a change over several motion seeds (`-- 32 0 4`: one row per motion seed, then their mean
+//! and range), never by one run.
 
-use benches::{date, machine};
+use benches::{date, in_parallel, machine, wilson};
 use domain::Skill;
-use integration_tests::closed_loop::{drive_to_random_poses, percentile, receive_passes, PASS_SLACK};
+use integration_tests::closed_loop::{
+    drive_to_random_poses, percentile, receive_passes, PassReport, PosesReport, PASS_SLACK,
+};
 use simulator::TouchKind;
 
 const GOALS: usize = 100;
 const PASSES: usize = 50;
 
-/// The numeric arguments: seeds, then the motion seed.
+/// The numeric arguments: seeds, the first motion seed, how many motion seeds.
 fn numbers() -> Vec<u64> {
     std::env::args()
         .skip(1)
@@ -24,90 +29,174 @@ fn numbers() -> Vec<u64> {
         .collect()
 }
 
+/// The random-pose figures of some runs together.
+struct Poses {
+    arrived: usize,
+    goals: usize,
+    contacts: usize,
+    closest: f64,
+    free: usize,
+    within: usize,
+    free_p50: f64,
+    free_p90: f64,
+    blocked_p50: f64,
+    control_us: f64,
+}
+
+impl Poses {
+    fn of<'a>(reports: impl IntoIterator<Item = &'a PosesReport>) -> Poses {
+        let (mut free, mut blocked, mut control) = (Vec::new(), Vec::new(), Vec::new());
+        let mut figures = Poses {
+            arrived: 0,
+            goals: 0,
+            contacts: 0,
+            closest: f64::INFINITY,
+            free: 0,
+            within: 0,
+            free_p50: 0.0,
+            free_p90: 0.0,
+            blocked_p50: 0.0,
+            control_us: 0.0,
+        };
+        for report in reports {
+            figures.arrived += report.arrivals.iter().filter(|a| a.actual.is_some()).count();
+            figures.goals += report.arrivals.len();
+            figures.contacts += report.collisions;
+            figures.closest = figures.closest.min(report.min_clearance);
+            free.extend(report.ratios(true));
+            blocked.extend(report.ratios(false));
+            control.push(report.control.mean_us());
+        }
+        for v in [&mut free, &mut blocked, &mut control] {
+            v.sort_by(f64::total_cmp);
+        }
+        figures.free = free.len();
+        figures.within = free.iter().filter(|r| **r <= 1.1).count();
+        figures.free_p50 = percentile(&free, 0.5);
+        figures.free_p90 = percentile(&free, 0.9);
+        figures.blocked_p50 = percentile(&blocked, 0.5);
+        figures.control_us = percentile(&control, 0.5);
+        figures
+    }
+
+    fn within_percent(&self) -> f64 {
+        100.0 * self.within as f64 / self.free.max(1) as f64
+    }
+
+    fn row(&self, label: &str) -> String {
+        format!(
+            "| {label} | {}/{} | {} | {:.3} | {} | {} ({:.1}%) | {:.3} | {:.3} | {:.3} | {:.1} |",
+            self.arrived,
+            self.goals,
+            self.contacts,
+            self.closest,
+            self.free,
+            self.within,
+            self.within_percent(),
+            self.free_p50,
+            self.free_p90,
+            self.blocked_p50,
+            self.control_us,
+        )
+    }
+}
+
+/// "mean (min-max)" of a figure over the motion seeds' rows.
+fn spread(rows: &[Poses], figure: impl Fn(&Poses) -> f64, decimals: usize) -> String {
+    let values: Vec<f64> = rows.iter().map(figure).collect();
+    let mean = values.iter().sum::<f64>() / values.len().max(1) as f64;
+    let (min, max) = values.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| {
+        (lo.min(*v), hi.max(*v))
+    });
+    format!("{mean:.decimals$} ({min:.decimals$}-{max:.decimals$})")
+}
+
 fn main() {
     let numbers = numbers();
     let seeds = numbers.first().copied().unwrap_or(8);
-    let motion_seed = numbers.get(1).copied().unwrap_or(0);
+    let first_motion_seed = numbers.get(1).copied().unwrap_or(0);
+    let motion_seeds: Vec<u64> = (first_motion_seed..)
+        .take(numbers.get(2).map_or(1, |&n| n.max(1) as usize))
+        .collect();
     println!("# Motion in closed loop with the simulator\n");
     println!("- machine: {}", machine());
     println!("- date: {} (UTC)", date());
-    println!("- motion seed: {motion_seed}\n");
+    println!("- motion seeds: {motion_seeds:?}\n");
+    let runs: Vec<(u64, u64)> = motion_seeds
+        .iter()
+        .flat_map(|&m| (1..=seeds).map(move |seed| (m, seed)))
+        .collect();
+
     println!("## Random poses among six robots moving at 1 m/s ({GOALS} poses a seed)\n");
     println!(
         "`free`: goals whose straight CalcMotion2D path keeps clear of the movers; `ratio`: time taken / \
          `time_2d` from the start state; `within 10%` counts free goals.\n"
     );
-    println!("| seed | arrived | contacts | closest (m) | free | within 10% | ratio p50 | ratio p90 | blocked p50 | control (us) |");
+    let poses = in_parallel(&runs, |&(motion_seed, seed)| {
+        drive_to_random_poses(seed, GOALS, motion_seed)
+    });
+    let first = if motion_seeds.len() == 1 { "seed" } else { "motion seed" };
+    println!("| {first} | arrived | contacts | closest (m) | free | within 10% | ratio p50 | ratio p90 | blocked p50 | control (us) |");
     println!("|---|---|---|---|---|---|---|---|---|---|");
-    let (mut all_free, mut all_blocked) = (Vec::new(), Vec::new());
-    let (mut arrived, mut total, mut contacts, mut closest) = (0, 0, 0, f64::INFINITY);
-    let mut control_us = Vec::new();
-    for seed in 1..=seeds {
-        let report = drive_to_random_poses(seed, GOALS, motion_seed);
-        let free = report.ratios(true);
-        let blocked = report.ratios(false);
-        let reached = report.arrivals.iter().filter(|a| a.actual.is_some()).count();
-        let within = free.iter().filter(|r| **r <= 1.1).count();
-        let us = report.control.mean_us();
+    let per_motion_seed: Vec<Poses> = motion_seeds
+        .iter()
+        .map(|&m| Poses::of(runs.iter().zip(&poses).filter(|((rm, _), _)| *rm == m).map(|(_, p)| p)))
+        .collect();
+    if motion_seeds.len() == 1 {
+        for ((_, seed), report) in runs.iter().zip(&poses) {
+            println!("{}", Poses::of([report]).row(&seed.to_string()));
+        }
+        println!("{}\n", per_motion_seed[0].row("all"));
+    } else {
+        for (m, figures) in motion_seeds.iter().zip(&per_motion_seed) {
+            println!("{}", figures.row(&m.to_string()));
+        }
         println!(
-            "| {seed} | {reached}/{} | {} | {:.3} | {} | {within} ({:.1}%) | {:.3} | {:.3} | {:.3} | {us:.1} |",
-            report.arrivals.len(),
-            report.collisions,
-            report.min_clearance,
-            free.len(),
-            100.0 * within as f64 / free.len().max(1) as f64,
-            percentile(&free, 0.5),
-            percentile(&free, 0.9),
-            percentile(&blocked, 0.5),
+            "\nOver the {} motion seeds, mean (range): free ratio p90 {}, blocked p50 {}, within 10% {} %, \
+             contacts {}, arrived {} of {}.\n",
+            motion_seeds.len(),
+            spread(&per_motion_seed, |p| p.free_p90, 3),
+            spread(&per_motion_seed, |p| p.blocked_p50, 3),
+            spread(&per_motion_seed, Poses::within_percent, 1),
+            spread(&per_motion_seed, |p| p.contacts as f64, 1),
+            per_motion_seed.iter().map(|p| p.arrived).sum::<usize>(),
+            per_motion_seed.iter().map(|p| p.goals).sum::<usize>(),
         );
-        arrived += reached;
-        total += report.arrivals.len();
-        contacts += report.collisions;
-        closest = closest.min(report.min_clearance);
-        control_us.push(us);
-        all_free.extend(free);
-        all_blocked.extend(blocked);
     }
-    all_free.sort_by(f64::total_cmp);
-    all_blocked.sort_by(f64::total_cmp);
-    control_us.sort_by(f64::total_cmp);
-    let within = all_free.iter().filter(|r| **r <= 1.1).count();
-    println!(
-        "| all | {arrived}/{total} | {contacts} | {closest:.3} | {} | {within} ({:.1}%) | {:.3} | {:.3} | {:.3} | {:.1} |\n",
-        all_free.len(),
-        100.0 * within as f64 / all_free.len().max(1) as f64,
-        percentile(&all_free, 0.5),
-        percentile(&all_free, 0.9),
-        percentile(&all_blocked, 0.5),
-        percentile(&control_us, 0.5),
-    );
 
     println!("## Passes intercepted ({PASSES} passes a seed and skill)\n");
     println!(
         "Random speed (2-6 m/s) and direction; the receiver starts at rest 0.3-1.5 m off the path with at least \
          {PASS_SLACK} s of slack. Receive: facing the ball, dribbler on; Intercept: facing their goal, kicker armed. \
-         `caught`: held by the dribbler; `kicked`: redirected.\n"
+         `caught`: held by the dribbler; `kicked`: redirected; the interval is Wilson's (95 %) over every motion seed.\n"
     );
-    println!("| skill | seeds | intercepted | caught | kicked | bounced | steps in an area or beyond the walls | control (us) |");
-    println!("|---|---|---|---|---|---|---|---|");
+    println!("| skill | seeds x motion seeds | intercepted | 95 % interval | caught | kicked | bounced | steps in an area or beyond the walls | control (us) |");
+    println!("|---|---|---|---|---|---|---|---|---|");
     for skill in [Skill::Receive, Skill::Intercept] {
-        let (mut played, mut intercepted, mut caught, mut kicked, mut bounced, mut violations) = (0, 0, 0, 0, 0, 0);
-        let mut control_us = Vec::new();
-        for seed in 1..=seeds {
-            let report = receive_passes(seed, PASSES, skill, motion_seed);
-            let count = |kind| report.outcomes.iter().filter(|o| o.touch == Some(kind)).count();
-            played += report.outcomes.len();
-            intercepted += report.intercepted();
-            caught += count(TouchKind::Dribble);
-            kicked += count(TouchKind::Kick);
-            bounced += count(TouchKind::Bounce);
-            violations += report.violations;
-            control_us.push(report.control.mean_us());
-        }
+        let reports: Vec<PassReport> = in_parallel(&runs, |&(motion_seed, seed)| {
+            receive_passes(seed, PASSES, skill, motion_seed)
+        });
+        let count = |kind| {
+            reports
+                .iter()
+                .map(|r| r.outcomes.iter().filter(|o| o.touch == Some(kind)).count())
+                .sum::<usize>()
+        };
+        let played: usize = reports.iter().map(|r| r.outcomes.len()).sum();
+        let intercepted: usize = reports.iter().map(PassReport::intercepted).sum();
+        let violations: usize = reports.iter().map(|r| r.violations).sum();
+        let mut control_us: Vec<f64> = reports.iter().map(|r| r.control.mean_us()).collect();
         control_us.sort_by(f64::total_cmp);
+        let (lo, hi) = wilson(intercepted, played);
         println!(
-            "| {skill:?} | {seeds} | {intercepted}/{played} ({:.1}%) | {caught} | {kicked} | {bounced} | {violations} | {:.1} |",
+            "| {skill:?} | {seeds} x {} | {intercepted}/{played} ({:.1}%) | {:.1}-{:.1}% | {} | {} | {} | {violations} | {:.1} |",
+            motion_seeds.len(),
             100.0 * intercepted as f64 / played.max(1) as f64,
+            100.0 * lo,
+            100.0 * hi,
+            count(TouchKind::Dribble),
+            count(TouchKind::Kick),
+            count(TouchKind::Bounce),
             percentile(&control_us, 0.5)
         );
     }
