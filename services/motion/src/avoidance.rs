@@ -148,15 +148,17 @@ impl Disc {
     }
 
     fn radius_at(&self, t: f64, margin: Margin) -> f64 {
+        let grown = self.radius + (0.5 * UNCERTAIN_ACCEL * t * t).min(self.growth);
         match margin {
-            Margin::Grown => self.radius + (0.5 * UNCERTAIN_ACCEL * t * t).min(self.growth),
-            Margin::Base => self.radius,
+            Margin::Base if !self.rule => self.radius,
+            _ => grown,
         }
     }
 }
 
 /// Which radius the discs have in a check: grown with the predictions' uncertainty (what the
-/// robot should keep), or the base clearance (what it must keep).
+/// robot should keep), or the base clearance (what it must keep: a prediction's radius, a
+/// rule's disc as it is grown, as `Overlap::base_clear` has them).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Margin {
     Grown,
@@ -415,6 +417,39 @@ impl Checks<'_> {
         margin: Margin,
         hints: &mut Hints,
     ) -> bool {
+        if self.hinted_hit(trajectory, offset, until, margin, hints) {
+            return true;
+        }
+        if self.obstacles.blocked_at(trajectory.position_at(0.0)) {
+            return true;
+        }
+        self.swept_hit(trajectory, offset, until, margin, hints)
+    }
+
+    /// Whether `trajectory` (begun `offset` s from now) keeps the base clearances over its own
+    /// times `[0, until]`, interval by interval as `total_overlap(..).base_clear` judges it
+    /// (where each interval goes: a start beyond the walls does not count by itself), trying
+    /// what `hints` holds first.
+    pub fn keeps_base(&self, trajectory: &Trajectory2D, offset: f64, until: f64, hints: &mut Hints) -> bool {
+        !(self.hinted_hit(trajectory, offset, until, Margin::Base, hints)
+            || self.swept_hit(trajectory, offset, until, Margin::Base, hints))
+    }
+
+    /// Whether a whole sweep finds `trajectory` touching an obstacle after its start; what it
+    /// met goes into `hints`.
+    fn swept_hit(&self, trajectory: &Trajectory2D, offset: f64, until: f64, margin: Margin, hints: &mut Hints) -> bool {
+        match self.first_blocker(trajectory, offset, until, margin) {
+            Some((time, blocker)) => {
+                hints.remember(blocker, time);
+                true
+            }
+            None => false,
+        }
+    }
+
+    /// Whether `trajectory` touches what `hints` holds, at the interval of its own checks that
+    /// holds the time the hint blocked another and at the next one.
+    fn hinted_hit(&self, trajectory: &Trajectory2D, offset: f64, until: f64, margin: Margin, hints: &Hints) -> bool {
         let end = until.min(HORIZON);
         for &(blocker, time) in hints.recent.iter().flatten() {
             // The interval that holds the time (a hair early counts as in it: the times are
@@ -448,16 +483,7 @@ impl Checks<'_> {
                 (ta, a) = (tb, b);
             }
         }
-        if self.obstacles.blocked_at(trajectory.position_at(0.0)) {
-            return true;
-        }
-        match self.first_blocker(trajectory, offset, until, margin) {
-            Some((time, blocker)) => {
-                hints.remember(blocker, time);
-                true
-            }
-            None => false,
-        }
+        false
     }
 
     /// How deep `trajectory` (begun `offset` s from now) gets into the obstacles over its own
@@ -577,18 +603,19 @@ impl Checks<'_> {
     /// where `leg`'s earlier questions left off (the first legs are asked for their switch
     /// times one at a time, and most later ones are never asked).
     fn leg_blocked_before(&self, trajectory: &Trajectory2D, until: f64, ts: f64, leg: &mut LegSweep) -> bool {
-        let cursor = match leg {
-            LegSweep::Hit(h) => return *h < ts,
-            LegSweep::Clear(cursor) => cursor,
+        let margin = leg.margin;
+        let cursor = match &mut leg.state {
+            LegState::Hit(h) => return *h < ts,
+            LegState::Clear(cursor) => cursor,
         };
         let mut hit = None;
         self.sweep_on(trajectory, 0.0, until, ts, cursor, |s, near| {
-            hit = self.obstacles.segment_hits(s, Margin::Grown, near).map(|_| s.ta);
+            hit = self.obstacles.segment_hits(s, margin, near).map(|_| s.ta);
             hit.is_none()
         });
         match hit {
             Some(h) => {
-                *leg = LegSweep::Hit(h);
+                leg.state = LegState::Hit(h);
                 h < ts
             }
             None => false,
@@ -631,9 +658,16 @@ impl Cursor {
     }
 }
 
-/// How far a first leg is checked (see `Checks::leg_blocked_before`).
+/// How far a first leg is checked, and against which clearances (see
+/// `Checks::leg_blocked_before`).
 #[derive(Debug, Clone, Copy)]
-enum LegSweep {
+struct LegSweep {
+    margin: Margin,
+    state: LegState,
+}
+
+#[derive(Debug, Clone, Copy)]
+enum LegState {
     /// Clear up to the cursor.
     Clear(Cursor),
     /// First touches an obstacle in the interval that begins at this time (s).
@@ -641,15 +675,17 @@ enum LegSweep {
 }
 
 impl LegSweep {
-    /// Nothing swept yet: hit at once if it starts in an area or beyond the walls (as
-    /// `Checks::first_hit` has it).
-    fn start(checks: &Checks<'_>, trajectory: &Trajectory2D) -> LegSweep {
+    /// Nothing swept yet. Against the grown clearances, hit at once if it starts in an area or
+    /// beyond the walls (as `Checks::first_hit` has it); against the base ones, only what
+    /// its intervals touch counts (as `Overlap::base_clear` has it).
+    fn start(checks: &Checks<'_>, trajectory: &Trajectory2D, margin: Margin) -> LegSweep {
         let cursor = Cursor::start(trajectory);
-        if checks.obstacles.blocked_at(cursor.point) {
-            LegSweep::Hit(0.0)
+        let state = if margin == Margin::Grown && checks.obstacles.blocked_at(cursor.point) {
+            LegState::Hit(0.0)
         } else {
-            LegSweep::Clear(cursor)
-        }
+            LegState::Clear(cursor)
+        };
+        LegSweep { margin, state }
     }
 }
 
@@ -925,7 +961,7 @@ pub fn choose(request: &Request<'_>) -> Choice {
     let mut leg_sweeps: Vec<Option<LegSweep>> = vec![None; legs.len()];
     let mut leg_blocked = |i: usize, ts: f64| {
         let leg = &legs[i];
-        let sweep = leg_sweeps[i].get_or_insert_with(|| LegSweep::start(&checks, leg));
+        let sweep = leg_sweeps[i].get_or_insert_with(|| LegSweep::start(&checks, leg, Margin::Grown));
         checks.leg_blocked_before(leg, leg.duration().min(HORIZON), ts, sweep)
     };
     let mut hints = Hints::default();
@@ -948,18 +984,35 @@ pub fn choose(request: &Request<'_>) -> Choice {
     }
     let fallback = ranking.into_fallback(FALLBACK_CANDIDATES);
 
-    // Else the fastest that keeps the base clearances (the direct trajectory first); else,
-    // nothing being free (an execution error left no margin, or a robot does not keep its
-    // velocity), the way that gets least into what the rules forbid, then least into the
-    // predicted robots' grown clearances, an overlap soon weighing more than a late one; ties
-    // go to the faster. The command's safeguard (`keep_clear`) then takes out an imminent
-    // collision course. One sweep per candidate; the first legs once per waypoint.
+    // Else the fastest that keeps the base clearances (the direct trajectory first), found
+    // with the cheap checks that stop at the first interval that misses them (and try what
+    // missed them last first); the first legs once per waypoint, as far as the switches ask.
+    let mut hints = Hints::default();
+    if checks.keeps_base(&direct, 0.0, direct_until, &mut hints) {
+        return direct_choice(true);
+    }
+    let mut base_sweeps: Vec<Option<LegSweep>> = vec![None; legs.len()];
+    let keeps_base = |c: &Candidate, sweeps: &mut [Option<LegSweep>], hints: &mut Hints| {
+        let leg = &legs[c.waypoint];
+        let sweep = sweeps[c.waypoint].get_or_insert_with(|| LegSweep::start(&checks, leg, Margin::Base));
+        !checks.leg_blocked_before(leg, leg.duration().min(HORIZON), c.switch, sweep)
+            && (c.switch >= HORIZON || checks.keeps_base(&c.second, c.switch, checked_time(c.switch, &c.second), hints))
+    };
+    if let Some(c) = fallback.iter().find(|c| keeps_base(c, &mut base_sweeps, &mut hints)) {
+        return Choice {
+            free: true,
+            ..choice_of(c.waypoint, c.switch, &c.second)
+        };
+    }
+    // Else, nothing keeping even the base clearances (an execution error left no margin, or a
+    // robot does not keep its velocity), the way that gets least into what the rules forbid,
+    // then least into the predicted robots' grown clearances, an overlap soon weighing more
+    // than a late one; ties go to the faster. The command's safeguard (`keep_clear`) then
+    // takes out an imminent collision course. One sweep per candidate; the first legs once
+    // per waypoint.
     let direct_overlap = checks
         .total_overlap(&direct, 0.0, direct_until, None)
         .unwrap_or_default();
-    if direct_overlap.base_clear {
-        return direct_choice(true);
-    }
     // The fastest `FALLBACK_CANDIDATES`, and every way by the braking point.
     let mut leg_parts: Vec<Option<Vec<(f64, Overlap)>>> = vec![None; legs.len()];
     let mut best = (direct_overlap, direct_choice(false));
@@ -987,6 +1040,8 @@ pub fn choose(request: &Request<'_>) -> Choice {
                 None => continue,
             }
         }
+        // Not after the checks above (kept in case a hint's interval and a sweep's differ in
+        // the last bit of a time).
         if overlap.base_clear {
             return Choice { free: true, ..choice };
         }
@@ -1402,6 +1457,81 @@ mod tests {
         assert!(touching > 500, "{touching} touches");
     }
 
+    /// The fallback's first search (the cheap checks against the base clearances) agrees with
+    /// the overlaps it used to take them from, for whole trajectories and for first legs up to
+    /// a switch, with the walls, an area and a rule's disc in the scene.
+    #[test]
+    fn the_base_clearance_checks_agree_with_the_overlaps() {
+        let limits = MotionLimits::default();
+        let mut rng = SplitMix64::new(29);
+        let (mut kept, mut missed, mut legs_kept, mut legs_missed) = (0, 0, 0, 0);
+        for _ in 0..150 {
+            let mut obstacles = crowd(&mut rng, 8);
+            if rng.uniform(0.0, 1.0) < 0.3 {
+                obstacles.boxes.push((Vec2::new(-0.5, -0.5), Vec2::new(0.3, 0.2)));
+            }
+            if rng.uniform(0.0, 1.0) < 0.3 {
+                obstacles.region = Some((Vec2::new(-2.3, -2.3), Vec2::new(2.3, 2.3)));
+            }
+            if rng.uniform(0.0, 1.0) < 0.3 {
+                obstacles.discs.push(Disc {
+                    pos: Vec2::new(rng.uniform(-1.0, 1.0), rng.uniform(-1.0, 1.0)),
+                    vel: Vec2::zeros(),
+                    radius: 0.5,
+                    growth: 0.0,
+                    rule: true,
+                    brake: None,
+                    until: f64::INFINITY,
+                });
+            }
+            let checks = obstacles.checks();
+            let mut hints = Hints::default();
+            for _ in 0..10 {
+                let request = request(&mut rng, &limits, &obstacles);
+                let trajectory = calc_motion_2d(request.pos, request.vel, request.target, &limits);
+                let offset = rng.uniform(0.0, 0.8);
+                let until = checked_time(offset, &trajectory);
+                let overlap = checks
+                    .total_overlap(&trajectory, offset, until, None)
+                    .unwrap_or_default();
+                assert_eq!(
+                    checks.keeps_base(&trajectory, offset, until, &mut hints),
+                    overlap.base_clear
+                );
+                if overlap.base_clear {
+                    kept += 1;
+                } else {
+                    missed += 1;
+                }
+                let until = trajectory.duration().min(HORIZON);
+                let parts = checks.assess(&trajectory, 0.0, until);
+                let mut sweep = LegSweep::start(&checks, &trajectory, Margin::Base);
+                for _ in 0..4 {
+                    let ts = rng.uniform(0.0, until * 1.1);
+                    let before = parts
+                        .iter()
+                        .take_while(|(start, _)| *start < ts)
+                        .fold(Overlap::default(), |o, (_, p)| o.and(*p));
+                    assert_eq!(
+                        checks.leg_blocked_before(&trajectory, until, ts, &mut sweep),
+                        !before.base_clear,
+                        "at {ts}"
+                    );
+                    if before.base_clear {
+                        legs_kept += 1;
+                    } else {
+                        legs_missed += 1;
+                    }
+                }
+            }
+        }
+        assert!(kept > 100 && missed > 100, "{kept} kept, {missed} missed");
+        assert!(
+            legs_kept > 300 && legs_missed > 300,
+            "{legs_kept} legs kept, {legs_missed} missed"
+        );
+    }
+
     #[test]
     fn a_first_leg_swept_as_far_as_each_switch_needs_agrees_with_a_full_sweep() {
         let limits = MotionLimits::default();
@@ -1418,7 +1548,7 @@ mod tests {
                 let leg = calc_motion_2d(request.pos, request.vel, request.target, &limits);
                 let until = leg.duration().min(HORIZON);
                 let full = checks.first_hit(&leg, 0.0, until, Margin::Grown);
-                let mut sweep = LegSweep::start(&checks, &leg);
+                let mut sweep = LegSweep::start(&checks, &leg, Margin::Grown);
                 // Asked in any order, as the ranking asks.
                 for _ in 0..8 {
                     let ts = rng.uniform(0.0, until * 1.1);
