@@ -43,13 +43,16 @@ pub const HORIZON: f64 = 1.5;
 pub const CHECK_STEP: f64 = 0.05;
 /// After arriving, the rest at the target is checked this long (s).
 pub const REST_CHECK: f64 = 0.6;
-/// Switch times tried on every waypoint (s), besides the time to reach it.
-pub const SWITCH_TIMES: [f64; 6] = [0.1, 0.2, 0.35, 0.5, 0.75, 1.0];
+/// Switch times tried on every waypoint (s), besides the time to reach it. Three switch
+/// times, eight grid points and five random waypoints play as well as six, twelve and ten
+/// (the closed loop over four motion seeds, `docs/BENCHMARKS.md`) for a third of the work:
+/// what the previous frame chose is carried on and refined, so a frame need not find it anew.
+pub const SWITCH_TIMES: [f64; 3] = [0.2, 0.5, 1.0];
 /// Fixed waypoints in the path's frame: fractions of the way along, metres to each side.
 const GRID_ALONG: [f64; 2] = [0.3, 0.7];
-const GRID_LATERAL: [f64; 3] = [0.35, 0.7, 1.2];
+const GRID_LATERAL: [f64; 2] = [0.35, 0.9];
 /// Seeded random waypoints per robot and frame.
-pub const RANDOM_WAYPOINTS: usize = 10;
+pub const RANDOM_WAYPOINTS: usize = 5;
 /// Offsets (along, lateral; m) of the waypoints tried around the previous frame's choice.
 const NEIGHBOURS: [(f64, f64); 4] = [(0.0, 0.2), (0.0, -0.2), (0.3, 0.0), (-0.3, 0.0)];
 pub const MAX_WAYPOINTS: usize = 2 + 2 * GRID_ALONG.len() * GRID_LATERAL.len() + NEIGHBOURS.len() + RANDOM_WAYPOINTS;
