@@ -25,6 +25,9 @@ const MAX_ACCEL: f64 = 1e6;
 /// The search stops once the two axis times agree to this (s). This makes a straight line
 /// from rest match the exact reference to 1e-9 s.
 const SYNC_TOLERANCE: f64 = 1e-9;
+/// `calc_motion_2d_quick` stops once the axis times agree to this (s): a trajectory at most
+/// about a millisecond slower than the synchronised one in its frame, for a third fewer splits.
+const QUICK_SYNC_TOLERANCE: f64 = 1e-3;
 /// Hard cap on evaluated splits per frame (typically 4-7 are needed).
 const MAX_SYNC_STEPS: usize = 16;
 /// The split is searched as s = ln tan alpha, clamped to this: shares down to 1e-17 of the
@@ -544,6 +547,12 @@ impl Problem {
 /// flips with the budget) and the two times never meet.
 #[inline(always)]
 fn synchronise(problem: &Problem, to_beat: f64) -> Split {
+    synchronise_within(problem, to_beat, SYNC_TOLERANCE)
+}
+
+/// `synchronise`, stopping once the axis times agree to `tolerance` (s).
+#[inline(always)]
+fn synchronise_within(problem: &Problem, to_beat: f64, tolerance: f64) -> Split {
     if let Some(done) = problem.one_axis_done() {
         return done;
     }
@@ -558,7 +567,7 @@ fn synchronise(problem: &Problem, to_beat: f64) -> Split {
         // Tx grows with alpha and Ty falls, so the synchronised time is at least the faster
         // axis' time of every split: once that reaches `to_beat`, this frame cannot win.
         lower = lower.max(current.lower);
-        if current.gap.abs() < SYNC_TOLERANCE || !current.balance.is_finite() || lower >= to_beat {
+        if current.gap.abs() < tolerance || !current.balance.is_finite() || lower >= to_beat {
             break;
         }
         let replaced_high = current.balance > 0.0;
@@ -648,6 +657,25 @@ fn plan(p0: Vec2, v0: Vec2, target: Vec2, limits: &MotionLimits) -> (Problem, Sp
 /// CalcMotion2D: the synchronised trajectory from (p0, v0) to rest at `target`.
 pub fn calc_motion_2d(p0: Vec2, v0: Vec2, target: Vec2, limits: &MotionLimits) -> Trajectory2D {
     let (problem, split) = plan(p0, v0, target, limits);
+    build(p0, &problem, split)
+}
+
+/// A cheaper CalcMotion2D for searches over many candidate trajectories (obstacle
+/// avoidance): synchronised in the first frame `calc_motion_2d` tries only (along the start
+/// velocity, or the displacement from rest), to within `QUICK_SYNC_TOLERANCE`, about a third
+/// of the splits. Within the limits like every split (|v| <= max(V, |v0|)), and never faster
+/// than `calc_motion_2d`, but up to a few per cent slower where the other frame would win:
+/// candidates ranked against each other with it rank as well, while a plan that is followed
+/// (the direct trajectory) wants `calc_motion_2d`.
+pub fn calc_motion_2d_quick(p0: Vec2, v0: Vec2, target: Vec2, limits: &MotionLimits) -> Trajectory2D {
+    let (first, _) = frames(p0, v0, target, limits);
+    let split = synchronise_within(&first, f64::INFINITY, QUICK_SYNC_TOLERANCE);
+    build(p0, &first, split)
+}
+
+/// The trajectory of `problem` from `p0` with the budget split `split`.
+#[inline(always)]
+fn build(p0: Vec2, problem: &Problem, split: Split) -> Trajectory2D {
     let (lx, ly) = problem.axis_limits(split.cos, split.sin);
     let start = into_frame(problem.frame, p0);
     Trajectory2D {
@@ -1184,6 +1212,49 @@ mod tests {
             }
         }
         assert!(above > 10_000, "{above} starts above V");
+    }
+
+    /// The quick plan is a plan: to rest at the target, within the speed bound, never faster
+    /// than `calc_motion_2d` and rarely much slower.
+    #[test]
+    fn the_quick_plan_reaches_the_target_within_limits_a_little_slower_at_most() {
+        let mut rng = SplitMix64(0x9_1c4);
+        let mut ratios = Vec::new();
+        for case in 0..100_000 {
+            let (p0, v0, target, lim) = random_start_and_target(&mut rng, case);
+            let quick = calc_motion_2d_quick(p0, v0, target, &lim);
+            let full = calc_motion_2d(p0, v0, target, &lim);
+            let context = format!("case {case}: {p0:?} {v0:?} -> {target:?}");
+            assert!(
+                quick.duration() >= full.duration(),
+                "{context}: {} < {}",
+                quick.duration(),
+                full.duration()
+            );
+            let (end, rest) = quick.state_at(quick.duration());
+            assert!(
+                (end - target).norm() < 1e-6 && rest.norm() < 1e-6,
+                "{context}: ends at {end:?} {rest:?}"
+            );
+            let bound = lim.max_speed.max(v0.norm()) * (1.0 + 1e-9) + 1e-12;
+            for t in corners(&quick) {
+                assert!(
+                    quick.velocity_at(t).norm() <= bound,
+                    "{context}: |v| above {bound} at {t}"
+                );
+            }
+            if full.duration() > 0.05 {
+                ratios.push(quick.duration() / full.duration());
+            }
+        }
+        ratios.sort_by(f64::total_cmp);
+        let at = |q: f64| ratios[((ratios.len() - 1) as f64 * q) as usize];
+        // Measured: p50 1.0000, p90 1.0009, p99 1.009, worst 1.06.
+        let (p50, p90, p99, worst) = (at(0.5), at(0.9), at(0.99), at(1.0));
+        assert!(
+            p50 < 1.001 && p90 < 1.005 && p99 < 1.03 && worst < 1.1,
+            "p50 {p50} p90 {p90} p99 {p99} worst {worst}"
+        );
     }
 
     /// The plan does not depend on the field's axes: rotating start, velocity and target

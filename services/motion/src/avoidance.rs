@@ -28,7 +28,9 @@
 //! early. When nothing keeps the grown clearances, the fallback plans little more than what it
 //! sweeps (the fastest `FALLBACK_CANDIDATES` and the ways by the braking point).
 
-use domain::calc_motion::{calc_motion_2d, time_2d_lower_bound, MotionLimits, TargetRegion, Trajectory2D};
+use domain::calc_motion::{
+    calc_motion_2d, calc_motion_2d_quick, time_2d_lower_bound, MotionLimits, TargetRegion, Trajectory2D,
+};
 use domain::geometry::distance_to_segment;
 use domain::random::SplitMix64;
 use domain::Vec2;
@@ -945,7 +947,10 @@ pub fn choose(request: &Request<'_>) -> Choice {
     }
     // Waypoints and their first legs (the trajectory from the robot's state to rest at W).
     let waypoints = waypoints(request);
-    let legs: Vec<Trajectory2D> = waypoints.iter().map(|&w| calc_motion_2d(pos, vel, w, limits)).collect();
+    let legs: Vec<Trajectory2D> = waypoints
+        .iter()
+        .map(|&w| calc_motion_2d_quick(pos, vel, w, limits))
+        .collect();
     let mut ranking = Ranking::new(&legs, request);
     let choice_of = |i: usize, ts: f64, second: &Trajectory2D| Choice {
         waypoint: Some(waypoints[i]),
@@ -1175,7 +1180,7 @@ impl<'a> Ranking<'a> {
             previous,
         } = waiting;
         let (p, v) = self.legs[i].state_at(ts);
-        let second = calc_motion_2d(p, v, self.target, self.limits);
+        let second = calc_motion_2d_quick(p, v, self.target, self.limits);
         Candidate {
             total: ts + second.duration() - hysteresis(previous),
             waypoint: i,
@@ -1373,7 +1378,7 @@ mod tests {
             let request = request(&mut rng, &limits, &obstacles);
             let legs: Vec<Trajectory2D> = waypoints(&request)
                 .iter()
-                .map(|&w| calc_motion_2d(request.pos, request.vel, w, &limits))
+                .map(|&w| calc_motion_2d_quick(request.pos, request.vel, w, &limits))
                 .collect();
             let expected = planned_and_sorted(&legs, &request);
             // Handed out one by one ...
