@@ -422,13 +422,9 @@ impl Checks<'_> {
         margin: Margin,
         hints: &mut Hints,
     ) -> bool {
-        if self.hinted_hit(trajectory, offset, until, margin, hints) {
-            return true;
-        }
-        if self.obstacles.blocked_at(trajectory.position_at(0.0)) {
-            return true;
-        }
-        self.swept_hit(trajectory, offset, until, margin, hints)
+        self.hinted_hit(trajectory, offset, until, margin, hints)
+            || self.obstacles.blocked_at(trajectory.position_at(0.0))
+            || self.swept_hit(trajectory, offset, until, margin, hints)
     }
 
     /// Whether `trajectory` (begun `offset` s from now) keeps the base clearances over its own
@@ -680,6 +676,11 @@ enum LegState {
 }
 
 impl LegSweep {
+    /// Whether it is known, without sweeping on, to touch an obstacle before `ts`.
+    fn known_blocked_before(&self, ts: f64) -> bool {
+        matches!(self.state, LegState::Hit(h) if h < ts)
+    }
+
     /// Nothing swept yet. Against the grown clearances, hit at once if it starts in an area or
     /// beyond the walls (as `Checks::first_hit` has it); against the base ones, only what
     /// its intervals touch counts (as `Overlap::base_clear` has it).
@@ -963,26 +964,37 @@ pub fn choose(request: &Request<'_>) -> Choice {
             second.velocity_at(lead - ts)
         },
     };
-    // Whether a candidate keeps the grown clearances; the first legs are swept once per
-    // waypoint, each only as far as the switch times asked so far, and a candidate whose first
-    // leg is blocked before its switch time is passed over before its second leg is planned.
+    // Whether a candidate keeps the grown clearances: its first leg up to the switch and its
+    // second leg. What blocked the latest candidates is tried on the second leg first, as
+    // most are blocked there; then the first leg, swept once per waypoint and only as far as
+    // the switch times asked so far; then the rest of the second leg. A candidate whose first
+    // leg is already known to be blocked before its switch is passed over unplanned.
     let mut leg_sweeps: Vec<Option<LegSweep>> = vec![None; legs.len()];
-    let mut leg_blocked = |i: usize, ts: f64| {
-        let leg = &legs[i];
-        let sweep = leg_sweeps[i].get_or_insert_with(|| LegSweep::start(&checks, leg, Margin::Grown));
-        checks.leg_blocked_before(leg, leg.duration().min(HORIZON), ts, sweep)
-    };
     let mut hints = Hints::default();
     // The fastest candidate that keeps the grown clearances wins.
-    while let Some(candidate) = ranking.next(&mut leg_blocked) {
+    while let Some(candidate) =
+        ranking.next(&mut |i, ts| leg_sweeps[i].is_some_and(|sweep| sweep.known_blocked_before(ts)))
+    {
         let Candidate {
             waypoint,
             switch,
             ref second,
             ..
         } = *candidate;
-        let free = switch >= HORIZON
-            || !checks.blocked(second, switch, checked_time(switch, second), Margin::Grown, &mut hints);
+        let until = checked_time(switch, second);
+        let second_checked = switch >= HORIZON;
+        if !second_checked && checks.hinted_hit(second, switch, until, Margin::Grown, &hints) {
+            continue;
+        }
+        let leg = &legs[waypoint];
+        let sweep = leg_sweeps[waypoint].get_or_insert_with(|| LegSweep::start(&checks, leg, Margin::Grown));
+        if checks.leg_blocked_before(leg, leg.duration().min(HORIZON), switch, sweep) {
+            continue;
+        }
+        // The rest of `Checks::blocked`, the hints tried already.
+        let free = second_checked
+            || !(obstacles.blocked_at(second.position_at(0.0))
+                || checks.swept_hit(second, switch, until, Margin::Grown, &mut hints));
         if free {
             return Choice {
                 free: true,

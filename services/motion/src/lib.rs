@@ -237,9 +237,10 @@ fn other_robots<'a>(robot: &RobotState, world: &'a World) -> impl Iterator<Item 
 /// robot goes around it), the defense areas it may not enter, the walls.
 fn obstacles(robot: &RobotState, world: &World, rules: &Rules, avoid_ball: bool) -> Obstacles {
     let others = other_robots(robot, world).filter(|o| finite(o));
-    let mut discs: Vec<Disc> = others
-        .flat_map(|o| Disc::robot(o.pos, o.vel, ROBOT_CLEARANCE, PREDICTION_GROWTH))
-        .collect();
+    // Sized up front: two predictions a robot, the ball and a placement line (a flat map
+    // would grow the vector five times a robot and frame).
+    let mut discs: Vec<Disc> = Vec::with_capacity(2 * (world.ours.len() + world.theirs.len()) + 16);
+    discs.extend(others.flat_map(|o| Disc::robot(o.pos, o.vel, ROBOT_CLEARANCE, PREDICTION_GROWTH)));
     if let Some(ball) = rules.keep_off_ball {
         discs.push(Disc {
             pos: ball.pos,
