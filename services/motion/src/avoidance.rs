@@ -25,8 +25,11 @@
 //! a check first tries what blocked the latest ones (`Hints`: a robot, or the walls and areas),
 //! a first leg is swept only as far as its switch times ask (`LegSweep`), and a sweep samples a
 //! chunk at a time with the discs near that chunk (`Checks`), so a check that hits early stops
-//! early. When nothing keeps the grown clearances, the fallback plans little more than what it
-//! sweeps (the fastest `FALLBACK_CANDIDATES` and the ways by the braking point).
+//! early. Candidates are planned with `calc_motion_2d_quick` (one frame, synchronised to 1 ms),
+//! the direct trajectory with the full `calc_motion_2d`. When nothing keeps the grown
+//! clearances, the fallback plans little more than what it sweeps (the fastest
+//! `FALLBACK_CANDIDATES` and the ways by the braking point), looks for the base clearances with
+//! the same cheap checks, and sweeps the overlaps only when nothing keeps even those.
 
 use domain::calc_motion::{
     calc_motion_2d, calc_motion_2d_quick, time_2d_lower_bound, MotionLimits, TargetRegion, Trajectory2D,
