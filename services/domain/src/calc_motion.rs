@@ -665,8 +665,9 @@ pub fn calc_motion_2d(p0: Vec2, v0: Vec2, target: Vec2, limits: &MotionLimits) -
 /// velocity, or the displacement from rest), to within `QUICK_SYNC_TOLERANCE`, about a third
 /// of the splits. Within the limits like every split (|v| <= max(V, |v0|)), and never faster
 /// than `calc_motion_2d`, but up to a few per cent slower where the other frame would win:
-/// candidates ranked against each other with it rank as well, while a plan that is followed
-/// (the direct trajectory) wants `calc_motion_2d`.
+/// candidates ranked against each other with it rank as well (a detour's command comes from
+/// its quick first leg, re-planned every frame), while the direct trajectory, which wins
+/// whenever it is free, wants `calc_motion_2d`.
 pub fn calc_motion_2d_quick(p0: Vec2, v0: Vec2, target: Vec2, limits: &MotionLimits) -> Trajectory2D {
     let (first, _) = frames(p0, v0, target, limits);
     let split = synchronise_within(&first, f64::INFINITY, QUICK_SYNC_TOLERANCE);

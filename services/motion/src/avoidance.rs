@@ -1501,7 +1501,9 @@ mod tests {
                     pos: Vec2::new(rng.uniform(-1.0, 1.0), rng.uniform(-1.0, 1.0)),
                     vel: Vec2::zeros(),
                     radius: 0.5,
-                    growth: 0.0,
+                    // Grown (no rule disc grows in `lib.rs` today): the base clearance keeps a
+                    // rule's disc grown, as `Overlap::base_clear` does.
+                    growth: 0.3,
                     rule: true,
                     brake: None,
                     until: f64::INFINITY,
