@@ -417,14 +417,10 @@ impl Checks<'_> {
     /// Whether `trajectory` touches an obstacle (`first_hit(..).is_some()`), trying what
     /// `hints` holds first (a disc, or the walls and areas), at the interval of this
     /// trajectory's own checks that holds the time it blocked another and at the next one.
-    pub fn blocked(
-        &self,
-        trajectory: &Trajectory2D,
-        offset: f64,
-        until: f64,
-        margin: Margin,
-        hints: &mut Hints,
-    ) -> bool {
+    /// `choose` runs these same three steps with the first leg's check between them; the
+    /// tests pin them together here against a full sweep.
+    #[cfg(test)]
+    fn blocked(&self, trajectory: &Trajectory2D, offset: f64, until: f64, margin: Margin, hints: &mut Hints) -> bool {
         self.hinted_hit(trajectory, offset, until, margin, hints)
             || self.obstacles.blocked_at(trajectory.position_at(0.0))
             || self.swept_hit(trajectory, offset, until, margin, hints)
