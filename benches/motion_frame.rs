@@ -5,11 +5,17 @@
 //! worse while motion gets faster (collisions between our robots and theirs, the nearest
 //! approach, the goals).
 //!
-//! `cargo bench -p benches --bench motion_frame -- [SECONDS] [SEEDS] [MOTION_SEED]` (default
-//! 60 s, 3 seeds, motion seed 0). The contacts are chaotic per game: another motion seed (the
-//! seed of its random waypoints) plays equally good games that differ, which shows how far
-//! the totals spread by chance.
-//! Under `valgrind --tool=callgrind` a short run (`-- 5 1`) is enough for a profile.
+//! Each frame is timed twice over: its first run (what the 60 Hz loop pays, with whatever the
+//! shared machine does meanwhile), and the best of `REPEATS` runs from the same state (the
+//! frame's own cost: a run the machine interrupted is not the best, so this p99 is the
+//! motion's, not the neighbours'; the repeats find the caches warm). Motion is deterministic,
+//! so every repeat computes the same commands.
+//!
+//! `cargo bench -p benches --bench motion_frame -- [SECONDS] [SEEDS] [MOTION_SEED] [REPEATS]`
+//! (default 60 s, 3 seeds, motion seed 0, 3 repeats). The contacts are chaotic per game:
+//! another motion seed (the seed of its random waypoints) plays equally good games that
+//! differ, which shows how far the totals spread by chance.
+//! Under `valgrind --tool=callgrind` a short run (`-- 5 1 0 1`) is enough for a profile.
 
 use domain::{BallInPlay, Situation};
 use integration_tests::closed_loop::{inputs, percentile, send_ours, world_of, CONTROL_DT, PHYSICS_DT};
@@ -20,8 +26,10 @@ use std::time::Instant;
 
 /// One seeded game's figures.
 struct Game {
-    /// Wall time of every `motion::control` call (us).
-    frame_us: Vec<f64>,
+    /// Wall time of every frame's first `motion::control` call (us).
+    first_us: Vec<f64>,
+    /// The best of each frame's repeated calls (us).
+    best_us: Vec<f64>,
     /// Physics steps at which one of ours touched another robot (centres closer than contact),
     /// counted once per contact.
     contacts: usize,
@@ -30,7 +38,20 @@ struct Game {
     goals: (u32, u32),
 }
 
-fn play(seconds: f64, seed: u64, motion_seed: u64) -> Game {
+/// How a run is played: its length, the game and motion seeds, and how often each frame runs.
+#[derive(Clone, Copy)]
+struct Run {
+    seconds: f64,
+    motion_seed: u64,
+    repeats: usize,
+}
+
+fn play(run: Run, seed: u64) -> Game {
+    let Run {
+        seconds,
+        motion_seed,
+        repeats,
+    } = run;
     let config = SimulatorConfig {
         division: Division::A,
         robots_per_team: 11,
@@ -42,7 +63,8 @@ fn play(seconds: f64, seed: u64, motion_seed: u64) -> Game {
     let mut ball_in_play = BallInPlay::default();
     let mut state = MotionState::new(motion::DEFAULT_SEED ^ seed ^ motion_seed.wrapping_mul(0x9E37_79B9_7F4A_7C15));
     let mut game = Game {
-        frame_us: Vec::new(),
+        first_us: Vec::new(),
+        best_us: Vec::new(),
         contacts: 0,
         nearest: f64::INFINITY,
         goals: (0, 0),
@@ -57,12 +79,24 @@ fn play(seconds: f64, seed: u64, motion_seed: u64) -> Game {
             let mut world = world_of(&sim, referee);
             world.game.situation = ball_in_play.follow(&world);
             let plan = strategy::plan(&world, &strategy_config);
+            let inputs = inputs(&sim, &world, &plan);
+            let before = state.clone();
             let start = Instant::now();
-            let commands = motion::control(&mut state, inputs(&sim, &world, &plan), &motion_config);
-            game.frame_us.push(start.elapsed().as_secs_f64() * 1e6);
+            let commands = motion::control(&mut state, inputs, &motion_config);
+            let first = start.elapsed();
             if std::env::var("TRACE").is_ok() {
-                eprintln!("FRAME {}", start.elapsed().as_nanos());
+                eprintln!("FRAME {}", first.as_nanos());
             }
+            let mut best = first;
+            for _ in 1..repeats {
+                let mut again = before.clone();
+                let start = Instant::now();
+                let repeated = motion::control(&mut again, inputs, &motion_config);
+                best = best.min(start.elapsed());
+                assert!(repeated == commands && again == state, "motion is not deterministic");
+            }
+            game.first_us.push(first.as_secs_f64() * 1e6);
+            game.best_us.push(best.as_secs_f64() * 1e6);
             send_ours(&mut sim, &commands);
         }
         sim.step(PHYSICS_DT);
@@ -84,44 +118,62 @@ fn play(seconds: f64, seed: u64, motion_seed: u64) -> Game {
     game
 }
 
+/// p50, p99 and max of some frame times (us), sorted here.
+fn spread(times: &mut [f64]) -> String {
+    times.sort_by(f64::total_cmp);
+    format!(
+        "{:.0} | {:.0} | {:.0}",
+        percentile(times, 0.5),
+        percentile(times, 0.99),
+        times.last().copied().unwrap_or(0.0)
+    )
+}
+
 fn main() {
     let args: Vec<f64> = std::env::args().skip(1).filter_map(|a| a.parse().ok()).collect();
-    let seconds = args.first().copied().unwrap_or(60.0);
+    let run = Run {
+        seconds: args.first().copied().unwrap_or(60.0),
+        motion_seed: args.get(2).copied().unwrap_or(0.0) as u64,
+        repeats: (args.get(3).copied().unwrap_or(3.0) as usize).max(1),
+    };
     let seeds = args.get(1).copied().unwrap_or(3.0) as u64;
-    let motion_seed = args.get(2).copied().unwrap_or(0.0) as u64;
     println!(
-        "# motion's frame, 11 against 11 (built-in simulator, default preset), {seconds} s a game, motion seed {motion_seed}\n\n{}, {}\n",
+        "# motion's frame, 11 against 11 (built-in simulator, default preset), {} s a game, motion seed {}, \
+         each frame also run {} times from the same state\n\n{}, {}\n",
+        run.seconds,
+        run.motion_seed,
+        run.repeats,
         benches::machine(),
         benches::date()
     );
-    println!("| seed | frames | p50 (us) | p99 (us) | max (us) | contacts | nearest (m) | goals (us:them) |");
-    println!("|---|---|---|---|---|---|---|---|");
-    let mut all = Vec::new();
+    println!(
+        "| seed | frames | first run p50 (us) | p99 | max | best of {} p50 (us) | p99 | max | contacts | nearest (m) | goals (us:them) |",
+        run.repeats
+    );
+    println!("|---|---|---|---|---|---|---|---|---|---|---|");
+    let (mut first, mut best) = (Vec::new(), Vec::new());
     let (mut contacts, mut conceded) = (0, 0);
     for seed in 1..=seeds {
-        let mut game = play(seconds, seed, motion_seed);
+        let mut game = play(run, seed);
         contacts += game.contacts;
         conceded += game.goals.1;
-        game.frame_us.sort_by(f64::total_cmp);
         println!(
-            "| {seed} | {} | {:.0} | {:.0} | {:.0} | {} | {:.3} | {}:{} |",
-            game.frame_us.len(),
-            percentile(&game.frame_us, 0.5),
-            percentile(&game.frame_us, 0.99),
-            game.frame_us.last().copied().unwrap_or(0.0),
+            "| {seed} | {} | {} | {} | {} | {:.3} | {}:{} |",
+            game.first_us.len(),
+            spread(&mut game.first_us),
+            spread(&mut game.best_us),
             game.contacts,
             game.nearest,
             game.goals.0,
             game.goals.1
         );
-        all.extend(game.frame_us);
+        first.extend(game.first_us);
+        best.extend(game.best_us);
     }
-    all.sort_by(f64::total_cmp);
     println!(
-        "| all | {} | {:.0} | {:.0} | {:.0} | {contacts} | | {conceded} conceded |",
-        all.len(),
-        percentile(&all, 0.5),
-        percentile(&all, 0.99),
-        all.last().copied().unwrap_or(0.0)
+        "| all | {} | {} | {} | {contacts} | | {conceded} conceded |",
+        first.len(),
+        spread(&mut first),
+        spread(&mut best)
     );
 }

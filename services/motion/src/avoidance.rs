@@ -29,7 +29,8 @@
 //! the direct trajectory with the full `calc_motion_2d`. When nothing keeps the grown
 //! clearances, the fallback plans little more than what it sweeps (the fastest
 //! `FALLBACK_CANDIDATES` and the ways by the braking point), looks for the base clearances with
-//! the same cheap checks, and sweeps the overlaps only when nothing keeps even those.
+//! the same cheap checks, and sweeps the overlaps only when nothing keeps even those, each
+//! sweep only while its way can still beat the best (`least_overlap`).
 
 use domain::calc_motion::{
     calc_motion_2d, calc_motion_2d_quick, time_2d_lower_bound, MotionLimits, TargetRegion, Trajectory2D,
@@ -299,6 +300,17 @@ impl Obstacles {
         o
     }
 
+    /// `segment_overlap` weighted by its urgency (see `Checks::assess`).
+    fn weighted_overlap(&self, stretch: &Stretch, near: &Near) -> Overlap {
+        let o = self.segment_overlap(stretch, near);
+        let urgency = urgency(stretch.ta);
+        Overlap {
+            rules: o.rules * urgency,
+            predictions: o.predictions * urgency,
+            ..o
+        }
+    }
+
     /// What the stretch touches first: the walls or an area, else the first disc (by index).
     fn segment_hits(&self, stretch: &Stretch, margin: Margin, near: &Near) -> Option<Blocker> {
         if self.area_hit(stretch) {
@@ -490,20 +502,21 @@ impl Checks<'_> {
     /// times `[0, until]`: per checked interval (its start time and overlap), each weighted by
     /// its urgency (full within `URGENT` s from now, a quarter at the horizon: later frames can
     /// still fix a late one).
-    pub fn assess(&self, trajectory: &Trajectory2D, offset: f64, until: f64) -> Vec<(f64, Overlap)> {
+    #[cfg(test)]
+    fn assess(&self, trajectory: &Trajectory2D, offset: f64, until: f64) -> Vec<(f64, Overlap)> {
         let mut parts = Vec::with_capacity(MAX_SAMPLES);
         self.assess_into(trajectory, offset, until, None, |t, o| parts.push((t, o)));
         parts
     }
 
     /// The overlap of `trajectory` over its whole checked time (see `assess`), or `None` as
-    /// soon as it is known to miss the base clearances and be worse than `bound`.
+    /// soon as it is known to miss the base clearances and not to beat `bound`.
     pub fn total_overlap(
         &self,
         trajectory: &Trajectory2D,
         offset: f64,
         until: f64,
-        bound: Option<Overlap>,
+        bound: Option<ToBeat>,
     ) -> Option<Overlap> {
         let mut total = Overlap::default();
         let complete = self.assess_into(trajectory, offset, until, bound, |_, o| total = total.and(o));
@@ -511,28 +524,56 @@ impl Checks<'_> {
     }
 
     /// Feeds the weighted overlap of every checked interval to `sink`; stops (returning false)
-    /// once the running total misses the base clearances and is worse than `bound`.
+    /// once the running total misses the base clearances and cannot beat `bound`.
     fn assess_into(
         &self,
         trajectory: &Trajectory2D,
         offset: f64,
         until: f64,
-        bound: Option<Overlap>,
+        bound: Option<ToBeat>,
         mut sink: impl FnMut(f64, Overlap),
     ) -> bool {
         let mut running = Overlap::default();
         self.sweep(trajectory, offset, until, |s, near| {
-            let o = self.obstacles.segment_overlap(s, near);
-            let urgency = urgency(s.ta);
-            let weighted = Overlap {
-                rules: o.rules * urgency,
-                predictions: o.predictions * urgency,
-                ..o
-            };
+            let weighted = self.obstacles.weighted_overlap(s, near);
             sink(s.ta, weighted);
             running = running.and(weighted);
-            !bound.is_some_and(|b| !running.base_clear && running.compare(b) == Ordering::Greater)
+            !bound.is_some_and(|b| !running.base_clear && !b.beaten_by(running))
         })
+    }
+
+    /// The overlap of the intervals of the first leg `leg` (begun now, checked over its
+    /// times `[0, until]`) that begin before `ts`, as `assess` weighs them; `None` once known
+    /// not to beat `best` there. Assessed from where `state`'s earlier questions left off, and
+    /// not beyond where the overlap so far stopped being able to beat the best: the best only
+    /// gets better, so what could not beat it once never will.
+    fn leg_overlap_before(
+        &self,
+        leg: &Trajectory2D,
+        until: f64,
+        ts: f64,
+        state: &mut LegOverlap,
+        best: Overlap,
+    ) -> Option<Overlap> {
+        if let Some(cursor) = &mut state.cursor {
+            let (running, prefixes, hopeless) = (&mut state.running, &mut state.prefixes, &mut state.hopeless_from);
+            let complete = self.sweep_on(leg, 0.0, until, ts, cursor, |s, near| {
+                *running = running.and(self.obstacles.weighted_overlap(s, near));
+                prefixes.push((s.ta, *running));
+                if !running.base_clear && running.compare(best) == Ordering::Greater {
+                    *hopeless = Some(s.ta);
+                }
+                hopeless.is_none()
+            });
+            if !complete {
+                state.cursor = None;
+            }
+        }
+        if state.hopeless_from.is_some_and(|t| t < ts) {
+            return None;
+        }
+        let assessed = state.prefixes.iter().take_while(|(start, _)| *start < ts).last();
+        Some(assessed.map_or_else(Overlap::default, |&(_, o)| o))
     }
 
     /// Visits the checked intervals of `trajectory` (its own times 0, `CHECK_STEP`, ... up to
@@ -694,6 +735,31 @@ impl LegSweep {
     }
 }
 
+/// How far a first leg's overlaps are known in the least-overlap fallback (see
+/// `Checks::leg_overlap_before`).
+#[derive(Debug, Clone)]
+struct LegOverlap {
+    /// Where the assessment goes on from; `None` once it has stopped or reached the end.
+    cursor: Option<Cursor>,
+    /// The overlap of every interval assessed so far.
+    running: Overlap,
+    /// Each interval's start with the overlap up to and including it.
+    prefixes: Vec<(f64, Overlap)>,
+    /// The start of the interval from which on the overlap could no longer beat the best.
+    hopeless_from: Option<f64>,
+}
+
+impl LegOverlap {
+    fn start(leg: &Trajectory2D) -> LegOverlap {
+        LegOverlap {
+            cursor: Some(Cursor::start(leg)),
+            running: Overlap::default(),
+            prefixes: Vec::with_capacity(MAX_SAMPLES),
+            hopeless_from: None,
+        }
+    }
+}
+
 /// How deep a trajectory gets into what the rules forbid and into the predicted robots' grown
 /// clearances (m, weighted by urgency, 0 when clear; compared rules first), and whether it
 /// keeps the base clearances.
@@ -727,6 +793,25 @@ impl Overlap {
     fn compare(self, other: Overlap) -> std::cmp::Ordering {
         let key = |o: Overlap| ((o.rules * 1e3).round() as i64, (o.predictions * 1e3).round() as i64);
         key(self).cmp(&key(other))
+    }
+}
+
+/// What a candidate of the least-overlap fallback must beat: the best overlap so far, and
+/// whether a tie with it loses (the candidate is no faster than the best).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ToBeat {
+    pub overlap: Overlap,
+    pub ties_lose: bool,
+}
+
+impl ToBeat {
+    /// Whether an overlap can still win: a way's overlap only grows as more of it is swept.
+    fn beaten_by(self, overlap: Overlap) -> bool {
+        match overlap.compare(self.overlap) {
+            Ordering::Less => true,
+            Ordering::Equal => !self.ties_lose,
+            Ordering::Greater => false,
+        }
     }
 }
 
@@ -933,13 +1018,7 @@ pub fn choose(request: &Request<'_>) -> Choice {
         ..
     } = *request;
     let direct = calc_motion_2d(pos, vel, target, limits);
-    let direct_choice = |free| Choice {
-        waypoint: None,
-        switch_time: 0.0,
-        total_time: direct.duration(),
-        free,
-        velocity: direct.velocity_at(lead),
-    };
+    let direct_choice = |free| Ways::direct_choice(&direct, lead, free);
     let checks = obstacles.checks();
     let direct_until = checked_time(0.0, &direct);
     if checks.first_hit(&direct, 0.0, direct_until, Margin::Grown).is_none() {
@@ -952,17 +1031,13 @@ pub fn choose(request: &Request<'_>) -> Choice {
         .map(|&w| calc_motion_2d_quick(pos, vel, w, limits))
         .collect();
     let mut ranking = Ranking::new(&legs, request);
-    let choice_of = |i: usize, ts: f64, second: &Trajectory2D| Choice {
-        waypoint: Some(waypoints[i]),
-        switch_time: ts,
-        total_time: ts + second.duration(),
-        free: false,
-        velocity: if ts > lead {
-            legs[i].velocity_at(lead)
-        } else {
-            second.velocity_at(lead - ts)
-        },
+    let ways = Ways {
+        direct: &direct,
+        waypoints: &waypoints,
+        legs: &legs,
+        lead,
     };
+    let choice_of = |i: usize, ts: f64, second: &Trajectory2D| ways.choice(i, ts, second);
     // Whether a candidate keeps the grown clearances: its first leg up to the switch and its
     // second leg. What blocked the latest candidates is tried on the second leg first, as
     // most are blocked there; then the first leg, swept once per waypoint and only as far as
@@ -1024,54 +1099,111 @@ pub fn choose(request: &Request<'_>) -> Choice {
         };
     }
     // Else, nothing keeping even the base clearances (an execution error left no margin, or a
-    // robot does not keep its velocity), the way that gets least into what the rules forbid,
-    // then least into the predicted robots' grown clearances, an overlap soon weighing more
-    // than a late one; ties go to the faster. The command's safeguard (`keep_clear`) then
-    // takes out an imminent collision course. One sweep per candidate; the first legs once
-    // per waypoint.
+    // robot does not keep its velocity), the way that overlaps least.
+    least_overlap(&checks, &ways, &fallback, request.previous.is_some())
+}
+
+/// The ways of one `choose`: the direct trajectory, the waypoints and their first legs.
+struct Ways<'a> {
+    direct: &'a Trajectory2D,
+    waypoints: &'a [Vec2],
+    legs: &'a [Trajectory2D],
+    /// See `Request::lead`.
+    lead: f64,
+}
+
+impl Ways<'_> {
+    fn direct_choice(direct: &Trajectory2D, lead: f64, free: bool) -> Choice {
+        Choice {
+            waypoint: None,
+            switch_time: 0.0,
+            total_time: direct.duration(),
+            free,
+            velocity: direct.velocity_at(lead),
+        }
+    }
+
+    /// The way by waypoint `i`, switching at `ts` to `second` (not known to be free).
+    fn choice(&self, i: usize, ts: f64, second: &Trajectory2D) -> Choice {
+        Choice {
+            waypoint: Some(self.waypoints[i]),
+            switch_time: ts,
+            total_time: ts + second.duration(),
+            free: false,
+            velocity: if ts > self.lead {
+                self.legs[i].velocity_at(self.lead)
+            } else {
+                second.velocity_at(self.lead - ts)
+            },
+        }
+    }
+}
+
+/// Of the direct trajectory and the `fallback` candidates, the first in `fallback` that keeps
+/// the base clearances (should one do, by a last-bit difference from the base checks), else
+/// the way that gets least into what the rules forbid, then least into the predicted robots'
+/// grown clearances, an overlap soon weighing more than a late one; ties go to the faster,
+/// then to the earlier in `fallback`. The command's safeguard (`keep_clear`) then takes out an
+/// imminent collision course. The first legs are assessed once per waypoint, as far as the
+/// switches ask; every sweep stops once it cannot beat the best. With `previous_first`, the
+/// candidates of last frame's choice (waypoint 0) are swept first, which changes nothing but
+/// the work: they are mostly still the best, and the sweeps after them stop sooner.
+fn least_overlap(checks: &Checks<'_>, ways: &Ways<'_>, fallback: &[Candidate], previous_first: bool) -> Choice {
     let direct_overlap = checks
-        .total_overlap(&direct, 0.0, direct_until, None)
+        .total_overlap(ways.direct, 0.0, checked_time(0.0, ways.direct), None)
         .unwrap_or_default();
-    // The fastest `FALLBACK_CANDIDATES`, and every way by the braking point.
-    let mut leg_parts: Vec<Option<Vec<(f64, Overlap)>>> = vec![None; legs.len()];
-    let mut best = (direct_overlap, direct_choice(false));
-    for &Candidate {
-        waypoint: i,
-        switch: ts,
-        ref second,
-        ..
-    } in &fallback
-    {
-        let leg = &legs[i];
-        let parts = leg_parts[i].get_or_insert_with(|| checks.assess(leg, 0.0, leg.duration().min(HORIZON)));
-        let choice = choice_of(i, ts, second);
-        let mut overlap = parts
-            .iter()
-            .take_while(|(start, _)| *start < ts)
-            .fold(Overlap::default(), |o, (_, p)| o.and(*p));
-        if !overlap.base_clear && overlap.compare(best.0) == Ordering::Greater {
+    let mut order: Vec<usize> = (0..fallback.len()).collect();
+    if previous_first {
+        order.sort_by_key(|&k| fallback[k].waypoint != 0);
+    }
+    let mut leg_overlaps: Vec<Option<LegOverlap>> = vec![None; ways.legs.len()];
+    // The best so far with its place (0 for the direct trajectory, k + 1 for `fallback[k]`).
+    let mut best = (direct_overlap, Ways::direct_choice(ways.direct, ways.lead, false), 0);
+    let mut first_clear: Option<(usize, Choice)> = None;
+    for k in order {
+        let place = k + 1;
+        if first_clear.is_some_and(|(clear, _)| clear < place) {
+            continue;
+        }
+        let Candidate {
+            waypoint: i,
+            switch: ts,
+            ref second,
+            ..
+        } = fallback[k];
+        let leg = &ways.legs[i];
+        let leg_overlap = leg_overlaps[i].get_or_insert_with(|| LegOverlap::start(leg));
+        let Some(mut overlap) = checks.leg_overlap_before(leg, leg.duration().min(HORIZON), ts, leg_overlap, best.0)
+        else {
+            continue;
+        };
+        let choice = ways.choice(i, ts, second);
+        let after_best = choice.total_time.total_cmp(&best.1.total_time).then(place.cmp(&best.2));
+        // Overlaps tie often (most ways share the overlap of the first intervals, when the
+        // robot starts within another's grown clearance): one after the best in (time,
+        // place) then loses as soon as it ties.
+        let to_beat = ToBeat {
+            overlap: best.0,
+            ties_lose: after_best == Ordering::Greater,
+        };
+        if !overlap.base_clear && !to_beat.beaten_by(overlap) {
             continue;
         }
         if ts < HORIZON {
-            // Only while it can still be clear or beat the best: a bounded sweep.
-            match checks.total_overlap(second, ts, checked_time(ts, second), Some(best.0)) {
+            match checks.total_overlap(second, ts, checked_time(ts, second), Some(to_beat)) {
                 Some(o) => overlap = overlap.and(o),
                 None => continue,
             }
         }
-        // Not after the checks above (kept in case a hint's interval and a sweep's differ in
-        // the last bit of a time).
         if overlap.base_clear {
-            return Choice { free: true, ..choice };
+            first_clear = Some((place, Choice { free: true, ..choice }));
+            continue;
         }
-        let better = overlap
-            .compare(best.0)
-            .then(choice.total_time.total_cmp(&best.1.total_time));
-        if better == Ordering::Less {
-            best = (overlap, choice);
+        if overlap.compare(best.0).then(after_best) == Ordering::Less {
+            best = (overlap, choice, place);
         }
     }
-    best.1
+    first_clear.map_or(best.1, |(_, choice)| choice)
 }
 
 /// A way via a waypoint: its first leg up to the switch time, then the second leg from there.
@@ -1588,6 +1720,100 @@ mod tests {
             }
         }
         assert!(blocked > 500 && free > 500, "{blocked} blocked, {free} free");
+    }
+
+    /// The least-overlap choice had plainly: every candidate in order, swept whole; the first
+    /// that keeps the base clearances, else the least by (overlap, time).
+    fn least_overlap_plainly(checks: &Checks<'_>, ways: &Ways<'_>, fallback: &[Candidate]) -> Choice {
+        let whole = |t: &Trajectory2D, offset: f64| {
+            checks
+                .total_overlap(t, offset, checked_time(offset, t), None)
+                .unwrap_or_default()
+        };
+        let mut best = (
+            whole(ways.direct, 0.0),
+            Ways::direct_choice(ways.direct, ways.lead, false),
+        );
+        for c in fallback {
+            let leg = &ways.legs[c.waypoint];
+            let mut overlap = checks
+                .assess(leg, 0.0, leg.duration().min(HORIZON))
+                .iter()
+                .take_while(|(start, _)| *start < c.switch)
+                .fold(Overlap::default(), |o, (_, p)| o.and(*p));
+            if c.switch < HORIZON {
+                overlap = overlap.and(whole(&c.second, c.switch));
+            }
+            let choice = ways.choice(c.waypoint, c.switch, &c.second);
+            if overlap.base_clear {
+                return Choice { free: true, ..choice };
+            }
+            let better = overlap
+                .compare(best.0)
+                .then(choice.total_time.total_cmp(&best.1.total_time));
+            if better == Ordering::Less {
+                best = (overlap, choice);
+            }
+        }
+        best.1
+    }
+
+    #[test]
+    fn the_bounded_least_overlap_search_chooses_what_sweeping_everything_chooses() {
+        let limits = MotionLimits::default();
+        let mut rng = SplitMix64::new(31);
+        let (mut direct, mut detour, mut clear) = (0, 0, 0);
+        for _ in 0..60 {
+            // Crowded enough that often no way keeps even the base clearances.
+            let crowd = crowd(&mut rng, 24);
+            for _ in 0..5 {
+                let drawn = request(&mut rng, &limits, &crowd);
+                let mut obstacles = crowd.clone();
+                // Half the time a robot about to run into ours, which no way avoids: the ways
+                // then tie often, and the faster wins.
+                if rng.uniform(0.0, 1.0) < 0.5 {
+                    let away = Vec2::new(rng.uniform(-1.0, 1.0), rng.uniform(-1.0, 1.0)).normalize();
+                    obstacles.discs.insert(
+                        0,
+                        Disc::robot(drawn.pos + away * 0.35, -away * 2.0, 0.23, 0.06)
+                            .next()
+                            .unwrap(),
+                    );
+                }
+                obstacles.relax(drawn.pos, drawn.target, 0.18);
+                let request = Request {
+                    obstacles: &obstacles,
+                    ..drawn
+                };
+                let checks = obstacles.checks();
+                let waypoints = waypoints(&request);
+                let legs: Vec<Trajectory2D> = waypoints
+                    .iter()
+                    .map(|&w| calc_motion_2d_quick(request.pos, request.vel, w, &limits))
+                    .collect();
+                let fallback = Ranking::new(&legs, &request).into_fallback(FALLBACK_CANDIDATES);
+                let direct_trajectory = calc_motion_2d(request.pos, request.vel, request.target, &limits);
+                let ways = Ways {
+                    direct: &direct_trajectory,
+                    waypoints: &waypoints,
+                    legs: &legs,
+                    lead: request.lead,
+                };
+                let expected = least_overlap_plainly(&checks, &ways, &fallback);
+                let chosen = least_overlap(&checks, &ways, &fallback, request.previous.is_some());
+                assert_eq!(chosen, expected);
+                match expected {
+                    Choice { free: true, .. } => clear += 1,
+                    Choice { waypoint: None, .. } => direct += 1,
+                    _ => detour += 1,
+                }
+            }
+        }
+        // A detour and a clear way each win often, the direct trajectory now and then.
+        assert!(
+            direct > 0 && detour > 100 && clear > 50,
+            "{direct} direct, {detour} detours, {clear} clear"
+        );
     }
 
     #[test]
