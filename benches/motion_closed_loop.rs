@@ -3,8 +3,10 @@
 //! intercepted. Prints markdown tables; quality figures are deterministic for the seeds, the
 //! timings are not (the runs share the machine's threads).
 //!
-//! `cargo bench -p benches --bench motion_closed_loop [-- SEEDS [MOTION_SEED [MOTION_SEEDS]]]`
-//! (default 8 seeds, motion seed 0, one motion seed). Another motion seed (motion's random
+//! `cargo bench -p benches --bench motion_closed_loop [-- SEEDS [MOTION_SEED [MOTION_SEEDS]]
+//! [--realistic]]` (default 8 seeds, motion seed 0, one motion seed, the `ideal` simulator;
+//! `--realistic`: its `realistic` preset, robots, ball and kicks off the stack's models).
+//! Another motion seed (motion's random
 //! waypoints) plays the same seeds differently, and the figures move by chance: with 32 seeds
 //! the free goals' p90 ranged over 1.027-1.038 for motion seeds 0-3 of one build. So compare
 //! a change over several motion seeds (`-- 32 0 4`: one row per motion seed, then their mean
@@ -13,9 +15,10 @@
 use benches::{date, in_parallel, machine, wilson};
 use domain::Skill;
 use integration_tests::closed_loop::{
-    drive_to_random_poses, percentile, receive_passes, PassReport, PosesReport, PASS_SLACK,
+    drive_to_random_poses, percentile, receive_passes, PassReport, PosesReport, Trial, PASS_SLACK,
 };
 use simulator::TouchKind;
+use stack_config::Preset;
 
 const GOALS: usize = 100;
 const PASSES: usize = 50;
@@ -118,7 +121,18 @@ fn main() {
     let motion_seeds: Vec<u64> = (first_motion_seed..)
         .take(numbers.get(2).map_or(1, |&n| n.max(1) as usize))
         .collect();
+    let preset = if std::env::args().any(|a| a == "--realistic") {
+        Preset::Realistic
+    } else {
+        Preset::Ideal
+    };
+    let trial = |(motion_seed, seed): (u64, u64)| Trial {
+        seed,
+        motion_seed,
+        preset,
+    };
     println!("# Motion in closed loop with the simulator\n");
+    println!("- simulator preset: {preset:?}");
     println!("- machine: {}", machine());
     println!("- date: {} (UTC)", date());
     println!("- motion seeds: {motion_seeds:?}\n");
@@ -133,7 +147,7 @@ fn main() {
          `time_2d` from the start state; `within 10%` counts free goals.\n"
     );
     let poses = in_parallel(&runs, |&(motion_seed, seed)| {
-        drive_to_random_poses(seed, GOALS, motion_seed)
+        drive_to_random_poses(trial((motion_seed, seed)), GOALS)
     });
     let first = if motion_seeds.len() == 1 { "seed" } else { "motion seed" };
     println!("| {first} | arrived | contacts | closest (m) | free | within 10% | ratio p50 | ratio p90 | blocked p50 | control (us) |");
@@ -174,7 +188,7 @@ fn main() {
     println!("|---|---|---|---|---|---|---|---|---|");
     for skill in [Skill::Receive, Skill::Intercept] {
         let reports: Vec<PassReport> = in_parallel(&runs, |&(motion_seed, seed)| {
-            receive_passes(seed, PASSES, skill, motion_seed)
+            receive_passes(trial((motion_seed, seed)), PASSES, skill)
         });
         let count = |kind| {
             reports

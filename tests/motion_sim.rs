@@ -18,7 +18,7 @@ use simulator::{BallMotion, OperatorRequest, Robot, Simulator, TeamColor, TouchK
 #[test]
 fn a_robot_reaches_random_poses_among_moving_robots_without_collision_near_the_calc_motion_time() {
     const GOALS: usize = 100;
-    let report = drive_to_random_poses(2014, GOALS, 0);
+    let report = drive_to_random_poses(Trial::ideal(2014, 0), GOALS);
     println!("{}", report.summary());
     assert_eq!(report.collisions, 0, "closest centre distance {}", report.min_clearance);
     assert!(report.min_clearance > ROBOT_CONTACT);
@@ -232,7 +232,7 @@ fn during_their_free_kick_our_robots_keep_off_the_ball_until_it_is_in_play() {
 #[test]
 fn passes_of_random_speed_and_direction_are_intercepted() {
     for (skill, seed) in [(Skill::Receive, 50), (Skill::Intercept, 51)] {
-        let report = receive_passes(seed, 50, skill, 0);
+        let report = receive_passes(Trial::ideal(seed, 0), 50, skill);
         println!("{skill:?}: {}", report.summary());
         assert_eq!(report.outcomes.len(), 50);
         assert!(report.intercepted() * 100 >= 95 * 50, "{skill:?}: {}", report.summary());

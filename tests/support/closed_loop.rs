@@ -21,11 +21,41 @@ use proto::sim::{
     Team, TeleportRobot,
 };
 use simulator::{BallMotion, OperatorRequest, Robot, Simulator, SimulatorSetup, TeamColor, TouchKind};
-use stack_config::{MotionConfig, SimulatorConfig};
+use stack_config::{MotionConfig, Preset, SimulatorConfig};
 
 pub const CONTROL_DT: f64 = 1.0 / 60.0;
 /// One physics step of the simulator: every state is observed.
 pub const PHYSICS_DT: f64 = 0.001;
+
+/// One closed-loop run: the seed of its scene, the seed of motion's random waypoints, and how
+/// far the simulated truth departs from the stack's models.
+#[derive(Debug, Clone, Copy)]
+pub struct Trial {
+    pub seed: u64,
+    pub motion_seed: u64,
+    pub preset: Preset,
+}
+
+impl Trial {
+    /// A run against the ideal truth.
+    pub fn ideal(seed: u64, motion_seed: u64) -> Trial {
+        Trial {
+            seed,
+            motion_seed,
+            preset: Preset::Ideal,
+        }
+    }
+
+    fn simulator(&self) -> Simulator {
+        simulator_with(
+            self.seed,
+            SimulatorConfig {
+                preset: self.preset,
+                ..SimulatorConfig::default()
+            },
+        )
+    }
+}
 
 pub fn simulator(seed: u64) -> Simulator {
     simulator_with(seed, SimulatorConfig::default())
@@ -433,13 +463,14 @@ pub fn motion_state(motion_seed: u64) -> MotionState {
 /// robots that move back and forth at 1 m/s; `seed` chooses the poses and where the movers
 /// start on their lines, `motion_seed` motion's random waypoints (see `motion_state`). A pose
 /// is reached within 5 cm and 0.1 rad, below 0.1 m/s.
-pub fn drive_to_random_poses(seed: u64, goals: usize, motion_seed: u64) -> PosesReport {
+pub fn drive_to_random_poses(trial: Trial, goals: usize) -> PosesReport {
+    let Trial { seed, motion_seed, .. } = trial;
     const DRIVER: u32 = 1;
     const LANE_CLEARANCE: f64 = 0.35;
     let config = MotionConfig::default();
     let limits = limits(&config);
     let mut rng = SplitMix64::new(seed);
-    let mut sim = simulator(seed);
+    let mut sim = trial.simulator();
     keep_only(&mut sim, &[DRIVER, 2], &[0, 1, 2, 3, 4]);
     // Ball out of the way, in the run-off area beyond a corner.
     sim.teleport_ball(Vec2::new(4.65, -3.15), Vec2::zeros());
@@ -695,7 +726,8 @@ pub const PASS_SLACK: f64 = 0.3;
 /// receiver runs `skill` (`Receive`, or `Intercept` toward their goal at 4 m/s). A pass is
 /// intercepted when the receiver touches the ball before it leaves the field (or 8 s pass).
 /// `motion_seed` as in `drive_to_random_poses`.
-pub fn receive_passes(seed: u64, passes: usize, skill: Skill, motion_seed: u64) -> PassReport {
+pub fn receive_passes(trial: Trial, passes: usize, skill: Skill) -> PassReport {
+    let Trial { seed, motion_seed, .. } = trial;
     const RECEIVER: u32 = 1;
     let config = MotionConfig::default();
     let limits = limits(&config);
@@ -703,7 +735,7 @@ pub fn receive_passes(seed: u64, passes: usize, skill: Skill, motion_seed: u64) 
     let area = FieldRect::from_field(&field, 0.0);
     let model = ball_model();
     let mut rng = SplitMix64::new(seed);
-    let mut sim = simulator(seed);
+    let mut sim = trial.simulator();
     keep_only(&mut sim, &[RECEIVER], &[]);
     let mut state = motion_state(motion_seed);
     let mut report = PassReport {

@@ -5,12 +5,13 @@
 use crate::cameras::{CameraSettings, CameraSystem, Scene, SceneRobot};
 use crate::opponent::{OpponentInputs, RefereeView, ScriptedOpponent, Tactic, DECISION_PERIOD};
 use crate::physics::{
-    ActuatorCommand, Ball, BallParams, BallTouch, Physics, PhysicsParams, Robot, RobotParams, STEP_US,
+    ActuatorCommand, Ball, BallParams, BallTouch, Physics, PhysicsParams, Robot, RobotParams, RobotTraits, STEP_US,
 };
 use crate::referee::{GameController, GameEvent, OperatorRequest, RefereeAction, RefereeSettings};
 use crate::wire;
 use domain::game::GameState;
 use domain::geometry::wrap_angle;
+use domain::random::SplitMix64;
 use domain::{Field, Vec2};
 use proto::grsim::GrSimPacket;
 use proto::referee::Referee;
@@ -19,7 +20,7 @@ use proto::sim::{
     TeleportBall, TeleportRobot,
 };
 use proto::vision::{SslGeometryData, SslWrapperPacket};
-use stack_config::{SimulatorConfig, StackConfig, TeamColor};
+use stack_config::{Realism, SimulatorConfig, StackConfig, TeamColor};
 use std::f64::consts::PI;
 
 /// Robot ids a simulation-protocol packet may name (SSL robots carry ids 0-15).
@@ -89,7 +90,11 @@ impl Simulator {
         let setup = setup.into();
         let config = &setup.simulator;
         let field = crate::field::for_division(config.division);
+        // What the teams are told (the geometry's ball model) and what the truth is.
         let params = physics_params(config);
+        let realism = config.realism();
+        let mut draws = SplitMix64::new(seed ^ REALISM_STREAM);
+        let truth = true_params(params, &realism, &mut draws);
         let blue_on_positive_half = setup.blue_on_positive_half();
         let mut robots = Vec::new();
         for team in [TeamColor::Blue, TeamColor::Yellow] {
@@ -102,10 +107,12 @@ impl Simulator {
                 .into_iter()
                 .enumerate()
             {
-                robots.push(Robot::new(team, id as u32, pos, orientation));
+                let mut robot = Robot::new(team, id as u32, pos, orientation);
+                robot.traits = draw_traits(&realism, &mut draws);
+                robots.push(robot);
             }
         }
-        let physics = Physics::new(field, params, robots);
+        let physics = Physics::new(field, truth, robots).seeded(draws.next_u64());
         let cameras = CameraSystem::new(camera_settings(config), &field, seed);
         let referee_settings = RefereeSettings {
             kickoff_delay: config.kickoff_delay_s,
@@ -640,6 +647,58 @@ fn physics_params(config: &SimulatorConfig) -> PhysicsParams {
     }
 }
 
+/// Separates the realism draws from the cameras' noise, which comes from the same seed.
+const REALISM_STREAM: u64 = 0x7E41_15A1;
+
+/// The truth's parameters: the configured ones with the realism knobs' departures, the ball
+/// model's factors drawn for this game.
+fn true_params(nominal: PhysicsParams, realism: &Realism, draws: &mut SplitMix64) -> PhysicsParams {
+    let mut factor = |spread: f64| {
+        if spread > 0.0 {
+            draws.uniform(1.0 - spread, 1.0 + spread)
+        } else {
+            1.0
+        }
+    };
+    let ball = BallParams {
+        acc_slide: nominal.ball.acc_slide * factor(realism.ball_model_spread),
+        acc_roll: nominal.ball.acc_roll * factor(realism.ball_model_spread),
+        // A ball that rolls from faster than it slid is no ball.
+        k_switch: (nominal.ball.k_switch * factor(realism.ball_model_spread)).min(0.95),
+        curl: realism.ball_curl,
+        ..nominal.ball
+    };
+    PhysicsParams {
+        ball,
+        robot: RobotParams {
+            lag_s: realism.robot_lag_ms * 1e-3,
+            wheel_grip_accel: realism.wheel_grip_accel,
+            ..nominal.robot
+        },
+        kick_speed_noise: realism.kick_speed_noise,
+        kick_direction_noise: realism.kick_direction_noise_deg.to_radians(),
+        ..nominal
+    }
+}
+
+/// One robot's acceleration factor and latency offset.
+fn draw_traits(realism: &Realism, draws: &mut SplitMix64) -> RobotTraits {
+    let spread = realism.robot_accel_spread;
+    let latency = realism.command_latency_spread_ms * 1e3;
+    RobotTraits {
+        accel_factor: if spread > 0.0 {
+            draws.uniform(1.0 - spread, 1.0 + spread)
+        } else {
+            1.0
+        },
+        latency_offset_us: if latency > 0.0 {
+            draws.uniform(-latency, latency).round() as i64
+        } else {
+            0
+        },
+    }
+}
+
 fn camera_settings(config: &SimulatorConfig) -> CameraSettings {
     CameraSettings {
         count: config.cameras,
@@ -675,4 +734,66 @@ fn kickoff_formation(field: &Field, side: f64, count: u8) -> Vec<(Vec2, f64)> {
         .chain(FIELD_SLOTS.iter().map(|&(x, y)| (Vec2::new(side * x, y), facing)))
         .take(usize::from(count))
         .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use stack_config::Preset;
+
+    fn game(preset: Preset, seed: u64) -> Simulator {
+        let config = SimulatorConfig {
+            preset,
+            robots_per_team: 11,
+            ..SimulatorConfig::default()
+        };
+        Simulator::new(SimulatorSetup::new(config, TeamColor::Blue), seed)
+    }
+
+    fn traits(sim: &Simulator) -> Vec<RobotTraits> {
+        sim.robots().iter().map(|r| r.traits).collect()
+    }
+
+    #[test]
+    fn the_realistic_truth_is_drawn_from_the_seed_and_the_teams_are_told_the_configured_model() {
+        let nominal = SimulatorConfig::default();
+        let sim = game(Preset::Realistic, 7);
+        let drawn = traits(&sim);
+        assert_eq!(drawn.len(), 22);
+        for t in &drawn {
+            assert!((0.7..=1.3).contains(&t.accel_factor), "{t:?}");
+            assert!((-5_000..=5_000).contains(&t.latency_offset_us), "{t:?}");
+        }
+        // Spread over most of the range: some robots far weaker than others.
+        let factors: Vec<f64> = drawn.iter().map(|t| t.accel_factor).collect();
+        assert!(
+            factors.iter().any(|&f| f < 0.8) && factors.iter().any(|&f| f > 1.2),
+            "{factors:?}"
+        );
+        let ball = sim.physics_params().ball;
+        for (truth, configured) in [
+            (ball.acc_slide, nominal.ball_acc_slide),
+            (ball.acc_roll, nominal.ball_acc_roll),
+            (ball.k_switch, nominal.ball_k_switch),
+        ] {
+            let factor = truth / configured;
+            assert!(
+                (0.8..=1.2).contains(&factor) && factor != 1.0,
+                "{truth} against {configured}"
+            );
+        }
+        assert_eq!(sim.physics_params().robot.lag_s, 0.05);
+        // What the teams read in the geometry is the configured model, not the truth.
+        let model = sim.geometry().models.clone().unwrap().straight_two_phase.unwrap();
+        assert_eq!(model.acc_slide, nominal.ball_acc_slide);
+        // The same seed draws the same, another seed otherwise.
+        assert_eq!(traits(&game(Preset::Realistic, 7)), drawn);
+        assert_eq!(game(Preset::Realistic, 7).physics_params(), sim.physics_params());
+        assert_ne!(traits(&game(Preset::Realistic, 8)), drawn);
+        // The ideal truth is the configured model.
+        let ideal = game(Preset::Ideal, 7);
+        assert!(traits(&ideal).iter().all(|t| *t == RobotTraits::default()));
+        assert_eq!(ideal.physics_params().ball.acc_slide, nominal.ball_acc_slide);
+        assert_eq!(ideal.physics_params().robot.wheel_grip_accel, f64::INFINITY);
+    }
 }

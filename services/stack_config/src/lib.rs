@@ -9,7 +9,7 @@ mod simulator;
 mod stages;
 
 pub use process::{ProcessConfig, Processes, RestartPolicy};
-pub use simulator::{Division, SimulatorConfig};
+pub use simulator::{Division, Preset, Realism, RealismOverrides, SimulatorConfig};
 pub use stages::{EstimatorConfig, MotionConfig, RadioBackend, RadioConfig, StrategyConfig, VisionConfig};
 
 use serde::Deserialize;

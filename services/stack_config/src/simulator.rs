@@ -10,9 +10,96 @@ pub enum Division {
     B,
 }
 
+/// How far the simulated truth departs from the stack's own models (`[simulator] preset`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Preset {
+    /// The truth follows the stack's models exactly: for the tests that need exact truth.
+    #[default]
+    Ideal,
+    /// Robots, ball and kicker as on a real field (`Realism::realistic`).
+    Realistic,
+}
+
+/// The truth's departures from the stack's models, in the robots, the ball and the kicker.
+/// Every draw comes from the simulator's seed.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Realism {
+    /// Time constant of a robot's first-order velocity response to its command (ms; 0: the
+    /// velocity follows at once, within the acceleration limit).
+    pub robot_lag_ms: f64,
+    /// Each robot's acceleration limit is `robot_max_accel` times a factor drawn per robot
+    /// from [1 - spread, 1 + spread]: some robots are weaker than the planner assumes.
+    pub robot_accel_spread: f64,
+    /// Each robot's command latency is `command_latency_ms` plus an offset drawn per robot
+    /// from [-spread, +spread] (ms).
+    pub command_latency_spread_ms: f64,
+    /// Above this acceleration the wheels slip (m/s^2; infinite: never): half of the excess is
+    /// lost and the direction of the change wanders (`WHEEL_SLIP_DIRECTION_SIGMA`).
+    pub wheel_grip_accel: f64,
+    /// The ball's sliding and rolling decelerations and its switch fraction are each the
+    /// configured value times a factor drawn per game from [1 - spread, 1 + spread].
+    pub ball_model_spread: f64,
+    /// A ball on the ground curls: a sideways acceleration (m/s^2) drawn per kick or bounce
+    /// from [-curl, +curl].
+    pub ball_curl: f64,
+    /// One sigma of the kick speed's relative error.
+    pub kick_speed_noise: f64,
+    /// One sigma of the kick direction's error (degrees).
+    pub kick_direction_noise_deg: f64,
+}
+
+impl Realism {
+    /// No departure at all.
+    pub const IDEAL: Realism = Realism {
+        robot_lag_ms: 0.0,
+        robot_accel_spread: 0.0,
+        command_latency_spread_ms: 0.0,
+        wheel_grip_accel: f64::INFINITY,
+        ball_model_spread: 0.0,
+        ball_curl: 0.0,
+        kick_speed_noise: 0.0,
+        kick_direction_noise_deg: 0.0,
+    };
+
+    /// As SSL teams report their robots and balls: a 50 ms velocity response, acceleration
+    /// limits 30 % either side (with the default 4 m/s^2: 2.8-5.2, the planner assumes 3),
+    /// 10-20 ms command latency around the default 15, wheels slipping above 3.5 m/s^2, a
+    /// ball model 20 % off the configured one, up to 0.02 m/s^2 of curl, kicks 3 % and 1.5
+    /// degrees off.
+    pub const REALISTIC: Realism = Realism {
+        robot_lag_ms: 50.0,
+        robot_accel_spread: 0.3,
+        command_latency_spread_ms: 5.0,
+        wheel_grip_accel: 3.5,
+        ball_model_spread: 0.2,
+        ball_curl: 0.02,
+        kick_speed_noise: 0.03,
+        kick_direction_noise_deg: 1.5,
+    };
+}
+
+/// `[simulator.realism]`: keys that replace the preset's values.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct RealismOverrides {
+    pub robot_lag_ms: Option<f64>,
+    pub robot_accel_spread: Option<f64>,
+    pub command_latency_spread_ms: Option<f64>,
+    pub wheel_grip_accel: Option<f64>,
+    pub ball_model_spread: Option<f64>,
+    pub ball_curl: Option<f64>,
+    pub kick_speed_noise: Option<f64>,
+    pub kick_direction_noise_deg: Option<f64>,
+}
+
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct SimulatorConfig {
+    /// How far the truth departs from the stack's models (`ideal` or `realistic`) ...
+    pub preset: Preset,
+    /// ... and the keys of it set otherwise (`[simulator.realism]`).
+    pub realism: RealismOverrides,
     /// Where camera packets (`SSL_WrapperPacket`) are sent.
     pub vision_target: SocketAddr,
     /// Where referee packets are sent.
@@ -95,6 +182,8 @@ pub struct SimulatorConfig {
 impl Default for SimulatorConfig {
     fn default() -> Self {
         SimulatorConfig {
+            preset: Preset::Ideal,
+            realism: RealismOverrides::default(),
             vision_target: SocketAddr::from(([127, 0, 0, 1], 10020)),
             referee_target: SocketAddr::from(([127, 0, 0, 1], 10003)),
             multicast_interface: None,
@@ -145,7 +234,56 @@ impl Default for SimulatorConfig {
 }
 
 impl SimulatorConfig {
+    /// The preset's departures with the keys of `[simulator.realism]` in their place.
+    pub fn realism(&self) -> Realism {
+        let base = match self.preset {
+            Preset::Ideal => Realism::IDEAL,
+            Preset::Realistic => Realism::REALISTIC,
+        };
+        let o = &self.realism;
+        Realism {
+            robot_lag_ms: o.robot_lag_ms.unwrap_or(base.robot_lag_ms),
+            robot_accel_spread: o.robot_accel_spread.unwrap_or(base.robot_accel_spread),
+            command_latency_spread_ms: o.command_latency_spread_ms.unwrap_or(base.command_latency_spread_ms),
+            wheel_grip_accel: o.wheel_grip_accel.unwrap_or(base.wheel_grip_accel),
+            ball_model_spread: o.ball_model_spread.unwrap_or(base.ball_model_spread),
+            ball_curl: o.ball_curl.unwrap_or(base.ball_curl),
+            kick_speed_noise: o.kick_speed_noise.unwrap_or(base.kick_speed_noise),
+            kick_direction_noise_deg: o.kick_direction_noise_deg.unwrap_or(base.kick_direction_noise_deg),
+        }
+    }
+
+    fn validate_realism(&self) -> Result<(), Violation> {
+        let r = self.realism();
+        non_negative("simulator.realism.robot_lag_ms", r.robot_lag_ms)?;
+        spread("simulator.realism.robot_accel_spread", r.robot_accel_spread)?;
+        spread("simulator.realism.ball_model_spread", r.ball_model_spread)?;
+        non_negative(
+            "simulator.realism.command_latency_spread_ms",
+            r.command_latency_spread_ms,
+        )?;
+        if r.command_latency_spread_ms > self.command_latency_ms {
+            return Err(Violation::new(
+                "simulator.realism.command_latency_spread_ms",
+                format!(
+                    "must be at most simulator.command_latency_ms ({}), got {}",
+                    self.command_latency_ms, r.command_latency_spread_ms
+                ),
+            ));
+        }
+        if r.wheel_grip_accel.is_nan() || r.wheel_grip_accel <= 0.0 {
+            return Err(Violation::new(
+                "simulator.realism.wheel_grip_accel",
+                format!("must be positive (inf: never slips), got {}", r.wheel_grip_accel),
+            ));
+        }
+        non_negative("simulator.realism.ball_curl", r.ball_curl)?;
+        non_negative("simulator.realism.kick_speed_noise", r.kick_speed_noise)?;
+        non_negative("simulator.realism.kick_direction_noise_deg", r.kick_direction_noise_deg)
+    }
+
     pub(crate) fn validate(&self) -> Result<(), Violation> {
+        self.validate_realism()?;
         positive("simulator.camera_rate_hz", self.camera_rate_hz)?;
         if !(1..=8).contains(&self.cameras) {
             return Err(Violation::new("simulator.cameras", "must be between 1 and 8"));
@@ -245,5 +383,13 @@ fn fraction(key: &str, value: f64) -> Result<(), Violation> {
         Ok(())
     } else {
         Err(Violation::new(key, format!("must be in (0, 1], got {value}")))
+    }
+}
+
+fn spread(key: &str, value: f64) -> Result<(), Violation> {
+    if (0.0..1.0).contains(&value) {
+        Ok(())
+    } else {
+        Err(Violation::new(key, format!("must be in [0, 1), got {value}")))
     }
 }

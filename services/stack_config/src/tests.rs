@@ -10,6 +10,20 @@ fn error_key(section: &str) -> Option<String> {
     })
 }
 
+/// Each (section, the key its error names, none if the configuration is good).
+fn check_keys(cases: &[(&str, Option<&str>)]) {
+    for &(section, expected) in cases {
+        let key = error_key(section);
+        match expected {
+            None => assert_eq!(key, None, "{section}"),
+            Some(k) => assert!(
+                key.as_deref().is_some_and(|key| key.starts_with(k)),
+                "{section}: {key:?}"
+            ),
+        }
+    }
+}
+
 #[test]
 fn the_estimators_camera_keys_are_checked_and_named() {
     // (section, the key named, none if the configuration is good)
@@ -27,16 +41,60 @@ fn the_estimators_camera_keys_are_checked_and_named() {
         ("[estimator]\nconfirm_frames = 0", Some("estimator.confirm_frames")),
         ("[estimator]\ncamera = 4", Some("estimator")),
     ];
-    for (section, expected) in cases {
-        let key = error_key(section);
-        match expected {
-            None => assert_eq!(key, None, "{section}"),
-            Some(k) => assert!(
-                key.as_deref().is_some_and(|key| key.starts_with(k)),
-                "{section}: {key:?}"
-            ),
-        }
-    }
+    check_keys(&cases);
     let defaults = EstimatorConfig::default();
     assert_eq!((defaults.cameras, defaults.confirm_frames), (8, 5));
+}
+
+#[test]
+fn the_realism_preset_and_its_keys_are_checked_and_named() {
+    let cases = [
+        ("[simulator]\npreset = \"realistic\"", None),
+        (
+            "[simulator]\npreset = \"ideal\"\n[simulator.realism]\nball_curl = 0.05",
+            None,
+        ),
+        ("[simulator.realism]\nwheel_grip_accel = inf", None),
+        ("[simulator]\npreset = \"real\"", Some("simulator.preset")),
+        ("[simulator.realism]\nrobot_lag = 50", Some("simulator.realism")),
+        (
+            "[simulator.realism]\nrobot_accel_spread = 1.0",
+            Some("simulator.realism.robot_accel_spread"),
+        ),
+        (
+            "[simulator.realism]\nball_model_spread = -0.1",
+            Some("simulator.realism.ball_model_spread"),
+        ),
+        (
+            "[simulator.realism]\nrobot_lag_ms = -5",
+            Some("simulator.realism.robot_lag_ms"),
+        ),
+        (
+            "[simulator.realism]\nwheel_grip_accel = 0",
+            Some("simulator.realism.wheel_grip_accel"),
+        ),
+        // The latency may not go below zero for any robot.
+        (
+            "[simulator]\ncommand_latency_ms = 4\n[simulator.realism]\ncommand_latency_spread_ms = 5",
+            Some("simulator.realism.command_latency_spread_ms"),
+        ),
+    ];
+    check_keys(&cases);
+}
+
+#[test]
+fn the_realism_keys_replace_the_presets_values() {
+    let text = "[stack]\nname = \"t\"\nteam_color = \"blue\"\n\n[simulator]\npreset = \"realistic\"\n\n\
+                [simulator.realism]\nrobot_lag_ms = 30\n";
+    let config = parse(text, Path::new("test.toml")).expect("parses");
+    let realism = config.simulator.realism();
+    assert_eq!(realism.robot_lag_ms, 30.0);
+    assert_eq!(
+        Realism {
+            robot_lag_ms: Realism::REALISTIC.robot_lag_ms,
+            ..realism
+        },
+        Realism::REALISTIC
+    );
+    assert_eq!(SimulatorConfig::default().realism(), Realism::IDEAL);
 }

@@ -19,7 +19,13 @@ pub struct BallParams {
     pub damping_z: f64,
     /// A bounce lower than this ends the hopping: the ball rolls.
     pub min_hop_height: f64,
+    /// The largest sideways acceleration of a curling ball (m/s^2; see `Ball::curl`).
+    pub curl: f64,
 }
+
+/// Below this speed a curling ball turns no faster than at it (m/s): the sideways
+/// acceleration fades with the speed instead of spinning a slow ball round.
+const CURL_FULL_SPEED: f64 = 0.5;
 
 impl Default for BallParams {
     fn default() -> Self {
@@ -33,6 +39,7 @@ impl Default for BallParams {
             damping_xy_other_hops: 0.85,
             damping_z: 0.47,
             min_hop_height: 0.01,
+            curl: 0.0,
         }
     }
 }
@@ -58,6 +65,9 @@ pub struct Ball {
     pub vel: Vec2,
     pub vz: f64,
     pub motion: BallMotion,
+    /// Sideways acceleration on the ground (m/s^2, positive to the left of its motion), from
+    /// the spin a kick or a bounce gave it.
+    pub curl: f64,
 }
 
 impl Ball {
@@ -68,6 +78,7 @@ impl Ball {
             vel: Vec2::zeros(),
             vz: 0.0,
             motion: BallMotion::Rolling,
+            curl: 0.0,
         }
     }
 
@@ -130,6 +141,13 @@ impl Ball {
             };
             self.pos += direction * ((speed + new_speed) / 2.0 * t);
             self.vel = direction * new_speed;
+            if self.curl != 0.0 && new_speed > 0.0 {
+                // Sideways: the path bends by curl t^2 / 2, the velocity turns by curl t / v.
+                let left = Vec2::new(-direction.y, direction.x);
+                let curl = self.curl * (new_speed / CURL_FULL_SPEED).min(1.0);
+                self.pos += left * (0.5 * curl * t * t);
+                self.vel = domain::geometry::rotate(self.vel, curl * t / new_speed.max(CURL_FULL_SPEED));
+            }
             remaining -= t;
             if phase_ends {
                 match self.motion {
@@ -216,6 +234,20 @@ mod tests {
         // s = v^2 / (2 |a_r|) = 0.52^2 / 0.52 = 0.52 m.
         assert_eq!(ball.vel, Vec2::zeros());
         assert!((ball.pos.y + 0.52).abs() < 1e-9, "{}", ball.pos.y);
+    }
+
+    #[test]
+    fn a_curling_ball_bends_toward_its_curl_and_a_plain_one_runs_straight() {
+        let params = BallParams::default();
+        for curl in [0.02, 0.0, -0.02] {
+            let mut ball = Ball::at_rest(Vec2::zeros());
+            ball.start_sliding(Vec2::new(3.0, 0.0), &params);
+            ball.curl = curl;
+            run(&mut ball, 1.0, &params);
+            // Fast all along: curl t^2 / 2 sideways, 1 cm after a second.
+            assert!((ball.pos.y - 0.5 * curl).abs() < 0.002, "{curl}: {:?}", ball.pos);
+            assert_eq!(ball.pos.y == 0.0, curl == 0.0, "{curl}: {:?}", ball.pos);
+        }
     }
 
     #[test]

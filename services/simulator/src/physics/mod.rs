@@ -1,14 +1,17 @@
 //! Rigid-body physics at a fixed step: robots, the ball, kicker and dribbler, and every contact
-//! (robot-robot, ball-robot, walls, goals). Deterministic: no randomness, fixed iteration order.
+//! (robot-robot, ball-robot, walls, goals). Deterministic: fixed iteration order, and the
+//! noise of the realism knobs (kicks, curl, slip) drawn from a seed.
 
 pub mod ball;
 pub mod contact;
 pub mod robot;
 
 pub use ball::{Ball, BallMotion, BallParams};
-pub use robot::{ActuatorCommand, MotionRequest, Robot, RobotParams};
+pub use robot::{ActuatorCommand, MotionRequest, Robot, RobotParams, RobotTraits};
 
 use contact::{bounce, hull_contact, segment_contact};
+use domain::geometry::rotate;
+use domain::random::SplitMix64;
 use domain::{Field, Vec2};
 use stack_config::TeamColor;
 
@@ -29,6 +32,9 @@ pub struct PhysicsParams {
     /// ... off the round robot hull, and off the (damped) front plate.
     pub hull_restitution: f64,
     pub front_restitution: f64,
+    /// One sigma of a kick's relative speed error, and of its direction error (rad).
+    pub kick_speed_noise: f64,
+    pub kick_direction_noise: f64,
 }
 
 impl Default for PhysicsParams {
@@ -40,6 +46,8 @@ impl Default for PhysicsParams {
             goal_restitution: 0.05,
             hull_restitution: 0.5,
             front_restitution: 0.2,
+            kick_speed_noise: 0.0,
+            kick_direction_noise: 0.0,
         }
     }
 }
@@ -70,6 +78,8 @@ pub struct Physics {
     /// Blue robots by id, then yellow robots by id.
     pub robots: Vec<Robot>,
     time_us: u64,
+    /// Draws the kicks' errors, the curl and the slip.
+    noise: SplitMix64,
 }
 
 impl Physics {
@@ -80,6 +90,15 @@ impl Physics {
             ball: Ball::at_rest(Vec2::zeros()),
             robots,
             time_us: 0,
+            noise: SplitMix64::new(0),
+        }
+    }
+
+    /// The same world with its noise drawn from `seed`.
+    pub fn seeded(self, seed: u64) -> Physics {
+        Physics {
+            noise: SplitMix64::new(seed),
+            ..self
         }
     }
 
@@ -126,7 +145,7 @@ impl Physics {
         let params = self.params;
         for robot in self.robots.iter_mut().filter(|r| r.present) {
             robot.update_firmware(start, &params.robot);
-            robot.advance(STEP_S, &params.robot);
+            robot.advance(STEP_S, &params.robot, &mut self.noise);
         }
         self.separate_robots();
         self.keep_robots_inside_walls();
@@ -308,6 +327,7 @@ impl Physics {
                 self.ball.vel = vel;
             } else {
                 self.ball.start_sliding(vel, &params.ball);
+                self.spin_ball();
             }
             touches.push(BallTouch {
                 team,
@@ -323,9 +343,11 @@ impl Physics {
         let now = self.time_us;
         let robot = &mut self.robots[index];
         robot.kicker_fired(now, &params.robot);
-        let speed = command.kick_speed.min(params.robot.max_kick_speed);
+        // The firmware clamps what it is asked for; the kicker's own scatter comes after.
+        let speed = command.kick_speed.min(params.robot.max_kick_speed)
+            * (1.0 + params.kick_speed_noise * self.noise.normal()).max(0.0);
         let lateral = robot.to_local(self.ball.pos).y;
-        let heading = robot.heading();
+        let heading = rotate(robot.heading(), params.kick_direction_noise * self.noise.normal());
         self.ball.pos = robot.to_field(Vec2::new(robot_front_touch_distance(&params), lateral));
         self.ball.z = 0.0;
         // The kick leaves along the heading at the kick speed, whatever the robot's own motion:
@@ -333,10 +355,12 @@ impl Physics {
         if command.kick_angle > 0.0 {
             let (sin, cos) = command.kick_angle.min(std::f64::consts::FRAC_PI_2).sin_cos();
             self.ball.start_flying(heading * (speed * cos), speed * sin);
+            self.spin_ball();
             TouchKind::Chip
         } else {
             self.ball.vz = 0.0;
             self.ball.start_sliding(heading * speed, &params.ball);
+            self.spin_ball();
             TouchKind::Kick
         }
     }
@@ -377,6 +401,16 @@ impl Physics {
                 kind: TouchKind::Dribble,
             });
         }
+    }
+
+    /// The curl a kick or a bounce off a robot leaves the ball with.
+    fn spin_ball(&mut self) {
+        let curl = self.params.ball.curl;
+        self.ball.curl = if curl > 0.0 {
+            self.noise.uniform(-curl, curl)
+        } else {
+            0.0
+        };
     }
 
     /// Places the ball (a teleport): it is released from any dribbler.
@@ -472,6 +506,53 @@ mod tests {
         let v = physics.ball.vel;
         assert!((v.y.atan2(v.x) - heading).abs() < 1e-9);
         assert!(v.norm() <= 6.5 && v.norm() > 6.4, "{}", v.norm());
+    }
+
+    /// The ball's velocity as it leaves a 4 m/s kick along +x, with the noise from `seed`.
+    fn kicked(params: PhysicsParams, seed: u64) -> Vec2 {
+        let robot = Robot::new(TeamColor::Blue, 0, Vec2::zeros(), 0.0);
+        let mut physics = Physics::new(crate::field::for_division(Division::B), params, vec![robot]).seeded(seed);
+        let front = robot_front_touch_distance(&physics.params) + 0.005;
+        physics.teleport_ball(Vec2::new(front, 0.0), 0.0, Vec2::zeros(), 0.0, true);
+        let kick = ActuatorCommand {
+            kick_speed: 4.0,
+            ..ActuatorCommand::default()
+        };
+        physics.command_robot(TeamColor::Blue, 0, kick);
+        for _ in 0..100 {
+            if physics.step().iter().any(|t| t.kind == TouchKind::Kick) {
+                return physics.ball.vel;
+            }
+        }
+        panic!("no kick");
+    }
+
+    #[test]
+    fn kicks_scatter_in_speed_and_direction_by_the_configured_sigmas() {
+        let noisy = PhysicsParams {
+            kick_speed_noise: 0.03,
+            kick_direction_noise: 1.5f64.to_radians(),
+            ..PhysicsParams::default()
+        };
+        let kicks: Vec<Vec2> = (0..400).map(|seed| kicked(noisy, seed)).collect();
+        let sigma = |values: Vec<f64>| {
+            let mean = values.iter().sum::<f64>() / values.len() as f64;
+            let variance = values.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / values.len() as f64;
+            (mean, variance.sqrt())
+        };
+        let (speed, speed_sigma) = sigma(kicks.iter().map(|v| v.norm() / 4.0).collect());
+        let (angle, angle_sigma) = sigma(kicks.iter().map(|v| v.y.atan2(v.x).to_degrees()).collect());
+        assert!(
+            (speed - 1.0).abs() < 0.005 && (speed_sigma / 0.03 - 1.0).abs() < 0.15,
+            "{speed} {speed_sigma}"
+        );
+        assert!(
+            angle.abs() < 0.3 && (angle_sigma / 1.5 - 1.0).abs() < 0.15,
+            "{angle} {angle_sigma}"
+        );
+        // Without the knobs every kick is the same.
+        assert_eq!(kicked(PhysicsParams::default(), 1), kicked(PhysicsParams::default(), 2));
+        assert_eq!(kicked(PhysicsParams::default(), 1), Vec2::new(4.0, 0.0));
     }
 
     #[test]

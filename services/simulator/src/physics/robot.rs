@@ -1,7 +1,9 @@
 //! One omnidirectional robot: its body, and the on-board firmware between the radio and the
-//! motors (command latency, watchdog, acceleration and speed limits).
+//! motors (command latency, watchdog, acceleration and speed limits, the velocity response,
+//! wheel slip).
 
 use domain::geometry::{rotate, wrap_angle};
+use domain::random::SplitMix64;
 use domain::{RobotSpec, Vec2, ROBOT};
 use stack_config::TeamColor;
 use std::collections::VecDeque;
@@ -26,6 +28,31 @@ pub struct RobotParams {
     pub kicker_recharge_us: u64,
     /// A dribbler catches balls slower than this relative to the robot (m/s).
     pub dribbler_catch_speed: f64,
+    /// Time constant of the first-order velocity response to a command (s; 0: at once).
+    pub lag_s: f64,
+    /// Above this acceleration the wheels slip (m/s^2; infinite: never).
+    pub wheel_grip_accel: f64,
+}
+
+/// One sigma of the direction error of a velocity change while the wheels slip (rad).
+pub const WHEEL_SLIP_DIRECTION_SIGMA: f64 = 0.15;
+
+/// What sets one robot apart from the others of its build (drawn per robot by the simulator).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RobotTraits {
+    /// Its acceleration limit is `RobotParams::max_accel` times this.
+    pub accel_factor: f64,
+    /// Its command latency is `RobotParams::command_latency_us` plus this (us).
+    pub latency_offset_us: i64,
+}
+
+impl Default for RobotTraits {
+    fn default() -> Self {
+        RobotTraits {
+            accel_factor: 1.0,
+            latency_offset_us: 0,
+        }
+    }
 }
 
 impl Default for RobotParams {
@@ -42,6 +69,8 @@ impl Default for RobotParams {
             kick_reach: 0.03,
             kicker_recharge_us: 200_000,
             dribbler_catch_speed: 2.0,
+            lag_s: 0.0,
+            wheel_grip_accel: f64::INFINITY,
         }
     }
 }
@@ -94,6 +123,7 @@ pub struct Robot {
     pub orientation: f64,
     pub vel: Vec2,
     pub angular_vel: f64,
+    pub traits: RobotTraits,
     /// Commands received but not yet acting (latency), oldest first, with their due time.
     pending: VecDeque<(u64, ActuatorCommand)>,
     active: ActuatorCommand,
@@ -111,6 +141,7 @@ impl Robot {
             orientation,
             vel: Vec2::zeros(),
             angular_vel: 0.0,
+            traits: RobotTraits::default(),
             pending: VecDeque::new(),
             active: ActuatorCommand::stop(),
             last_command_us: None,
@@ -120,7 +151,8 @@ impl Robot {
 
     /// A command arriving at `now_us`; it acts after the command latency.
     pub fn receive(&mut self, command: ActuatorCommand, now_us: u64, params: &RobotParams) {
-        self.pending.push_back((now_us + params.command_latency_us, command));
+        let latency = (params.command_latency_us as i64 + self.traits.latency_offset_us).max(0) as u64;
+        self.pending.push_back((now_us + latency, command));
     }
 
     /// The command the firmware executes at `now_us`: the newest due one, or a stop if the
@@ -181,8 +213,10 @@ impl Robot {
         self.kicker_ready_us = now_us + params.kicker_recharge_us;
     }
 
-    /// Drives the motors for `dt`: velocity toward the commanded one within the limits.
-    pub fn advance(&mut self, dt: f64, params: &RobotParams) {
+    /// Drives the motors for `dt`: velocity toward the commanded one, through the first-order
+    /// response, within the robot's limits; above the grip, the wheels slip (`noise` draws
+    /// where the change goes then).
+    pub fn advance(&mut self, dt: f64, params: &RobotParams, noise: &mut SplitMix64) {
         let (mut target, mut target_angular) = match self.active.motion {
             MotionRequest::Local { forward, left, angular } => {
                 (rotate(Vec2::new(forward, left), self.orientation), angular)
@@ -201,21 +235,35 @@ impl Robot {
         }
         target_angular = target_angular.clamp(-params.max_angular_speed, params.max_angular_speed);
 
+        let response = if params.lag_s > 0.0 {
+            1.0 - (-dt / params.lag_s).exp()
+        } else {
+            1.0
+        };
         let old_vel = self.vel;
-        let change = target - self.vel;
-        let max_change = params.max_accel * dt;
+        let change = (target - self.vel) * response;
+        let max_change = params.max_accel * self.traits.accel_factor * dt;
         let change_norm = change.norm();
-        self.vel += if change_norm > max_change {
+        let mut change = if change_norm > max_change {
             change * (max_change / change_norm)
         } else {
             change
         };
+        let grip = params.wheel_grip_accel * dt;
+        let applied = change.norm();
+        if applied > grip {
+            // Half of what the motors give beyond the grip is lost to the slipping wheels.
+            let kept = grip + 0.5 * (applied - grip);
+            change = rotate(change * (kept / applied), noise.normal() * WHEEL_SLIP_DIRECTION_SIGMA);
+        }
+        self.vel += change;
         // Constant acceleration over the step: the mean velocity moves the robot.
         self.pos += (old_vel + self.vel) * (dt / 2.0);
 
         let old_angular = self.angular_vel;
         let max_angular_change = params.max_angular_accel * dt;
-        self.angular_vel += (target_angular - self.angular_vel).clamp(-max_angular_change, max_angular_change);
+        self.angular_vel +=
+            ((target_angular - self.angular_vel) * response).clamp(-max_angular_change, max_angular_change);
         self.orientation = wrap_angle(self.orientation + (old_angular + self.angular_vel) * (dt / 2.0));
     }
 
@@ -329,9 +377,91 @@ mod tests {
                 &params,
             );
             r.update_firmware(step * 1000, &params);
-            r.advance(0.001, &params);
+            r.advance(0.001, &params, &mut SplitMix64::new(1));
         }
         assert!(r.vel.x.abs() < 1e-9 && (r.vel.y - 1.0).abs() < 1e-9, "{:?}", r.vel);
+    }
+
+    /// Drives `robot` toward `target` (field frame, m/s) for `seconds` in 1 ms steps.
+    fn drive(robot: &mut Robot, target: Vec2, seconds: f64, params: &RobotParams) {
+        let mut noise = SplitMix64::new(3);
+        let command = ActuatorCommand {
+            motion: MotionRequest::Global {
+                vx: target.x,
+                vy: target.y,
+                angular: 0.0,
+            },
+            ..ActuatorCommand::default()
+        };
+        robot.active = command;
+        robot.last_command_us = Some(0);
+        for _ in 0..(seconds * 1000.0).round() as usize {
+            robot.advance(0.001, params, &mut noise);
+        }
+    }
+
+    #[test]
+    fn the_velocity_follows_a_step_through_the_configured_lag() {
+        // A small step, which the acceleration limit does not cut: 1 - 1/e of it after one
+        // time constant with the lag, all of it within the step without.
+        let step = Vec2::new(0.1, 0.0);
+        let lagging = RobotParams {
+            lag_s: 0.05,
+            ..RobotParams::default()
+        };
+        let mut r = robot();
+        drive(&mut r, step, 0.05, &lagging);
+        assert!((r.vel.x / 0.1 - (1.0 - (-1.0f64).exp())).abs() < 0.01, "{:?}", r.vel);
+        let mut r = robot();
+        drive(&mut r, step, 0.05, &RobotParams::default());
+        assert!((r.vel.x - 0.1).abs() < 1e-12, "{:?}", r.vel);
+    }
+
+    #[test]
+    fn each_robot_accelerates_within_its_own_limit_and_slips_above_the_grip() {
+        let params = RobotParams::default();
+        // (acceleration factor, grip, the speed after 0.2 s, whether it stays on course)
+        let cases = [
+            (1.0, f64::INFINITY, 0.8, true),
+            (0.7, f64::INFINITY, 0.56, true),
+            (1.3, f64::INFINITY, 1.04, true),
+            // 4 m/s^2 asked, 3 held: 3.5 m/s^2 achieved, in a wandering direction.
+            (1.0, 3.0, 0.7, false),
+        ];
+        for (accel_factor, grip, speed, straight) in cases {
+            let mut r = robot();
+            r.traits.accel_factor = accel_factor;
+            let params = RobotParams {
+                wheel_grip_accel: grip,
+                ..params
+            };
+            drive(&mut r, Vec2::new(3.0, 0.0), 0.2, &params);
+            assert!(
+                (r.vel.norm() - speed).abs() < 0.01,
+                "{accel_factor} {grip}: {:?}",
+                r.vel
+            );
+            assert_eq!(r.vel.y.abs() < 1e-12, straight, "{accel_factor} {grip}: {:?}", r.vel);
+        }
+    }
+
+    #[test]
+    fn a_robots_latency_offset_moves_when_its_commands_act() {
+        let params = RobotParams::default();
+        for offset in [-5_000, 0, 5_000] {
+            let mut r = robot();
+            r.traits.latency_offset_us = offset;
+            let kick = ActuatorCommand {
+                kick_speed: 3.0,
+                ..ActuatorCommand::default()
+            };
+            r.receive(kick, 0, &params);
+            let acts = (params.command_latency_us as i64 + offset) as u64;
+            r.update_firmware(acts - 1, &params);
+            assert_eq!(r.active_command().kick_speed, 0.0, "{offset}");
+            r.update_firmware(acts, &params);
+            assert_eq!(r.active_command().kick_speed, 3.0, "{offset}");
+        }
     }
 
     #[test]
