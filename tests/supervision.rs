@@ -40,7 +40,7 @@ fn the_stages_stop_when_their_supervisor_dies_and_radio_leaves_the_robots_stoppe
             !alive(*pid)
         });
     }
-    let packets = tap.packets();
+    let packets = tap.packets_after_flush(Duration::from_secs(5));
     let after: Vec<_> = packets.iter().filter(|p| p.at_ns >= killed_at).collect();
     let last = after.last().expect("radio sent after the supervisor died");
     assert!(last.is_stop(), "radio's last packet stops the robots");

@@ -61,6 +61,9 @@ impl WirePacket {
     }
 }
 
+/// What `Tap::packets_after_flush` sends itself: no radio packet looks like it.
+const FLUSH_MARKER: &[u8] = b"tap: flush marker";
+
 /// A relay on a free loopback port: point `radio.target` at [`Tap::addr`].
 pub struct Tap {
     pub addr: SocketAddr,
@@ -83,7 +86,7 @@ impl Tap {
             while !stopped.load(Ordering::Relaxed) {
                 let Ok(n) = socket.recv(&mut buffer) else { continue };
                 let at_ns = crate::now_ns();
-                if let Some(to) = forward {
+                if let Some(to) = forward.filter(|_| buffer[..n] != *FLUSH_MARKER) {
                     let _ = out.send_to(&buffer[..n], to);
                 }
                 recorded.lock().unwrap().push(WirePacket {
@@ -97,7 +100,29 @@ impl Tap {
 
     /// Every packet so far.
     pub fn packets(&self) -> Vec<WirePacket> {
-        self.packets.lock().unwrap().clone()
+        let packets = self.packets.lock().unwrap();
+        packets.iter().filter(|p| p.bytes != FLUSH_MARKER).cloned().collect()
+    }
+
+    /// Every packet that reached the tap's socket before this call, once the recording thread
+    /// has read them all: a marker sent now queues behind them, so when it is recorded, so are
+    /// they (a stage that has exited may have left its last packets unread).
+    pub fn packets_after_flush(&self, timeout: Duration) -> Vec<WirePacket> {
+        let before = self.packets.lock().unwrap().len();
+        let socket = UdpSocket::bind("127.0.0.1:0").expect("a loopback port");
+        socket.send_to(FLUSH_MARKER, self.addr).expect("the marker is sent");
+        let deadline = crate::now_ns() + timeout.as_nanos() as u64;
+        while !self.packets.lock().unwrap()[before..]
+            .iter()
+            .any(|p| p.bytes == FLUSH_MARKER)
+        {
+            assert!(
+                crate::now_ns() < deadline,
+                "the tap did not record its marker within {timeout:?}"
+            );
+            std::thread::sleep(Duration::from_millis(5));
+        }
+        self.packets()
     }
 
     /// Polls until a packet arrived at or after `at_ns`; panics after `timeout`.
