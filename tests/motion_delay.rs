@@ -8,7 +8,7 @@ use domain::{Plan, RobotPlan, Skill, Vec2};
 use integration_tests::closed_loop::*;
 use motion::MotionState;
 use simulator::{Simulator, TeamColor};
-use stack_config::{MotionConfig, SimulatorConfig};
+use stack_config::{MotionConfig, RealismOverrides, SimulatorConfig};
 use std::f64::consts::PI;
 
 /// The robot's orientation is settled when it stays this close to its target (rad) ...
@@ -192,4 +192,72 @@ fn in_a_game_of_11_against_11_no_robot_spins() {
     let (longest, id) = longest_fast_turn(60.0, 14);
     println!("longest turn above half the angular limit: {longest:.3} s (robot {id})");
     assert!(longest <= 1.0, "robot {id} turned fast for {longest} s");
+}
+
+/// A robot with the realistic preset's 50 ms first-order velocity lag driven 2.5 m from rest,
+/// motion told the lag (`robot_lag`) or not: (the time to arrive over the planned time, the
+/// farthest it got past the target (m)), from the simulator's truth.
+fn drive_lagging(motion_knows_the_lag: bool) -> (f64, f64) {
+    let config = SimulatorConfig {
+        realism: RealismOverrides {
+            robot_lag_ms: Some(50.0),
+            ..RealismOverrides::default()
+        },
+        ..SimulatorConfig::default()
+    };
+    let mut sim = simulator_with(5, config);
+    keep_only(&mut sim, &[1], &[]);
+    let me = sim.robot(TeamColor::Blue, 1).unwrap().clone();
+    let goal = me.pos + Vec2::new(2.5, 0.0);
+    let plan = Plan {
+        time: 0.0,
+        robots: vec![RobotPlan {
+            id: 1,
+            skill: Skill::GoTo,
+            target: goal,
+            orientation: me.orientation,
+            ..RobotPlan::default()
+        }],
+    };
+    let config = MotionConfig::default();
+    let planned = domain::calc_motion::time_2d(me.pos, me.vel, goal, &limits(&config));
+    let (mut state, start) = (MotionState::new(1), sim.time());
+    let (mut next_control, mut past, mut arrived) = (start, 0.0f64, None);
+    while sim.time() < start + 3.0 * planned && arrived.is_none() {
+        if sim.time() >= next_control - 1e-9 {
+            next_control += CONTROL_DT;
+            let world = world_of(&sim, domain::Situation::Play);
+            let mut inputs = inputs(&sim, &world, &plan);
+            if !motion_knows_the_lag {
+                inputs.robot_lag = 0.0;
+            }
+            let commands = motion::control(&mut state, inputs, &config);
+            send_ours(&mut sim, &commands);
+        }
+        sim.step(PHYSICS_DT);
+        let me = sim.robot(TeamColor::Blue, 1).unwrap();
+        past = past.max(me.pos.x - goal.x);
+        if (me.pos - goal).norm() < 0.02 && me.vel.norm() < 0.05 {
+            arrived = Some(sim.time() - start);
+        }
+    }
+    (arrived.map_or(f64::INFINITY, |t| t / planned), past)
+}
+
+/// Real robots answer their commands with a lag (a first-order response of about 50 ms): told
+/// of it, motion commands ahead of it and predicts its robots through it, and the robot
+/// arrives within 10 % of the planned time, 2 cm past the target at most. Told nothing, the
+/// same robot accelerated at half the planned rate and overshot 2 m by 0.66 m.
+#[test]
+fn a_lagging_robot_keeps_to_its_trajectory_when_motion_knows_the_lag() {
+    let (ratio, past) = drive_lagging(true);
+    assert!(
+        ratio < 1.1 && past < 0.02,
+        "arrived after {ratio} of the planned time, {past} m past"
+    );
+    let (ratio, past) = drive_lagging(false);
+    assert!(
+        ratio > 1.3 && past > 0.2,
+        "without the lag: {ratio} of the planned time, {past} m past"
+    );
 }

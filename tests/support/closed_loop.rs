@@ -81,6 +81,7 @@ pub fn inputs<'a>(sim: &Simulator, world: &'a World, plan: &'a Plan) -> Inputs<'
         plan: Some(plan),
         dt: CONTROL_DT,
         command_latency: sim.physics_params().robot.command_latency_us as f64 * 1e-6,
+        robot_lag: sim.physics_params().robot.lag_s,
     }
 }
 

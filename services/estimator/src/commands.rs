@@ -30,6 +30,8 @@ pub struct CommandModel {
     /// The robots' acceleration limits (m/s^2, rad/s^2).
     pub max_accel: f64,
     pub max_angular_accel: f64,
+    /// The time constant of the robots' first-order velocity response (s; 0: none).
+    pub lag: f64,
     /// A command older than this is no longer repeated (radio's command timeout): the robot
     /// brakes (s).
     pub timeout: f64,
@@ -44,6 +46,7 @@ impl Default for CommandModel {
             vision_latency: 0.004,
             max_accel: 3.0,
             max_angular_accel: 30.0,
+            lag: 0.0,
             timeout: 0.1,
         }
     }
@@ -225,6 +228,7 @@ fn step(s: Kinematics, target: Option<Sent>, dt: f64, model: &CommandModel) -> K
     let tracking = Tracking {
         max_accel: model.max_accel,
         max_angular_accel: model.max_angular_accel,
+        lag: model.lag,
     };
     firmware::step(s, command, dt, &tracking)
 }

@@ -50,6 +50,7 @@ fn run(rt: &Runtime) -> Result<(), RuntimeError> {
         vision_latency: cfg.estimator.vision_latency_ms * 1e-3,
         max_accel: cfg.motion.max_accel,
         max_angular_accel: cfg.motion.max_angular_accel,
+        lag: cfg.estimator.robot_lag_ms * 1e-3,
         timeout: cfg.radio.command_timeout_ms * 1e-3,
     });
     let mut stage = EstimatorStage {

@@ -426,6 +426,7 @@ fn latency_case(orientation: f64, before: Vec2, after: Vec2, mirrored: bool) -> 
         vision_latency: 0.0,
         max_accel: 4.0,
         max_angular_accel: 50.0,
+        lag: 0.0,
         timeout: 0.1,
     };
     let frames = 60;

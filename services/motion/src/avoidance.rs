@@ -984,8 +984,9 @@ pub struct Choice {
     /// Whether the choice keeps (at least) the base clearances over the checked time (else it
     /// is the one that overlaps least).
     pub free: bool,
-    /// The velocity the choice asks for `lead` from now.
+    /// The velocity the choice asks for `lead` from now, and its acceleration then.
     pub velocity: Vec2,
+    pub acceleration: Vec2,
 }
 
 /// The problem of one robot in one frame.
@@ -1120,21 +1121,24 @@ impl Ways<'_> {
             total_time: direct.duration(),
             free,
             velocity: direct.velocity_at(lead),
+            acceleration: direct.acceleration_at(lead),
         }
     }
 
     /// The way by waypoint `i`, switching at `ts` to `second` (not known to be free).
     fn choice(&self, i: usize, ts: f64, second: &Trajectory2D) -> Choice {
+        let (trajectory, t) = if ts > self.lead {
+            (&self.legs[i], self.lead)
+        } else {
+            (second, self.lead - ts)
+        };
         Choice {
             waypoint: Some(self.waypoints[i]),
             switch_time: ts,
             total_time: ts + second.duration(),
             free: false,
-            velocity: if ts > self.lead {
-                self.legs[i].velocity_at(self.lead)
-            } else {
-                second.velocity_at(self.lead - ts)
-            },
+            velocity: trajectory.velocity_at(t),
+            acceleration: trajectory.acceleration_at(t),
         }
     }
 }

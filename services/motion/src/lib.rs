@@ -81,6 +81,11 @@ pub struct Inputs<'a> {
     /// From this frame's world to the moment its commands act (s): radio, firmware and motors
     /// (`estimator.command_latency_ms`, which the estimator predicts our robots with too).
     pub command_latency: f64,
+    /// The time constant of our robots' first-order velocity response (s,
+    /// `estimator.robot_lag_ms`): they are predicted through it, and each command asks that
+    /// much ahead of the trajectory (its velocity plus the lag times its acceleration), so the
+    /// lagging robot still follows the trajectory.
+    pub robot_lag: f64,
 }
 
 /// What motion remembers from one frame to the next: each robot's last detour (so the choice
@@ -138,6 +143,7 @@ pub fn control(state: &mut MotionState, inputs: Inputs<'_>, config: &MotionConfi
     let tracking = Tracking {
         max_accel: config.max_accel,
         max_angular_accel: config.max_angular_accel,
+        lag: inputs.robot_lag,
     };
     let ahead = predicted_world(inputs.world, &state.in_flight, inputs.command_latency, &tracking);
     let world = &ahead;
@@ -146,6 +152,7 @@ pub fn control(state: &mut MotionState, inputs: Inputs<'_>, config: &MotionConfi
         rules: Rules::new(world),
         config,
         dt: inputs.dt,
+        robot_lag: inputs.robot_lag,
     };
     let mut detours = Vec::with_capacity(world.ours.len());
     let mut meetings = Vec::new();
@@ -195,6 +202,8 @@ struct Frame<'a> {
     config: &'a MotionConfig,
     /// Control period (s).
     dt: f64,
+    /// See `Inputs::robot_lag`.
+    robot_lag: f64,
 }
 
 impl Frame<'_> {
@@ -656,7 +665,7 @@ fn drive(robot: &RobotState, aim: &Aim, frame: &Frame<'_>, state: &MotionState) 
     let velocity = if choice.waypoint.is_none() && (target - robot.pos).norm() < SETTLE_DISTANCE {
         (target - robot.pos) * config.position_gain
     } else {
-        choice.velocity
+        choice.velocity + choice.acceleration * frame.robot_lag
     };
     let velocity = match aim.give_way {
         Some(GiveWay { direction, speed }) => velocity - direction * velocity.dot(&direction) + direction * speed,

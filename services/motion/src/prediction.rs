@@ -142,6 +142,7 @@ mod tests {
     const TRACKING: Tracking = Tracking {
         max_accel: 3.0,
         max_angular_accel: 12.0,
+        lag: 0.0,
     };
     const DT: f64 = 1.0 / 60.0;
 

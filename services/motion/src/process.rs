@@ -22,6 +22,7 @@ fn run(rt: &Runtime) -> Result<(), RuntimeError> {
         config: rt.config.motion.clone(),
         dt: 1.0 / rt.config.stack.frame_rate_hz,
         command_latency: rt.config.estimator.command_latency_ms * 1e-3,
+        robot_lag: rt.config.estimator.robot_lag_ms * 1e-3,
         world: &world,
         plans: &plan,
         plan: None,
@@ -38,8 +39,9 @@ fn run(rt: &Runtime) -> Result<(), RuntimeError> {
 struct MotionStage<'a> {
     config: MotionConfig,
     dt: f64,
-    /// `estimator.command_latency_ms`, in seconds.
+    /// `estimator.command_latency_ms` and `estimator.robot_lag_ms`, in seconds.
     command_latency: f64,
+    robot_lag: f64,
     world: &'a Input<WorldFrame>,
     plans: &'a Input<PlanFrame>,
     /// The newest plan and the time it arrived.
@@ -83,6 +85,7 @@ impl Stage for MotionStage<'_> {
                 plan: fresh_plan,
                 dt: self.dt,
                 command_latency: self.command_latency,
+                robot_lag: self.robot_lag,
             },
             &self.config,
         );

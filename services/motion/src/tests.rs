@@ -43,6 +43,7 @@ fn command(world: &World, plan: Option<&Plan>) -> RobotCommand {
             plan,
             dt: 1.0 / 60.0,
             command_latency: 0.0,
+            robot_lag: 0.0,
         },
         &MotionConfig::default(),
     )[0]
@@ -147,6 +148,7 @@ fn closed_loop(mut w: World, plan: &Plan, seconds: f64) -> Vec<Vec2> {
                 plan: Some(plan),
                 dt,
                 command_latency: 0.0,
+                robot_lag: 0.0,
             },
             &MotionConfig::default(),
         )[0];
@@ -623,6 +625,7 @@ fn control_is_deterministic_for_the_same_state_and_inputs() {
                         plan: Some(&plan),
                         dt: 1.0 / 60.0,
                         command_latency: 0.0,
+                        robot_lag: 0.0,
                     },
                     &MotionConfig::default(),
                 )[0]

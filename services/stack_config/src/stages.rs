@@ -95,6 +95,10 @@ pub struct EstimatorConfig {
     /// From the publication of a command to the robot acting on it: radio and firmware (ms).
     /// Our robots are predicted with the commands sent, this much later.
     pub command_latency_ms: f64,
+    /// The time constant of our robots' first-order velocity response to a command (ms; 0:
+    /// they follow within their acceleration limits at once). Our robots are predicted with
+    /// it, and motion commands ahead of it.
+    pub robot_lag_ms: f64,
     /// From the capture of a camera frame to its reception, at the least (ms): SSL-Vision's
     /// processing and the network.
     pub vision_latency_ms: f64,
@@ -121,6 +125,7 @@ impl Default for EstimatorConfig {
             ball_accel_noise: 1.0,
             // The built-in simulator's `command_latency_ms` and `vision_latency_ms`.
             command_latency_ms: 15.0,
+            robot_lag_ms: 0.0,
             vision_latency_ms: 4.0,
             gate_m: 0.5,
             confirm_detections: 3,
@@ -144,6 +149,7 @@ impl EstimatorConfig {
         positive("estimator.robot_accel_noise", self.robot_accel_noise)?;
         positive("estimator.ball_accel_noise", self.ball_accel_noise)?;
         non_negative("estimator.command_latency_ms", self.command_latency_ms)?;
+        non_negative("estimator.robot_lag_ms", self.robot_lag_ms)?;
         non_negative("estimator.vision_latency_ms", self.vision_latency_ms)?;
         positive("estimator.gate_m", self.gate_m)?;
         positive("estimator.drop_after_ms", self.drop_after_ms)
