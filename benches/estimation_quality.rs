@@ -14,7 +14,9 @@
 //!
 //! The stack clock is the simulator's clock; the simulator is stepped by 1 ms and packets are
 //! taken out every step, as the real-time loop would deliver them. Seeded and deterministic
-//! (the timings aside). `cargo bench -p benches --bench estimation_quality`.
+//! (the timings aside). `cargo bench -p benches --bench estimation_quality [-- --realistic]`
+//! (`--realistic`: the simulator's `realistic` preset, its robots, ball and kicks off the
+//! stack's models; the estimator is told the robots' lag, as a team calibrates it).
 
 use benches::{date, machine};
 use domain::ball::{BallModel, BallPhase};
@@ -27,7 +29,7 @@ use estimator::{CommandModel, Estimator, Flush, Kick, Team};
 use prost::Message;
 use proto::sim::{SimulatorCommand, SimulatorControl, TeleportBall};
 use simulator::{ActuatorCommand, BallMotion, MotionRequest, Simulator, SimulatorSetup, TeamColor};
-use stack_config::{Division, EstimatorConfig, SimulatorConfig};
+use stack_config::{Division, EstimatorConfig, Preset, SimulatorConfig};
 use std::time::Instant;
 use vision::decode_vision;
 
@@ -271,8 +273,18 @@ impl Rig {
     }
 }
 
+/// The simulator's preset: `realistic` with `--realistic`, else `ideal`.
+fn preset() -> Preset {
+    if std::env::args().any(|a| a == "--realistic") {
+        Preset::Realistic
+    } else {
+        Preset::Ideal
+    }
+}
+
 fn ball_config() -> SimulatorConfig {
     SimulatorConfig {
+        preset: preset(),
         division: Division::A,
         robots_per_team: 1,
         scripted_opponent: false,
@@ -412,13 +424,22 @@ fn ball_trial(rig: &mut Rig, rng: &mut SplitMix64, kicked: bool, commanded: bool
         let t = rig.now();
         (t, t + 0.3, Vec::new())
     };
-    // Run on until the ball nears the field lines or is deflected, or for 2.5 s.
+    // Run on until the ball nears the field lines or is deflected, or for 2.5 s. Deflected:
+    // off the direction the ball really left in (a realistic kick scatters) by 2 degrees.
+    let left_along = {
+        let v = rig.sim.ball().vel;
+        if v.norm() > 1e-6 {
+            v.normalize()
+        } else {
+            direction
+        }
+    };
     let mut clean_until = t_start + 2.5;
     while rig.now() < t_start + 2.5 {
         worlds.extend(rig.step());
         let b = rig.sim.ball();
         let near_wall = b.pos.x.abs() > line_x - 0.15 || b.pos.y.abs() > line_y - 0.15;
-        let deflected = b.vel.norm() > 1e-6 && b.vel.normalize().dot(&direction) < 0.9994;
+        let deflected = b.vel.norm() > 1e-6 && b.vel.normalize().dot(&left_along) < 0.9994;
         if near_wall || deflected {
             clean_until = rig.now() - 0.001;
             break;
@@ -654,6 +675,7 @@ const AHEAD: [f64; 2] = [1.0 / 60.0, 0.05];
 
 fn robots(events: &mut Vec<Event>) -> RobotStats {
     let config = SimulatorConfig {
+        preset: preset(),
         division: Division::A,
         robots_per_team: 11,
         scripted_opponent: false,
@@ -664,6 +686,7 @@ fn robots(events: &mut Vec<Event>) -> RobotStats {
         vision_latency: config.vision_latency_ms * 1e-3,
         max_accel: config.robot_max_accel,
         max_angular_accel: config.robot_max_angular_accel,
+        lag: config.realism().robot_lag_ms * 1e-3,
         ..CommandModel::default()
     };
     let mut with = Estimator::new(EstimatorConfig::default(), team());
@@ -845,8 +868,9 @@ fn main() {
     println!("- machine: {}", machine());
     println!("- date: {} (UTC)", date());
     println!(
-        "- built-in simulator, division A, 4 cameras at 60 Hz, noise {} m, seed {SEED}\n",
-        SimulatorConfig::default().noise_m
+        "- built-in simulator, division A, 4 cameras at 60 Hz, noise {} m, seed {SEED}, preset {:?}\n",
+        SimulatorConfig::default().noise_m,
+        preset()
     );
 
     let started = Instant::now();
