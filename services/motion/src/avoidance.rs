@@ -556,10 +556,11 @@ impl Checks<'_> {
         best: Overlap,
     ) -> Option<Overlap> {
         if let Some(cursor) = &mut state.cursor {
-            let (running, prefixes, hopeless) = (&mut state.running, &mut state.prefixes, &mut state.hopeless_from);
+            let (prefixes, hopeless) = (&mut state.prefixes, &mut state.hopeless_from);
             let complete = self.sweep_on(leg, 0.0, until, ts, cursor, |s, near| {
-                *running = running.and(self.obstacles.weighted_overlap(s, near));
-                prefixes.push((s.ta, *running));
+                let so_far = prefixes.last().map_or_else(Overlap::default, |&(_, o)| o);
+                let running = so_far.and(self.obstacles.weighted_overlap(s, near));
+                prefixes.push((s.ta, running));
                 if !running.base_clear && running.compare(best) == Ordering::Greater {
                     *hopeless = Some(s.ta);
                 }
@@ -741,8 +742,6 @@ impl LegSweep {
 struct LegOverlap {
     /// Where the assessment goes on from; `None` once it has stopped or reached the end.
     cursor: Option<Cursor>,
-    /// The overlap of every interval assessed so far.
-    running: Overlap,
     /// Each interval's start with the overlap up to and including it.
     prefixes: Vec<(f64, Overlap)>,
     /// The start of the interval from which on the overlap could no longer beat the best.
@@ -753,7 +752,6 @@ impl LegOverlap {
     fn start(leg: &Trajectory2D) -> LegOverlap {
         LegOverlap {
             cursor: Some(Cursor::start(leg)),
-            running: Overlap::default(),
             prefixes: Vec::with_capacity(MAX_SAMPLES),
             hopeless_from: None,
         }
@@ -1038,7 +1036,6 @@ pub fn choose(request: &Request<'_>) -> Choice {
         legs: &legs,
         lead,
     };
-    let choice_of = |i: usize, ts: f64, second: &Trajectory2D| ways.choice(i, ts, second);
     // Whether a candidate keeps the grown clearances: its first leg up to the switch and its
     // second leg. What blocked the latest candidates is tried on the second leg first, as
     // most are blocked there; then the first leg, swept once per waypoint and only as far as
@@ -1073,7 +1070,7 @@ pub fn choose(request: &Request<'_>) -> Choice {
         if free {
             return Choice {
                 free: true,
-                ..choice_of(waypoint, switch, second)
+                ..ways.choice(waypoint, switch, second)
             };
         }
     }
@@ -1096,7 +1093,7 @@ pub fn choose(request: &Request<'_>) -> Choice {
     if let Some(c) = fallback.iter().find(|c| keeps_base(c, &mut base_sweeps, &mut hints)) {
         return Choice {
             free: true,
-            ..choice_of(c.waypoint, c.switch, &c.second)
+            ..ways.choice(c.waypoint, c.switch, &c.second)
         };
     }
     // Else, nothing keeping even the base clearances (an execution error left no margin, or a
