@@ -56,7 +56,7 @@ impl Rms {
     fn add(&mut self, e: f64) {
         self.n += 1;
         self.sum_sq += e * e;
-        self.max = self.max.max(e);
+        self.max = self.max.max(e.abs());
     }
 
     fn rms(&self) -> f64 {
@@ -366,12 +366,17 @@ fn ball_trial(rig: &mut Rig, rng: &mut SplitMix64, kicked: bool, commanded: bool
     let (t_start, judge_from, mut worlds) = if kicked {
         let params = *rig.sim.physics_params();
         let touch = params.robot.body.front_distance + params.ball.radius + 0.005;
+        // The ball lies still while the estimator finds it again, then the kicker comes up to
+        // it (a ball touching a robot's front can be hidden from the cameras behind: a ball
+        // placed there at once might never be seen); the kick comes at any moment of a camera
+        // period.
+        rig.sim
+            .teleport_robot(TeamColor::Blue, 0, start - direction * (touch + 0.3), heading);
+        rig.sim.teleport_ball(start, Vec2::zeros());
+        rig.run_for(0.4);
         rig.sim
             .teleport_robot(TeamColor::Blue, 0, start - direction * touch, heading);
-        rig.sim.teleport_ball(start, Vec2::zeros());
-        // The ball lies still in front of the kicker while the estimator finds it again; the
-        // kick comes at any moment of a camera period.
-        rig.run_for(0.4 + rng.uniform(0.0, 1.0 / 60.0));
+        rig.run_for(0.2 + rng.uniform(0.0, 1.0 / 60.0));
         let kick = ActuatorCommand {
             kick_speed: speed,
             ..ActuatorCommand::stop()

@@ -13,6 +13,14 @@
 //!   frames and restored if the next detections fit it (a false or displaced detection), and
 //!   a "kick" that changed the velocity by less than [`CONFIRM_SPEED_CHANGE`] keeps the phase
 //!   of before (a camera seam, a small offset).
+//! - A ball seen last on a robot's front, moving with it, and then not seen is taken to be in
+//!   that robot's dribbler, hidden by its body or its cover (a real camera loses it there):
+//!   the world holds it at the robot's front, wherever the robot goes, for up to
+//!   [`HELD_HIDDEN_MAX_S`]. When it is seen again away from the front, the robot kicked it (or
+//!   lost it): a kick from the front, whatever the time since it was seen, with our command's
+//!   speed when we kicked.
+//! - A new track (the first, or after the ball was lost or jumped) starts only where a
+//!   candidate is seen twice, at two instants: a ghost ball seen in one frame takes nothing.
 //! - Chips: a detection with a height above [`AIRBORNE_Z`] (SSL-Vision's z, when its ball
 //!   model reports one) marks the ball as flying: it is then predicted with a constant
 //!   horizontal velocity until it is seen on the ground again, and rolls from there.
@@ -21,8 +29,10 @@
 
 use domain::ball::{BallModel, BallPhase};
 use domain::game::Color;
+use domain::geometry::rotate;
+use domain::rules::BALL_RADIUS;
 use domain::vision::BallDetection;
-use domain::{BallState, Vec2};
+use domain::{BallState, Vec2, ROBOT};
 use stack_config::EstimatorConfig;
 
 /// A ball not seen for this long is searched anew among all candidates, unless a detection
@@ -65,6 +75,29 @@ const COMMANDED_KICK_VELOCITY_STD: f64 = 0.2;
 const COMMANDED_KICK_ANGLE: f64 = 0.5;
 /// A ball detected higher than this (m) flies.
 pub const AIRBORNE_Z: f64 = 0.05;
+/// A sighting is confirmed by a detection within this (m) of it, plus as far as the fastest ball
+/// gets in the time between, at most this long (s) later.
+const SIGHTING_RADIUS: f64 = 0.05;
+const SIGHTING_MAX_AGE_S: f64 = 0.1;
+/// A ball unseen for longer than this (s: three frame periods at 60 Hz, so not after a frame
+/// or two missed) after sitting on a robot's front is taken to be in its dribbler, for at most
+/// [`HELD_HIDDEN_MAX_S`].
+const HIDDEN_S: f64 = 0.05;
+pub const HELD_HIDDEN_MAX_S: f64 = 3.0;
+/// On a robot's front: its centre this far (m) before the front plate up to this far beyond the
+/// touching distance, within the plate's width and this margin, and moving with the robot
+/// within this speed (m/s).
+const FRONT_BEHIND: f64 = 0.01;
+const FRONT_BEYOND: f64 = 0.03;
+const FRONT_MARGIN: f64 = 0.01;
+const FRONT_RELATIVE_SPEED: f64 = 1.0;
+/// An unseen ball is collected by a front that comes this close (m) to touching it.
+const COLLECT_REACH: f64 = 0.01;
+/// A ball seen again within this (m) of where the dribbler holds it is still there.
+const FRONT_TOLERANCE: f64 = 0.05;
+/// Position uncertainty (m) of a ball in a dribbler, and its velocity's (m/s).
+const HELD_POSITION_STD: f64 = 0.01;
+const HELD_VELOCITY_STD: f64 = 0.3;
 /// Variances are kept at least this large.
 const MIN_VARIANCE: f64 = 1e-12;
 
@@ -169,6 +202,23 @@ impl Motion {
     }
 }
 
+/// The robot whose front reaches the unseen ball at `pos` at capture time `t` (the ball between
+/// its centre and touching the front plate, within the plate's width), and where on the front
+/// the ball then sits.
+fn collected(pos: Vec2, t: f64, robots: &impl Robots) -> Option<AtFront> {
+    let (color, id) = robots.nearest(pos)?;
+    let pose = robots.pose(color, id, t)?;
+    let local = pose.to_local(pos);
+    let touching = ROBOT.front_distance + BALL_RADIUS;
+    let half_width = ROBOT.front_half_width() + FRONT_MARGIN;
+    let reached = (0.0..=touching + COLLECT_REACH).contains(&local.x) && local.y.abs() <= half_width;
+    reached.then_some(AtFront {
+        color,
+        id,
+        local: Vec2::new(touching, local.y.clamp(-half_width, half_width)),
+    })
+}
+
 /// A detected kick, in capture time and vision coordinates.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct KickEvent {
@@ -208,6 +258,50 @@ pub struct NearRobot {
     pub commanded_kick: Option<(f64, f64)>,
 }
 
+/// A robot's pose and velocity predicted to a capture time (vision coordinates).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RobotPose {
+    pub pos: Vec2,
+    pub orientation: f64,
+    pub vel: Vec2,
+}
+
+impl RobotPose {
+    fn to_local(self, p: Vec2) -> Vec2 {
+        rotate(p - self.pos, -self.orientation)
+    }
+
+    fn to_field(self, local: Vec2) -> Vec2 {
+        self.pos + rotate(local, self.orientation)
+    }
+}
+
+/// What the ball track asks about the robots.
+pub trait Robots {
+    /// The robot nearest to `p` within [`KICK_ROBOT_DISTANCE`].
+    fn nearest(&self, p: Vec2) -> Option<(Color, u8)>;
+    /// ... with the kick commanded to it since the capture time `since` if it is ours.
+    fn near(&self, p: Vec2, since: f64) -> Option<NearRobot>;
+    /// Where robot `id` of `color` is at capture time `t`, if tracked.
+    fn pose(&self, color: Color, id: u8, t: f64) -> Option<RobotPose>;
+}
+
+/// A ball candidate seen once, and when.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Sighting {
+    pos: Vec2,
+    t: f64,
+}
+
+/// The ball last seen on a robot's front, where its dribbler holds it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct AtFront {
+    color: Color,
+    id: u8,
+    /// The ball's centre in the robot's frame (x forward).
+    local: Vec2,
+}
+
 /// The track as it was before a velocity change, kept until the change is confirmed.
 #[derive(Debug, Clone, Copy)]
 struct BeforeKick {
@@ -227,14 +321,16 @@ pub struct BallTrack {
     z: f64,
     kick: Option<KickEvent>,
     before_kick: Option<BeforeKick>,
+    /// Where the ball was on a robot's front when last seen, if it was.
+    at_front: Option<AtFront>,
+    /// A candidate seen once while there is no track to follow, waiting to be seen again.
+    sighting: Option<Sighting>,
     /// Kicks confirmed since start.
     pub kicks: u64,
 }
 
 impl BallTrack {
     /// Fuses the ball detections of capture instant `t`; returns how many were rejected.
-    /// `robot_near(p, since)` is the nearest robot within [`KICK_ROBOT_DISTANCE`] of `p`, with
-    /// the kick commanded to it since the capture time `since`, if it is ours.
     /// Detections older than the track's state are left out (it has been fused past them); a
     /// detection within `same_instant` of the previous one is fused but never taken for a kick:
     /// cameras of one instant see the ball a few milliseconds apart, and offset by their seam.
@@ -243,7 +339,7 @@ impl BallTrack {
         t: f64,
         candidates: impl Iterator<Item = &'a BallDetection> + Clone,
         fusion: &BallFusion,
-        robot_near: impl Fn(Vec2, f64) -> Option<NearRobot>,
+        robots: &impl Robots,
     ) -> u64 {
         let BallFusion {
             cfg,
@@ -252,7 +348,9 @@ impl BallTrack {
         } = *fusion;
         let noise = cfg.position_noise_m;
         let Some(mut filter) = self.filter else {
-            return self.acquire(t, candidates, noise);
+            let rejected = self.acquire(t, candidates, noise, same_instant);
+            self.at_front = self.on_front(t, robots);
+            return rejected;
         };
         if t < self.t {
             return 0;
@@ -268,6 +366,19 @@ impl BallTrack {
             }
             motion = motion.at_speed(filter.vel.norm(), model);
         }
+        // Unseen, a ball a robot's front drives onto is in its dribbler from then on.
+        if self.at_front.is_none() && t - self.last_seen > HIDDEN_S {
+            self.at_front = collected(filter.pos, t, robots);
+        }
+        // Hidden in a dribbler since: the ball is where the robot's front is now.
+        let held = self
+            .hidden_at(t)
+            .and_then(|at| Some((at, robots.pose(at.color, at.id, t)?)));
+        if let Some((at, pose)) = held {
+            filter = BallFilter::new(pose.to_field(at.local), pose.vel, HELD_POSITION_STD, HELD_VELOCITY_STD);
+            motion = Motion::Ground(BallPhase::Rolling);
+            self.before_kick = None;
+        }
         let nearest = candidates.clone().min_by(|a, b| {
             (a.pos - filter.pos)
                 .norm_squared()
@@ -276,7 +387,7 @@ impl BallTrack {
         let Some(nearest) = nearest else { return 0 };
         if (nearest.pos - filter.pos).norm() > cfg.gate_m {
             if t - self.last_seen > BALL_REACQUIRE_S {
-                return self.acquire(t, candidates, noise);
+                return self.acquire(t, candidates, noise, same_instant);
             }
             // Keep the prediction: nothing here is our ball.
             self.filter = Some(filter);
@@ -298,16 +409,27 @@ impl BallTrack {
         // A velocity change: far beyond the expected innovation, and a real speed jump.
         let since_seen = (t - self.last_seen).max(1e-3);
         let residual = (nearest.pos - filter.pos).norm();
-        let origin = self.last_position();
-        let near = robot_near(origin, self.last_seen);
+        // Where the ball was last seen, or where the dribbler held it.
+        let origin = match held {
+            Some(_) => filter.pos,
+            None => self.filter.map_or(Vec2::zeros(), |f| f.pos),
+        };
+        let near = robots.near(origin, self.last_seen);
         let (gate, jump) = if near.is_some() {
             (KICK_MAHALANOBIS_SQ_NEAR_ROBOT, KICK_SPEED_JUMP_NEAR_ROBOT)
         } else {
             (KICK_MAHALANOBIS_SQ, KICK_SPEED_JUMP)
         };
-        let kicked = new_instant && filter.mahalanobis_sq(nearest.pos, noise) > gate && residual / since_seen > jump;
-        if kicked && (nearest.pos - origin).norm() / since_seen > MAX_BALL_SPEED {
-            return self.acquire(t, std::iter::once(nearest), noise);
+        // Out of a dribbler, the ball left at some moment while hidden: no speed to judge by.
+        let kicked = match held {
+            Some(_) => new_instant && residual > FRONT_TOLERANCE,
+            None => new_instant && filter.mahalanobis_sq(nearest.pos, noise) > gate && residual / since_seen > jump,
+        };
+        // Too fast for a kick: the ball was placed elsewhere, or it is another ball. Where it
+        // is seen again (the sighting the jump left), the track starts over.
+        let too_fast = (nearest.pos - origin).norm() / since_seen > MAX_BALL_SPEED;
+        if kicked && (too_fast || self.sighted_again(t, nearest.pos, same_instant)) {
+            return self.acquire(t, std::iter::once(nearest), noise, same_instant);
         }
         if kicked {
             self.before_kick = Some(BeforeKick {
@@ -378,7 +500,38 @@ impl BallTrack {
         motion = self.follow_kick(t, &filter, motion, model);
         self.filter = Some(filter);
         self.motion = Some(motion.at_speed(filter.vel.norm(), model));
+        self.at_front = self.on_front(t, robots);
         rejected
+    }
+
+    /// Where the ball is on the front of the robot nearest to it, if it sits there.
+    fn on_front(&self, t: f64, robots: &impl Robots) -> Option<AtFront> {
+        let filter = self.filter.as_ref()?;
+        if self.z > AIRBORNE_Z {
+            return None;
+        }
+        let (color, id) = robots.nearest(filter.pos)?;
+        let pose = robots.pose(color, id, t)?;
+        let local = pose.to_local(filter.pos);
+        let touching = ROBOT.front_distance + BALL_RADIUS;
+        let on_front = (ROBOT.front_distance - FRONT_BEHIND..=touching + FRONT_BEYOND).contains(&local.x)
+            && local.y.abs() <= ROBOT.front_half_width() + FRONT_MARGIN
+            && (filter.vel - pose.vel).norm() < FRONT_RELATIVE_SPEED;
+        on_front.then_some(AtFront { color, id, local })
+    }
+
+    /// When the ball was last seen, if it is hidden in a dribbler at `t`.
+    pub fn held_since(&self, t: f64) -> Option<f64> {
+        self.hidden_at(t).map(|_| self.last_seen)
+    }
+
+    /// The robot whose dribbler holds the ball unseen at `t`, if any (the front it was seen on
+    /// or one that drove onto it).
+    fn hidden_at(&self, t: f64) -> Option<AtFront> {
+        let unseen = t - self.last_seen;
+        (unseen > HIDDEN_S && unseen <= HELD_HIDDEN_MAX_S)
+            .then_some(self.at_front)
+            .flatten()
     }
 
     /// Confirms or withdraws a kick, and estimates the kick speed.
@@ -418,15 +571,29 @@ impl BallTrack {
         motion
     }
 
-    fn last_position(&self) -> Vec2 {
-        self.filter.map_or(Vec2::zeros(), |f| f.pos)
-    }
-
-    /// Starts over at the most confident candidate.
-    fn acquire<'a>(&mut self, t: f64, candidates: impl Iterator<Item = &'a BallDetection>, noise: f64) -> u64 {
-        let Some(best) = candidates.max_by(|a, b| a.confidence.total_cmp(&b.confidence)) else {
+    /// Starts over where a candidate is seen a second time: at one seen near where a candidate
+    /// was seen shortly before (at another instant), else the most confident one is kept as
+    /// a sighting to wait for. So a ghost ball, seen once, never takes the track.
+    fn acquire<'a>(
+        &mut self,
+        t: f64,
+        candidates: impl Iterator<Item = &'a BallDetection> + Clone,
+        noise: f64,
+        same_instant: f64,
+    ) -> u64 {
+        let again = self.sighting.and_then(|s| {
+            candidates
+                .clone()
+                .filter(|c| self.sighted_again(t, c.pos, same_instant))
+                .min_by(|a, b| (a.pos - s.pos).norm().total_cmp(&(b.pos - s.pos).norm()))
+        });
+        let Some(best) = again else {
+            if let Some(best) = candidates.max_by(|a, b| a.confidence.total_cmp(&b.confidence)) {
+                self.sighting = Some(Sighting { pos: best.pos, t });
+            }
             return 0;
         };
+        self.sighting = None;
         self.filter = Some(BallFilter::new(best.pos, Vec2::zeros(), noise, INITIAL_VELOCITY_STD));
         self.motion = Some(if best.z > AIRBORNE_Z {
             Motion::Flying
@@ -437,13 +604,41 @@ impl BallTrack {
         self.last_seen = t;
         self.z = best.z.max(0.0);
         self.before_kick = None;
+        self.at_front = None;
         0
     }
 
-    /// The ball predicted to capture time `t` with its phase, if seen lately. The phase is
-    /// `None` for a flying ball.
-    pub fn state(&self, t: f64, drop_after: f64, model: &BallModel) -> Option<(BallState, Option<BallPhase>)> {
+    /// Whether a detection at `pos` at `t` sees the waiting sighting again: at another instant,
+    /// soon after, no farther than a ball can go.
+    fn sighted_again(&self, t: f64, pos: Vec2, same_instant: f64) -> bool {
+        self.sighting.is_some_and(|s| {
+            let dt = t - s.t;
+            (same_instant..=SIGHTING_MAX_AGE_S).contains(&dt)
+                && (pos - s.pos).norm() <= SIGHTING_RADIUS + MAX_BALL_SPEED * dt
+        })
+    }
+
+    /// The ball predicted to capture time `t` with its phase, if seen lately or hidden in a
+    /// dribbler. The phase is `None` for a flying ball.
+    pub fn state(
+        &self,
+        t: f64,
+        drop_after: f64,
+        model: &BallModel,
+        robots: &impl Robots,
+    ) -> Option<(BallState, Option<BallPhase>)> {
         let filter = self.filter.as_ref()?;
+        if let Some(at) = self.hidden_at(t) {
+            if let Some(pose) = robots.pose(at.color, at.id, t) {
+                let ball = BallState {
+                    pos: pose.to_field(at.local),
+                    vel: pose.vel,
+                    z: 0.0,
+                    phase: BallPhase::Rolling,
+                };
+                return Some((ball, Some(BallPhase::Rolling)));
+            }
+        }
         if t - self.last_seen > drop_after {
             return None;
         }

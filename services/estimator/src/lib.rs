@@ -32,7 +32,7 @@ mod instants;
 pub mod process;
 mod tracks;
 
-use ball::{BallFusion, BallTrack, NearRobot};
+use ball::{BallFusion, BallTrack, NearRobot, RobotPose, Robots};
 use cameras::{Admission, Cameras, Limits};
 use commands::CommandHistory;
 use domain::ball::{BallModel, BallPhase};
@@ -424,14 +424,22 @@ impl Estimator {
     /// on that robot's kicker, so the kick happened when the command acted. Without the
     /// prediction the world would show the ball at rest for a frame or two after every kick
     /// of ours. A kick that did not happen shows for at most the window: by then the cameras
-    /// have seen the ball still.
+    /// have seen the ball still. A ball hidden in the dribbler is kicked by a command that
+    /// began to act any time since it was last seen: the cameras may not see it until it has
+    /// left the robot's shadow.
     fn our_kick_ahead(&self, ball: BallState, t: f64, ours: &[RobotState]) -> Option<BallState> {
         let offset = self.instants.offset()?;
         let speed = ball.vel.norm();
         if ball.z > AIRBORNE_Z || speed.is_nan() || speed >= PENDING_KICK_BALL_SPEED {
             return None;
         }
-        let window = (self.tracks.last_capture - PENDING_KICK_WINDOW, t);
+        let pending_from = self.tracks.last_capture - PENDING_KICK_WINDOW;
+        let from = self
+            .tracks
+            .ball
+            .held_since(t)
+            .map_or(pending_from, |seen| seen.min(pending_from));
+        let window = (from, t);
         ours.iter().find_map(|r| {
             let local = domain::geometry::rotate(ball.pos - r.pos, -r.orientation);
             let on_kicker = local.x >= KICKER_ZONE.0 && local.x <= KICKER_ZONE.1 && local.y.abs() <= KICKER_ZONE.2;
@@ -491,12 +499,18 @@ impl Estimator {
                 self.game.blue_score,
             ),
         };
+        let robots = TrackedRobots {
+            blue: &self.tracks.blue,
+            yellow: &self.tracks.yellow,
+            context: None,
+            t,
+        };
         World {
             time: now,
             ball: self
                 .tracks
                 .ball
-                .state(t, drop_after, &self.ball_model)
+                .state(t, drop_after, &self.ball_model, &robots)
                 .map(|(b, _)| self.our_kick_ahead(b, t, &our_robots).unwrap_or(b))
                 .map(|b| mirror::ball(b, mirrored)),
             ours: our_robots.iter().map(|r| mirror::robot(*r, mirrored)).collect(),
@@ -539,7 +553,13 @@ impl Tracks {
             }
         }
         let drop_after = cfg.drop_after_ms * 1e-3;
-        if let Some((ball, _)) = self.ball.state(t, drop_after, context.ball_model) {
+        let robots = TrackedRobots {
+            blue: &self.blue,
+            yellow: &self.yellow,
+            context: None,
+            t,
+        };
+        if let Some((ball, _)) = self.ball.state(t, drop_after, context.ball_model, &robots) {
             sum += frame
                 .balls
                 .iter()
@@ -555,36 +575,84 @@ impl Tracks {
         let cfg = context.config;
         let mut outliers = self.blue.update(t, &frame.blue, cfg);
         outliers += self.yellow.update(t, &frame.yellow, cfg);
-        let (blue, yellow, us) = (&self.blue, &self.yellow, context.us);
-        let robot_near = |p: Vec2, since: f64| {
-            let b = blue.nearest(p, KICK_ROBOT_DISTANCE).map(|(id, d)| (Color::Blue, id, d));
-            let y = yellow
-                .nearest(p, KICK_ROBOT_DISTANCE)
-                .map(|(id, d)| (Color::Yellow, id, d));
-            let (color, id, _) = match (b, y) {
-                (Some(b), Some(y)) => Some(if b.2 <= y.2 { b } else { y }),
-                (b, y) => b.or(y),
-            }?;
-            let tracks = if color == Color::Blue { blue } else { yellow };
-            let commanded_kick = match (color == us, context.offset) {
-                (true, Some(offset)) => context.commands.kick(id, (since, t), offset, context.command_model),
-                _ => None,
-            };
-            Some(NearRobot {
-                color,
-                id,
-                heading: tracks.orientation(id)?,
-                commanded_kick,
-            })
+        let robots = TrackedRobots {
+            blue: &self.blue,
+            yellow: &self.yellow,
+            context: Some(context),
+            t,
         };
         let ball = BallFusion {
             cfg,
             model: context.ball_model,
             same_instant: 0.5 * context.frame_period,
         };
-        outliers += self.ball.update(t, frame.balls.iter(), &ball, robot_near);
+        outliers += self.ball.update(t, frame.balls.iter(), &ball, &robots);
         self.outliers += outliers;
         self.last_capture = self.last_capture.max(t);
+    }
+}
+
+/// The robot tracks as the ball track sees them at capture time `t`, with our commands when
+/// fusing.
+struct TrackedRobots<'a> {
+    blue: &'a RobotTracks,
+    yellow: &'a RobotTracks,
+    context: Option<&'a Context<'a>>,
+    t: f64,
+}
+
+impl TrackedRobots<'_> {
+    fn of(&self, color: Color) -> &RobotTracks {
+        match color {
+            Color::Blue => self.blue,
+            Color::Yellow => self.yellow,
+        }
+    }
+}
+
+impl Robots for TrackedRobots<'_> {
+    fn nearest(&self, p: Vec2) -> Option<(Color, u8)> {
+        let b = self
+            .blue
+            .nearest(p, KICK_ROBOT_DISTANCE)
+            .map(|(id, d)| (Color::Blue, id, d));
+        let y = self
+            .yellow
+            .nearest(p, KICK_ROBOT_DISTANCE)
+            .map(|(id, d)| (Color::Yellow, id, d));
+        let (color, id, _) = match (b, y) {
+            (Some(b), Some(y)) => Some(if b.2 <= y.2 { b } else { y }),
+            (b, y) => b.or(y),
+        }?;
+        Some((color, id))
+    }
+
+    fn near(&self, p: Vec2, since: f64) -> Option<NearRobot> {
+        let (color, id) = self.nearest(p)?;
+        let commanded_kick = self
+            .context
+            .and_then(|context| match (color == context.us, context.offset) {
+                (true, Some(offset)) => context
+                    .commands
+                    .kick(id, (since, self.t), offset, context.command_model),
+                _ => None,
+            });
+        Some(NearRobot {
+            color,
+            id,
+            heading: self.of(color).orientation(id)?,
+            commanded_kick,
+        })
+    }
+
+    fn pose(&self, color: Color, id: u8, t: f64) -> Option<RobotPose> {
+        let tracks = self.of(color);
+        let (pos, orientation) = tracks.predicted(id, t)?;
+        Some(RobotPose {
+            pos,
+            orientation,
+            vel: tracks.velocity(id)?,
+        })
     }
 }
 

@@ -403,7 +403,8 @@ fn a_ball_placed_elsewhere_starts_over_at_rest() {
             let ball = if k < 20 { before } else { after };
             push(&mut est, scene(t, &[robot], Some(ball + noise.vec(0.002))), t + 100.0);
             let world = est.world(t + 100.0);
-            if k >= 20 {
+            // Seen there twice (a ghost is seen once), the track starts over there.
+            if k >= 21 {
                 let b = world.ball.expect("a ball");
                 assert!((b.pos - after).norm() < 0.01, "jump {jump}, frame {k}: {b:?}");
                 assert!(b.vel.norm() < 0.3, "jump {jump}, frame {k}: {b:?}");
@@ -604,4 +605,129 @@ fn our_kick_is_in_the_world_before_the_cameras_show_it() {
             assert!(ball.vel.norm() < 0.2 && (ball.pos - origin).norm() < 0.01, "{ball:?}");
         }
     }
+}
+
+// --- A ball the cameras lose: in a dribbler, behind a robot, a ghost ---------------------------
+
+/// Where a ball touching the front of a robot at `pos` facing `orientation` is.
+fn on_front(pos: Vec2, orientation: f64) -> Vec2 {
+    pos + unit(orientation) * (domain::ROBOT.front_distance + domain::rules::BALL_RADIUS)
+}
+
+/// Runs frames 0..`frames` of our robot 0 at `robot(t)` and the ball at `ball(t)` (`None`:
+/// hidden from the cameras); calls `check(k, t, world, truth)` after each frame.
+fn hidden_run(
+    frames: usize,
+    robot: impl Fn(f64) -> (Vec2, f64),
+    ball: impl Fn(usize, f64) -> Option<Vec2>,
+    mut check: impl FnMut(usize, &Estimator, &World),
+) {
+    let mut est = Estimator::new(EstimatorConfig::default(), team());
+    let mut noise = Noise::new(5);
+    for k in 0..frames {
+        let t = k as f64 * FRAME_S;
+        let (pos, orientation) = robot(t);
+        let seen = ball(k, t).map(|b| b + noise.vec(0.002));
+        push(&mut est, scene(t, &[(0, pos, orientation)], seen), t + 100.0);
+        let world = est.world(t + 100.0);
+        check(k, &est, &world);
+    }
+}
+
+#[test]
+fn a_ball_hidden_in_a_dribbler_goes_where_the_robot_goes_and_leaves_in_a_kick() {
+    // At rest for 0.5 s, then 0.5 m/s along +y turning at 1 rad/s; the ball on its front all
+    // along, seen for the first 0.5 s only; at frame 90 a 3 m/s kick along the heading, the
+    // ball in the robot's shadow for three frames.
+    let robot = |t: f64| {
+        let moving = (t - 0.5).clamp(0.0, 1.0);
+        (Vec2::new(0.0, 0.5 * moving), moving)
+    };
+    let kick_at = 90;
+    let t_kick = kick_at as f64 * FRAME_S;
+    let truth = move |t: f64| {
+        let (pos, orientation) = robot(t.min(t_kick));
+        let front = on_front(pos, orientation);
+        front + unit(orientation) * (3.0 * (t - t_kick).max(0.0))
+    };
+    let mut kicked_seen = false;
+    hidden_run(
+        kick_at + 12,
+        robot,
+        |k, t| (k < 30 || k >= kick_at + 3).then(|| truth(t)),
+        |k, est, world| {
+            let ball = world.ball.map(|b| b.pos);
+            if (33..kick_at).contains(&k) {
+                // Hidden for three frames and on, past the 300 ms a ball unseen is kept: where
+                // the dribbler has it.
+                let at = est.world_capture_time(k as f64 * FRAME_S + 100.0);
+                let error = ball.map(|b| (b - truth(at)).norm());
+                assert!(error.is_some_and(|e| e < 0.02), "frame {k}: {error:?}");
+            }
+            if k >= kick_at + 5 {
+                let kick = est.last_kick().expect("the kick seen");
+                assert_eq!(kick.robot, Some((domain::Team::Ours, 0)));
+                kicked_seen = true;
+                let at = est.world_capture_time(k as f64 * FRAME_S + 100.0);
+                let error = ball.map(|b| (b - truth(at)).norm());
+                assert!(error.is_some_and(|e| e < 0.05), "frame {k}: {error:?}");
+            }
+        },
+    );
+    assert!(kicked_seen);
+}
+
+#[test]
+fn a_robot_that_drives_onto_a_hidden_ball_carries_it() {
+    // The ball rests 0.3 m ahead, seen for 0.3 s; from 0.5 s the robot drives at it at 0.5 m/s,
+    // stops touching it, then turns a quarter in 1 s.
+    let start = Vec2::new(0.3, 0.0);
+    let touch = start.x - (domain::ROBOT.front_distance + domain::rules::BALL_RADIUS);
+    let arrive = 0.5 + touch / 0.5;
+    let robot = move |t: f64| {
+        let x = (0.5 * (t - 0.5)).clamp(0.0, touch);
+        let turned = (t - arrive - 0.1).clamp(0.0, 1.0) * std::f64::consts::FRAC_PI_2;
+        (Vec2::new(x, 0.0), turned)
+    };
+    hidden_run(
+        150,
+        robot,
+        |k, _| (k < 18).then_some(start),
+        |k, est, world| {
+            let t = k as f64 * FRAME_S;
+            if t > arrive + 0.05 {
+                let at = est.world_capture_time(t + 100.0);
+                let (pos, orientation) = robot(at);
+                let error = world.ball.map(|b| (b.pos - on_front(pos, orientation)).norm());
+                assert!(error.is_some_and(|e| e < 0.02), "frame {k}: {error:?}");
+            }
+        },
+    );
+}
+
+#[test]
+fn a_ghost_ball_seen_once_never_takes_the_track() {
+    // The ball rests at (0.5, 0.5), unseen from frame 20; frame 32 holds one ghost at (-2, 1);
+    // from frame 33 the ball is seen again, moved to (1.5, 0.5) while unseen.
+    let ghost = Vec2::new(-2.0, 1.0);
+    let moved = Vec2::new(1.5, 0.5);
+    hidden_run(
+        45,
+        |_| (Vec2::new(-3.0, -2.0), 0.0),
+        |k, _| match k {
+            0..20 => Some(Vec2::new(0.5, 0.5)),
+            32 => Some(ghost),
+            33.. => Some(moved),
+            _ => None,
+        },
+        |k, _, world| {
+            if let Some(b) = world.ball {
+                assert!((b.pos - ghost).norm() > 0.5, "frame {k}: {b:?}");
+            }
+            if k >= 35 {
+                let b = world.ball.expect("the ball");
+                assert!((b.pos - moved).norm() < 0.01, "frame {k}: {b:?}");
+            }
+        },
+    );
 }

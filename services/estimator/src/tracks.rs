@@ -128,6 +128,11 @@ impl RobotTracks {
         Some((track.position.predicted_position(dt), orientation))
     }
 
+    /// The filtered velocity of robot `id` (vision coordinates).
+    pub fn velocity(&self, id: u8) -> Option<Vec2> {
+        Some(self.tracks.get(usize::from(id))?.as_ref()?.position.velocity())
+    }
+
     /// The filtered orientation of robot `id` (vision coordinates).
     pub fn orientation(&self, id: u8) -> Option<f64> {
         Some(self.tracks.get(usize::from(id))?.as_ref()?.angle.angle())

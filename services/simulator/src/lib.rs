@@ -13,6 +13,7 @@
 pub mod cameras;
 pub mod field;
 pub mod net;
+pub mod occlusion;
 pub mod opponent;
 pub mod physics;
 /// The process adapter: iceoryx2, sockets and the stage loop around this library's logic.

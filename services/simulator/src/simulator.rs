@@ -2,7 +2,8 @@
 //! advanced together by `step(dt)`. It never reads a clock or a global random source: time is
 //! what the caller steps, and all noise comes from the seed.
 
-use crate::cameras::{CameraSettings, CameraSystem, Scene, SceneRobot};
+use crate::cameras::{CameraSettings, CameraSystem, ClockSpread, Scene, SceneRobot};
+use crate::occlusion::Body;
 use crate::opponent::{OpponentInputs, RefereeView, ScriptedOpponent, Tactic, DECISION_PERIOD};
 use crate::physics::{
     ActuatorCommand, Ball, BallParams, BallTouch, Physics, PhysicsParams, Robot, RobotParams, RobotTraits, STEP_US,
@@ -113,7 +114,7 @@ impl Simulator {
             }
         }
         let physics = Physics::new(field, truth, robots).seeded(draws.next_u64());
-        let cameras = CameraSystem::new(camera_settings(config), &field, seed);
+        let cameras = CameraSystem::new(camera_settings(config, &realism, &params), &field, seed);
         let referee_settings = RefereeSettings {
             kickoff_delay: config.kickoff_delay_s,
             stop_duration: config.stop_duration_s,
@@ -177,10 +178,16 @@ impl Simulator {
         }
         let (from, to) = (seconds(start_us), self.time());
         let scene = self.scene();
-        for t_capture in self.cameras.take_capture_times(from, to) {
-            let fraction = (t_capture - from) / (to - from);
-            let seen = interpolate(&self.previous_scene, &scene, fraction);
-            self.cameras.capture(t_capture, &seen);
+        let mut seen: Option<(f64, Scene)> = None;
+        for capture in self.cameras.take_captures(from, to) {
+            // Cameras capturing together see one scene.
+            if seen.as_ref().is_none_or(|(t, _)| *t != capture.t) {
+                let fraction = (capture.t - from) / (to - from);
+                seen = Some((capture.t, interpolate(&self.previous_scene, &scene, fraction)));
+            }
+            if let Some((t, view)) = &seen {
+                self.cameras.capture(capture.camera, *t, view);
+            }
         }
         self.previous_scene = scene;
         let ball = self.physics.ball;
@@ -668,17 +675,27 @@ fn true_params(nominal: PhysicsParams, realism: &Realism, draws: &mut SplitMix64
         curl: realism.ball_curl,
         ..nominal.ball
     };
-    PhysicsParams {
+    let mut truth = PhysicsParams {
         ball,
         robot: RobotParams {
             lag_s: realism.robot_lag_ms * 1e-3,
             wheel_grip_accel: realism.wheel_grip_accel,
+            dribbler_grip_accel: realism.dribbler_grip_accel,
             ..nominal.robot
         },
         kick_speed_noise: realism.kick_speed_noise,
         kick_direction_noise: realism.kick_direction_noise_deg.to_radians(),
+        held_ball_contested: realism.held_ball_contested,
         ..nominal
+    };
+    if realism.restitution_by_location {
+        // The spinning dribbler bar absorbs, the metal kicker plate beside it less so, the
+        // round cover least.
+        truth.kicker_restitution = 0.1;
+        truth.front_restitution = 0.4;
+        truth.hull_restitution = 0.6;
     }
+    truth
 }
 
 /// One robot's acceleration factor and latency offset.
@@ -699,7 +716,8 @@ fn draw_traits(realism: &Realism, draws: &mut SplitMix64) -> RobotTraits {
     }
 }
 
-fn camera_settings(config: &SimulatorConfig) -> CameraSettings {
+fn camera_settings(config: &SimulatorConfig, realism: &Realism, params: &PhysicsParams) -> CameraSettings {
+    let body = params.robot.body;
     CameraSettings {
         count: config.cameras,
         rate_hz: config.camera_rate_hz,
@@ -710,6 +728,17 @@ fn camera_settings(config: &SimulatorConfig) -> CameraSettings {
         miss_probability: config.miss_probability,
         latency: config.vision_latency_ms * 1e-3,
         geometry_interval_frames: config.geometry_interval_frames,
+        clocks: realism.asynchronous_cameras.then_some(ClockSpread {
+            rate_ppm: realism.camera_rate_spread_ppm,
+        }),
+        occluders: realism.ball_occlusion.then_some(Body {
+            radius: body.radius,
+            front_distance: body.front_distance,
+            height: body.height,
+            cover: realism.dribbler_cover_m,
+        }),
+        ball_radius: params.ball.radius,
+        ghost_probability: realism.ghost_ball_probability,
     }
 }
 
@@ -795,5 +824,69 @@ mod tests {
         assert!(traits(&ideal).iter().all(|t| *t == RobotTraits::default()));
         assert_eq!(ideal.physics_params().ball.acc_slide, nominal.ball_acc_slide);
         assert_eq!(ideal.physics_params().robot.wheel_grip_accel, f64::INFINITY);
+    }
+
+    /// Blue 0 holds the ball with its dribbler at (1, 1) facing `orientation`, for a second
+    /// of camera frames; how many ball detections within 5 cm of the ball, out of how many
+    /// frames of the cameras that see it.
+    fn held_ball_seen(preset: Preset, cover: Option<f64>, orientation: f64) -> (usize, usize) {
+        let config = SimulatorConfig {
+            preset,
+            realism: stack_config::RealismOverrides {
+                dribbler_cover_m: cover,
+                ghost_ball_probability: Some(0.0),
+                ..Default::default()
+            },
+            scripted_opponent: false,
+            miss_probability: 0.0,
+            ..SimulatorConfig::default()
+        };
+        let mut sim = Simulator::new(SimulatorSetup::new(config, TeamColor::Blue), 1);
+        let pos = Vec2::new(1.0, 1.0);
+        sim.teleport_robot(TeamColor::Blue, 0, pos, orientation);
+        let front = crate::physics::robot_front_touch_distance(sim.physics_params());
+        let heading = Vec2::new(orientation.cos(), orientation.sin());
+        sim.teleport_ball(pos + heading * (front + 0.003), Vec2::zeros());
+        let hold = ActuatorCommand {
+            dribbler_rpm: 3000.0,
+            ..ActuatorCommand::default()
+        };
+        let (mut seen, mut frames) = (0, 0);
+        for frame in 0..120 {
+            sim.command_robot(TeamColor::Blue, 0, hold);
+            sim.step(1.0 / 60.0);
+            let packets = sim.camera_packets();
+            if frame < 60 {
+                continue;
+            }
+            assert!(sim.ball().held_by().is_some());
+            let ball = sim.ball().pos * 1000.0;
+            for detection in packets.iter().filter_map(|p| p.detection.as_ref()) {
+                let camera = &sim.cameras.cameras()[detection.camera_id as usize];
+                if !camera.sees(sim.ball().pos) {
+                    continue;
+                }
+                frames += 1;
+                seen += detection
+                    .balls
+                    .iter()
+                    .filter(|b| (Vec2::new(f64::from(b.x), f64::from(b.y)) - ball).norm() < 50.0)
+                    .count();
+            }
+        }
+        (seen, frames)
+    }
+
+    #[test]
+    fn a_ball_held_under_the_dribbler_cover_is_hidden_from_cameras_behind_the_front() {
+        // Camera 3 hangs above (2.4, 1.65): in front of a robot facing +x, behind one facing -x.
+        let (ahead, behind) = (0.0, PI);
+        let (seen, frames) = held_ball_seen(Preset::Ideal, None, behind);
+        assert!(frames >= 60 && seen == frames, "{seen} of {frames}");
+        let (seen, frames) = held_ball_seen(Preset::Realistic, None, ahead);
+        assert!(frames >= 60 && seen == frames, "{seen} of {frames}");
+        assert_eq!(held_ball_seen(Preset::Realistic, None, behind).0, 0);
+        // Held deep (the cover over the ball's centre), it is hidden from every camera.
+        assert_eq!(held_ball_seen(Preset::Realistic, Some(0.025), ahead).0, 0);
     }
 }

@@ -47,6 +47,28 @@ pub struct Realism {
     pub kick_speed_noise: f64,
     /// One sigma of the kick direction's error (degrees).
     pub kick_direction_noise_deg: f64,
+    /// Each camera captures on its own clock, with its own phase (as real SSL-Vision cameras
+    /// do); otherwise all capture at the same instants.
+    pub asynchronous_cameras: bool,
+    /// Each camera's frame rate is `camera_rate_hz` off by a factor drawn per camera from
+    /// [-spread, +spread] parts per million: their phases drift against each other.
+    pub camera_rate_spread_ppm: f64,
+    /// The ball is hidden from a camera whose line of sight to it passes through a robot.
+    pub ball_occlusion: bool,
+    /// The robot's top covers its dribbler this far beyond the front plate (m): a ball held
+    /// there is seen only by cameras ahead of the front plate (by none once the cover reaches
+    /// over the ball's centre, 21.5 mm). Acts with `ball_occlusion`.
+    pub dribbler_cover_m: f64,
+    /// Probability that a camera frame holds a ghost ball somewhere in its view.
+    pub ghost_ball_probability: f64,
+    /// The dribbler loses a held ball that would need more than this acceleration (m/s^2)
+    /// pulling it back or sideways (braking, turning, bumps); infinite: never.
+    pub dribbler_grip_accel: f64,
+    /// Another robot touching a held ball knocks it loose (and its dribbler may take it).
+    pub held_ball_contested: bool,
+    /// The ball bounces off the dribbler bar (the middle of the front) softer than off the rest
+    /// of the front plate, and off the round side harder, instead of one value for the front.
+    pub restitution_by_location: bool,
 }
 
 impl Realism {
@@ -60,13 +82,23 @@ impl Realism {
         ball_curl: 0.0,
         kick_speed_noise: 0.0,
         kick_direction_noise_deg: 0.0,
+        asynchronous_cameras: false,
+        camera_rate_spread_ppm: 0.0,
+        ball_occlusion: false,
+        dribbler_cover_m: 0.0,
+        ghost_ball_probability: 0.0,
+        dribbler_grip_accel: f64::INFINITY,
+        held_ball_contested: false,
+        restitution_by_location: false,
     };
 
     /// As SSL teams report their robots and balls: a 50 ms velocity response, acceleration
     /// limits 30 % either side (with the default 4 m/s^2: 2.8-5.2, the planner assumes 3),
     /// 10-20 ms command latency around the default 15, wheels slipping above 3.5 m/s^2, a
     /// ball model 20 % off the configured one, up to 0.02 m/s^2 of curl, kicks 3 % and 1.5
-    /// degrees off.
+    /// degrees off; cameras on their own clocks (100 ppm apart), the ball hidden behind robots
+    /// and under a 20 mm dribbler cover, a ghost ball in one camera frame of 500; a dribbler
+    /// that holds the ball through 3 m/s^2 and loses it to a touch.
     pub const REALISTIC: Realism = Realism {
         robot_lag_ms: 50.0,
         robot_accel_spread: 0.3,
@@ -76,6 +108,14 @@ impl Realism {
         ball_curl: 0.02,
         kick_speed_noise: 0.03,
         kick_direction_noise_deg: 1.5,
+        asynchronous_cameras: true,
+        camera_rate_spread_ppm: 100.0,
+        ball_occlusion: true,
+        dribbler_cover_m: 0.02,
+        ghost_ball_probability: 0.002,
+        dribbler_grip_accel: 3.0,
+        held_ball_contested: true,
+        restitution_by_location: true,
     };
 }
 
@@ -91,6 +131,14 @@ pub struct RealismOverrides {
     pub ball_curl: Option<f64>,
     pub kick_speed_noise: Option<f64>,
     pub kick_direction_noise_deg: Option<f64>,
+    pub asynchronous_cameras: Option<bool>,
+    pub camera_rate_spread_ppm: Option<f64>,
+    pub ball_occlusion: Option<bool>,
+    pub dribbler_cover_m: Option<f64>,
+    pub ghost_ball_probability: Option<f64>,
+    pub dribbler_grip_accel: Option<f64>,
+    pub held_ball_contested: Option<bool>,
+    pub restitution_by_location: Option<bool>,
 }
 
 #[derive(Debug, Clone, Deserialize)]
@@ -250,6 +298,14 @@ impl SimulatorConfig {
             ball_curl: o.ball_curl.unwrap_or(base.ball_curl),
             kick_speed_noise: o.kick_speed_noise.unwrap_or(base.kick_speed_noise),
             kick_direction_noise_deg: o.kick_direction_noise_deg.unwrap_or(base.kick_direction_noise_deg),
+            asynchronous_cameras: o.asynchronous_cameras.unwrap_or(base.asynchronous_cameras),
+            camera_rate_spread_ppm: o.camera_rate_spread_ppm.unwrap_or(base.camera_rate_spread_ppm),
+            ball_occlusion: o.ball_occlusion.unwrap_or(base.ball_occlusion),
+            dribbler_cover_m: o.dribbler_cover_m.unwrap_or(base.dribbler_cover_m),
+            ghost_ball_probability: o.ghost_ball_probability.unwrap_or(base.ghost_ball_probability),
+            dribbler_grip_accel: o.dribbler_grip_accel.unwrap_or(base.dribbler_grip_accel),
+            held_ball_contested: o.held_ball_contested.unwrap_or(base.held_ball_contested),
+            restitution_by_location: o.restitution_by_location.unwrap_or(base.restitution_by_location),
         }
     }
 
@@ -279,7 +335,22 @@ impl SimulatorConfig {
         }
         non_negative("simulator.realism.ball_curl", r.ball_curl)?;
         non_negative("simulator.realism.kick_speed_noise", r.kick_speed_noise)?;
-        non_negative("simulator.realism.kick_direction_noise_deg", r.kick_direction_noise_deg)
+        non_negative("simulator.realism.kick_direction_noise_deg", r.kick_direction_noise_deg)?;
+        // Beyond 1000 ppm a camera would slip a frame against the others every 17 s or sooner.
+        within(
+            "simulator.realism.camera_rate_spread_ppm",
+            r.camera_rate_spread_ppm,
+            0.0..=1000.0,
+        )?;
+        within("simulator.realism.dribbler_cover_m", r.dribbler_cover_m, 0.0..=0.05)?;
+        spread("simulator.realism.ghost_ball_probability", r.ghost_ball_probability)?;
+        if r.dribbler_grip_accel.is_nan() || r.dribbler_grip_accel <= 0.0 {
+            return Err(Violation::new(
+                "simulator.realism.dribbler_grip_accel",
+                format!("must be positive (inf: never lost), got {}", r.dribbler_grip_accel),
+            ));
+        }
+        Ok(())
     }
 
     pub(crate) fn validate(&self) -> Result<(), Violation> {
@@ -386,6 +457,18 @@ fn fraction(key: &str, value: f64) -> Result<(), Violation> {
     }
 }
 
+fn within(key: &str, value: f64, range: std::ops::RangeInclusive<f64>) -> Result<(), Violation> {
+    if range.contains(&value) {
+        Ok(())
+    } else {
+        Err(Violation::new(
+            key,
+            format!("must be in [{}, {}], got {value}", range.start(), range.end()),
+        ))
+    }
+}
+
+/// A fraction in [0, 1): a spread around 1, or a probability that is not certainty.
 fn spread(key: &str, value: f64) -> Result<(), Violation> {
     if (0.0..1.0).contains(&value) {
         Ok(())

@@ -73,6 +73,30 @@ fn the_realism_preset_and_its_keys_are_checked_and_named() {
             "[simulator.realism]\nwheel_grip_accel = 0",
             Some("simulator.realism.wheel_grip_accel"),
         ),
+        (
+            "[simulator.realism]\nasynchronous_cameras = true\nball_occlusion = false",
+            None,
+        ),
+        (
+            "[simulator.realism]\nasynchronous_cameras = 1",
+            Some("simulator.realism"),
+        ),
+        (
+            "[simulator.realism]\ncamera_rate_spread_ppm = 5000",
+            Some("simulator.realism.camera_rate_spread_ppm"),
+        ),
+        (
+            "[simulator.realism]\ndribbler_cover_m = 0.1",
+            Some("simulator.realism.dribbler_cover_m"),
+        ),
+        (
+            "[simulator.realism]\nghost_ball_probability = 1.0",
+            Some("simulator.realism.ghost_ball_probability"),
+        ),
+        (
+            "[simulator.realism]\ndribbler_grip_accel = -1",
+            Some("simulator.realism.dribbler_grip_accel"),
+        ),
         // The latency may not go below zero for any robot.
         (
             "[simulator]\ncommand_latency_ms = 4\n[simulator.realism]\ncommand_latency_spread_ms = 5",

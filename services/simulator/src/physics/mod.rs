@@ -29,9 +29,13 @@ pub struct PhysicsParams {
     pub wall_restitution: f64,
     /// ... off the goal walls, whose insides are covered with energy-absorbing material (rules).
     pub goal_restitution: f64,
-    /// ... off the round robot hull, and off the (damped) front plate.
+    /// ... off the round robot hull, off the (damped) front plate, and off the middle of the
+    /// front where the dribbler bar and the kicker are (`KICKER_HALF_WIDTH`).
     pub hull_restitution: f64,
     pub front_restitution: f64,
+    pub kicker_restitution: f64,
+    /// Another robot touching a held ball knocks it out of the dribbler.
+    pub held_ball_contested: bool,
     /// One sigma of a kick's relative speed error, and of its direction error (rad).
     pub kick_speed_noise: f64,
     pub kick_direction_noise: f64,
@@ -46,6 +50,8 @@ impl Default for PhysicsParams {
             goal_restitution: 0.05,
             hull_restitution: 0.5,
             front_restitution: 0.2,
+            kicker_restitution: 0.2,
+            held_ball_contested: false,
             kick_speed_noise: 0.0,
             kick_direction_noise: 0.0,
         }
@@ -68,6 +74,13 @@ pub struct BallTouch {
     pub id: u32,
     pub kind: TouchKind,
 }
+
+/// Half the width of the opening in the front where the dribbler bar and the kicker meet the
+/// ball (m).
+pub const KICKER_HALF_WIDTH: f64 = 0.025;
+
+/// A robot whose surface moves into a held ball faster than this (m/s) knocks it loose.
+const KNOCK_SPEED: f64 = 0.1;
 
 /// The simulated world.
 #[derive(Debug, Clone)]
@@ -153,7 +166,7 @@ impl Physics {
 
         let mut touches = Vec::new();
         if self.ball.held_by().is_some() {
-            self.carry_held_ball(&mut touches);
+            self.carry_held_ball(&mut touches, Carry::Held);
         } else {
             self.ball.advance(STEP_S, &params.ball);
             self.bounce_ball_off_walls();
@@ -290,6 +303,7 @@ impl Physics {
             let local_y = robot.to_local(self.ball.pos).y;
             let relative_speed = (self.ball.vel - robot.velocity_at(self.ball.pos)).norm();
             if command.dribbler_rpm > 0.0
+                && robot.dribbler_ready(now)
                 && self.in_front_zone(robot, 0.01)
                 && relative_speed < params.robot.dribbler_catch_speed
             {
@@ -305,7 +319,7 @@ impl Physics {
                     id,
                     kind: TouchKind::Dribble,
                 });
-                self.carry_held_ball(touches);
+                self.carry_held_ball(touches, Carry::Caught);
                 return;
             }
             let local = robot.to_local(self.ball.pos);
@@ -316,10 +330,12 @@ impl Physics {
             let normal = domain::geometry::rotate(contact.normal, robot.orientation);
             let surface_point = robot.to_field(contact.point);
             let surface_velocity = robot.velocity_at(surface_point);
-            let restitution = if contact.on_front {
-                params.front_restitution
-            } else {
+            let restitution = if !contact.on_front {
                 params.hull_restitution
+            } else if local.y.abs() <= KICKER_HALF_WIDTH {
+                params.kicker_restitution
+            } else {
+                params.front_restitution
             };
             self.ball.pos = surface_point + normal * params.ball.radius;
             let vel = bounce(self.ball.vel, surface_velocity, normal, restitution);
@@ -365,8 +381,10 @@ impl Physics {
         }
     }
 
-    /// Moves a held ball with its robot; releases it when the dribbler stops or kicks it.
-    fn carry_held_ball(&mut self, touches: &mut Vec<BallTouch>) {
+    /// Moves a held ball with its robot; releases it when the dribbler stops or kicks it, when
+    /// keeping it would need more grip than the dribbler has, or when another robot knocks it
+    /// out (`held_ball_contested`).
+    fn carry_held_ball(&mut self, touches: &mut Vec<BallTouch>, carry: Carry) {
         let params = self.params;
         let now = self.time_us;
         let BallMotion::Held { team, id, lateral } = self.ball.motion else {
@@ -384,10 +402,26 @@ impl Physics {
         let command = *robot.active_command();
         // The dribbler's spin pulls the ball toward the middle of the front.
         let lateral = lateral * 0.98;
-        self.ball.motion = BallMotion::Held { team, id, lateral };
         let held_at = robot.to_field(Vec2::new(robot_front_touch_distance(&params), lateral));
+        let held_vel = robot.velocity_at(held_at);
+        if carry == Carry::Held && self.slips_out(index, held_vel) {
+            // The ball goes on as it went; the robot turns or brakes away from it.
+            let vel = self.ball.vel;
+            self.ball.pos += vel * STEP_S;
+            self.ball.start_sliding(vel, &params.ball);
+            self.robots[index].dribbler_lost_ball(now);
+            return;
+        }
+        self.ball.motion = BallMotion::Held { team, id, lateral };
         self.ball.pos = held_at;
-        self.ball.vel = robot.velocity_at(held_at);
+        self.ball.vel = held_vel;
+        if params.held_ball_contested {
+            if let Some(touch) = self.knock_out_of_dribbler(index) {
+                touches.push(touch);
+                return;
+            }
+        }
+        let robot = &self.robots[index];
         if command.kick_speed > 0.0 && robot.kicker_ready(now) {
             let kind = self.kick(index, command);
             touches.push(BallTouch { team, id, kind });
@@ -401,6 +435,50 @@ impl Physics {
                 kind: TouchKind::Dribble,
             });
         }
+    }
+
+    /// Whether robot `index`'s dribbler lets go of the ball rather than change its velocity to
+    /// `held_vel` in one step: the front plate pushes the ball forward without limit, but
+    /// pulling it back or sideways takes the dribbler's grip.
+    fn slips_out(&self, index: usize, held_vel: Vec2) -> bool {
+        let grip = self.params.robot.dribbler_grip_accel;
+        if !grip.is_finite() {
+            return false;
+        }
+        let robot = &self.robots[index];
+        let accel = rotate((held_vel - self.ball.vel) / STEP_S, -robot.orientation);
+        (-accel.x).max(0.0).hypot(accel.y) > grip
+    }
+
+    /// Another robot driving into the ball held by robot `index` knocks it loose: it bounces
+    /// off that robot, and the holder's dribbler cannot catch it at once. A robot that only
+    /// stands in the way blocks the ball without taking it.
+    fn knock_out_of_dribbler(&mut self, index: usize) -> Option<BallTouch> {
+        let params = self.params;
+        let body = params.robot.body;
+        let (holder_team, holder_id) = (self.robots[index].team, self.robots[index].id);
+        let ball = self.ball.pos;
+        let (robot, normal, surface_velocity) = self
+            .robots
+            .iter()
+            .filter(|r| r.present && (r.team, r.id) != (holder_team, holder_id))
+            .find_map(|r| {
+                let contact = hull_contact(r.to_local(ball), body.radius, body.front_distance);
+                let normal = rotate(contact.normal, r.orientation);
+                let surface_velocity = r.velocity_at(r.to_field(contact.point));
+                let driving_in = surface_velocity.dot(&normal) > KNOCK_SPEED;
+                (contact.distance < params.ball.radius && driving_in).then_some((r, normal, surface_velocity))
+            })?;
+        let touch = BallTouch {
+            team: robot.team,
+            id: robot.id,
+            kind: TouchKind::Bounce,
+        };
+        let vel = bounce(self.ball.vel, surface_velocity, normal, params.hull_restitution);
+        self.ball.start_sliding(vel, &params.ball);
+        self.spin_ball();
+        self.robots[index].dribbler_lost_ball(self.time_us);
+        Some(touch)
     }
 
     /// The curl a kick or a bounce off a robot leaves the ball with.
@@ -428,6 +506,14 @@ impl Physics {
     }
 }
 
+/// Whether the ball was held before this step, or caught in it (its velocity then is still the
+/// free ball's).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Carry {
+    Held,
+    Caught,
+}
+
 /// Distance from a robot's centre to the centre of a ball touching its front.
 pub fn robot_front_touch_distance(params: &PhysicsParams) -> f64 {
     params.robot.body.front_distance + params.ball.radius
@@ -437,6 +523,7 @@ pub fn robot_front_touch_distance(params: &PhysicsParams) -> f64 {
 mod tests {
     use super::*;
     use stack_config::Division;
+    use std::f64::consts::PI;
 
     fn world(robots: Vec<Robot>) -> Physics {
         Physics::new(
@@ -622,5 +709,130 @@ mod tests {
         }
         assert!(touched);
         assert!(physics.ball.pos.x > 0.1, "{:?}", physics.ball.pos);
+    }
+
+    /// A dribbling command: field-frame velocity and turn rate, dribbler on.
+    fn dribbling(vx: f64, angular: f64) -> ActuatorCommand {
+        ActuatorCommand {
+            motion: MotionRequest::Global { vx, vy: 0.0, angular },
+            dribbler_rpm: 3000.0,
+            ..ActuatorCommand::default()
+        }
+    }
+
+    /// Yellow 1 at (-2, 0) facing +x collects the ball, drives it forward at 1 m/s, then
+    /// follows `manoeuvre` (a command per 10 ms, by index) for a second. Whether it held the
+    /// ball all through, and where the ball is relative to the robot at the end.
+    fn dribble(grip: f64, manoeuvre: impl Fn(usize) -> ActuatorCommand) -> (bool, Vec2) {
+        let robot = Robot::new(TeamColor::Yellow, 1, Vec2::new(-2.0, 0.0), 0.0);
+        let mut physics = world(vec![robot]);
+        physics.params.robot.dribbler_grip_accel = grip;
+        // A real robot's smooth response (the realistic preset's): a command stepped down
+        // gently is followed gently.
+        physics.params.robot.lag_s = 0.05;
+        let front = robot_front_touch_distance(&physics.params);
+        physics.teleport_ball(Vec2::new(-2.0 + front + 0.005, 0.0), 0.0, Vec2::zeros(), 0.0, true);
+        for i in 0..50 {
+            // Up to 1 m/s within the carry acceleration.
+            physics.command_robot(TeamColor::Yellow, 1, dribbling((i as f64 * 0.015).min(1.0), 0.0));
+            run(&mut physics, 10);
+        }
+        for _ in 0..30 {
+            physics.command_robot(TeamColor::Yellow, 1, dribbling(1.0, 0.0));
+            run(&mut physics, 10);
+        }
+        assert_eq!(physics.ball.held_by(), Some((TeamColor::Yellow, 1)), "collected");
+        let mut held = true;
+        for i in 0..100 {
+            physics.command_robot(TeamColor::Yellow, 1, manoeuvre(i));
+            for _ in 0..10 {
+                physics.step();
+                held &= physics.ball.held_by().is_some();
+            }
+        }
+        let robot = &physics.robots[0];
+        (held, robot.to_local(physics.ball.pos))
+    }
+
+    #[test]
+    fn a_dribbled_ball_is_lost_braking_or_turning_harder_than_the_grip() {
+        // Braking at the robot's 4 m/s^2: the ball runs on ahead (sliding at 3 m/s^2, it is
+        // soon caught again in front of the stopped robot).
+        assert!(!dribble(3.0, |_| dribbling(0.0, 0.0)).0);
+        // Braking at 1 m/s^2 ...
+        let gently = |i: usize| dribbling((1.0 - i as f64 * 0.01).max(0.0), 0.0);
+        assert!(dribble(3.0, gently).0);
+        // ... or pushing on at the full 4 m/s^2 (the front plate pushes): kept.
+        assert!(dribble(3.0, |_| dribbling(2.5, 0.0)).0);
+        // Turning at 6 rad/s: the ball flies off sideways.
+        let (held, ball) = dribble(3.0, |_| dribbling(1.0, 6.0));
+        assert!(!held && ball.norm() > 0.2, "{held} {ball:?}");
+        // A dribbler of infinite grip keeps it through all of it.
+        assert!(dribble(f64::INFINITY, |_| dribbling(0.0, 0.0)).0);
+        assert!(dribble(f64::INFINITY, |_| dribbling(1.0, 6.0)).0);
+    }
+
+    /// Yellow 1 holds the ball at the origin's front; blue 0 comes at it head on with its
+    /// dribbler on, backing off once it has the ball. Who holds the ball after a second.
+    fn contest(contested: bool) -> Option<(TeamColor, u32)> {
+        let holder = Robot::new(TeamColor::Yellow, 1, Vec2::zeros(), 0.0);
+        let challenger = Robot::new(TeamColor::Blue, 0, Vec2::new(0.4, 0.0), PI);
+        let mut physics = world(vec![challenger, holder]);
+        physics.params.held_ball_contested = contested;
+        let front = robot_front_touch_distance(&physics.params);
+        physics.teleport_ball(Vec2::new(front + 0.003, 0.0), 0.0, Vec2::zeros(), 0.0, true);
+        for _ in 0..100 {
+            let has_it = physics.ball.held_by() == Some((TeamColor::Blue, 0));
+            physics.command_robot(TeamColor::Yellow, 1, dribbling(0.0, 0.0));
+            physics.command_robot(TeamColor::Blue, 0, dribbling(if has_it { 0.5 } else { -0.5 }, 0.0));
+            run(&mut physics, 10);
+        }
+        physics.ball.held_by()
+    }
+
+    #[test]
+    fn a_held_ball_is_knocked_loose_by_another_robot_and_taken_by_its_dribbler() {
+        assert_eq!(contest(true), Some((TeamColor::Blue, 0)));
+        assert_eq!(contest(false), Some((TeamColor::Yellow, 1)));
+    }
+
+    /// The speed a ball at 2 m/s keeps off a resting robot at the origin facing +x, hitting
+    /// it head on at `lateral` (m) off its centre line from the front, or from its side.
+    fn rebound(params: PhysicsParams, lateral: f64, from_front: bool) -> f64 {
+        let robot = Robot::new(TeamColor::Blue, 0, Vec2::zeros(), 0.0);
+        let mut physics = Physics::new(crate::field::for_division(Division::B), params, vec![robot]);
+        let (pos, vel) = if from_front {
+            (Vec2::new(0.3, lateral), Vec2::new(-2.0, 0.0))
+        } else {
+            (Vec2::new(0.0, 0.3), Vec2::new(0.0, -2.0))
+        };
+        physics.teleport_ball(pos, 0.0, vel, 0.0, true);
+        for _ in 0..200 {
+            if physics.step().iter().any(|t| t.kind == TouchKind::Bounce) {
+                return physics.ball.vel.norm();
+            }
+        }
+        panic!("no bounce");
+    }
+
+    #[test]
+    fn the_ball_bounces_off_the_dribbler_bar_the_front_plate_and_the_side_differently() {
+        let located = PhysicsParams {
+            kicker_restitution: 0.1,
+            front_restitution: 0.4,
+            hull_restitution: 0.6,
+            ..PhysicsParams::default()
+        };
+        let (bar, plate, side) = (
+            rebound(located, 0.0, true),
+            rebound(located, 0.04, true),
+            rebound(located, 0.0, false),
+        );
+        assert!(bar < plate && plate < side, "{bar} {plate} {side}");
+        // The ball keeps about the restitution's share (rolling decelerates it a little).
+        assert!((bar / 2.0 - 0.1).abs() < 0.02, "{bar}");
+        // With one value for the whole front, where it hits on the front does not matter.
+        let uniform = PhysicsParams::default();
+        assert_eq!(rebound(uniform, 0.0, true), rebound(uniform, 0.04, true));
     }
 }

@@ -32,7 +32,14 @@ pub struct RobotParams {
     pub lag_s: f64,
     /// Above this acceleration the wheels slip (m/s^2; infinite: never).
     pub wheel_grip_accel: f64,
+    /// A held ball is lost when keeping it would need more than this acceleration pulling it
+    /// back or sideways (m/s^2; infinite: never).
+    pub dribbler_grip_accel: f64,
 }
+
+/// After losing the ball, a dribbler cannot catch it again for this long: the ball bounces
+/// off the spinning bar.
+pub const DRIBBLER_REGRIP_US: u64 = 100_000;
 
 /// One sigma of the direction error of a velocity change while the wheels slip (rad).
 pub const WHEEL_SLIP_DIRECTION_SIGMA: f64 = 0.15;
@@ -71,6 +78,7 @@ impl Default for RobotParams {
             dribbler_catch_speed: 2.0,
             lag_s: 0.0,
             wheel_grip_accel: f64::INFINITY,
+            dribbler_grip_accel: f64::INFINITY,
         }
     }
 }
@@ -129,6 +137,8 @@ pub struct Robot {
     active: ActuatorCommand,
     last_command_us: Option<u64>,
     kicker_ready_us: u64,
+    /// The dribbler lost the ball and cannot catch it before this time.
+    dribbler_ready_us: u64,
 }
 
 impl Robot {
@@ -146,6 +156,7 @@ impl Robot {
             active: ActuatorCommand::stop(),
             last_command_us: None,
             kicker_ready_us: 0,
+            dribbler_ready_us: 0,
         }
     }
 
@@ -211,6 +222,14 @@ impl Robot {
 
     pub fn kicker_fired(&mut self, now_us: u64, params: &RobotParams) {
         self.kicker_ready_us = now_us + params.kicker_recharge_us;
+    }
+
+    pub fn dribbler_ready(&self, now_us: u64) -> bool {
+        now_us >= self.dribbler_ready_us
+    }
+
+    pub fn dribbler_lost_ball(&mut self, now_us: u64) {
+        self.dribbler_ready_us = now_us + DRIBBLER_REGRIP_US;
     }
 
     /// Drives the motors for `dt`: velocity toward the commanded one, through the first-order
