@@ -16,7 +16,9 @@
 //! taken out every step, as the real-time loop would deliver them. Seeded and deterministic
 //! (the timings aside). `cargo bench -p benches --bench estimation_quality [-- --realistic]`
 //! (`--realistic`: the simulator's `realistic` preset, its robots, ball and kicks off the
-//! stack's models; the estimator is told the robots' lag, as a team calibrates it).
+//! stack's models; the estimator is told the robots' lag, as a team calibrates it;
+//! `--calibrated`: the ball model first fitted to 16 kicks of the same game, and the estimator
+//! told it).
 
 use benches::{date, machine};
 use domain::ball::{BallModel, BallPhase};
@@ -279,6 +281,18 @@ fn preset() -> Preset {
         Preset::Realistic
     } else {
         Preset::Ideal
+    }
+}
+
+/// The ball the simulator of the ball run really has.
+fn ball_truth() -> BallModel {
+    let truth = Simulator::new(SimulatorSetup::new(ball_config(), TeamColor::Blue), SEED)
+        .physics_params()
+        .ball;
+    BallModel {
+        acc_slide: truth.acc_slide,
+        acc_roll: truth.acc_roll,
+        k_switch: truth.k_switch,
     }
 }
 
@@ -546,11 +560,51 @@ fn ball_trial(rig: &mut Rig, rng: &mut SplitMix64, kicked: bool, commanded: bool
     }
 }
 
-fn ball_prediction() -> BallStats {
+/// Kicks recorded to calibrate the ball model with `--calibrated`.
+const CALIBRATION_KICKS: usize = 16;
+
+/// With `--calibrated`: the ball model fitted to kicks of this game recorded first, as a team
+/// calibrates before a match (`supervisor calibrate`), and the estimator told it.
+fn calibrated() -> bool {
+    std::env::args().any(|a| a == "--calibrated")
+}
+
+/// The ball run, and the ball model the estimator was told when calibrated.
+fn ball_prediction() -> (BallStats, Option<BallModel>) {
     let estimator = Estimator::new(EstimatorConfig::default(), team());
     let mut rig = Rig::new(ball_config(), vec![estimator], false);
     rig.sim.set_robot_present(TeamColor::Yellow, 0, false);
     rig.run_for(0.5);
+    let mut fitted = None;
+    if calibrated() {
+        rig.events = Some(Vec::new());
+        let mut kicks = SplitMix64::new(SEED ^ 0xCA11);
+        for _ in 0..CALIBRATION_KICKS {
+            ball_trial(&mut rig, &mut kicks, true, false, &mut BallStats::default());
+        }
+        let frames: Vec<CameraDetections> = rig
+            .events
+            .take()
+            .unwrap_or_default()
+            .into_iter()
+            .filter_map(|e| match e {
+                Event::Push(d, _) => Some(d),
+                _ => None,
+            })
+            .collect();
+        let model = calibration::calibrate(&frames).expect("calibration kicks to fit").model;
+        let config = EstimatorConfig {
+            ball_model: Some(stack_config::BallModelConfig {
+                acc_slide: model.acc_slide,
+                acc_roll: model.acc_roll,
+                k_switch: model.k_switch,
+            }),
+            ..EstimatorConfig::default()
+        };
+        rig.estimators = vec![Estimator::new(config, team())];
+        rig.run_for(0.5);
+        fitted = Some(model);
+    }
     let mut rng = SplitMix64::new(SEED);
     let mut stats = BallStats::default();
     for i in 0..KICKED_TRIALS + ROLLING_TRIALS {
@@ -558,7 +612,7 @@ fn ball_prediction() -> BallStats {
         let (kicked, commanded) = (i % 2 == 0, i % 4 == 0);
         ball_trial(&mut rig, &mut rng, kicked, commanded, &mut stats);
     }
-    stats
+    (stats, fitted)
 }
 
 /// Where a robot is driven: a reference position and velocity at every time.
@@ -879,7 +933,15 @@ fn main() {
     );
 
     let started = Instant::now();
-    let ball = ball_prediction();
+    let (ball, fitted) = ball_prediction();
+    if let Some(m) = fitted {
+        let truth = ball_truth();
+        println!(
+            "- calibrated from {CALIBRATION_KICKS} kicks first (`calibration::calibrate`): slide {:.3} (truth {:.3}), \
+             roll {:.4} ({:.4}), switch {:.3} ({:.3})\n",
+            m.acc_slide, truth.acc_slide, m.acc_roll, truth.acc_roll, m.k_switch, truth.k_switch
+        );
+    }
     println!("## Ball prediction error (RMS, cm)\n");
     println!(
         "Every published world's ball predicted ahead with `BallModel::predict` in the estimator's phase / \

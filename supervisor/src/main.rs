@@ -6,7 +6,7 @@ use clap::{Parser, Subcommand};
 use std::path::PathBuf;
 use std::process::ExitCode;
 use supervisor::control::{self, Request, Response};
-use supervisor::{EXIT_CONFIG, EXIT_NO_STACK};
+use supervisor::{EXIT_CONFIG, EXIT_NO_CALIBRATION, EXIT_NO_STACK};
 
 #[derive(Parser)]
 #[command(
@@ -73,6 +73,12 @@ enum Command {
         #[arg(long)]
         config: Option<PathBuf>,
     },
+    /// Fit the ball model to the kicks in a recorded SSL log (`run --record-log`) and print the
+    /// configuration lines that make the estimator predict with it.
+    Calibrate {
+        #[arg(long)]
+        log: PathBuf,
+    },
     /// Run one stage in the foreground; `supervisor run` starts each stage this way. The stage
     /// reads its configuration from `SSL_STACK_CONFIG` (the simulator also takes `--config FILE`).
     Stage {
@@ -122,6 +128,38 @@ fn load(config: Option<PathBuf>) -> Result<(PathBuf, stack_config::StackConfig),
             Err(ExitCode::from(EXIT_CONFIG))
         }
     }
+}
+
+/// `supervisor calibrate`: the fit per kick, then the lines to paste.
+fn calibrate(log: &std::path::Path) -> ExitCode {
+    let calibration = match calibration::ball_from_log(log) {
+        Ok(c) => c,
+        Err(e) => {
+            eprintln!("error: {e}");
+            return ExitCode::from(EXIT_NO_CALIBRATION);
+        }
+    };
+    println!(
+        "{} kicks fitted of {} found in {}",
+        calibration.fits.len(),
+        calibration.runs_found,
+        log.display()
+    );
+    println!("| kick speed (m/s) | slide (m/s^2) | roll (m/s^2) | switch fraction | fit RMS (mm) |");
+    println!("|---|---|---|---|---|");
+    for fit in &calibration.fits {
+        println!(
+            "| {:.2} | {:.3} | {:.4} | {:.3} | {:.1} |",
+            fit.kick_speed,
+            fit.acc_slide,
+            fit.acc_roll,
+            fit.switch_speed / fit.kick_speed,
+            fit.rms * 1000.0
+        );
+    }
+    println!("\nThe medians; paste into the stack's configuration:\n");
+    print!("{}", calibration.config_lines());
+    ExitCode::SUCCESS
 }
 
 fn main() -> ExitCode {
@@ -174,6 +212,7 @@ fn main() -> ExitCode {
         Command::Kill { stage, config } => (config, (Request::Kill { stage }, false)),
         Command::Stop { config } => (config, (Request::Stop, false)),
         Command::Stage { .. } => unreachable!("handled above"),
+        Command::Calibrate { log } => return calibrate(&log),
         Command::Referee { request, config } => {
             let (_, cfg) = match load(config) {
                 Ok(v) => v,

@@ -172,6 +172,12 @@ impl Estimator {
             confirm: config.confirm_frames,
             timeout: config.camera_timeout_ms * 1e-3,
         };
+        // A configured ball model (a calibration) stands; else the geometry's, else defaults.
+        let ball_model = config.ball_model.map_or(BallModel::default(), |m| BallModel {
+            acc_slide: m.acc_slide,
+            acc_roll: m.acc_roll,
+            k_switch: m.k_switch,
+        });
         Estimator {
             cameras: Cameras::new(limits),
             instants: Instants::new(frame_period, config.camera_wait_ms * 1e-3, config.cameras),
@@ -180,7 +186,7 @@ impl Estimator {
             us: team.color,
             default_goal_on_negative_x: team.goal_on_negative_x,
             field: Field::default(),
-            ball_model: BallModel::default(),
+            ball_model,
             game: GameState::default(),
             tracks: Tracks::default(),
             commands: CommandHistory::default(),
@@ -202,7 +208,8 @@ impl Estimator {
         self.commands.record(commands, at);
     }
 
-    /// The ball model in use (from the geometry, else the defaults).
+    /// The ball model in use (`estimator.ball_model` if set, else the geometry's, else the
+    /// defaults).
     pub fn ball_model(&self) -> &BallModel {
         &self.ball_model
     }
@@ -259,9 +266,10 @@ impl Estimator {
         self.last_received
     }
 
+    /// The field and the vision system's ball model (used unless one is configured).
     pub fn set_geometry(&mut self, field: Field, model: Option<BallModel>) {
         self.field = field;
-        if let Some(m) = model {
+        if let Some(m) = model.filter(|_| self.config.ball_model.is_none()) {
             self.ball_model = m;
         }
     }

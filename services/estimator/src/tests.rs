@@ -731,3 +731,29 @@ fn a_ghost_ball_seen_once_never_takes_the_track() {
         },
     );
 }
+
+#[test]
+fn a_configured_ball_model_stands_against_the_geometrys() {
+    let calibrated = stack_config::BallModelConfig {
+        acc_slide: -2.5,
+        acc_roll: -0.3,
+        k_switch: 0.7,
+    };
+    let vision_says = BallModel {
+        acc_slide: -3.5,
+        acc_roll: -0.2,
+        k_switch: 0.6,
+    };
+    let config = EstimatorConfig {
+        ball_model: Some(calibrated),
+        ..EstimatorConfig::default()
+    };
+    let mut est = Estimator::new(config, team());
+    est.set_geometry(Field::default(), Some(vision_says));
+    let model = *est.ball_model();
+    assert_eq!((model.acc_slide, model.acc_roll, model.k_switch), (-2.5, -0.3, 0.7));
+    // Unconfigured, the geometry's model is taken.
+    let mut est = Estimator::new(EstimatorConfig::default(), team());
+    est.set_geometry(Field::default(), Some(vision_says));
+    assert_eq!(*est.ball_model(), vision_says);
+}

@@ -10,7 +10,9 @@ mod stages;
 
 pub use process::{ProcessConfig, Processes, RestartPolicy};
 pub use simulator::{Division, Preset, Realism, RealismOverrides, SimulatorConfig};
-pub use stages::{EstimatorConfig, MotionConfig, RadioBackend, RadioConfig, StrategyConfig, VisionConfig};
+pub use stages::{
+    BallModelConfig, EstimatorConfig, MotionConfig, RadioBackend, RadioConfig, StrategyConfig, VisionConfig,
+};
 
 use serde::Deserialize;
 use std::fmt;

@@ -107,6 +107,44 @@ pub struct EstimatorConfig {
     /// A track is published after this many detections, and dropped after this long unseen.
     pub confirm_detections: u32,
     pub drop_after_ms: f64,
+    /// The ball model to predict with (`[estimator.ball_model]`, as `supervisor calibrate`
+    /// prints it), in place of the one the vision geometry sends. Unset: the geometry's, else
+    /// the defaults.
+    pub ball_model: Option<BallModelConfig>,
+}
+
+/// `[estimator.ball_model]`: the two-phase ball model (algorithms.md section 2).
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BallModelConfig {
+    /// Acceleration while sliding and while rolling (m/s^2, negative).
+    pub acc_slide: f64,
+    pub acc_roll: f64,
+    /// The ball starts rolling at this fraction of its kick speed.
+    pub k_switch: f64,
+}
+
+impl BallModelConfig {
+    fn validate(&self) -> Result<(), Violation> {
+        for (key, value) in [
+            ("estimator.ball_model.acc_slide", self.acc_slide),
+            ("estimator.ball_model.acc_roll", self.acc_roll),
+        ] {
+            if !(value.is_finite() && value < 0.0) {
+                return Err(Violation::new(
+                    key,
+                    format!("must be negative (a deceleration), got {value}"),
+                ));
+            }
+        }
+        if !(self.k_switch > 0.0 && self.k_switch < 1.0) {
+            return Err(Violation::new(
+                "estimator.ball_model.k_switch",
+                format!("must be in (0, 1), got {}", self.k_switch),
+            ));
+        }
+        Ok(())
+    }
 }
 
 impl Default for EstimatorConfig {
@@ -130,6 +168,7 @@ impl Default for EstimatorConfig {
             gate_m: 0.5,
             confirm_detections: 3,
             drop_after_ms: 300.0,
+            ball_model: None,
         }
     }
 }
@@ -152,7 +191,8 @@ impl EstimatorConfig {
         non_negative("estimator.robot_lag_ms", self.robot_lag_ms)?;
         non_negative("estimator.vision_latency_ms", self.vision_latency_ms)?;
         positive("estimator.gate_m", self.gate_m)?;
-        positive("estimator.drop_after_ms", self.drop_after_ms)
+        positive("estimator.drop_after_ms", self.drop_after_ms)?;
+        self.ball_model.as_ref().map_or(Ok(()), BallModelConfig::validate)
     }
 }
 

@@ -97,6 +97,22 @@ fn the_realism_preset_and_its_keys_are_checked_and_named() {
             "[simulator.realism]\ndribbler_grip_accel = -1",
             Some("simulator.realism.dribbler_grip_accel"),
         ),
+        (
+            "[estimator.ball_model]\nacc_slide = -2.8\nacc_roll = -0.3\nk_switch = 0.6",
+            None,
+        ),
+        (
+            "[estimator.ball_model]\nacc_slide = 2.8\nacc_roll = -0.3\nk_switch = 0.6",
+            Some("estimator.ball_model.acc_slide"),
+        ),
+        (
+            "[estimator.ball_model]\nacc_slide = -2.8\nacc_roll = -0.3\nk_switch = 1.2",
+            Some("estimator.ball_model.k_switch"),
+        ),
+        (
+            "[estimator.ball_model]\nacc_slide = -2.8\nacc_roll = -0.3",
+            Some("estimator.ball_model"),
+        ),
         // The latency may not go below zero for any robot.
         (
             "[simulator]\ncommand_latency_ms = 4\n[simulator.realism]\ncommand_latency_spread_ms = 5",
