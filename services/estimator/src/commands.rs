@@ -37,6 +37,21 @@ pub struct CommandModel {
     pub timeout: f64,
 }
 
+impl From<&stack_config::StackConfig> for CommandModel {
+    /// As the configuration has it: the estimator's latencies and lag, motion's limits, radio's
+    /// timeout.
+    fn from(config: &stack_config::StackConfig) -> Self {
+        CommandModel {
+            command_latency: config.estimator.command_latency_ms * 1e-3,
+            vision_latency: config.estimator.vision_latency_ms * 1e-3,
+            max_accel: config.motion.max_accel,
+            max_angular_accel: config.motion.max_angular_accel,
+            lag: config.estimator.robot_lag_ms * 1e-3,
+            timeout: config.radio.command_timeout_ms * 1e-3,
+        }
+    }
+}
+
 impl Default for CommandModel {
     /// The built-in simulator's latencies (`simulator.command_latency_ms`,
     /// `simulator.vision_latency_ms`), motion's default limits and radio's timeout.

@@ -45,14 +45,7 @@ fn run(rt: &Runtime) -> Result<(), RuntimeError> {
     let commands = rt.subscribe::<CommandFrame>(Topic::Commands)?;
     let vision_timeout = Duration::from_secs_f64(cfg.estimator.vision_timeout_ms * 1e-3);
     let mut estimator = Estimator::new(cfg.estimator.clone(), team);
-    estimator.set_command_model(CommandModel {
-        command_latency: cfg.estimator.command_latency_ms * 1e-3,
-        vision_latency: cfg.estimator.vision_latency_ms * 1e-3,
-        max_accel: cfg.motion.max_accel,
-        max_angular_accel: cfg.motion.max_angular_accel,
-        lag: cfg.estimator.robot_lag_ms * 1e-3,
-        timeout: cfg.radio.command_timeout_ms * 1e-3,
-    });
+    estimator.set_command_model(CommandModel::from(cfg));
     let mut stage = EstimatorStage {
         estimator,
         frame_period_ns: (1e9 / cfg.stack.frame_rate_hz) as u64,

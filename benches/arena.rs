@@ -1,0 +1,223 @@
+//! The arena: seeded games in process (`arena::play`), in parallel over the cores, and the
+//! table of what happened in them, read from the simulator's truth.
+//!
+//! `cargo bench -p benches --bench arena -- [--games N] [--seed S] [--minutes M]
+//! [--blue baseline|scripted] [--yellow baseline|scripted] [--preset realistic|ideal]
+//! [--json FILE]`
+//!
+//! `baseline` is today's stack with `config/sim.toml` (the realistic simulator); `scripted` the
+//! built-in scripted opponent. Game g plays seed S + g. Games are one continuous period of M
+//! simulated minutes (default 2; halftime is not played yet).
+
+use arena::{play, GameRecord, GameSetup, Side, TeamStats};
+use benches::{date, machine, wilson};
+use integration_tests::workspace;
+use stack_config::Preset;
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::Mutex;
+use std::time::Instant;
+
+struct Args {
+    games: usize,
+    seed: u64,
+    minutes: f64,
+    blue: String,
+    yellow: String,
+    preset: Option<Preset>,
+    json: Option<std::path::PathBuf>,
+}
+
+fn args() -> Args {
+    let mut args = Args {
+        games: 8,
+        seed: 1,
+        minutes: 2.0,
+        blue: "baseline".into(),
+        yellow: "scripted".into(),
+        preset: None,
+        json: None,
+    };
+    let mut it = std::env::args().skip(1);
+    while let Some(a) = it.next() {
+        let mut value = || it.next().unwrap_or_else(|| panic!("{a} needs a value"));
+        match a.as_str() {
+            "--games" => args.games = value().parse().expect("--games N"),
+            "--seed" => args.seed = value().parse().expect("--seed S"),
+            "--minutes" => args.minutes = value().parse().expect("--minutes M"),
+            "--blue" => args.blue = value(),
+            "--yellow" => args.yellow = value(),
+            "--json" => args.json = Some(value().into()),
+            "--preset" => {
+                args.preset = Some(match value().as_str() {
+                    "realistic" => Preset::Realistic,
+                    "ideal" => Preset::Ideal,
+                    other => panic!("--preset realistic|ideal, got {other}"),
+                })
+            }
+            // `cargo bench` passes `--bench`.
+            _ => {}
+        }
+    }
+    args
+}
+
+fn side(name: &str) -> Side {
+    match name {
+        "scripted" => Side::Scripted,
+        "baseline" => {
+            let path = workspace().join("config/sim.toml");
+            let config = stack_config::load(&path).unwrap_or_else(|e| panic!("{e}"));
+            Side::Stack(Box::new(config))
+        }
+        other => panic!("unknown player {other}: baseline or scripted"),
+    }
+}
+
+/// A row of the table: its name and the per-game value.
+type Row = (&'static str, fn(&TeamStats) -> f64);
+
+/// Mean and the half-width of its 95 % interval (normal approximation).
+fn mean_interval(values: &[f64]) -> (f64, f64) {
+    let n = values.len() as f64;
+    let mean = values.iter().sum::<f64>() / n;
+    if values.len() < 2 {
+        return (mean, f64::NAN);
+    }
+    let variance = values.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / (n - 1.0);
+    (mean, 1.96 * (variance / n).sqrt())
+}
+
+fn per_game(records: &[GameRecord], value: impl Fn(&TeamStats) -> f64, blue: bool) -> String {
+    let values: Vec<f64> = records
+        .iter()
+        .map(|r| value(if blue { &r.blue } else { &r.yellow }))
+        .collect();
+    let (mean, half) = mean_interval(&values);
+    format!("{mean:.2} ± {half:.2}")
+}
+
+fn passes(records: &[GameRecord], blue: bool) -> String {
+    let pick = |r: &GameRecord| if blue { r.blue } else { r.yellow };
+    let attempted: u32 = records.iter().map(|r| pick(r).passes).sum();
+    let completed: u32 = records.iter().map(|r| pick(r).passes_completed).sum();
+    if attempted == 0 {
+        return "0".into();
+    }
+    let (lo, hi) = wilson(completed as usize, attempted as usize);
+    format!(
+        "{completed} / {attempted} ({:.0} %, {:.0}-{:.0} %)",
+        100.0 * f64::from(completed) / f64::from(attempted),
+        (lo * 100.0).max(0.0),
+        hi * 100.0
+    )
+}
+
+fn main() {
+    let args = args();
+    let mut config = stack_config::load(&workspace().join("config/sim.toml")).unwrap_or_else(|e| panic!("{e}"));
+    if let Some(preset) = args.preset {
+        config.simulator.preset = preset;
+    }
+    let setups: Vec<GameSetup> = (0..args.games)
+        .map(|g| GameSetup {
+            seed: args.seed + g as u64,
+            duration_s: args.minutes * 60.0,
+            simulator: config.simulator.clone(),
+            blue: side(&args.blue),
+            yellow: side(&args.yellow),
+        })
+        .collect();
+    let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
+    let next = AtomicUsize::new(0);
+    let done = AtomicUsize::new(0);
+    let records = Mutex::new(vec![None; setups.len()]);
+    let started = Instant::now();
+    std::thread::scope(|scope| {
+        for _ in 0..threads {
+            scope.spawn(|| loop {
+                let g = next.fetch_add(1, Ordering::Relaxed);
+                let Some(setup) = setups.get(g) else { break };
+                let record = play(setup).expect("a game with our stack");
+                let finished = done.fetch_add(1, Ordering::Relaxed) + 1;
+                eprintln!(
+                    "[{finished}/{}] seed {}: {} : {}",
+                    setups.len(),
+                    setup.seed,
+                    record.blue.goals,
+                    record.yellow.goals
+                );
+                records.lock().unwrap()[g] = Some(record);
+            });
+        }
+    });
+    let wall = started.elapsed().as_secs_f64();
+    let records: Vec<GameRecord> = records.into_inner().unwrap().into_iter().flatten().collect();
+    let simulated: f64 = records.iter().map(|r| r.simulated_s).sum();
+
+    println!("# Arena: {} (blue) against {} (yellow)\n", args.blue, args.yellow);
+    println!("- machine: {}", machine());
+    println!("- date: {} (UTC)", date());
+    println!(
+        "- {} games of {} simulated minutes, seeds {}-{}, simulator preset {:?}",
+        records.len(),
+        args.minutes,
+        args.seed,
+        args.seed + args.games as u64 - 1,
+        config.simulator.preset
+    );
+    println!(
+        "- {:.0} simulated s in {wall:.1} s on {threads} threads: {:.1}x real time, {:.1}x per core\n",
+        simulated,
+        simulated / wall,
+        simulated / wall / threads as f64
+    );
+    let (mut wins, mut draws, mut losses) = (0, 0, 0);
+    for r in &records {
+        match r.blue.goals.cmp(&r.yellow.goals) {
+            std::cmp::Ordering::Greater => wins += 1,
+            std::cmp::Ordering::Equal => draws += 1,
+            std::cmp::Ordering::Less => losses += 1,
+        }
+    }
+    println!("Blue: {wins} wins, {draws} draws, {losses} losses.\n");
+    println!("| per game (mean ± 95 %) | blue | yellow |");
+    println!("|---|---|---|");
+    let rows: [Row; 6] = [
+        ("goals", |s| f64::from(s.goals)),
+        ("shots", |s| f64::from(s.shots)),
+        ("shots on target", |s| f64::from(s.shots_on_target)),
+        ("clearances", |s| f64::from(s.clears)),
+        ("possession (s)", |s| s.possession_s),
+        ("collisions above 1.5 m/s", |s| f64::from(s.fast_collisions)),
+    ];
+    for (name, value) in rows {
+        println!(
+            "| {name} | {} | {} |",
+            per_game(&records, value, true),
+            per_game(&records, value, false)
+        );
+    }
+    println!(
+        "| passes completed / attempted (Wilson 95 %) | {} | {} |",
+        passes(&records, true),
+        passes(&records, false)
+    );
+    if let Some(path) = args.json {
+        let games: Vec<serde_json::Value> = records
+            .iter()
+            .zip(&setups)
+            .map(|(r, s)| {
+                let team = |t: &TeamStats| {
+                    serde_json::json!({
+                        "goals": t.goals, "shots": t.shots, "shots_on_target": t.shots_on_target,
+                        "passes": t.passes, "passes_completed": t.passes_completed, "clears": t.clears,
+                        "possession_s": t.possession_s, "fast_collisions": t.fast_collisions,
+                    })
+                };
+                serde_json::json!({"seed": s.seed, "simulated_s": r.simulated_s, "blue": team(&r.blue), "yellow": team(&r.yellow)})
+            })
+            .collect();
+        let out = serde_json::json!({"blue": args.blue, "yellow": args.yellow, "games": games, "wall_s": wall});
+        std::fs::write(&path, serde_json::to_string_pretty(&out).unwrap()).expect("--json FILE is writable");
+    }
+}

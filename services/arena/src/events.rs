@@ -1,0 +1,370 @@
+//! What happened in a game, read from the simulator's truth after every physics step (never
+//! from what a stack believes): referee commands, who has the ball, kicks as passes, shots and
+//! clearances and how each pass ended, goals, balls out and collisions.
+
+use domain::{Field, RefereeCommand, Vec2};
+use simulator::{GameEvent, Robot, Simulator, TeamColor, TouchKind};
+use std::fmt;
+
+/// Robots touch when their centres are this close (m): two radii and a millimetre.
+const TOUCHING: f64 = 2.0 * domain::ROBOT.radius + 0.001;
+/// A collision faster than this (m/s, relative) is a foul by the rules.
+pub const FOUL_COLLISION_SPEED: f64 = 1.5;
+/// A kick whose line passes within this of a goal post (m) is a shot; between the posts it is
+/// on target.
+const SHOT_MARGIN: f64 = 0.3;
+/// A kick from within this fraction of the field's half length of the kicker's own goal line
+/// that is no shot is a clearance.
+const CLEAR_FROM: f64 = 0.4;
+
+/// How a kick was meant, judged from where it went.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum KickKind {
+    Pass,
+    Shot { on_target: bool },
+    Clear,
+}
+
+/// How a pass ended.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum PassEnd {
+    Completed { receiver: u32 },
+    Intercepted { by: u32 },
+    Out,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Event {
+    Command {
+        t: f64,
+        command: RefereeCommand,
+    },
+    /// A robot other than the last one to touch it has the ball.
+    Touch {
+        t: f64,
+        team: TeamColor,
+        id: u32,
+    },
+    Kick {
+        t: f64,
+        team: TeamColor,
+        id: u32,
+        speed: f64,
+        chip: bool,
+        kind: KickKind,
+    },
+    Pass {
+        t: f64,
+        team: TeamColor,
+        end: PassEnd,
+    },
+    Goal {
+        t: f64,
+        scored_by: TeamColor,
+    },
+    BallOut {
+        t: f64,
+        last_touch: Option<TeamColor>,
+    },
+    Collision {
+        t: f64,
+        a: (TeamColor, u32),
+        b: (TeamColor, u32),
+        speed: f64,
+    },
+}
+
+fn team(c: TeamColor) -> &'static str {
+    match c {
+        TeamColor::Blue => "blue",
+        TeamColor::Yellow => "yellow",
+    }
+}
+
+/// One line of the event log: the same game gives the same bytes.
+impl fmt::Display for Event {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match *self {
+            Event::Command { t, command } => write!(f, "{t:.3} command {command:?}"),
+            Event::Touch { t, team: c, id } => write!(f, "{t:.3} touch {} {id}", team(c)),
+            Event::Kick {
+                t,
+                team: c,
+                id,
+                speed,
+                chip,
+                kind,
+            } => {
+                let kind = match kind {
+                    KickKind::Pass => "pass",
+                    KickKind::Shot { on_target: true } => "shot on-target",
+                    KickKind::Shot { on_target: false } => "shot wide",
+                    KickKind::Clear => "clear",
+                };
+                let how = if chip { "chip" } else { "kick" };
+                write!(f, "{t:.3} {how} {} {id} {speed:.2} {kind}", team(c))
+            }
+            Event::Pass { t, team: c, end } => match end {
+                PassEnd::Completed { receiver } => write!(f, "{t:.3} pass {} completed to {receiver}", team(c)),
+                PassEnd::Intercepted { by } => write!(f, "{t:.3} pass {} intercepted by {by}", team(c)),
+                PassEnd::Out => write!(f, "{t:.3} pass {} out", team(c)),
+            },
+            Event::Goal { t, scored_by } => write!(f, "{t:.3} goal {}", team(scored_by)),
+            Event::BallOut { t, last_touch } => {
+                write!(f, "{t:.3} out last touch {}", last_touch.map_or("none", team))
+            }
+            Event::Collision { t, a, b, speed } => write!(
+                f,
+                "{t:.3} collision {} {} {} {} {speed:.2}",
+                team(a.0),
+                a.1,
+                team(b.0),
+                b.1
+            ),
+        }
+    }
+}
+
+/// Per team: what the events add up to.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct TeamStats {
+    pub goals: u32,
+    pub shots: u32,
+    pub shots_on_target: u32,
+    pub passes: u32,
+    pub passes_completed: u32,
+    pub clears: u32,
+    /// Seconds with this team the last to touch the ball.
+    pub possession_s: f64,
+    /// Collisions with an opponent faster than the rules allow.
+    pub fast_collisions: u32,
+}
+
+/// Watches the truth step by step and writes the events.
+#[derive(Debug, Clone)]
+pub struct Observer {
+    field: Field,
+    blue_on_positive_half: bool,
+    events: Vec<Event>,
+    command: Option<RefereeCommand>,
+    last_touch_time: f64,
+    toucher: Option<(TeamColor, u32)>,
+    pass: Option<(TeamColor, u32)>,
+    referee_events: usize,
+    touching: Vec<((TeamColor, u32), (TeamColor, u32))>,
+    /// Each robot's velocity one step before: a collision's speed is the one it came in with
+    /// (the physics has already pushed the two apart).
+    velocities: Vec<((TeamColor, u32), Vec2)>,
+    last_time: f64,
+    pub blue: TeamStats,
+    pub yellow: TeamStats,
+}
+
+impl Observer {
+    pub fn new(sim: &Simulator) -> Observer {
+        Observer {
+            field: *sim.field(),
+            blue_on_positive_half: sim.setup().blue_on_positive_half(),
+            events: Vec::new(),
+            command: None,
+            last_touch_time: f64::NEG_INFINITY,
+            toucher: None,
+            pass: None,
+            referee_events: 0,
+            touching: Vec::new(),
+            velocities: Vec::new(),
+            last_time: sim.time(),
+            blue: TeamStats::default(),
+            yellow: TeamStats::default(),
+        }
+    }
+
+    pub fn events(&self) -> &[Event] {
+        &self.events
+    }
+
+    /// The event log: one line per event.
+    pub fn log(&self) -> String {
+        self.events.iter().map(|e| format!("{e}\n")).collect()
+    }
+
+    fn stats(&mut self, c: TeamColor) -> &mut TeamStats {
+        match c {
+            TeamColor::Blue => &mut self.blue,
+            TeamColor::Yellow => &mut self.yellow,
+        }
+    }
+
+    /// Reads the truth after a physics step.
+    pub fn observe(&mut self, sim: &Simulator) {
+        let t = sim.time();
+        if let Some((c, _)) = self.toucher {
+            self.stats(c).possession_s += t - self.last_time;
+        }
+        self.last_time = t;
+        let command = sim.referee_state().command;
+        if self.command != Some(command) {
+            self.command = Some(command);
+            self.events.push(Event::Command { t, command });
+        }
+        self.touches(sim, t);
+        self.referee(sim);
+        self.collisions(sim, t);
+    }
+
+    fn touches(&mut self, sim: &Simulator, t: f64) {
+        let Some((touch, at)) = sim.last_touch() else { return };
+        if at <= self.last_touch_time {
+            return;
+        }
+        self.last_touch_time = at;
+        let who = (touch.team, touch.id);
+        if self.toucher != Some(who) {
+            if let Some((passer_team, passer)) = self.pass.take() {
+                let end = if touch.team == passer_team {
+                    PassEnd::Completed { receiver: touch.id }
+                } else {
+                    PassEnd::Intercepted { by: touch.id }
+                };
+                if (passer_team, passer) != who {
+                    if matches!(end, PassEnd::Completed { .. }) {
+                        self.stats(passer_team).passes_completed += 1;
+                    }
+                    self.events.push(Event::Pass {
+                        t,
+                        team: passer_team,
+                        end,
+                    });
+                }
+            }
+            self.toucher = Some(who);
+            self.events.push(Event::Touch {
+                t,
+                team: touch.team,
+                id: touch.id,
+            });
+        }
+        if matches!(touch.kind, TouchKind::Kick | TouchKind::Chip) {
+            let ball = sim.ball();
+            let kind = self.kick_kind(touch.team, ball.pos, ball.vel);
+            match kind {
+                KickKind::Pass => {
+                    self.stats(touch.team).passes += 1;
+                    self.pass = Some(who);
+                }
+                KickKind::Shot { on_target } => {
+                    let stats = self.stats(touch.team);
+                    stats.shots += 1;
+                    stats.shots_on_target += u32::from(on_target);
+                    self.pass = None;
+                }
+                KickKind::Clear => {
+                    self.stats(touch.team).clears += 1;
+                    self.pass = None;
+                }
+            }
+            self.events.push(Event::Kick {
+                t,
+                team: touch.team,
+                id: touch.id,
+                speed: ball.vel.norm(),
+                chip: touch.kind == TouchKind::Chip,
+                kind,
+            });
+            // The kicker's own next touch starts nothing new.
+            self.toucher = Some(who);
+        }
+    }
+
+    /// A kick by `kicker` of the ball at `pos` leaving at `vel`: toward the goal it attacks a
+    /// shot, from near its own goal a clearance, else a pass.
+    fn kick_kind(&self, kicker: TeamColor, pos: Vec2, vel: Vec2) -> KickKind {
+        let defends_positive = (kicker == TeamColor::Blue) == self.blue_on_positive_half;
+        let attacked_x = if defends_positive {
+            -self.field.half_length()
+        } else {
+            self.field.half_length()
+        };
+        let toward = (attacked_x - pos.x) * vel.x > 0.0;
+        if toward && vel.x.abs() > 1e-9 {
+            let y = pos.y + vel.y * (attacked_x - pos.x) / vel.x;
+            let half_goal = self.field.goal_width / 2.0;
+            if y.abs() <= half_goal + SHOT_MARGIN {
+                return KickKind::Shot {
+                    on_target: y.abs() <= half_goal,
+                };
+            }
+        }
+        let own_line = -attacked_x;
+        if (pos.x - own_line).abs() < CLEAR_FROM * self.field.half_length() {
+            KickKind::Clear
+        } else {
+            KickKind::Pass
+        }
+    }
+
+    fn referee(&mut self, sim: &Simulator) {
+        let events = sim.game_events();
+        for event in &events[self.referee_events..] {
+            match *event {
+                GameEvent::Goal { scored_by, time } => {
+                    self.stats(scored_by).goals += 1;
+                    self.events.push(Event::Goal { t: time, scored_by });
+                }
+                GameEvent::BallOut { last_touch, time } => {
+                    if let Some((passer, _)) = self.pass.take() {
+                        self.events.push(Event::Pass {
+                            t: time,
+                            team: passer,
+                            end: PassEnd::Out,
+                        });
+                    }
+                    self.events.push(Event::BallOut { t: time, last_touch });
+                }
+                GameEvent::NoProgress { .. } => {}
+            }
+        }
+        self.referee_events = events.len();
+        if !events.is_empty() {
+            // A goal or a ball out: whoever touches next starts a new possession.
+            if matches!(events.last(), Some(GameEvent::Goal { .. } | GameEvent::BallOut { .. })) {
+                self.pass = None;
+            }
+        }
+    }
+
+    /// Robots of opposite teams coming into contact, and how fast.
+    fn collisions(&mut self, sim: &Simulator, t: f64) {
+        let robots: Vec<&Robot> = sim.robots().iter().filter(|r| r.present).collect();
+        let mut touching = Vec::new();
+        for (i, a) in robots.iter().enumerate() {
+            for b in &robots[i + 1..] {
+                if a.team == b.team || (a.pos - b.pos).norm() > TOUCHING {
+                    continue;
+                }
+                let pair = ((a.team, a.id), (b.team, b.id));
+                if !self.touching.contains(&pair) {
+                    let before = |key: (TeamColor, u32), now: Vec2| {
+                        self.velocities.iter().find(|(k, _)| *k == key).map_or(now, |(_, v)| *v)
+                    };
+                    let (va, vb) = (before(pair.0, a.vel), before(pair.1, b.vel));
+                    let speed = (va - vb).norm();
+                    if speed > FOUL_COLLISION_SPEED {
+                        // The faster robot is the one to blame.
+                        let culprit = if va.norm() >= vb.norm() { a.team } else { b.team };
+                        self.stats(culprit).fast_collisions += 1;
+                    }
+                    self.events.push(Event::Collision {
+                        t,
+                        a: pair.0,
+                        b: pair.1,
+                        speed,
+                    });
+                }
+                touching.push(pair);
+            }
+        }
+        self.touching = touching;
+        self.velocities = robots.iter().map(|r| ((r.team, r.id), r.vel)).collect();
+    }
+}

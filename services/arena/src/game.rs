@@ -1,0 +1,124 @@
+//! One game in process: the simulator stepped 1 ms at a time, its camera and referee packets
+//! handed to each team's stack as bytes, each stack's radio packet applied as the simulator's
+//! robot control, and the truth watched for events. Deterministic: the same setup gives the
+//! same event log, byte for byte.
+
+use crate::events::{Event, Observer, TeamStats};
+use crate::stack::TeamStack;
+use prost::Message;
+use proto::sim::RobotControl;
+use simulator::{Simulator, SimulatorSetup, TeamColor};
+use stack_config::{SimulatorConfig, StackConfig};
+
+/// The physics step the runner observes at (s).
+const STEP_S: f64 = 0.001;
+
+/// Who plays a side.
+#[derive(Debug, Clone)]
+pub enum Side {
+    /// Our stack with this configuration (its team colour and goal side are set by the game).
+    Stack(Box<StackConfig>),
+    /// The built-in simulator's scripted opponent.
+    Scripted,
+}
+
+/// A game to play.
+#[derive(Debug, Clone)]
+pub struct GameSetup {
+    pub seed: u64,
+    /// Simulated time (s).
+    pub duration_s: f64,
+    /// The simulator (its preset, field, robots); its seed and opponent are the game's.
+    pub simulator: SimulatorConfig,
+    /// Blue defends the goal at negative x.
+    pub blue: Side,
+    pub yellow: Side,
+}
+
+/// What a game gave.
+#[derive(Debug, Clone)]
+pub struct GameRecord {
+    pub events: Vec<Event>,
+    /// The event log, one line per event.
+    pub log: String,
+    pub blue: TeamStats,
+    pub yellow: TeamStats,
+    pub simulated_s: f64,
+    /// Worlds each stack published (its estimator's), by colour.
+    pub worlds: Vec<(TeamColor, u64)>,
+}
+
+#[derive(Debug, thiserror::Error)]
+pub enum GameError {
+    #[error("a game needs our stack on at least one side")]
+    NoStack,
+}
+
+/// Plays the game.
+pub fn play(setup: &GameSetup) -> Result<GameRecord, GameError> {
+    let (mut stacks, our_team, scripted) = match (&setup.blue, &setup.yellow) {
+        (Side::Stack(b), Side::Stack(y)) => (
+            vec![
+                stack(b, TeamColor::Blue, setup.seed),
+                stack(y, TeamColor::Yellow, setup.seed),
+            ],
+            TeamColor::Blue,
+            false,
+        ),
+        (Side::Stack(b), Side::Scripted) => (vec![stack(b, TeamColor::Blue, setup.seed)], TeamColor::Blue, true),
+        (Side::Scripted, Side::Stack(y)) => (vec![stack(y, TeamColor::Yellow, setup.seed)], TeamColor::Yellow, true),
+        (Side::Scripted, Side::Scripted) => return Err(GameError::NoStack),
+    };
+    let config = SimulatorConfig {
+        scripted_opponent: scripted,
+        seed: setup.seed,
+        ..setup.simulator.clone()
+    };
+    let mut sim_setup = SimulatorSetup::new(config, our_team);
+    // Blue defends negative x whichever side is ours.
+    sim_setup.our_goal_on_negative_x = our_team == TeamColor::Blue;
+    let mut sim = Simulator::new(sim_setup, setup.seed);
+    let mut observer = Observer::new(&sim);
+    while sim.time() < setup.duration_s {
+        sim.step(STEP_S);
+        observer.observe(&sim);
+        let now = sim.time();
+        let mut radio = Vec::new();
+        for packet in sim.camera_packets() {
+            let bytes = packet.encode_to_vec();
+            for s in &mut stacks {
+                radio.extend(s.on_camera(&bytes, now).map(|p| (s.color, p)));
+            }
+        }
+        if let Some(referee) = sim.referee_packet() {
+            let bytes = referee.encode_to_vec();
+            for s in &mut stacks {
+                s.on_referee(&bytes);
+            }
+        }
+        for s in &mut stacks {
+            radio.extend(s.poll(now).map(|p| (s.color, p)));
+        }
+        for (team, bytes) in radio {
+            if let Ok(control) = RobotControl::decode(bytes.as_slice()) {
+                sim.apply_robot_control(team, &control);
+            }
+        }
+    }
+    Ok(GameRecord {
+        events: observer.events().to_vec(),
+        log: observer.log(),
+        blue: observer.blue,
+        yellow: observer.yellow,
+        simulated_s: sim.time(),
+        worlds: stacks.iter().map(|s| (s.color, s.worlds)).collect(),
+    })
+}
+
+/// The stack of `config` playing `color` (blue defends negative x), motion seeded by the game.
+fn stack(config: &StackConfig, color: TeamColor, seed: u64) -> TeamStack {
+    let mut config = config.clone();
+    config.stack.team_color = color;
+    config.stack.our_goal_on_negative_x = color == TeamColor::Blue;
+    TeamStack::new(&config, color, seed ^ u64::from(color == TeamColor::Yellow))
+}

@@ -1,0 +1,16 @@
+//! The arena: games played in one process, deterministically, and what happened in them.
+//!
+//! - `stack`: one team's stack (vision decoding, estimator, strategy, motion, radio encoding),
+//!   the stages' own library code stepped in lockstep instead of woken by iceoryx2.
+//! - `game`: the built-in simulator and one or two stacks (or the scripted opponent), stepped
+//!   1 ms at a time; the same seed gives the same event log, byte for byte.
+//! - `events`: touches, kicks (passes, shots, clearances), how passes ended, goals, balls out,
+//!   collisions and the referee's commands, all read from the simulator's truth.
+
+pub mod events;
+pub mod game;
+pub mod stack;
+
+pub use events::{Event, KickKind, Observer, PassEnd, TeamStats};
+pub use game::{play, GameError, GameRecord, GameSetup, Side};
+pub use stack::TeamStack;

@@ -1,0 +1,68 @@
+//! The in-process game runner: deterministic for a seed, both teams played by the stack in
+//! self-play, events read from the truth.
+
+use arena::{play, Event, GameSetup, KickKind, Side};
+use integration_tests::workspace;
+use simulator::TeamColor;
+
+/// A game of `seconds` between the run command's stack (config/sim.toml: the realistic
+/// simulator) and `yellow`.
+fn game(seed: u64, seconds: f64, yellow: Side) -> GameSetup {
+    let config = stack_config::load(&workspace().join("config/sim.toml")).expect("config/sim.toml loads");
+    GameSetup {
+        seed,
+        duration_s: seconds,
+        simulator: config.simulator.clone(),
+        blue: Side::Stack(Box::new(config)),
+        yellow,
+    }
+}
+
+#[test]
+fn the_same_seed_plays_the_same_game_byte_for_byte() {
+    let first = play(&game(7, 20.0, Side::Scripted)).unwrap();
+    let again = play(&game(7, 20.0, Side::Scripted)).unwrap();
+    assert_eq!(first.log, again.log);
+    println!("{}", first.log);
+    // Something happened: the kickoff was taken, robots touched the ball.
+    let touches = first.events.iter().filter(|e| matches!(e, Event::Touch { .. })).count();
+    assert!(touches >= 2, "{}", first.log);
+    let other = play(&game(8, 20.0, Side::Scripted)).unwrap();
+    assert_ne!(first.log, other.log);
+}
+
+#[test]
+fn a_self_play_game_runs_with_both_teams_played_by_the_stack() {
+    let config = stack_config::load(&workspace().join("config/sim.toml")).unwrap();
+    let record = play(&game(3, 30.0, Side::Stack(Box::new(config)))).unwrap();
+    println!("{}", record.log);
+    // Each stack saw every camera period, and both teams played the ball.
+    for (team, worlds) in &record.worlds {
+        assert!(*worlds >= 1700, "{team:?}: {worlds} worlds in 30 s");
+    }
+    for team in [TeamColor::Blue, TeamColor::Yellow] {
+        let touched = record
+            .events
+            .iter()
+            .any(|e| matches!(e, Event::Touch { team: t, .. } | Event::Kick { team: t, .. } if *t == team));
+        assert!(touched, "{team:?} never touched the ball:\n{}", record.log);
+    }
+    let kicks = record.events.iter().filter(|e| matches!(e, Event::Kick { .. })).count();
+    let shots = record
+        .events
+        .iter()
+        .filter(|e| {
+            matches!(
+                e,
+                Event::Kick {
+                    kind: KickKind::Shot { .. },
+                    ..
+                }
+            )
+        })
+        .count();
+    println!(
+        "kicks {kicks}, shots {shots}, blue {:?}, yellow {:?}",
+        record.blue, record.yellow
+    );
+}
