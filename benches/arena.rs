@@ -182,13 +182,16 @@ fn main() {
     println!("Blue: {wins} wins, {draws} draws, {losses} losses.\n");
     println!("| per game (mean ± 95 %) | blue | yellow |");
     println!("|---|---|---|");
-    let rows: [Row; 6] = [
+    let rows: [Row; 7] = [
         ("goals", |s| f64::from(s.goals)),
         ("shots", |s| f64::from(s.shots)),
         ("shots on target", |s| f64::from(s.shots_on_target)),
         ("clearances", |s| f64::from(s.clears)),
         ("possession (s)", |s| s.possession_s),
         ("collisions above 1.5 m/s", |s| f64::from(s.fast_collisions)),
+        ("too close to the ball (STOP, their set piece)", |s| {
+            f64::from(s.too_close)
+        }),
     ];
     for (name, value) in rows {
         println!(
@@ -211,7 +214,7 @@ fn main() {
                     serde_json::json!({
                         "goals": t.goals, "shots": t.shots, "shots_on_target": t.shots_on_target,
                         "passes": t.passes, "passes_completed": t.passes_completed, "clears": t.clears,
-                        "possession_s": t.possession_s, "fast_collisions": t.fast_collisions,
+                        "possession_s": t.possession_s, "fast_collisions": t.fast_collisions, "too_close": t.too_close,
                     })
                 };
                 serde_json::json!({"seed": s.seed, "simulated_s": r.simulated_s, "blue": team(&r.blue), "yellow": team(&r.yellow)})

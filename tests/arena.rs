@@ -66,3 +66,29 @@ fn a_self_play_game_runs_with_both_teams_played_by_the_stack() {
         record.blue, record.yellow
     );
 }
+
+#[test]
+fn the_scripted_team_keeps_off_the_ball_when_the_rules_say_so() {
+    // In STOP and at our set pieces, counted from a second after the referee's command (the
+    // time to get clear of a ball that was near when it came), from the truth.
+    let mut breaches = Vec::new();
+    for seed in 1..=4 {
+        let record = play(&game(seed, 180.0, Side::Scripted)).unwrap();
+        breaches.extend(
+            record
+                .events
+                .iter()
+                .filter(|e| {
+                    matches!(
+                        e,
+                        Event::TooClose {
+                            team: TeamColor::Yellow,
+                            ..
+                        }
+                    )
+                })
+                .map(|e| format!("seed {seed}: {e}")),
+        );
+    }
+    assert!(breaches.len() <= 1, "{breaches:#?}");
+}

@@ -2,7 +2,9 @@
 //! from what a stack believes): referee commands, who has the ball, kicks as passes, shots and
 //! clearances and how each pass ended, goals, balls out and collisions.
 
-use domain::{Field, RefereeCommand, Vec2};
+use domain::game::Color;
+use domain::rules::STOP_BALL_DISTANCE;
+use domain::{Field, RefereeCommand, Vec2, ROBOT};
 use simulator::{GameEvent, Robot, Simulator, TeamColor, TouchKind};
 use std::fmt;
 
@@ -10,6 +12,12 @@ use std::fmt;
 const TOUCHING: f64 = 2.0 * domain::ROBOT.radius + 0.001;
 /// A collision faster than this (m/s, relative) is a foul by the rules.
 pub const FOUL_COLLISION_SPEED: f64 = 1.5;
+/// A robot whose hull comes this much nearer the ball than the rules' 0.5 m while they keep it
+/// off (m) breaks them: a game controller's slack.
+const KEEP_OFF_SLACK: f64 = 0.05;
+/// ... once this long (s) has passed since the referee's command: time to get clear of a ball
+/// that was near when it came.
+const KEEP_OFF_GRACE_S: f64 = 1.0;
 /// A kick whose line passes within this of a goal post (m) is a shot; between the posts it is
 /// on target.
 const SHOT_MARGIN: f64 = 0.3;
@@ -72,6 +80,14 @@ pub enum Event {
         b: (TeamColor, u32),
         speed: f64,
     },
+    /// A robot nearer the ball than the rules allow in STOP or at the other team's set piece
+    /// before the ball is in play (its hull, m).
+    TooClose {
+        t: f64,
+        team: TeamColor,
+        id: u32,
+        distance: f64,
+    },
 }
 
 fn team(c: TeamColor) -> &'static str {
@@ -113,6 +129,14 @@ impl fmt::Display for Event {
             Event::BallOut { t, last_touch } => {
                 write!(f, "{t:.3} out last touch {}", last_touch.map_or("none", team))
             }
+            Event::TooClose {
+                t,
+                team: c,
+                id,
+                distance,
+            } => {
+                write!(f, "{t:.3} too-close {} {id} {distance:.3}", team(c))
+            }
             Event::Collision { t, a, b, speed } => write!(
                 f,
                 "{t:.3} collision {} {} {} {} {speed:.2}",
@@ -138,6 +162,9 @@ pub struct TeamStats {
     pub possession_s: f64,
     /// Collisions with an opponent faster than the rules allow.
     pub fast_collisions: u32,
+    /// Times a robot came nearer the ball than the rules allow in STOP or at the other team's
+    /// set piece.
+    pub too_close: u32,
 }
 
 /// Watches the truth step by step and writes the events.
@@ -147,6 +174,8 @@ pub struct Observer {
     blue_on_positive_half: bool,
     events: Vec<Event>,
     command: Option<RefereeCommand>,
+    /// When the current command came (s).
+    command_since: f64,
     last_touch_time: f64,
     toucher: Option<(TeamColor, u32)>,
     pass: Option<(TeamColor, u32)>,
@@ -155,6 +184,8 @@ pub struct Observer {
     /// Each robot's velocity one step before: a collision's speed is the one it came in with
     /// (the physics has already pushed the two apart).
     velocities: Vec<((TeamColor, u32), Vec2)>,
+    /// Robots too close to the ball at the last step.
+    too_close: Vec<(TeamColor, u32)>,
     last_time: f64,
     pub blue: TeamStats,
     pub yellow: TeamStats,
@@ -167,12 +198,14 @@ impl Observer {
             blue_on_positive_half: sim.setup().blue_on_positive_half(),
             events: Vec::new(),
             command: None,
+            command_since: 0.0,
             last_touch_time: f64::NEG_INFINITY,
             toucher: None,
             pass: None,
             referee_events: 0,
             touching: Vec::new(),
             velocities: Vec::new(),
+            too_close: Vec::new(),
             last_time: sim.time(),
             blue: TeamStats::default(),
             yellow: TeamStats::default(),
@@ -205,11 +238,60 @@ impl Observer {
         let command = sim.referee_state().command;
         if self.command != Some(command) {
             self.command = Some(command);
+            self.command_since = t;
             self.events.push(Event::Command { t, command });
         }
         self.touches(sim, t);
         self.referee(sim);
         self.collisions(sim, t);
+        self.keep_off(sim, t);
+    }
+
+    /// Robots nearer the ball than the rules allow: in STOP everyone, at a set piece before
+    /// the ball is in play the team not taking it; from `KEEP_OFF_GRACE_S` after the command.
+    fn keep_off(&mut self, sim: &Simulator, t: f64) {
+        if t - self.command_since < KEEP_OFF_GRACE_S {
+            self.too_close.clear();
+            return;
+        }
+        let game = sim.referee_state();
+        let pending = sim.set_piece_pending();
+        let taker = match (game.command, game.previous_command) {
+            (RefereeCommand::PrepareKickoff(c), _)
+            | (RefereeCommand::DirectFree(c), _)
+            | (RefereeCommand::IndirectFree(c), _)
+            | (RefereeCommand::NormalStart, RefereeCommand::PrepareKickoff(c))
+                if pending =>
+            {
+                Some(match c {
+                    Color::Blue => TeamColor::Blue,
+                    Color::Yellow => TeamColor::Yellow,
+                })
+            }
+            _ => None,
+        };
+        let stop = game.command == RefereeCommand::Stop;
+        let ball = sim.ball().pos;
+        let mut close = Vec::new();
+        for robot in sim.robots().iter().filter(|r| r.present) {
+            let must = stop || taker.is_some_and(|c| c != robot.team);
+            let distance = (robot.pos - ball).norm() - ROBOT.radius;
+            if !must || distance >= STOP_BALL_DISTANCE - KEEP_OFF_SLACK {
+                continue;
+            }
+            let key = (robot.team, robot.id);
+            if !self.too_close.contains(&key) {
+                self.stats(robot.team).too_close += 1;
+                self.events.push(Event::TooClose {
+                    t,
+                    team: robot.team,
+                    id: robot.id,
+                    distance,
+                });
+            }
+            close.push(key);
+        }
+        self.too_close = close;
     }
 
     fn touches(&mut self, sim: &Simulator, t: f64) {

@@ -47,6 +47,9 @@ const WALL_DISTANCE: f64 = 0.65;
 /// STOP and rival set pieces: the rules' distance between the ball and the robot's hull, and
 /// some margin.
 const BALL_KEEP_OFF: f64 = STOP_BALL_DISTANCE + ROBOT.radius + 0.08;
+/// A robot that must keep off the ball approaches that distance at most this fast per metre
+/// still to go (1/s).
+const KEEP_OFF_APPROACH_GAIN: f64 = 4.0;
 /// The STOP speed limit with a margin for the controller's overshoot.
 const STOP_SPEED: f64 = STOP_MAX_SPEED - 0.2;
 /// The controller brakes at this deceleration, below the robots' limit to absorb latency.
@@ -546,8 +549,25 @@ impl ScriptedOpponent {
         if let Some(ball) = keep_off {
             let away = robot.pos - ball;
             let gap = away.norm();
-            if gap < BALL_KEEP_OFF && gap > 1e-9 {
-                velocity += away / gap * ((BALL_KEEP_OFF - gap) / BALL_KEEP_OFF * 2.0);
+            if gap > 1e-9 {
+                let out = away / gap;
+                // Toward the ring it must keep off, only as fast as it can stop on it (its own
+                // lag and latency carry it on); a target across the ball is reached around it,
+                // on the side the robot was going.
+                let inward = velocity.dot(&-out);
+                let allowed = ((gap - BALL_KEEP_OFF) * KEEP_OFF_APPROACH_GAIN).max(0.0);
+                if inward > allowed {
+                    let excess = inward - allowed;
+                    velocity += out * excess;
+                    if (intent.target - ball).dot(&away) < 0.0 {
+                        let tangent = Vec2::new(-out.y, out.x);
+                        let side = if velocity.dot(&tangent) >= 0.0 { 1.0 } else { -1.0 };
+                        velocity += tangent * (side * excess);
+                    }
+                }
+                if gap < BALL_KEEP_OFF {
+                    velocity += out * ((BALL_KEEP_OFF - gap) / BALL_KEEP_OFF * 2.0);
+                }
             }
         }
         let norm = velocity.norm();

@@ -299,6 +299,11 @@ impl Simulator {
         self.referee.game_state()
     }
 
+    /// Whether the set piece the referee called is still to be taken (the ball not in play yet).
+    pub fn set_piece_pending(&self) -> bool {
+        self.referee.set_piece_pending()
+    }
+
     /// Goals, balls out and restarts seen by the built-in referee so far.
     pub fn game_events(&self) -> &[GameEvent] {
         self.referee.events()

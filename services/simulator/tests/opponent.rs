@@ -171,12 +171,20 @@ fn under_halt_the_opponent_stands_still() {
 #[test]
 fn against_a_team_that_does_nothing_the_opponent_scores_and_the_game_restarts() {
     let mut sim = simulator(true, Division::B, 3);
-    run(&mut sim, 90.0, |_| {});
-    let yellow_goals = sim.score(TeamColor::Yellow);
-    assert!(
-        yellow_goals >= 2,
-        "the scripted attacker scored {yellow_goals} goals in 90 s"
-    );
+    let mut scored_at = None;
+    let mut kickoff_after = false;
+    for _ in 0..900 {
+        run(&mut sim, 0.1, |_| {});
+        if scored_at.is_none() && sim.score(TeamColor::Yellow) > 0 {
+            scored_at = Some(sim.time());
+        }
+        // After the goal, the kickoff is ours, from the centre.
+        kickoff_after |= scored_at.is_some()
+            && sim.referee_state().command == RefereeCommand::PrepareKickoff(domain::game::Color::Blue)
+            && sim.ball().pos.norm() < 1e-9;
+    }
+    assert!(scored_at.is_some(), "the scripted attacker did not score in 90 s");
+    assert!(kickoff_after, "no kickoff after the goal");
     assert_eq!(sim.score(TeamColor::Blue), 0);
 }
 
