@@ -391,6 +391,8 @@ impl Observer {
             match *event {
                 GameEvent::Goal { scored_by, time } => {
                     self.stats(scored_by).goals += 1;
+                    // A pass that ends in a goal ends there.
+                    self.pass = None;
                     self.events.push(Event::Goal { t: time, scored_by });
                 }
                 GameEvent::BallOut { last_touch, time } => {
@@ -407,12 +409,6 @@ impl Observer {
             }
         }
         self.referee_events = events.len();
-        if !events.is_empty() {
-            // A goal or a ball out: whoever touches next starts a new possession.
-            if matches!(events.last(), Some(GameEvent::Goal { .. } | GameEvent::BallOut { .. })) {
-                self.pass = None;
-            }
-        }
     }
 
     /// Robots of opposite teams coming into contact, and how fast.
@@ -448,5 +444,65 @@ impl Observer {
         }
         self.touching = touching;
         self.velocities = robots.iter().map(|r| ((r.team, r.id), r.vel)).collect();
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use simulator::{ActuatorCommand, OperatorRequest, SimulatorSetup};
+    use stack_config::SimulatorConfig;
+    use std::f64::consts::FRAC_PI_2;
+
+    /// Steps the simulator `seconds` in 1 ms steps, each robot given its command every step.
+    fn run(sim: &mut Simulator, observer: &mut Observer, seconds: f64, commands: &[(u32, ActuatorCommand)]) {
+        for _ in 0..(seconds * 1000.0).round() as usize {
+            for &(id, command) in commands {
+                sim.command_robot(TeamColor::Blue, id, command);
+            }
+            sim.step(0.001);
+            observer.observe(sim);
+        }
+    }
+
+    #[test]
+    fn a_pass_after_a_ball_out_is_followed_to_its_receiver() {
+        let config = SimulatorConfig {
+            scripted_opponent: false,
+            robots_per_team: 2,
+            ..SimulatorConfig::default()
+        };
+        let mut sim = Simulator::new(SimulatorSetup::new(config, TeamColor::Blue), 1);
+        let mut observer = Observer::new(&sim);
+        // In play, the ball rolls out over the touch line first.
+        sim.operator_request(OperatorRequest::ForceStart);
+        sim.teleport_ball(Vec2::new(0.0, 2.8), Vec2::new(0.0, 1.5));
+        run(&mut sim, &mut observer, 1.0, &[]);
+        sim.operator_request(OperatorRequest::ForceStart);
+        // Blue 0 passes sideways to blue 1, who waits facing it with its dribbler on.
+        let touch = domain::ROBOT.front_distance + domain::rules::BALL_RADIUS + 0.005;
+        sim.teleport_robot(TeamColor::Blue, 0, Vec2::new(0.0, -1.0), FRAC_PI_2);
+        sim.teleport_robot(TeamColor::Blue, 1, Vec2::new(0.0, 1.0), -FRAC_PI_2);
+        sim.teleport_ball(Vec2::new(0.0, -1.0 + touch), Vec2::zeros());
+        let kick = ActuatorCommand {
+            kick_speed: 2.0,
+            ..ActuatorCommand::stop()
+        };
+        let receive = ActuatorCommand {
+            dribbler_rpm: 3000.0,
+            ..ActuatorCommand::stop()
+        };
+        run(&mut sim, &mut observer, 0.05, &[(0, kick), (1, receive)]);
+        run(
+            &mut sim,
+            &mut observer,
+            2.0,
+            &[(0, ActuatorCommand::stop()), (1, receive)],
+        );
+        let log = observer.log();
+        assert!(log.contains("out last touch"), "{log}");
+        assert!(log.contains("kick blue 0 2.00 pass"), "{log}");
+        assert!(log.contains("pass blue completed to 1"), "{log}");
+        assert_eq!((observer.blue.passes, observer.blue.passes_completed), (1, 1));
     }
 }
