@@ -277,31 +277,20 @@ fn follow(path: &[BallSample], rest: Vec2, first: usize) -> (Option<FreeRun>, us
 pub fn fit_run(run: &FreeRun) -> Option<RunFit> {
     let samples = &run.samples;
     let (t_first, t_last) = (samples.first()?.0, samples.last()?.0);
-    let mut best: Option<(f64, f64, Vector4<f64>)> = None;
-    let mut switch = t_first + SWITCH_MARGIN_FIRST_S;
-    while switch <= t_last - SWITCH_MARGIN_LAST_S {
-        let before = samples.iter().filter(|s| s.0 < switch).count();
-        if before >= PHASE_MIN_SAMPLES && samples.len() - before >= PHASE_MIN_SAMPLES {
-            if let Some((sse, c)) = least_squares(samples, switch) {
-                if best.is_none_or(|(b, _, _)| sse < b) {
-                    best = Some((sse, switch, c));
-                }
-            }
-        }
-        switch += SWITCH_STEP_S;
-    }
+    let coarse = best_switch(
+        samples,
+        (t_first + SWITCH_MARGIN_FIRST_S, t_last - SWITCH_MARGIN_LAST_S),
+        SWITCH_STEP_S,
+    )?;
     // Finer around the best of the grid.
-    let (_, coarse, _) = best?;
-    let mut switch = coarse - SWITCH_STEP_S;
-    while switch <= coarse + SWITCH_STEP_S {
-        if let Some((sse, c)) = least_squares(samples, switch) {
-            if best.is_none_or(|(b, _, _)| sse < b) {
-                best = Some((sse, switch, c));
-            }
-        }
-        switch += SWITCH_STEP_S / 10.0;
-    }
-    let (sse, _, c) = best?;
+    let best = best_switch(
+        samples,
+        (coarse.1 - SWITCH_STEP_S, coarse.1 + SWITCH_STEP_S),
+        SWITCH_STEP_S / 10.0,
+    )
+    .filter(|fine| fine.0 < coarse.0)
+    .unwrap_or(coarse);
+    let (sse, _, c) = best;
     let (c0, c1, acc_slide, acc_roll) = (c[0], c[1], c[2], c[3]);
     let rms = (sse / samples.len() as f64).sqrt();
     if !(acc_slide < acc_roll && acc_roll < 0.0 && c1 > 0.0 && c0 > 0.0) || rms > FIT_RMS_MAX_M {
@@ -317,6 +306,25 @@ pub fn fit_run(run: &FreeRun) -> Option<RunFit> {
         kick_speed,
         rms,
     })
+}
+
+/// The switch time in `span` (on a grid of `step`, both phases with enough detections) whose
+/// least squares leave the smallest sum of squares: (that sum, the switch, the coefficients).
+fn best_switch(samples: &[(f64, f64)], span: (f64, f64), step: f64) -> Option<(f64, f64, Vector4<f64>)> {
+    let mut best: Option<(f64, f64, Vector4<f64>)> = None;
+    let mut switch = span.0;
+    while switch <= span.1 {
+        let before = samples.iter().filter(|s| s.0 < switch).count();
+        if before >= PHASE_MIN_SAMPLES && samples.len() - before >= PHASE_MIN_SAMPLES {
+            if let Some((sse, c)) = least_squares(samples, switch) {
+                if best.is_none_or(|(b, _, _)| sse < b) {
+                    best = Some((sse, switch, c));
+                }
+            }
+        }
+        switch += step;
+    }
+    best
 }
 
 /// Least squares of (c0, c1, a_slide, a_roll) with the switch at `switch`: the sum of squared

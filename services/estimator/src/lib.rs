@@ -507,12 +507,7 @@ impl Estimator {
                 self.game.blue_score,
             ),
         };
-        let robots = TrackedRobots {
-            blue: &self.tracks.blue,
-            yellow: &self.tracks.yellow,
-            context: None,
-            t,
-        };
+        let robots = self.tracks.robots(None, t);
         World {
             time: now,
             ball: self
@@ -561,12 +556,7 @@ impl Tracks {
             }
         }
         let drop_after = cfg.drop_after_ms * 1e-3;
-        let robots = TrackedRobots {
-            blue: &self.blue,
-            yellow: &self.yellow,
-            context: None,
-            t,
-        };
+        let robots = self.robots(None, t);
         if let Some((ball, _)) = self.ball.state(t, drop_after, context.ball_model, &robots) {
             sum += frame
                 .balls
@@ -583,6 +573,7 @@ impl Tracks {
         let cfg = context.config;
         let mut outliers = self.blue.update(t, &frame.blue, cfg);
         outliers += self.yellow.update(t, &frame.yellow, cfg);
+        // Field by field: the ball track is borrowed mutably beside them.
         let robots = TrackedRobots {
             blue: &self.blue,
             yellow: &self.yellow,
@@ -607,6 +598,18 @@ struct TrackedRobots<'a> {
     yellow: &'a RobotTracks,
     context: Option<&'a Context<'a>>,
     t: f64,
+}
+
+impl Tracks {
+    /// The robot tracks as the ball track asks about them at capture time `t`.
+    fn robots<'a>(&'a self, context: Option<&'a Context<'a>>, t: f64) -> TrackedRobots<'a> {
+        TrackedRobots {
+            blue: &self.blue,
+            yellow: &self.yellow,
+            context,
+            t,
+        }
+    }
 }
 
 impl TrackedRobots<'_> {
