@@ -7,6 +7,7 @@ pub mod wire;
 use std::net::UdpSocket;
 use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Output, Stdio};
+use std::sync::atomic::{AtomicU32, Ordering};
 use std::sync::{Mutex, MutexGuard, Once};
 use std::time::{Duration, Instant};
 
@@ -47,9 +48,24 @@ pub fn supervisor() -> Command {
     Command::new(bin_dir().join("supervisor"))
 }
 
-/// A free UDP port on loopback.
+/// Test ports are handed out from here up, below the kernel's ephemeral range (32768-60999 on
+/// Linux): a port the kernel gave another socket after we probed it (a relay, a probe of a
+/// test running beside this one) once made a stage's bind fail for good.
+const TEST_PORTS: std::ops::Range<u16> = 20_000..32_000;
+static NEXT_PORT: AtomicU32 = AtomicU32::new(0);
+
+/// A free UDP port on loopback, never one the kernel hands out on its own; each process starts
+/// at its own place in the range, so test binaries do not reuse each other's.
 pub fn free_port() -> u16 {
-    UdpSocket::bind("127.0.0.1:0").unwrap().local_addr().unwrap().port()
+    let span = u32::from(TEST_PORTS.end - TEST_PORTS.start);
+    let start = (std::process::id() * 97) % span;
+    loop {
+        let offset = (start + NEXT_PORT.fetch_add(1, Ordering::Relaxed)) % span;
+        let port = TEST_PORTS.start + offset as u16;
+        if UdpSocket::bind(("127.0.0.1", port)).is_ok() {
+            return port;
+        }
+    }
 }
 
 /// CLOCK_MONOTONIC in ns, the stack's clock.
