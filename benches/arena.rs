@@ -1,17 +1,18 @@
 //! The arena: seeded games in process (`arena::play`), in parallel over the cores, and the
 //! table of what happened in them, read from the simulator's truth.
 //!
-//! `cargo bench -p benches --bench arena -- [--games N] [--seed S] [--minutes M]
+//! `cargo bench -p benches --bench arena -- [--games N] [--seed S] [--half-minutes M]
 //! [--blue baseline|scripted] [--yellow baseline|scripted] [--preset realistic|ideal]
 //! [--json FILE]`
 //!
 //! `baseline` is today's stack with `config/sim.toml` (the realistic simulator); `scripted` the
-//! built-in scripted opponent. Game g plays seed S + g. Games are one continuous period of M
-//! simulated minutes (default 2; halftime is not played yet).
+//! built-in scripted opponent. Game g plays seed S + g: two halves of M simulated minutes
+//! (default 1), the teams changing sides at the break.
 
 use arena::{play, GameRecord, GameSetup, Side, TeamStats};
 use benches::{date, machine, wilson};
 use integration_tests::workspace;
+use simulator::FoulKind;
 use stack_config::Preset;
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::Mutex;
@@ -20,7 +21,7 @@ use std::time::Instant;
 struct Args {
     games: usize,
     seed: u64,
-    minutes: f64,
+    half_minutes: f64,
     blue: String,
     yellow: String,
     preset: Option<Preset>,
@@ -31,7 +32,7 @@ fn args() -> Args {
     let mut args = Args {
         games: 8,
         seed: 1,
-        minutes: 2.0,
+        half_minutes: 1.0,
         blue: "baseline".into(),
         yellow: "scripted".into(),
         preset: None,
@@ -43,7 +44,7 @@ fn args() -> Args {
         match a.as_str() {
             "--games" => args.games = value().parse().expect("--games N"),
             "--seed" => args.seed = value().parse().expect("--seed S"),
-            "--minutes" => args.minutes = value().parse().expect("--minutes M"),
+            "--half-minutes" => args.half_minutes = value().parse().expect("--half-minutes M"),
             "--blue" => args.blue = value(),
             "--yellow" => args.yellow = value(),
             "--json" => args.json = Some(value().into()),
@@ -121,7 +122,7 @@ fn main() {
     let setups: Vec<GameSetup> = (0..args.games)
         .map(|g| GameSetup {
             seed: args.seed + g as u64,
-            duration_s: args.minutes * 60.0,
+            duration_s: 2.0 * args.half_minutes * 60.0,
             simulator: config.simulator.clone(),
             blue: side(&args.blue),
             yellow: side(&args.yellow),
@@ -158,9 +159,9 @@ fn main() {
     println!("- machine: {}", machine());
     println!("- date: {} (UTC)", date());
     println!(
-        "- {} games of {} simulated minutes, seeds {}-{}, simulator preset {:?}",
+        "- {} games of two halves of {} simulated minutes, seeds {}-{}, simulator preset {:?}",
         records.len(),
-        args.minutes,
+        args.half_minutes,
         args.seed,
         args.seed + args.games as u64 - 1,
         config.simulator.preset
@@ -182,16 +183,28 @@ fn main() {
     println!("Blue: {wins} wins, {draws} draws, {losses} losses.\n");
     println!("| per game (mean ± 95 %) | blue | yellow |");
     println!("|---|---|---|");
-    let rows: [Row; 7] = [
+    let rows: [Row; 15] = [
         ("goals", |s| f64::from(s.goals)),
         ("shots", |s| f64::from(s.shots)),
         ("shots on target", |s| f64::from(s.shots_on_target)),
         ("clearances", |s| f64::from(s.clears)),
-        ("possession (s)", |s| s.possession_s),
-        ("collisions above 1.5 m/s", |s| f64::from(s.fast_collisions)),
-        ("too close to the ball (STOP, their set piece)", |s| {
+        ("possession, ball in play (s)", |s| s.possession_s),
+        ("set pieces (kickoffs, free kicks, penalties)", |s| {
+            f64::from(s.set_pieces)
+        }),
+        ("set-piece goals (within 10 s, rivals not touching)", |s| {
+            f64::from(s.set_piece_goals)
+        }),
+        ("penalties", |s| f64::from(s.penalties)),
+        ("ball placements", |s| f64::from(s.placements)),
+        ("ball placements failed", |s| f64::from(s.placements_failed)),
+        ("fouls called by the referee", |s| f64::from(s.all_fouls())),
+        ("yellow cards", |s| f64::from(s.yellow_cards)),
+        ("collisions above 1.5 m/s (observer)", |s| f64::from(s.fast_collisions)),
+        ("too close to the ball, STOP or their set piece (observer)", |s| {
             f64::from(s.too_close)
         }),
+        ("passes completed", |s| f64::from(s.passes_completed)),
     ];
     for (name, value) in rows {
         println!(
@@ -199,6 +212,15 @@ fn main() {
             per_game(&records, value, true),
             per_game(&records, value, false)
         );
+    }
+    for (kind, name) in FoulKind::NAMES.iter().enumerate() {
+        let total = |blue: bool| -> u32 {
+            records
+                .iter()
+                .map(|r| if blue { r.blue.fouls[kind] } else { r.yellow.fouls[kind] })
+                .sum()
+        };
+        println!("| fouls: {name} (all games) | {} | {} |", total(true), total(false));
     }
     println!(
         "| passes completed / attempted (Wilson 95 %) | {} | {} |",
@@ -215,6 +237,10 @@ fn main() {
                         "goals": t.goals, "shots": t.shots, "shots_on_target": t.shots_on_target,
                         "passes": t.passes, "passes_completed": t.passes_completed, "clears": t.clears,
                         "possession_s": t.possession_s, "fast_collisions": t.fast_collisions, "too_close": t.too_close,
+                        "set_pieces": t.set_pieces, "set_piece_goals": t.set_piece_goals, "penalties": t.penalties,
+                        "penalty_goals": t.penalty_goals, "placements": t.placements,
+                        "placements_failed": t.placements_failed, "yellow_cards": t.yellow_cards,
+                        "fouls": FoulKind::NAMES.iter().zip(t.fouls).map(|(n, c)| (n.to_string(), c)).collect::<std::collections::BTreeMap<_, _>>(),
                     })
                 };
                 serde_json::json!({"seed": s.seed, "simulated_s": r.simulated_s, "blue": team(&r.blue), "yellow": team(&r.yellow)})

@@ -2,6 +2,7 @@
 //! self-play, events read from the truth.
 
 use arena::{play, Event, GameSetup, KickKind, Side};
+use domain::game::{Color, RefereeCommand};
 use integration_tests::workspace;
 use simulator::TeamColor;
 
@@ -91,4 +92,54 @@ fn the_scripted_team_keeps_off_the_ball_when_the_rules_say_so() {
         );
     }
     assert!(breaches.len() <= 1, "{breaches:#?}");
+}
+
+#[test]
+fn a_game_plays_two_halves_and_the_referee_restarts_it_with_placements_from_the_truth() {
+    let mut placed_by_scripted = 0;
+    let mut halves = 0;
+    let mut set_pieces = 0;
+    for seed in 1..=2 {
+        let record = play(&game(seed, 120.0, Side::Scripted)).unwrap();
+        // The break: HALT, then the second half's kickoff for yellow (blue had the first).
+        let halt = record
+            .events
+            .iter()
+            .position(|e| matches!(e, Event::Command { command: RefereeCommand::Halt, t } if *t >= 60.0))
+            .unwrap_or_else(|| panic!("no halftime:\n{}", record.log));
+        let second_kickoff = record.events[halt..].iter().any(|e| {
+            matches!(
+                e,
+                Event::Command { command: RefereeCommand::PrepareKickoff(Color::Yellow), t } if *t >= 70.0
+            )
+        });
+        halves += usize::from(second_kickoff);
+        placed_by_scripted += record
+            .events
+            .iter()
+            .filter(|e| {
+                matches!(
+                    e,
+                    Event::Placement {
+                        team: TeamColor::Yellow,
+                        succeeded: true,
+                        ..
+                    }
+                )
+            })
+            .count();
+        set_pieces += record
+            .events
+            .iter()
+            .filter(|e| matches!(e, Event::SetPiece { .. }))
+            .count();
+        assert!(
+            record.simulated_s >= 130.0,
+            "two halves and the break: {}",
+            record.simulated_s
+        );
+    }
+    assert_eq!(halves, 2, "the second half starts with the other team's kickoff");
+    assert!(set_pieces >= 4, "{set_pieces} set pieces");
+    assert!(placed_by_scripted >= 1, "the scripted team never placed the ball");
 }

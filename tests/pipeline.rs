@@ -145,6 +145,8 @@ fn the_operators_referee_buttons_reach_the_game_and_the_status() {
     for (button, command) in [
         (&["halt"][..], "Halt"),
         (&["free-kick", "yellow"][..], "DirectFree(Yellow)"),
+        // A negative coordinate is a number, not a flag.
+        (&["place", "yellow", "1.0", "-1.5"][..], "BallPlacement(Yellow)"),
         (&["stop"][..], "Stop"),
     ] {
         let mut args = vec!["referee"];

@@ -60,10 +60,11 @@ enum Command {
         #[arg(long)]
         config: Option<PathBuf>,
     },
-    /// Press a practice operator's button on the built-in simulator's referee:
-    /// halt, stop, force-start, normal-start, free-kick blue|yellow, kickoff blue|yellow.
+    /// Press a practice operator's button on the built-in simulator's referee: halt, stop,
+    /// force-start, normal-start, free-kick TEAM, indirect-free-kick TEAM, kickoff TEAM,
+    /// penalty TEAM, place TEAM X Y (metres), timeout TEAM (TEAM: blue or yellow).
     Referee {
-        #[arg(required = true, num_args = 1..=2)]
+        #[arg(required = true, num_args = 1..=4, allow_negative_numbers = true)]
         request: Vec<String>,
         #[arg(long)]
         config: Option<PathBuf>,

@@ -1,11 +1,13 @@
 //! What happened in a game, read from the simulator's truth after every physics step (never
 //! from what a stack believes): referee commands, who has the ball, kicks as passes, shots and
-//! clearances and how each pass ended, goals, balls out and collisions.
+//! clearances and how each pass ended, goals, balls out, collisions, the set pieces and how
+//! each ended, and the referee's fouls, cards and ball placements (the built-in referee
+//! judges those from the truth too).
 
 use domain::game::Color;
 use domain::rules::STOP_BALL_DISTANCE;
 use domain::{Field, RefereeCommand, Vec2, ROBOT};
-use simulator::{GameEvent, Robot, Simulator, TeamColor, TouchKind};
+use simulator::{FoulKind, GameEvent, Robot, Simulator, TeamColor, TouchKind};
 use std::fmt;
 
 /// Robots touch when their centres are this close (m): two radii and a millimetre.
@@ -24,6 +26,34 @@ const SHOT_MARGIN: f64 = 0.3;
 /// A kick from within this fraction of the field's half length of the kicker's own goal line
 /// that is no shot is a clearance.
 const CLEAR_FROM: f64 = 0.4;
+/// A set piece's goal: scored this long after the set piece was given, at the latest (s).
+pub const SET_PIECE_GOAL_S: f64 = 10.0;
+
+/// A restart given to a team.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum SetPieceKind {
+    Kickoff,
+    FreeKick,
+    Penalty,
+}
+
+/// How a set piece ended.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum SetPieceEnd {
+    /// The team that took it scored within `SET_PIECE_GOAL_S`, the rivals never touching the
+    /// ball.
+    Goal,
+    /// The rivals touched the ball first.
+    Lost,
+    /// The ball went out.
+    Out,
+    /// The referee stopped play (a foul, a goal against).
+    Stopped,
+    /// Not taken in time (FORCE_START).
+    NotTaken,
+    /// Still the taker's ball `SET_PIECE_GOAL_S` later.
+    Kept,
+}
 
 /// How a kick was meant, judged from where it went.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -88,6 +118,32 @@ pub enum Event {
         id: u32,
         distance: f64,
     },
+    /// A foul the referee called.
+    Foul {
+        t: f64,
+        team: TeamColor,
+        id: Option<u32>,
+        kind: FoulKind,
+    },
+    YellowCard {
+        t: f64,
+        team: TeamColor,
+    },
+    /// A ball placement by `team` and how long it took.
+    Placement {
+        t: f64,
+        team: TeamColor,
+        succeeded: bool,
+        taken_s: f64,
+    },
+    /// A set piece of `team` that began at `since` ended.
+    SetPiece {
+        t: f64,
+        team: TeamColor,
+        kind: SetPieceKind,
+        since: f64,
+        end: SetPieceEnd,
+    },
 }
 
 fn team(c: TeamColor) -> &'static str {
@@ -145,6 +201,30 @@ impl fmt::Display for Event {
                 team(b.0),
                 b.1
             ),
+            Event::Foul { t, team: c, id, kind } => match id {
+                Some(id) => write!(f, "{t:.3} foul {} {id} {}", team(c), kind.name()),
+                None => write!(f, "{t:.3} foul {} {}", team(c), kind.name()),
+            },
+            Event::YellowCard { t, team: c } => write!(f, "{t:.3} yellow-card {}", team(c)),
+            Event::Placement {
+                t,
+                team: c,
+                succeeded,
+                taken_s,
+            } => {
+                if succeeded {
+                    write!(f, "{t:.3} placement {} placed in {taken_s:.1}", team(c))
+                } else {
+                    write!(f, "{t:.3} placement {} failed", team(c))
+                }
+            }
+            Event::SetPiece {
+                t,
+                team: c,
+                kind,
+                since,
+                end,
+            } => write!(f, "{t:.3} set-piece {} {kind:?} from {since:.3} {end:?}", team(c)),
         }
     }
 }
@@ -165,6 +245,30 @@ pub struct TeamStats {
     /// Times a robot came nearer the ball than the rules allow in STOP or at the other team's
     /// set piece.
     pub too_close: u32,
+    /// Fouls the referee called, by kind (`FoulKind::NAMES`).
+    pub fouls: [u32; FoulKind::NAMES.len()],
+    pub yellow_cards: u32,
+    pub placements: u32,
+    pub placements_failed: u32,
+    /// Set pieces given (kickoffs, free kicks, penalties) and the goals scored from them.
+    pub set_pieces: u32,
+    pub set_piece_goals: u32,
+    pub penalties: u32,
+    pub penalty_goals: u32,
+}
+
+impl TeamStats {
+    pub fn all_fouls(&self) -> u32 {
+        self.fouls.iter().sum()
+    }
+}
+
+/// A set piece not yet ended.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct OpenSetPiece {
+    team: TeamColor,
+    kind: SetPieceKind,
+    since: f64,
 }
 
 /// Watches the truth step by step and writes the events.
@@ -186,6 +290,7 @@ pub struct Observer {
     velocities: Vec<((TeamColor, u32), Vec2)>,
     /// Robots too close to the ball at the last step.
     too_close: Vec<(TeamColor, u32)>,
+    set_piece: Option<OpenSetPiece>,
     last_time: f64,
     pub blue: TeamStats,
     pub yellow: TeamStats,
@@ -206,6 +311,7 @@ impl Observer {
             touching: Vec::new(),
             velocities: Vec::new(),
             too_close: Vec::new(),
+            set_piece: None,
             last_time: sim.time(),
             blue: TeamStats::default(),
             yellow: TeamStats::default(),
@@ -231,20 +337,87 @@ impl Observer {
     /// Reads the truth after a physics step.
     pub fn observe(&mut self, sim: &Simulator) {
         let t = sim.time();
-        if let Some((c, _)) = self.toucher {
+        let game = sim.referee_state();
+        // Possession counts while the ball is in play.
+        let in_play = matches!(
+            game.command,
+            RefereeCommand::NormalStart
+                | RefereeCommand::ForceStart
+                | RefereeCommand::DirectFree(_)
+                | RefereeCommand::IndirectFree(_)
+        );
+        if let (Some((c, _)), true) = (self.toucher, in_play) {
             self.stats(c).possession_s += t - self.last_time;
         }
         self.last_time = t;
-        let command = sim.referee_state().command;
+        // The teams change sides at halftime.
+        self.blue_on_positive_half = sim.blue_on_positive_half();
+        let command = game.command;
         if self.command != Some(command) {
             self.command = Some(command);
             self.command_since = t;
             self.events.push(Event::Command { t, command });
+            self.follow_set_pieces(t, command, game.previous_command);
+        }
+        if let Some(open) = self.set_piece {
+            if t - open.since > SET_PIECE_GOAL_S {
+                self.end_set_piece(t, SetPieceEnd::Kept);
+            }
         }
         self.touches(sim, t);
         self.referee(sim);
         self.collisions(sim, t);
         self.keep_off(sim, t);
+    }
+
+    /// A set piece begins when its ball may be played (the free kick's command, the kickoff's
+    /// or the penalty's NORMAL_START); the referee stopping play or giving FORCE_START ends it.
+    fn follow_set_pieces(&mut self, t: f64, command: RefereeCommand, previous: RefereeCommand) {
+        let team_of = |c: Color| match c {
+            Color::Blue => TeamColor::Blue,
+            Color::Yellow => TeamColor::Yellow,
+        };
+        let begun = match (command, previous) {
+            (RefereeCommand::DirectFree(c) | RefereeCommand::IndirectFree(c), _) => {
+                Some((team_of(c), SetPieceKind::FreeKick))
+            }
+            (RefereeCommand::NormalStart, RefereeCommand::PrepareKickoff(c)) => {
+                Some((team_of(c), SetPieceKind::Kickoff))
+            }
+            (RefereeCommand::NormalStart, RefereeCommand::PreparePenalty(c)) => {
+                Some((team_of(c), SetPieceKind::Penalty))
+            }
+            _ => None,
+        };
+        if let Some((team, kind)) = begun {
+            self.end_set_piece(t, SetPieceEnd::Stopped);
+            let stats = self.stats(team);
+            stats.set_pieces += 1;
+            stats.penalties += u32::from(kind == SetPieceKind::Penalty);
+            self.set_piece = Some(OpenSetPiece { team, kind, since: t });
+            return;
+        }
+        match command {
+            RefereeCommand::ForceStart => self.end_set_piece(t, SetPieceEnd::NotTaken),
+            RefereeCommand::NormalStart => {}
+            _ => self.end_set_piece(t, SetPieceEnd::Stopped),
+        }
+    }
+
+    fn end_set_piece(&mut self, t: f64, end: SetPieceEnd) {
+        let Some(open) = self.set_piece.take() else { return };
+        if end == SetPieceEnd::Goal {
+            let stats = self.stats(open.team);
+            stats.set_piece_goals += 1;
+            stats.penalty_goals += u32::from(open.kind == SetPieceKind::Penalty);
+        }
+        self.events.push(Event::SetPiece {
+            t,
+            team: open.team,
+            kind: open.kind,
+            since: open.since,
+            end,
+        });
     }
 
     /// Robots nearer the ball than the rules allow: in STOP everyone, at a set piece before
@@ -325,6 +498,9 @@ impl Observer {
                 team: touch.team,
                 id: touch.id,
             });
+            if self.set_piece.is_some_and(|open| open.team != touch.team) {
+                self.end_set_piece(t, SetPieceEnd::Lost);
+            }
         }
         if matches!(touch.kind, TouchKind::Kick | TouchKind::Chip) {
             let ball = sim.ball();
@@ -389,13 +565,20 @@ impl Observer {
         let events = sim.game_events();
         for event in &events[self.referee_events..] {
             match *event {
-                GameEvent::Goal { scored_by, time } => {
+                GameEvent::Goal { scored_by, time, .. } => {
                     self.stats(scored_by).goals += 1;
                     // A pass that ends in a goal ends there.
                     self.pass = None;
                     self.events.push(Event::Goal { t: time, scored_by });
+                    let end = match self.set_piece {
+                        Some(open) if open.team == scored_by && time - open.since <= SET_PIECE_GOAL_S => {
+                            SetPieceEnd::Goal
+                        }
+                        _ => SetPieceEnd::Stopped,
+                    };
+                    self.end_set_piece(time, end);
                 }
-                GameEvent::BallOut { last_touch, time } => {
+                GameEvent::BallOut { last_touch, time, .. } => {
                     if let Some((passer, _)) = self.pass.take() {
                         self.events.push(Event::Pass {
                             t: time,
@@ -404,7 +587,42 @@ impl Observer {
                         });
                     }
                     self.events.push(Event::BallOut { t: time, last_touch });
+                    self.end_set_piece(time, SetPieceEnd::Out);
                 }
+                GameEvent::Foul(foul) => {
+                    self.stats(foul.by).fouls[foul.kind.index()] += 1;
+                    self.events.push(Event::Foul {
+                        t: foul.time,
+                        team: foul.by,
+                        id: foul.robot,
+                        kind: foul.kind,
+                    });
+                }
+                GameEvent::YellowCard { team, time } => {
+                    self.stats(team).yellow_cards += 1;
+                    self.events.push(Event::YellowCard { t: time, team });
+                }
+                GameEvent::PlacementSucceeded { by, time, taken_s, .. } => {
+                    self.stats(by).placements += 1;
+                    self.events.push(Event::Placement {
+                        t: time,
+                        team: by,
+                        succeeded: true,
+                        taken_s,
+                    });
+                }
+                GameEvent::PlacementFailed { by, time, .. } => {
+                    let stats = self.stats(by);
+                    stats.placements += 1;
+                    stats.placements_failed += 1;
+                    self.events.push(Event::Placement {
+                        t: time,
+                        team: by,
+                        succeeded: false,
+                        taken_s: f64::NAN,
+                    });
+                }
+                GameEvent::PenaltyFailed { time, .. } => self.end_set_piece(time, SetPieceEnd::Stopped),
                 GameEvent::NoProgress { .. } => {}
             }
         }

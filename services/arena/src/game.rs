@@ -1,13 +1,14 @@
 //! One game in process: the simulator stepped 1 ms at a time, its camera and referee packets
 //! handed to each team's stack as bytes, each stack's radio packet applied as the simulator's
-//! robot control, and the truth watched for events. Deterministic: the same setup gives the
-//! same event log, byte for byte.
+//! robot control, and the truth watched for events. Two halves with the break between them
+//! (the teams change sides), as the built-in referee plays them. Deterministic: the same setup
+//! gives the same event log, byte for byte.
 
 use crate::events::{Event, Observer, TeamStats};
 use crate::stack::TeamStack;
 use prost::Message;
 use proto::sim::RobotControl;
-use simulator::{Simulator, SimulatorSetup, TeamColor};
+use simulator::{Simulator, SimulatorSetup, Stage, TeamColor};
 use stack_config::{SimulatorConfig, StackConfig};
 
 /// The physics step the runner observes at (s).
@@ -26,7 +27,8 @@ pub enum Side {
 #[derive(Debug, Clone)]
 pub struct GameSetup {
     pub seed: u64,
-    /// Simulated time (s).
+    /// Playing time (s): two halves of half of it, the break (`simulator.referee.halftime_s`)
+    /// between them.
     pub duration_s: f64,
     /// The simulator (its preset, field, robots); its seed and opponent are the game's.
     pub simulator: SimulatorConfig,
@@ -56,6 +58,12 @@ pub enum GameError {
 
 /// Plays the game.
 pub fn play(setup: &GameSetup) -> Result<GameRecord, GameError> {
+    play_watching(setup, |_| {})
+}
+
+/// Plays the game, showing `watch` the simulator after every step (to look closer at a game,
+/// or to measure what the events do not).
+pub fn play_watching(setup: &GameSetup, mut watch: impl FnMut(&Simulator)) -> Result<GameRecord, GameError> {
     let (mut stacks, our_team, scripted) = match (&setup.blue, &setup.yellow) {
         (Side::Stack(b), Side::Stack(y)) => (
             vec![
@@ -69,19 +77,21 @@ pub fn play(setup: &GameSetup) -> Result<GameRecord, GameError> {
         (Side::Scripted, Side::Stack(y)) => (vec![stack(y, TeamColor::Yellow, setup.seed)], TeamColor::Yellow, true),
         (Side::Scripted, Side::Scripted) => return Err(GameError::NoStack),
     };
-    let config = SimulatorConfig {
+    let mut config = SimulatorConfig {
         scripted_opponent: scripted,
         seed: setup.seed,
         ..setup.simulator.clone()
     };
+    config.referee.half_duration_s = setup.duration_s / 2.0;
     let mut sim_setup = SimulatorSetup::new(config, our_team);
     // Blue defends negative x whichever side is ours.
     sim_setup.our_goal_on_negative_x = our_team == TeamColor::Blue;
     let mut sim = Simulator::new(sim_setup, setup.seed);
     let mut observer = Observer::new(&sim);
-    while sim.time() < setup.duration_s {
+    while sim.stage() != Stage::PostGame {
         sim.step(STEP_S);
         observer.observe(&sim);
+        watch(&sim);
         let now = sim.time();
         let mut radio = Vec::new();
         for packet in sim.camera_packets() {

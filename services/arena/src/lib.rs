@@ -12,5 +12,5 @@ pub mod game;
 pub mod stack;
 
 pub use events::{Event, KickKind, Observer, PassEnd, TeamStats};
-pub use game::{play, GameError, GameRecord, GameSetup, Side};
+pub use game::{play, play_watching, GameError, GameRecord, GameSetup, Side};
 pub use stack::TeamStack;

@@ -16,6 +16,7 @@
 //! The only I/O lives in [`log`], over generic `Read`/`Write`/`Seek`.
 #![deny(missing_docs)]
 
+pub mod game_event;
 pub mod grsim;
 pub mod log;
 pub mod referee;

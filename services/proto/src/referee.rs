@@ -4,9 +4,10 @@
 //! `Referee.Point`) live directly in this module, so callers write `referee::Stage`,
 //! `referee::Command::Halt`, `referee::TeamInfo`. Times are microseconds, positions mm.
 //!
-//! [`GameEvent`] is decoded at top level only (type, origin, timestamps, id); the event-specific
-//! `oneof` messages are skipped as unknown fields, so any event, old or new, decodes.
+//! [`GameEvent`] lives in [`crate::game_event`]; events this crate does not know decode with
+//! their type, origin, time and id.
 
+pub use crate::game_event::GameEvent;
 use crate::{known, known_opt};
 
 /// Game stage (`Referee.Stage`).
@@ -266,26 +267,6 @@ pub struct Point {
     pub y: f32,
 }
 
-/// A game event, top-level fields only (`GameEvent`).
-///
-/// `type` is a raw `GameEvent.Type` number; its values do not equal the field numbers of the
-/// (undecoded) event messages.
-#[derive(Clone, PartialEq, prost::Message)]
-pub struct GameEvent {
-    /// Raw `GameEvent.Type` value.
-    #[prost(int32, optional, tag = "40")]
-    pub r#type: Option<i32>,
-    /// Who reported the event (autoref names, `GC`, ...).
-    #[prost(string, repeated, tag = "41")]
-    pub origin: Vec<String>,
-    /// Creation time, µs since the Unix epoch.
-    #[prost(uint64, optional, tag = "49")]
-    pub created_timestamp: Option<u64>,
-    /// Unique event id.
-    #[prost(string, optional, tag = "50")]
-    pub id: Option<String>,
-}
-
 /// Events proposed together by autorefs (`GameEventProposalGroup`).
 #[derive(Clone, PartialEq, prost::Message)]
 pub struct GameEventProposalGroup {
@@ -355,6 +336,7 @@ mod tests {
             origin: vec!["GC".into(), "TIGERs AutoRef".into()],
             created_timestamp: Some(1_700_000_000_000_000),
             id: Some("ev-1".into()),
+            event: None,
         };
         let wire = Wire::new()
             .int(40, 41)

@@ -1,6 +1,6 @@
 //! The built-in simulator of the stack: an SSL field with two teams of omnidirectional robots,
-//! a ball that slides, rolls and flies, cameras that see it like SSL-Vision, a minimal automatic
-//! game controller, and a scripted opponent team.
+//! a ball that slides, rolls and flies, cameras that see it like SSL-Vision, an automatic game
+//! controller (halves, placements, penalties, fouls and cards), and a scripted opponent team.
 //!
 //! The library is a lockstep simulator: [`Simulator::new`] builds a game for a seed,
 //! [`Simulator::step`] advances it by the time the caller chooses, and the caller feeds commands
@@ -24,6 +24,6 @@ pub mod wire;
 
 pub use opponent::Tactic;
 pub use physics::{ActuatorCommand, Ball, BallMotion, BallTouch, MotionRequest, Robot, TouchKind};
-pub use referee::{GameEvent, OperatorRequest};
+pub use referee::{Foul, FoulKind, GameEvent, OperatorRequest, Stage, TeamRecord};
 pub use simulator::{Simulator, SimulatorSetup};
 pub use stack_config::TeamColor;

@@ -8,9 +8,11 @@ use crate::opponent::{OpponentInputs, RefereeView, ScriptedOpponent, Tactic, DEC
 use crate::physics::{
     ActuatorCommand, Ball, BallParams, BallTouch, Physics, PhysicsParams, Robot, RobotParams, RobotTraits, STEP_US,
 };
-use crate::referee::{GameController, GameEvent, OperatorRequest, RefereeAction, RefereeSettings};
+use crate::referee::{
+    GameController, GameEvent, OperatorRequest, RefereeAction, RefereeSettings, Stage, Step, TeamRecord,
+};
 use crate::wire;
-use domain::game::GameState;
+use domain::game::{Color, GameState, RefereeCommand};
 use domain::geometry::wrap_angle;
 use domain::random::SplitMix64;
 use domain::{Field, Vec2};
@@ -24,10 +26,11 @@ use proto::vision::{SslGeometryData, SslWrapperPacket};
 use stack_config::{Realism, SimulatorConfig, StackConfig, TeamColor};
 use std::f64::consts::PI;
 
+/// At a penalty the robots other than the taker and the keeper stand this far behind the ball
+/// (m, rules).
+const PENALTY_BEHIND_BALL: f64 = 1.0;
 /// Robot ids a simulation-protocol packet may name (SSL robots carry ids 0-15).
 const MAX_ROBOT_ID: u32 = 15;
-/// Length of the half, for the referee's `stage_time_left`.
-const HALF_DURATION_S: f64 = 300.0;
 
 /// What the simulator needs to know about the stack it plays against.
 #[derive(Debug, Clone)]
@@ -124,7 +127,8 @@ impl Simulator {
             blue_name: config.blue_team_name.clone(),
             yellow_name: config.yellow_team_name.clone(),
             blue_on_positive_half,
-            half_duration: HALF_DURATION_S,
+            robots_per_team: u32::from(config.robots_per_team),
+            rules: config.referee.clone(),
         };
         let opponent = config.scripted_opponent.then(|| {
             let team = setup.our_team.other();
@@ -133,7 +137,7 @@ impl Simulator {
         });
         let geometry = wire::geometry(&field, &params.ball, params.robot.body.radius);
         let mut simulator = Simulator {
-            referee: GameController::new(referee_settings, field, params.ball.radius),
+            referee: GameController::new(referee_settings, field, params.ball.radius, params.robot.body.radius),
             physics,
             cameras,
             geometry,
@@ -172,8 +176,8 @@ impl Simulator {
             self.next_decision_us = start_us + (DECISION_PERIOD * 1e6).round() as u64;
             self.run_opponent();
         }
-        for touch in self.physics.step() {
-            self.referee.ball_touched(touch.team);
+        let touches = self.physics.step();
+        if let Some(&touch) = touches.last() {
             self.last_touch = Some((touch, seconds(self.physics.time_us())));
         }
         let (from, to) = (seconds(start_us), self.time());
@@ -190,16 +194,65 @@ impl Simulator {
             }
         }
         self.previous_scene = scene;
-        let ball = self.physics.ball;
-        self.referee.set_kickoff_ready(self.robots_in_own_halves());
-        if let Some(action) = self.referee.update(to, ball.pos, ball.z) {
+        let step = Step {
+            now: to,
+            ball: &self.physics.ball,
+            robots: &self.physics.robots,
+            touches: &touches,
+            formation_ready: self.formation_ready(),
+        };
+        let action = self.referee.update(step);
+        if let Some(action) = action {
             self.perform(action);
         }
+        self.follow_sides();
+    }
+
+    /// The teams change sides at halftime: the scripted opponent defends the other goal.
+    fn follow_sides(&mut self) {
+        let blue_positive = self.referee.blue_on_positive_half();
+        if let Some(opponent) = self.opponent.as_mut() {
+            let own_goal_positive_x = (opponent.team() == TeamColor::Blue) == blue_positive;
+            opponent.set_own_goal_positive_x(own_goal_positive_x);
+        }
+    }
+
+    /// Whether the robots stand as the prepared kickoff or penalty asks.
+    fn formation_ready(&self) -> bool {
+        match self.referee.command() {
+            RefereeCommand::PrepareKickoff(_) => self.robots_in_own_halves(),
+            RefereeCommand::PreparePenalty(c) => self.penalty_formation_ready(match c {
+                Color::Blue => TeamColor::Blue,
+                Color::Yellow => TeamColor::Yellow,
+            }),
+            _ => true,
+        }
+    }
+
+    /// Every robot but the taker (the taker's robot nearest the ball) and the defending keeper
+    /// stands a metre behind the ball, as the taker sees it.
+    fn penalty_formation_ready(&self, taker: TeamColor) -> bool {
+        let ball = self.physics.ball.pos;
+        let taker_defends_positive = (taker == TeamColor::Blue) == self.referee.blue_on_positive_half();
+        let attacked_sign = if taker_defends_positive { -1.0 } else { 1.0 };
+        let keeper = self.referee.record(taker.other()).goalkeeper;
+        let present = || self.physics.robots.iter().filter(|r| r.present);
+        let kicker = present()
+            .filter(|r| r.team == taker)
+            .min_by(|a, b| (a.pos - ball).norm().total_cmp(&(b.pos - ball).norm()))
+            .map(|r| r.id);
+        present()
+            .filter(|r| {
+                let is_kicker = r.team == taker && Some(r.id) == kicker;
+                let is_keeper = r.team != taker && r.id == keeper;
+                !is_kicker && !is_keeper
+            })
+            .all(|r| (r.pos.x - ball.x) * attacked_sign <= -PENALTY_BEHIND_BALL)
     }
 
     /// Every robot on the field has its centre in its team's half.
     fn robots_in_own_halves(&self) -> bool {
-        let blue_positive = self.setup.blue_on_positive_half();
+        let blue_positive = self.referee.blue_on_positive_half();
         self.physics.robots.iter().filter(|r| r.present).all(|r| {
             let positive = (r.team == TeamColor::Blue) == blue_positive;
             if positive {
@@ -214,16 +267,21 @@ impl Simulator {
         let Some(opponent) = self.opponent.as_mut() else {
             return;
         };
-        let snapshot = self.referee.snapshot(seconds(self.physics.time_us()));
+        let next_command = self.referee.next_command();
         let inputs = OpponentInputs {
             ball_pos: self.physics.ball.pos,
             ball_vel: self.physics.ball.vel,
             robots: &self.physics.robots,
+            ball_holder: self.physics.ball.held_by(),
+            last_touch: self.last_touch.map(|(touch, _)| (touch.team, touch.id)),
             referee: RefereeView {
                 command: self.referee.command(),
                 previous_command: self.referee.previous_command(),
-                next_command: snapshot.next_command,
+                next_command,
                 set_piece_pending: self.referee.set_piece_pending(),
+                penalty_running: self.referee.penalty_running(),
+                designated_position: self.referee.designated_position(),
+                max_allowed_bots: self.referee.record(opponent.team()).max_allowed_bots,
             },
         };
         let team = opponent.team();
@@ -304,7 +362,23 @@ impl Simulator {
         self.referee.set_piece_pending()
     }
 
-    /// Goals, balls out and restarts seen by the built-in referee so far.
+    /// The match's stage (halves, break, over).
+    pub fn stage(&self) -> Stage {
+        self.referee.stage()
+    }
+
+    /// Whether blue defends the goal at positive x now (they change sides at halftime).
+    pub fn blue_on_positive_half(&self) -> bool {
+        self.referee.blue_on_positive_half()
+    }
+
+    /// A team's account with the built-in referee: fouls, cards, placements, timeouts.
+    pub fn team_record(&self, team: TeamColor) -> &TeamRecord {
+        self.referee.record(team)
+    }
+
+    /// Everything the built-in referee saw and did so far: goals, balls out, fouls, cards,
+    /// placements, penalties.
     pub fn game_events(&self) -> &[GameEvent] {
         self.referee.events()
     }

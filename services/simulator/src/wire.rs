@@ -4,24 +4,26 @@
 
 use crate::cameras::{CameraFrame, RobotSeen};
 use crate::physics::{ActuatorCommand, BallParams, MotionRequest};
-use crate::referee::{RefereeSnapshot, TeamRecord, STAGE_NORMAL_FIRST_HALF};
-use domain::Field;
-use proto::referee::{Referee, TeamInfo};
+use crate::referee::{FoulKind, GameEvent, RefereeSnapshot, TeamRecord};
+use domain::{Field, Vec2};
+use proto::game_event::{
+    BotCrashDrawn, BotCrashUnique, ByBot, ByTeam, Event, Goal, NoProgressInGame, PenaltyKickFailed, PlacementFailed,
+    PlacementSucceeded, Team as GcTeam, TooManyRobots, Type, Vector2,
+};
+use proto::referee::{Point, Referee, TeamInfo};
 use proto::sim::robot_move_command::Command as MoveCommand;
 use proto::vision::{
     BallModelChipFixedLoss, BallModelStraightTwoPhase, SslDetectionBall, SslDetectionFrame, SslDetectionRobot,
     SslFieldCircularArc, SslFieldLineSegment, SslFieldShapeType, SslGeometryData, SslGeometryFieldSize,
     SslGeometryModels, SslSource, SslWrapperPacket, Vector2f,
 };
+use stack_config::TeamColor;
 
 const MM: f64 = 1000.0;
 /// Height of a robot's colour pattern, as SSL-Vision reports it (mm).
 const ROBOT_HEIGHT_MM: f32 = 150.0;
 /// Apparent size of the ball in the image (pixels).
 const BALL_AREA_PX: u32 = 80;
-/// Timeouts each team has in a half, and their total time (rules).
-const TIMEOUTS: u32 = 4;
-const TIMEOUT_TIME_US: u32 = 300_000_000;
 
 fn mm(metres: f64) -> f32 {
     (metres * MM) as f32
@@ -197,19 +199,20 @@ pub fn geometry(field: &Field, ball: &BallParams, max_robot_radius: f64) -> SslG
 /// A referee packet; simulator seconds become Unix microseconds from `unix_origin_us` on.
 pub fn referee_packet(snapshot: &RefereeSnapshot, unix_origin_us: u64) -> Referee {
     let unix_us = |t: f64| unix_origin_us.saturating_add((t.max(0.0) * 1e6).round() as u64);
+    let micros = |s: f64| (s.max(0.0) * 1e6).round() as u32;
     let team = |record: &TeamRecord| TeamInfo {
         name: record.name.clone(),
         score: record.score,
         red_cards: 0,
-        yellow_card_times: Vec::new(),
-        yellow_cards: 0,
-        timeouts: TIMEOUTS,
-        timeout_time: TIMEOUT_TIME_US,
+        yellow_card_times: record.card_times.iter().map(|&t| micros(t)).collect(),
+        yellow_cards: record.yellow_cards,
+        timeouts: record.timeouts,
+        timeout_time: micros(record.timeout_time),
         goalkeeper: record.goalkeeper,
-        foul_counter: Some(0),
-        ball_placement_failures: Some(0),
-        can_place_ball: Some(false),
-        max_allowed_bots: None,
+        foul_counter: Some(record.fouls),
+        ball_placement_failures: Some(record.placement_failures),
+        can_place_ball: Some(record.can_place_ball),
+        max_allowed_bots: Some(record.max_allowed_bots),
         bot_substitution_intent: None,
         ball_placement_failures_reached: None,
         bot_substitution_allowed: None,
@@ -219,22 +222,192 @@ pub fn referee_packet(snapshot: &RefereeSnapshot, unix_origin_us: u64) -> Refere
     };
     Referee {
         packet_timestamp: unix_us(snapshot.time),
-        stage: STAGE_NORMAL_FIRST_HALF,
+        stage: snapshot.stage.to_wire(),
         stage_time_left: Some((snapshot.stage_time_left * 1e6).round() as i64),
         command: snapshot.command.to_wire(),
         command_counter: snapshot.command_counter,
         command_timestamp: unix_us(snapshot.command_time),
         yellow: team(&snapshot.yellow),
         blue: team(&snapshot.blue),
-        designated_position: None,
+        designated_position: snapshot.designated_position.map(|p| Point { x: mm(p.x), y: mm(p.y) }),
         blue_team_on_positive_half: Some(snapshot.blue_on_positive_half),
         next_command: snapshot.next_command.map(|c| c.to_wire()),
         current_action_time_remaining: snapshot.action_time_remaining.map(|t| (t * 1e6).round() as i64),
-        game_events: Vec::new(),
+        game_events: snapshot
+            .game_events
+            .iter()
+            .map(|e| game_event(e, unix_us(e.time())))
+            .collect(),
         game_event_proposals: Vec::new(),
         source_identifier: Some("ssl-stack built-in simulator".to_string()),
         match_type: Some(proto::referee::MatchType::Friendly as i32),
         status_message: None,
+    }
+}
+
+fn gc_team(team: TeamColor) -> i32 {
+    match team {
+        TeamColor::Blue => GcTeam::Blue as i32,
+        TeamColor::Yellow => GcTeam::Yellow as i32,
+    }
+}
+
+fn metres(p: Vec2) -> Option<Vector2> {
+    Some(Vector2 {
+        x: p.x as f32,
+        y: p.y as f32,
+    })
+}
+
+/// A game event as the game controller sends it (positions in metres there).
+pub fn game_event(event: &GameEvent, created_us: u64) -> proto::game_event::GameEvent {
+    let by_bot = |team: TeamColor, robot: Option<u32>, location: Vec2, value: Option<f64>| ByBot {
+        by_team: gc_team(team),
+        by_bot: robot,
+        location: metres(location),
+        value: value.map(|v| v as f32),
+    };
+    let (kind, body) = match *event {
+        GameEvent::Goal {
+            scored_by, location, ..
+        } => (
+            Type::Goal,
+            Event::Goal(Goal {
+                by_team: gc_team(scored_by),
+                kicking_bot: None,
+                location: metres(location),
+                kicking_team: None,
+            }),
+        ),
+        GameEvent::BallOut {
+            last_touch,
+            location,
+            goal_line,
+            ..
+        } => {
+            let body = ByBot {
+                by_team: last_touch.map_or(GcTeam::Unknown as i32, gc_team),
+                by_bot: None,
+                location: metres(location),
+                value: None,
+            };
+            if goal_line {
+                (Type::BallLeftFieldGoalLine, Event::BallLeftFieldGoalLine(body))
+            } else {
+                (Type::BallLeftFieldTouchLine, Event::BallLeftFieldTouchLine(body))
+            }
+        }
+        GameEvent::NoProgress { location, .. } => (
+            Type::NoProgressInGame,
+            Event::NoProgressInGame(NoProgressInGame {
+                location: metres(location),
+                time: None,
+            }),
+        ),
+        GameEvent::YellowCard { team, .. } => (
+            Type::MultipleFouls,
+            Event::MultipleFouls(ByTeam { by_team: gc_team(team) }),
+        ),
+        GameEvent::PlacementSucceeded {
+            by,
+            taken_s,
+            precision,
+            distance,
+            ..
+        } => (
+            Type::PlacementSucceeded,
+            Event::PlacementSucceeded(PlacementSucceeded {
+                by_team: gc_team(by),
+                time_taken: Some(taken_s as f32),
+                precision: Some(precision as f32),
+                distance: Some(distance as f32),
+            }),
+        ),
+        GameEvent::PlacementFailed { by, remaining, .. } => (
+            Type::PlacementFailed,
+            Event::PlacementFailed(PlacementFailed {
+                by_team: gc_team(by),
+                remaining_distance: Some(remaining as f32),
+            }),
+        ),
+        GameEvent::PenaltyFailed { by, location, .. } => (
+            Type::PenaltyKickFailed,
+            Event::PenaltyKickFailed(PenaltyKickFailed {
+                by_team: gc_team(by),
+                location: metres(location),
+            }),
+        ),
+        GameEvent::Foul(foul) => {
+            let plain = |value| by_bot(foul.by, foul.robot, foul.location, value);
+            match foul.kind {
+                FoulKind::StopSpeed { speed } => (Type::BotTooFastInStop, Event::BotTooFastInStop(plain(Some(speed)))),
+                FoulKind::TooCloseToKickPoint { distance } => (
+                    Type::DefenderTooCloseToKickPoint,
+                    Event::DefenderTooCloseToKickPoint(plain(Some(distance))),
+                ),
+                FoulKind::InterferedPlacement => {
+                    (Type::BotInterferedPlacement, Event::BotInterferedPlacement(plain(None)))
+                }
+                FoulKind::AttackerTouchedBallInDefenseArea => (
+                    Type::AttackerTouchedBallInDefenseArea,
+                    Event::AttackerTouchedBallInDefenseArea(plain(None)),
+                ),
+                FoulKind::DefenderInDefenseArea => {
+                    (Type::DefenderInDefenseArea, Event::DefenderInDefenseArea(plain(None)))
+                }
+                FoulKind::DoubleTouch => (
+                    Type::AttackerDoubleTouchedBall,
+                    Event::AttackerDoubleTouchedBall(plain(None)),
+                ),
+                FoulKind::Crash {
+                    victim,
+                    speed,
+                    difference,
+                } => (
+                    Type::BotCrashUnique,
+                    Event::BotCrashUnique(BotCrashUnique {
+                        by_team: gc_team(foul.by),
+                        violator: foul.robot,
+                        victim: Some(victim),
+                        location: metres(foul.location),
+                        crash_speed: Some(speed as f32),
+                        speed_diff: Some(difference as f32),
+                    }),
+                ),
+                FoulKind::CrashDrawn { other, speed } => {
+                    let (blue, yellow) = match foul.by {
+                        TeamColor::Blue => (foul.robot, Some(other)),
+                        TeamColor::Yellow => (Some(other), foul.robot),
+                    };
+                    (
+                        Type::BotCrashDrawn,
+                        Event::BotCrashDrawn(BotCrashDrawn {
+                            bot_yellow: yellow,
+                            bot_blue: blue,
+                            location: metres(foul.location),
+                            crash_speed: Some(speed as f32),
+                            speed_diff: None,
+                        }),
+                    )
+                }
+                FoulKind::TooManyRobots { allowed, on_field } => (
+                    Type::TooManyRobots,
+                    Event::TooManyRobots(TooManyRobots {
+                        by_team: gc_team(foul.by),
+                        num_robots_allowed: Some(allowed as i32),
+                        num_robots_on_field: Some(on_field as i32),
+                        ball_location: metres(foul.location),
+                    }),
+                ),
+            }
+        }
+    };
+    proto::game_event::GameEvent {
+        r#type: Some(kind as i32),
+        origin: vec!["GC".to_string()],
+        created_timestamp: Some(created_us),
+        id: None,
+        event: Some(body),
     }
 }
 

@@ -3,11 +3,11 @@
 
 mod common;
 
-use common::{run, simulator};
+use common::{run, simulator, simulator_with};
 use domain::game::RefereeCommand;
 use domain::Vec2;
 use simulator::{OperatorRequest, Simulator, Tactic, TeamColor};
-use stack_config::Division;
+use stack_config::{BallPlacement, Division};
 
 fn yellow_robots(sim: &Simulator) -> Vec<(u32, Vec2, Vec2)> {
     sim.robots()
@@ -84,7 +84,7 @@ fn during_our_free_kick_the_opponent_keeps_goal_defends_marks_and_walls() {
                 );
                 assert_ne!(*target, 1, "the free-kick taker is left to the wall");
             }
-            Tactic::Attacker => panic!("no attacker during our free kick"),
+            Tactic::Attacker | Tactic::Placer | Tactic::Off => panic!("no {tactic:?} during our free kick"),
         }
     }
     let count = |f: fn(&Tactic) -> bool| tactics.iter().filter(|(_, t)| f(t)).count();
@@ -170,7 +170,8 @@ fn under_halt_the_opponent_stands_still() {
 
 #[test]
 fn against_a_team_that_does_nothing_the_opponent_scores_and_the_game_restarts() {
-    let mut sim = simulator(true, Division::B, 3);
+    // The ball put on its spots by the referee: a team that does nothing never places it.
+    let mut sim = simulator_with(3, |c| c.referee.ball_placement = BallPlacement::Automatic);
     let mut scored_at = None;
     let mut kickoff_after = false;
     for _ in 0..900 {

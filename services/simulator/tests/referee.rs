@@ -1,15 +1,16 @@
 //! The built-in game controller: kickoffs, goals, balls out, free kicks, FORCE_START and
-//! operator requests, as seen in the real `Referee` packets it sends.
+//! operator requests, as seen in the real `Referee` packets it sends; ball placement, penalties
+//! and yellow cards played out with the scripted opponent, judged from the truth.
 
 mod common;
 
-use common::{run, simulator};
+use common::{run, simulator, simulator_with};
 use domain::game::{Color, RefereeCommand};
 use domain::Vec2;
 use proto::referee::{Command, Referee};
 use proto::sim::{RobotCommand, RobotControl};
 use simulator::{GameEvent, OperatorRequest, Simulator, TeamColor};
-use stack_config::Division;
+use stack_config::{BallPlacement, Division, Preset};
 
 /// Runs `seconds`, collecting every referee packet sent.
 fn collect_referee(sim: &mut Simulator, seconds: f64, packets: &mut Vec<Referee>) {
@@ -112,7 +113,11 @@ fn a_shot_into_the_goal_is_counted_and_followed_by_a_kickoff_for_the_conceding_t
 
 #[test]
 fn a_ball_out_over_the_touch_line_gives_the_other_team_a_free_kick_then_force_start() {
-    let mut sim = simulator(false, Division::B, 1);
+    // The referee places the ball itself here (the teams' placement: below).
+    let mut sim = simulator_with(1, |c| {
+        c.scripted_opponent = false;
+        c.referee.ball_placement = BallPlacement::Automatic;
+    });
     run(&mut sim, 2.1, |_| {});
     // A blue robot sends the ball out over the bottom touch line.
     sim.teleport_robot(TeamColor::Blue, 1, Vec2::new(1.0, -2.0), -std::f64::consts::FRAC_PI_2);
@@ -182,5 +187,182 @@ fn operator_requests_are_sent_at_once_with_a_new_counter() {
     assert_eq!(
         (packet.known_command(), packet.command_counter),
         (Some(Command::ForceStart), 4)
+    );
+}
+
+fn yellow_on_field(sim: &Simulator) -> usize {
+    let field = sim.field();
+    sim.robots()
+        .iter()
+        .filter(|r| r.present && r.team == TeamColor::Yellow && field.contains(r.pos, -0.09))
+        .count()
+}
+
+/// The scripted team (yellow) brings the ball out over the touch line back to the spot and
+/// takes its free kick, in both presets; the packet names the spot and why.
+#[test]
+fn the_scripted_team_places_the_ball_for_its_free_kick() {
+    for preset in [Preset::Ideal, Preset::Realistic] {
+        let mut sim = simulator_with(2, |c| c.preset = preset);
+        run(&mut sim, 2.5, |_| {});
+        sim.operator_request(OperatorRequest::ForceStart);
+        // Out over the top touch line with nobody touching it, from yellow's half: yellow's.
+        sim.teleport_ball(Vec2::new(1.0, 3.05), Vec2::zeros());
+        let mut packets = Vec::new();
+        collect_referee(&mut sim, 2.2, &mut packets);
+        assert!(
+            matches!(sim.game_events(), [GameEvent::BallOut { .. }]),
+            "{preset:?}: {:?}",
+            sim.game_events()
+        );
+        assert_eq!(
+            sim.referee_state().command,
+            RefereeCommand::BallPlacement(Color::Yellow)
+        );
+        let spot = Vec2::new(1.0, 2.8);
+        let placing = packets.last().unwrap();
+        let designated = placing.designated_position.as_ref().expect("the spot is sent");
+        assert_eq!((designated.x, designated.y), (1000.0, 2800.0));
+        assert_eq!(
+            placing.game_events[0].known_type(),
+            Some(proto::game_event::Type::BallLeftFieldTouchLine)
+        );
+        let mut placed_at = None;
+        run(&mut sim, 30.0, |sim| {
+            if placed_at.is_none() && sim.referee_state().command == RefereeCommand::DirectFree(Color::Yellow) {
+                placed_at = Some(sim.ball().pos);
+            }
+        });
+        let placed =
+            placed_at.unwrap_or_else(|| panic!("{preset:?}: no free kick after 30 s: {:?}", sim.game_events()));
+        assert!((placed - spot).norm() < 0.15, "{preset:?}: the ball at {placed:?}");
+        assert!(
+            sim.game_events().iter().any(|e| matches!(
+                e,
+                GameEvent::PlacementSucceeded {
+                    by: TeamColor::Yellow,
+                    ..
+                }
+            )),
+            "{preset:?}"
+        );
+    }
+}
+
+/// Blue (nobody drives it here) is asked first and fails: after its 30 s the scripted team
+/// places the ball and the kick is its.
+#[test]
+fn a_team_that_fails_to_place_loses_the_free_kick_to_the_team_that_places() {
+    let mut sim = simulator_with(2, |_| {});
+    run(&mut sim, 2.5, |_| {});
+    sim.operator_request(OperatorRequest::Place {
+        team: TeamColor::Blue,
+        spot: Vec2::new(1.0, -1.0),
+    });
+    run(&mut sim, 29.9, |_| {});
+    assert_eq!(sim.referee_state().command, RefereeCommand::BallPlacement(Color::Blue));
+    run(&mut sim, 0.2, |_| {});
+    assert_eq!(
+        sim.referee_state().command,
+        RefereeCommand::BallPlacement(Color::Yellow)
+    );
+    assert_eq!(sim.team_record(TeamColor::Blue).placement_failures, 1);
+    let mut kick = None;
+    run(&mut sim, 30.0, |sim| {
+        kick = kick.or(match sim.referee_state().command {
+            c @ RefereeCommand::DirectFree(_) => Some((c, sim.ball().pos)),
+            _ => None,
+        });
+    });
+    let (command, ball) = kick.expect("a free kick after the placement");
+    assert_eq!(command, RefereeCommand::DirectFree(Color::Yellow));
+    assert!((ball - Vec2::new(1.0, -1.0)).norm() < 0.15, "{ball:?}");
+}
+
+/// A penalty for the scripted team: its taker behind the ball on the mark, the others a metre
+/// behind it, then the kick, which scores or fails, and the game goes on.
+#[test]
+fn the_scripted_team_forms_up_for_its_penalty_and_takes_it() {
+    let mut sim = simulator_with(4, |_| {});
+    run(&mut sim, 2.5, |_| {});
+    sim.operator_request(OperatorRequest::Penalty(TeamColor::Yellow));
+    run(&mut sim, 2.1, |_| {});
+    assert_eq!(
+        sim.referee_state().command,
+        RefereeCommand::PreparePenalty(Color::Yellow)
+    );
+    // Yellow attacks the -x goal: the mark 6 m in front of it.
+    let mark = Vec2::new(1.5, 0.0);
+    assert!((sim.ball().pos - mark).norm() < 1e-9);
+    // NORMAL_START comes once the formation stands (blue, doing nothing here, stands in its
+    // kickoff formation a metre behind the ball as yellow sees it).
+    let mut formed = None;
+    run(&mut sim, 12.0, |sim| {
+        if formed.is_none() && sim.referee_state().command == RefereeCommand::NormalStart {
+            formed = Some(sim.robots().to_vec());
+        }
+    });
+    let formed = formed.expect("NORMAL_START");
+    for (id, pos) in formed
+        .iter()
+        .filter(|r| r.team == TeamColor::Yellow)
+        .map(|r| (r.id, r.pos))
+    {
+        let distance = (pos - mark).norm();
+        if distance < 0.3 {
+            assert!(pos.x > mark.x, "the taker {id} behind the ball: {pos:?}");
+        } else if id != 0 {
+            assert!(pos.x > mark.x + 1.0, "yellow {id} not a metre behind the ball: {pos:?}");
+        }
+    }
+    run(&mut sim, 12.0, |_| {});
+    let over = sim.game_events().iter().any(|e| {
+        matches!(
+            e,
+            GameEvent::Goal {
+                scored_by: TeamColor::Yellow,
+                ..
+            } | GameEvent::PenaltyFailed {
+                by: TeamColor::Yellow,
+                ..
+            }
+        )
+    });
+    assert!(over, "{:?}", sim.game_events());
+}
+
+/// A yellow card (one foul is enough here): the scripted team takes a robot off the field while
+/// it runs, so the referee sees no more robots than allowed.
+#[test]
+fn a_yellow_card_takes_a_scripted_robot_off_the_field() {
+    let mut sim = simulator_with(5, |c| c.referee.fouls_per_yellow_card = 1);
+    run(&mut sim, 2.5, |_| {});
+    let ball = Vec2::new(-1.0, 1.0);
+    sim.teleport_ball(ball, Vec2::zeros());
+    sim.operator_request(OperatorRequest::FreeKick(TeamColor::Blue));
+    // A yellow robot held 0.3 m from blue's free kick past the grace: a foul, a card.
+    run(&mut sim, 2.2, |sim| {
+        sim.teleport_robot(TeamColor::Yellow, 3, ball + Vec2::new(0.3, 0.0), 0.0)
+    });
+    let record = sim.team_record(TeamColor::Yellow).clone();
+    assert_eq!(
+        (record.fouls, record.yellow_cards, record.max_allowed_bots),
+        (1, 1, 5),
+        "{:?}",
+        sim.game_events()
+    );
+    assert_eq!(yellow_on_field(&sim), 6);
+    run(&mut sim, 10.0, |_| {});
+    assert_eq!(yellow_on_field(&sim), 5, "one robot went off");
+    assert!(
+        !sim.game_events().iter().any(|e| matches!(
+            e,
+            GameEvent::Foul(simulator::Foul {
+                kind: simulator::FoulKind::TooManyRobots { .. },
+                ..
+            })
+        )),
+        "{:?}",
+        sim.game_events()
     );
 }

@@ -5,10 +5,12 @@
 //! a typo on the field PC is a one-line message, not a silently ignored setting.
 
 mod process;
+mod referee;
 mod simulator;
 mod stages;
 
 pub use process::{ProcessConfig, Processes, RestartPolicy};
+pub use referee::{BallPlacement, RefereeRules};
 pub use simulator::{Division, Preset, Realism, RealismOverrides, SimulatorConfig};
 pub use stages::{
     BallModelConfig, EstimatorConfig, MotionConfig, RadioBackend, RadioConfig, StrategyConfig, VisionConfig,

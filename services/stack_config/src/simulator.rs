@@ -1,6 +1,6 @@
 //! `[simulator]`: the built-in simulator (owned by the simulator crate's authors; add fields here).
 
-use crate::{non_negative, positive, TeamColor, Violation};
+use crate::{non_negative, positive, RefereeRules, TeamColor, Violation};
 use serde::Deserialize;
 use std::net::{Ipv4Addr, SocketAddr};
 
@@ -214,6 +214,8 @@ pub struct SimulatorConfig {
     pub free_kick_timeout_s: f64,
     /// Referee packets are repeated at this rate (and sent on every change).
     pub referee_rate_hz: f64,
+    /// The built-in referee's rules (`[simulator.referee]`).
+    pub referee: RefereeRules,
     /// Whether the team that is not `stack.team_color` is played by the built-in scripted
     /// opponent.
     pub scripted_opponent: bool,
@@ -273,6 +275,7 @@ impl Default for SimulatorConfig {
             stop_duration_s: 2.0,
             free_kick_timeout_s: 10.0,
             referee_rate_hz: 10.0,
+            referee: RefereeRules::default(),
             scripted_opponent: true,
             seed: 1,
             lockstep: false,
@@ -355,6 +358,7 @@ impl SimulatorConfig {
 
     pub(crate) fn validate(&self) -> Result<(), Violation> {
         self.validate_realism()?;
+        self.referee.validate()?;
         positive("simulator.camera_rate_hz", self.camera_rate_hz)?;
         if !(1..=8).contains(&self.cameras) {
             return Err(Violation::new("simulator.cameras", "must be between 1 and 8"));

@@ -123,6 +123,72 @@ fn the_realism_preset_and_its_keys_are_checked_and_named() {
 }
 
 #[test]
+fn the_referees_rules_are_checked_and_named() {
+    let cases = [
+        (
+            "[simulator.referee]
+half_duration_s = 60
+halftime_s = 5
+ball_placement = \"automatic\"
+\
+             placement_time_s = 20
+fouls_per_yellow_card = 2
+yellow_placed_ball = true",
+            Some("simulator.referee"),
+        ),
+        (
+            "[simulator.referee]
+half_duration_s = 60
+ball_placement = \"teams\"
+yellow_places_ball = false
+\
+             fouls = false
+timeouts = 2
+timeout_total_s = 60
+penalty_time_s = 8
+no_progress_s = 12",
+            None,
+        ),
+        (
+            "[simulator.referee]
+ball_placement = \"robots\"",
+            Some("simulator.referee"),
+        ),
+        (
+            "[simulator.referee]
+half_duration_s = 0",
+            Some("simulator.referee.half_duration_s"),
+        ),
+        (
+            "[simulator.referee]
+placement_time_s = -1",
+            Some("simulator.referee.placement_time_s"),
+        ),
+        (
+            "[simulator.referee]
+fouls_per_yellow_card = 0",
+            Some("simulator.referee.fouls_per_yellow_card"),
+        ),
+        (
+            "[simulator.referee]
+yellow_card_s = 0",
+            Some("simulator.referee.yellow_card_s"),
+        ),
+    ];
+    check_keys(&cases);
+    let rules = RefereeRules::default();
+    assert_eq!(
+        (
+            rules.half_duration_s,
+            rules.placement_time_s,
+            rules.fouls_per_yellow_card,
+            rules.yellow_card_s
+        ),
+        (300.0, 30.0, 3, 120.0)
+    );
+}
+
+#[test]
 fn the_realism_keys_replace_the_presets_values() {
     let text = "[stack]\nname = \"t\"\nteam_color = \"blue\"\n\n[simulator]\npreset = \"realistic\"\n\n\
                 [simulator.realism]\nrobot_lag_ms = 30\n";

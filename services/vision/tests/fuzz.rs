@@ -200,6 +200,7 @@ fn referee_seeds() -> Vec<Vec<u8>> {
             origin: vec!["GC".into()],
             created_timestamp: Some(1_699_999_999_500_000),
             id: Some("event".into()),
+            event: None,
         }],
         status_message: Some("ok".into()),
         ..Default::default()

@@ -23,6 +23,13 @@ pub fn simulator(scripted_opponent: bool, division: Division, seed: u64) -> Simu
     Simulator::new(setup(scripted_opponent, division), seed)
 }
 
+/// A Division B game against the scripted opponent, the simulator configured by `configure`.
+pub fn simulator_with(seed: u64, configure: impl FnOnce(&mut SimulatorConfig)) -> Simulator {
+    let mut config = SimulatorConfig::default();
+    configure(&mut config);
+    Simulator::new(SimulatorSetup::new(config, TeamColor::Blue), seed)
+}
+
 /// Steps `seconds` in physics steps, calling `each` after every step.
 pub fn run(sim: &mut Simulator, seconds: f64, mut each: impl FnMut(&mut Simulator)) {
     let steps = (seconds / STEP).round() as usize;

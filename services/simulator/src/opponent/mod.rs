@@ -4,6 +4,8 @@
 //! goal, and obeys the referee. Each robot's true tactic is exposed, so tests can grade the
 //! stack's tactic detection.
 //!
+//! Ball placement, penalties and leaving the field for a yellow card are in `restarts`.
+//!
 //! All decisions are made in the team's own frame (own goal at -x, attacking +x) and mirrored
 //! back to the field, so the same code plays either half.
 
@@ -16,6 +18,9 @@ use domain::{Field, Vec2, ROBOT};
 use stack_config::TeamColor;
 use std::collections::BTreeMap;
 use std::f64::consts::PI;
+
+mod restarts;
+use restarts::PLACER_DRIBBLER_RPM;
 
 /// The behaviour a scripted robot runs.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -30,6 +35,10 @@ pub enum Tactic {
     Wall,
     /// Goes to the ball and shoots at the rival goal.
     Attacker,
+    /// Brings the ball to the referee's spot for its team's free kick.
+    Placer,
+    /// Off the field while a yellow card runs.
+    Off,
 }
 
 impl Tactic {
@@ -61,17 +70,42 @@ const SHOT_SPEED: f64 = 6.0;
 const SHOT_RANGE: f64 = 4.5;
 const PUSH_SPEED: f64 = 2.5;
 const CLEAR_SPEED: f64 = 4.0;
+/// Robots keeping off a moving ball keep off where it will be this much later (s).
+const KEEP_OFF_LOOKAHEAD_S: f64 = 0.4;
+/// Within this of another robot (m, centres) a robot closes on it at most `AVOID_GAIN` per
+/// metre of gap between their hulls (1/s), and never faster than `AVOID_MAX_CLOSING` (m/s):
+/// crashes are fouls above 1.5 m/s.
+const AVOID_RANGE: f64 = 0.6;
+const AVOID_GAIN: f64 = 3.0;
+const AVOID_MAX_CLOSING: f64 = 0.8;
 /// The scripted team decides this often (s), like a real team's 100 Hz loop.
 pub const DECISION_PERIOD: f64 = 0.01;
 
 /// What the game asks of the scripted team, from its own point of view.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 enum Mode {
     Halt,
-    Stop { rival_free_kick_next: bool },
-    KickoffFormation { own_kickoff: bool },
+    Stop {
+        rival_free_kick_next: bool,
+    },
+    KickoffFormation {
+        own_kickoff: bool,
+    },
     OwnSetPiece,
     RivalSetPiece,
+    /// The team places the ball at the spot (team frame) ...
+    OwnPlacement {
+        spot: Vec2,
+    },
+    /// ... or keeps off the rivals' ball and its way to the spot.
+    RivalPlacement {
+        spot: Vec2,
+    },
+    /// A penalty being prepared (`taking`: under way) for the team (`own`) or the rivals.
+    Penalty {
+        own: bool,
+        taking: bool,
+    },
     Play,
 }
 
@@ -83,6 +117,12 @@ pub struct RefereeView {
     pub next_command: Option<RefereeCommand>,
     /// A kickoff or free kick has been given but not taken yet.
     pub set_piece_pending: bool,
+    /// A penalty is under way (after its NORMAL_START, until it ends).
+    pub penalty_running: bool,
+    /// Where the ball must be placed (m, field frame), while it is.
+    pub designated_position: Option<Vec2>,
+    /// Robots the team may have on the field (fewer while a yellow card runs).
+    pub max_allowed_bots: u32,
 }
 
 /// The state of the world the scripted team sees (the truth: it needs no vision).
@@ -91,6 +131,10 @@ pub struct OpponentInputs<'a> {
     pub ball_pos: Vec2,
     pub ball_vel: Vec2,
     pub robots: &'a [Robot],
+    /// The robot holding the ball in its dribbler, if one does.
+    pub ball_holder: Option<(TeamColor, u32)>,
+    /// The robot that touched the ball last.
+    pub last_touch: Option<(TeamColor, u32)>,
     pub referee: RefereeView,
 }
 
@@ -100,6 +144,8 @@ struct Intent {
     target: Vec2,
     orientation: f64,
     kick_speed: f64,
+    /// Dribbler on (the ball placer).
+    dribble: bool,
 }
 
 /// A robot in the team frame.
@@ -108,6 +154,7 @@ struct Body {
     id: u32,
     pos: Vec2,
     orientation: f64,
+    vel: Vec2,
 }
 
 #[derive(Debug, Clone)]
@@ -123,6 +170,11 @@ pub struct ScriptedOpponent {
     /// The robots' command latency (s): every robot is seen where it will be when the command
     /// acts (at its velocity), so that the proportional control does not swing.
     latency: f64,
+    /// The mode of the last decision.
+    last_mode: Option<Mode>,
+    /// The robot that took our last set piece, kept off the ball until another robot touches
+    /// it (a second touch would be the rules' double touch).
+    barred: Option<u32>,
 }
 
 impl ScriptedOpponent {
@@ -134,12 +186,19 @@ impl ScriptedOpponent {
             touch_distance: robot_front_touch_distance(params),
             tactics: Vec::new(),
             marks: BTreeMap::new(),
+            last_mode: None,
+            barred: None,
             latency: params.robot.command_latency_us as f64 * 1e-6,
         }
     }
 
     pub fn team(&self) -> TeamColor {
         self.team
+    }
+
+    /// The team defends the goal at positive x (the teams change sides at halftime).
+    pub fn set_own_goal_positive_x(&mut self, own_goal_positive_x: bool) {
+        self.flip = if own_goal_positive_x { -1.0 } else { 1.0 };
     }
 
     /// The tactic each scripted robot ran at the last decision, by robot id.
@@ -152,7 +211,7 @@ impl ScriptedOpponent {
         let mode = self.mode(&inputs.referee);
         let ball = self.to_team(inputs.ball_pos);
         let ball_vel = self.to_team(inputs.ball_vel);
-        let own: Vec<Body> = inputs
+        let mut own: Vec<Body> = inputs
             .robots
             .iter()
             .filter(|r| r.present && r.team == self.team)
@@ -168,8 +227,25 @@ impl ScriptedOpponent {
             // Keep the roles, brake to a standstill.
             return own.iter().map(|r| (r.id, ActuatorCommand::stop())).collect();
         }
+        self.follow_kicker(mode, inputs.last_touch);
+        if let Some(barred) = self.barred {
+            // The set piece's kicker plays on as a supporter: the next robot attacks.
+            if let Some(i) = own.iter().position(|r| r.id == barred) {
+                let kicker = own.remove(i);
+                own.push(kicker);
+            }
+        }
+        // While a yellow card runs, the highest ids leave the field.
+        let allowed = (inputs.referee.max_allowed_bots as usize).max(1);
+        let off: Vec<Body> = if own.len() > allowed {
+            own.split_off(allowed)
+        } else {
+            Vec::new()
+        };
         self.assign_tactics(mode, &own, &rivals, ball);
-        let everyone: Vec<Body> = own.iter().chain(rivals.iter()).copied().collect();
+        self.tactics.extend(off.iter().map(|r| (r.id, Tactic::Off)));
+        let everyone: Vec<Body> = own.iter().chain(&off).chain(rivals.iter()).copied().collect();
+        let holding = |id: u32| inputs.ball_holder == Some((self.team, id));
         let mut commands = Vec::new();
         let mut wall_index = 0;
         let mut defense_index = 0;
@@ -189,19 +265,66 @@ impl ScriptedOpponent {
                     wall_index += 1;
                     self.wall(ball, wall_index - 1)
                 }
-                Tactic::Attacker => self.attacker(robot, ball, mode, &rivals),
+                Tactic::Attacker => {
+                    // The penalty taker shoots as in play once the penalty is under way.
+                    let playing = match mode {
+                        Mode::Penalty {
+                            own: true,
+                            taking: true,
+                        } => Mode::Play,
+                        other => other,
+                    };
+                    self.attacker(robot, ball, playing, &rivals)
+                }
+                Tactic::Placer => match mode {
+                    Mode::OwnPlacement { spot } => self.placer(robot, ball, spot, holding(robot.id)),
+                    _ => self.attacker(robot, ball, mode, &rivals),
+                },
+                Tactic::Off => continue,
             };
-            self.apply_rules(&mut intent, tactic, mode, ball);
-            let speed_limit = if matches!(mode, Mode::Stop { .. } | Mode::KickoffFormation { .. }) {
-                STOP_SPEED
+            let speed_limit = match (tactic, mode) {
+                (Tactic::Placer, _) => self.placer_speed(robot, ball, holding(robot.id)),
+                (_, Mode::Play | Mode::OwnSetPiece | Mode::RivalSetPiece) => MAX_SPEED,
+                (Tactic::Attacker | Tactic::Goalkeeper, Mode::Penalty { taking: true, .. }) => MAX_SPEED,
+                _ => STOP_SPEED,
+            };
+            // A rolling ball is kept off where it is about to be.
+            let ball_ahead = ball + ball_vel * KEEP_OFF_LOOKAHEAD_S;
+            if tactic != Tactic::Placer {
+                self.apply_rules(&mut intent, tactic, mode, ball_ahead);
+            }
+            let keep_off = Self::must_keep_off_ball(tactic, mode).then(|| match mode {
+                Mode::RivalPlacement { spot } => closest_on_segment(robot.pos, ball_ahead, spot),
+                _ => ball_ahead,
+            });
+            let command = if tactic == Tactic::Placer && holding(robot.id) && intent.dribble {
+                self.carry(robot, &intent)
             } else {
-                MAX_SPEED
+                self.drive(robot, &intent, speed_limit, &everyone, keep_off)
             };
-            let keep_off_ball = Self::must_keep_off_ball(tactic, mode);
-            let command = self.drive(robot, &intent, speed_limit, &everyone, keep_off_ball.then_some(ball));
             commands.push((robot.id, command));
         }
+        for (k, robot) in off.iter().enumerate() {
+            let intent = self.leave_field(k);
+            commands.push((robot.id, self.drive(robot, &intent, STOP_SPEED, &everyone, None)));
+        }
+        commands.sort_by_key(|(id, _)| *id);
         commands
+    }
+
+    /// Remembers the kicker of our set piece until another robot touches the ball or play
+    /// stops.
+    fn follow_kicker(&mut self, mode: Mode, last_touch: Option<(TeamColor, u32)>) {
+        let taken = self.last_mode == Some(Mode::OwnSetPiece) && mode == Mode::Play;
+        match last_touch {
+            Some((team, id)) if taken && team == self.team => self.barred = Some(id),
+            Some(touch) if self.barred.is_some_and(|b| touch != (self.team, b)) => self.barred = None,
+            _ => {}
+        }
+        if mode != Mode::Play {
+            self.barred = None;
+        }
+        self.last_mode = Some(mode);
     }
 
     fn mode(&self, referee: &RefereeView) -> Mode {
@@ -209,6 +332,28 @@ impl ScriptedOpponent {
         match referee.command {
             RefereeCommand::Halt => Mode::Halt,
             RefereeCommand::PrepareKickoff(c) => Mode::KickoffFormation { own_kickoff: c == own },
+            RefereeCommand::PreparePenalty(c) => Mode::Penalty {
+                own: c == own,
+                taking: false,
+            },
+            RefereeCommand::NormalStart if referee.penalty_running => match referee.previous_command {
+                RefereeCommand::PreparePenalty(c) => Mode::Penalty {
+                    own: c == own,
+                    taking: true,
+                },
+                _ => Mode::Play,
+            },
+            RefereeCommand::BallPlacement(c) => match referee.designated_position {
+                Some(spot) if c == own => Mode::OwnPlacement {
+                    spot: self.to_team(spot),
+                },
+                Some(spot) => Mode::RivalPlacement {
+                    spot: self.to_team(spot),
+                },
+                None => Mode::Stop {
+                    rival_free_kick_next: false,
+                },
+            },
             RefereeCommand::NormalStart if referee.set_piece_pending => match referee.previous_command {
                 RefereeCommand::PrepareKickoff(c) if c == own => Mode::OwnSetPiece,
                 RefereeCommand::PrepareKickoff(_) => Mode::KickoffFormation { own_kickoff: false },
@@ -262,6 +407,7 @@ impl ScriptedOpponent {
             let tactic = match field_rank {
                 0 => Some(Tactic::PrimaryDefense),
                 1 if wall_time => Some(Tactic::Wall),
+                1 if matches!(mode, Mode::OwnPlacement { .. }) => Some(Tactic::Placer),
                 1 => Some(Tactic::Attacker),
                 _ => None,
             };
@@ -340,6 +486,7 @@ impl ScriptedOpponent {
             target,
             orientation: facing,
             kick_speed: 0.0,
+            dribble: false,
         }
     }
 
@@ -371,6 +518,7 @@ impl ScriptedOpponent {
             target,
             orientation: angle_of(ball - target),
             kick_speed: 0.0,
+            dribble: false,
         }
     }
 
@@ -383,6 +531,7 @@ impl ScriptedOpponent {
             target,
             orientation: angle_of(ball - target),
             kick_speed: 0.0,
+            dribble: false,
         }
     }
 
@@ -400,6 +549,7 @@ impl ScriptedOpponent {
             target,
             orientation: angle_of(ball - target),
             kick_speed: 0.0,
+            dribble: false,
         }
     }
 
@@ -412,6 +562,7 @@ impl ScriptedOpponent {
                     target,
                     orientation: 0.0,
                     kick_speed: 0.0,
+                    dribble: false,
                 }
             }
             Mode::Play | Mode::OwnSetPiece => {
@@ -434,6 +585,7 @@ impl ScriptedOpponent {
                     target,
                     orientation: angle_of(ball - target),
                     kick_speed: 0.0,
+                    dribble: false,
                 }
             }
         }
@@ -453,6 +605,7 @@ impl ScriptedOpponent {
                 target: ball + direction * 0.1,
                 orientation,
                 kick_speed,
+                dribble: false,
             };
         }
         let staging = ball - direction * (self.touch_distance + 0.08);
@@ -467,18 +620,28 @@ impl ScriptedOpponent {
             target,
             orientation,
             kick_speed: 0.0,
+            dribble: false,
         }
     }
 
     /// Whether the rules keep this robot 0.5 m from the ball now (STOP, the rivals' set pieces,
     /// kickoff preparation except for our own kicker).
     fn must_keep_off_ball(tactic: Tactic, mode: Mode) -> bool {
-        let own_kicker = tactic == Tactic::Attacker && mode == (Mode::KickoffFormation { own_kickoff: true });
-        let rules_say_so = matches!(
-            mode,
-            Mode::Stop { .. } | Mode::RivalSetPiece | Mode::KickoffFormation { .. }
-        );
-        rules_say_so && !own_kicker && tactic != Tactic::Goalkeeper
+        let own_kicker = tactic == Tactic::Attacker
+            && matches!(
+                mode,
+                Mode::KickoffFormation { own_kickoff: true } | Mode::Penalty { own: true, .. }
+            );
+        match mode {
+            // Their ball and its way to the spot: everyone, the keeper too.
+            Mode::RivalPlacement { .. } => true,
+            Mode::Stop { .. }
+            | Mode::RivalSetPiece
+            | Mode::KickoffFormation { .. }
+            | Mode::OwnPlacement { .. }
+            | Mode::Penalty { .. } => !own_kicker && tactic != Tactic::Goalkeeper && tactic != Tactic::Placer,
+            Mode::Halt | Mode::OwnSetPiece | Mode::Play => false,
+        }
     }
 
     /// Rules that hold whatever the tactic: stay out of the defense areas (except our
@@ -496,12 +659,20 @@ impl ScriptedOpponent {
         intent.target = self.outside_rival_defense_area(intent.target, 0.25);
         let own_kicker = tactic == Tactic::Attacker && mode == (Mode::KickoffFormation { own_kickoff: true });
         if Self::must_keep_off_ball(tactic, mode) {
-            let offset = intent.target - ball;
+            // Off the ball, or off the whole way of a placed ball.
+            let near = match mode {
+                Mode::RivalPlacement { spot } => closest_on_segment(intent.target, ball, spot),
+                _ => ball,
+            };
+            let offset = intent.target - near;
             if offset.norm() < BALL_KEEP_OFF {
                 let goal = Vec2::new(-half_length, 0.0);
-                intent.target = ball + unit_or(offset, unit_or(goal - ball, -Vec2::x())) * BALL_KEEP_OFF;
+                intent.target = near + unit_or(offset, unit_or(goal - ball, -Vec2::x())) * BALL_KEEP_OFF;
             }
             intent.kick_speed = 0.0;
+        }
+        if let Mode::Penalty { own, .. } = mode {
+            self.penalty_formation(intent, tactic, own, ball);
         }
         if matches!(mode, Mode::KickoffFormation { .. }) && !own_kicker {
             intent.target.x = intent.target.x.min(-0.15);
@@ -545,6 +716,19 @@ impl ScriptedOpponent {
             if gap < 0.3 && velocity.dot(&-away) > 0.0 {
                 velocity += away / gap * ((0.3 - gap) / 0.3 * 1.5);
             }
+            // Close on another robot no faster than it could brake to a touch, and never at a
+            // crash's speed: go round it instead.
+            if gap < AVOID_RANGE {
+                let out = away / gap;
+                let closing = velocity.dot(&-out);
+                let allowed = ((gap - 2.0 * ROBOT.radius) * AVOID_GAIN).clamp(0.0, AVOID_MAX_CLOSING);
+                if closing > allowed {
+                    let excess = closing - allowed;
+                    let tangent = Vec2::new(-out.y, out.x);
+                    let side = if velocity.dot(&tangent) >= 0.0 { 1.0 } else { -1.0 };
+                    velocity += out * excess + tangent * (side * excess);
+                }
+            }
         }
         if let Some(ball) = keep_off {
             let away = robot.pos - ball;
@@ -585,7 +769,7 @@ impl ScriptedOpponent {
             },
             kick_speed: intent.kick_speed,
             kick_angle: 0.0,
-            dribbler_rpm: 0.0,
+            dribbler_rpm: if intent.dribble { PLACER_DRIBBLER_RPM } else { 0.0 },
         }
     }
 
@@ -619,6 +803,7 @@ impl ScriptedOpponent {
             id: robot.id,
             pos: self.to_team(robot.pos + robot.vel * self.latency),
             orientation: self.angle_to_team(robot.orientation + robot.angular_vel * self.latency),
+            vel: self.to_team(robot.vel),
         }
     }
 }
@@ -651,121 +836,14 @@ fn angle_of(v: Vec2) -> f64 {
     v.y.atan2(v.x)
 }
 
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use stack_config::Division;
-
-    fn opponent() -> ScriptedOpponent {
-        let field = crate::field::for_division(Division::B);
-        ScriptedOpponent::new(TeamColor::Yellow, true, field, &PhysicsParams::default())
+fn closest_on_segment(p: Vec2, a: Vec2, b: Vec2) -> Vec2 {
+    let ab = b - a;
+    let length2 = ab.norm_squared();
+    if length2 < 1e-12 {
+        return a;
     }
-
-    fn robots(yellow: &[(u32, Vec2)], blue: &[(u32, Vec2)]) -> Vec<Robot> {
-        let mut all: Vec<Robot> = blue
-            .iter()
-            .map(|&(id, p)| Robot::new(TeamColor::Blue, id, p, 0.0))
-            .collect();
-        all.extend(yellow.iter().map(|&(id, p)| Robot::new(TeamColor::Yellow, id, p, PI)));
-        all
-    }
-
-    fn view(command: RefereeCommand, pending: bool) -> RefereeView {
-        RefereeView {
-            command,
-            previous_command: RefereeCommand::Stop,
-            next_command: None,
-            set_piece_pending: pending,
-        }
-    }
-
-    fn six_yellow() -> Vec<(u32, Vec2)> {
-        (0..6)
-            .map(|i| (i, Vec2::new(1.0 + 0.5 * i as f64, 0.3 * i as f64 - 0.8)))
-            .collect()
-    }
-
-    fn six_blue() -> Vec<(u32, Vec2)> {
-        (0..6)
-            .map(|i| (i, Vec2::new(-2.0 + 0.7 * i as f64, 1.5 - 0.6 * i as f64)))
-            .collect()
-    }
-
-    #[test]
-    fn in_play_the_team_keeps_goal_defends_attacks_and_marks() {
-        let mut team = opponent();
-        let all = robots(&six_yellow(), &six_blue());
-        let inputs = OpponentInputs {
-            ball_pos: Vec2::new(0.5, 0.5),
-            ball_vel: Vec2::zeros(),
-            robots: &all,
-            referee: view(RefereeCommand::ForceStart, false),
-        };
-        let commands = team.decide(&inputs);
-        assert_eq!(commands.len(), 6);
-        let tactics = team.tactics();
-        assert_eq!(tactics[0], (0, Tactic::Goalkeeper));
-        assert_eq!(tactics[1], (1, Tactic::PrimaryDefense));
-        assert_eq!(tactics[2], (2, Tactic::Attacker));
-        let marked: Vec<u32> = tactics[3..]
-            .iter()
-            .map(|(_, t)| match t {
-                Tactic::Mark(id) => *id,
-                other => panic!("a marker expected, got {other:?}"),
-            })
-            .collect();
-        // Yellow defends +x: the three blue robots nearest to it are marked, never the keeper.
-        let mut sorted = marked.clone();
-        sorted.sort();
-        assert_eq!(sorted, vec![3, 4, 5]);
-    }
-
-    #[test]
-    fn at_a_rival_free_kick_one_robot_forms_the_wall() {
-        let mut team = opponent();
-        let all = robots(&six_yellow(), &six_blue());
-        let ball = Vec2::new(1.0, -1.0);
-        let inputs = OpponentInputs {
-            ball_pos: ball,
-            ball_vel: Vec2::zeros(),
-            robots: &all,
-            referee: view(RefereeCommand::DirectFree(domain::game::Color::Blue), true),
-        };
-        team.decide(&inputs);
-        let tactics = team.tactics();
-        assert_eq!(tactics[2], (2, Tactic::Wall));
-        assert!(tactics.iter().filter(|(_, t)| matches!(t, Tactic::Mark(_))).count() == 3);
-        // The wall stands on the line from the ball to yellow's goal (+x), 0.65 m from the ball.
-        let wall = team.wall(team.to_team(ball), 0);
-        let field_target = team.to_team(wall.target);
-        let toward_goal = (Vec2::new(4.5, 0.0) - ball).normalize();
-        assert!((field_target - (ball + toward_goal * WALL_DISTANCE)).norm() < 1e-9);
-    }
-
-    #[test]
-    fn halt_stops_every_robot() {
-        let mut team = opponent();
-        let all = robots(&six_yellow(), &six_blue());
-        let inputs = OpponentInputs {
-            ball_pos: Vec2::zeros(),
-            ball_vel: Vec2::zeros(),
-            robots: &all,
-            referee: view(RefereeCommand::Halt, false),
-        };
-        assert!(team.decide(&inputs).iter().all(|(_, c)| *c == ActuatorCommand::stop()));
-    }
-
-    #[test]
-    fn primary_defense_stands_on_the_defense_area_edge_on_the_ball_line() {
-        let team = opponent();
-        // Team frame: own goal at -4.5; ball straight ahead.
-        let intent = team.primary_defense(Vec2::new(0.0, 0.0), 0);
-        assert!((intent.target - Vec2::new(-4.5 + 1.0 + DEFENSE_MARGIN, 0.0)).norm() < 1e-9);
-        let intent = team.primary_defense(Vec2::new(-4.4, 3.0), 0);
-        assert!(
-            (intent.target.y - (1.0 + DEFENSE_MARGIN)).abs() < 1e-9,
-            "{:?}",
-            intent.target
-        );
-    }
+    a + ab * ((p - a).dot(&ab) / length2).clamp(0.0, 1.0)
 }
+
+#[cfg(test)]
+mod tests;
