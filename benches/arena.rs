@@ -2,18 +2,19 @@
 //! table of what happened in them, read from the simulator's truth.
 //!
 //! `cargo bench -p benches --bench arena -- [--games N] [--seed S] [--half-minutes M]
-//! [--blue baseline|scripted] [--yellow baseline|scripted] [--preset realistic|ideal]
+//! [--blue PLAYER] [--yellow PLAYER] [--preset realistic|ideal]
 //! [--json FILE]`
 //!
 //! `baseline` is today's stack with `config/sim.toml` (the realistic simulator); `scripted` the
-//! built-in scripted opponent. Game g plays seed S + g: two halves of M simulated minutes
+//! built-in scripted opponent (`balanced`), or one of its personalities by name: `marking`,
+//! `zonal`, `wall-heavy`, `aggressive`. Game g plays seed S + g: two halves of M simulated minutes
 //! (default 1), the teams changing sides at the break.
 
 use arena::{play, GameRecord, GameSetup, Side, TeamStats};
 use benches::{date, machine, wilson};
 use integration_tests::workspace;
 use simulator::FoulKind;
-use stack_config::Preset;
+use stack_config::{Personality, Preset};
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::Mutex;
 use std::time::Instant;
@@ -64,13 +65,19 @@ fn args() -> Args {
 
 fn side(name: &str) -> Side {
     match name {
-        "scripted" => Side::Scripted,
+        "scripted" => Side::Scripted(Personality::Balanced),
         "baseline" => {
             let path = workspace().join("config/sim.toml");
             let config = stack_config::load(&path).unwrap_or_else(|e| panic!("{e}"));
             Side::Stack(Box::new(config))
         }
-        other => panic!("unknown player {other}: baseline or scripted"),
+        other => match Personality::from_name(other) {
+            Some(personality) => Side::Scripted(personality),
+            None => panic!(
+                "unknown player {other}: baseline, scripted or a scripted personality ({})",
+                Personality::ALL.map(Personality::name).join(", ")
+            ),
+        },
     }
 }
 

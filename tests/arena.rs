@@ -1,10 +1,11 @@
 //! The in-process game runner: deterministic for a seed, both teams played by the stack in
 //! self-play, events read from the truth.
 
-use arena::{play, Event, GameSetup, KickKind, Side};
+use arena::{play, play_watching, Event, GameSetup, KickKind, PassEnd, Side};
 use domain::game::{Color, RefereeCommand};
 use integration_tests::workspace;
 use simulator::TeamColor;
+use stack_config::Personality;
 
 /// A game of `seconds` between the run command's stack (config/sim.toml: the realistic
 /// simulator) and `yellow`.
@@ -21,14 +22,14 @@ fn game(seed: u64, seconds: f64, yellow: Side) -> GameSetup {
 
 #[test]
 fn the_same_seed_plays_the_same_game_byte_for_byte() {
-    let first = play(&game(7, 20.0, Side::Scripted)).unwrap();
-    let again = play(&game(7, 20.0, Side::Scripted)).unwrap();
+    let first = play(&game(7, 20.0, Side::Scripted(Personality::Balanced))).unwrap();
+    let again = play(&game(7, 20.0, Side::Scripted(Personality::Balanced))).unwrap();
     assert_eq!(first.log, again.log);
     println!("{}", first.log);
     // Something happened: the kickoff was taken, robots touched the ball.
     let touches = first.events.iter().filter(|e| matches!(e, Event::Touch { .. })).count();
     assert!(touches >= 2, "{}", first.log);
-    let other = play(&game(8, 20.0, Side::Scripted)).unwrap();
+    let other = play(&game(8, 20.0, Side::Scripted(Personality::Balanced))).unwrap();
     assert_ne!(first.log, other.log);
 }
 
@@ -74,7 +75,7 @@ fn the_scripted_team_keeps_off_the_ball_when_the_rules_say_so() {
     // time to get clear of a ball that was near when it came), from the truth.
     let mut breaches = Vec::new();
     for seed in 1..=4 {
-        let record = play(&game(seed, 180.0, Side::Scripted)).unwrap();
+        let record = play(&game(seed, 180.0, Side::Scripted(Personality::Balanced))).unwrap();
         breaches.extend(
             record
                 .events
@@ -100,7 +101,7 @@ fn a_game_plays_two_halves_and_the_referee_restarts_it_with_placements_from_the_
     let mut halves = 0;
     let mut set_pieces = 0;
     for seed in 1..=2 {
-        let record = play(&game(seed, 120.0, Side::Scripted)).unwrap();
+        let record = play(&game(seed, 120.0, Side::Scripted(Personality::Balanced))).unwrap();
         // The break: HALT, then the second half's kickoff for yellow (blue had the first).
         let halt = record
             .events
@@ -142,4 +143,62 @@ fn a_game_plays_two_halves_and_the_referee_restarts_it_with_placements_from_the_
     assert_eq!(halves, 2, "the second half starts with the other team's kickoff");
     assert!(set_pieces >= 4, "{set_pieces} set pieces");
     assert!(placed_by_scripted >= 1, "the scripted team never placed the ball");
+}
+
+/// The scripted team attacks: it passes (and completes passes), chips, holds the ball in its
+/// dribbler in play, and shoots after receiving a pass; read from the truth over three games.
+#[test]
+fn the_scripted_team_attacks_with_passes_chips_and_shots_after_receiving() {
+    let (mut completed, mut chips, mut shots_after_receiving) = (0, 0, 0);
+    let mut held_in_play_s = 0.0;
+    for seed in 1..=3 {
+        let record = play_watching(&game(seed, 240.0, Side::Scripted(Personality::Balanced)), |sim| {
+            let in_play = matches!(
+                sim.referee_state().command,
+                RefereeCommand::NormalStart | RefereeCommand::ForceStart
+            );
+            if in_play && sim.ball().held_by().is_some_and(|(team, _)| team == TeamColor::Yellow) {
+                held_in_play_s += 0.001;
+            }
+        })
+        .unwrap();
+        let mut received: Option<(f64, u32)> = None;
+        let mut pass_kick: Option<f64> = None;
+        for event in &record.events {
+            match *event {
+                Event::Kick {
+                    t,
+                    team: TeamColor::Yellow,
+                    chip,
+                    kind,
+                    id,
+                    ..
+                } => {
+                    chips += usize::from(chip);
+                    let after_pass = received.is_some_and(|(at, receiver)| receiver == id && t - at < 2.0);
+                    if matches!(kind, KickKind::Shot { .. }) && after_pass {
+                        shots_after_receiving += 1;
+                    }
+                    pass_kick = Some(t);
+                }
+                Event::Pass {
+                    t,
+                    team: TeamColor::Yellow,
+                    end: PassEnd::Completed { receiver },
+                } => {
+                    completed += 1;
+                    received = pass_kick.map(|_| (t, receiver));
+                }
+                _ => {}
+            }
+        }
+    }
+    let summary = format!(
+        "{completed} passes completed, {chips} chips, {shots_after_receiving} shots after receiving, \
+         the ball held in a yellow dribbler in play for {held_in_play_s:.2} s"
+    );
+    assert!(completed >= 4, "{summary}");
+    assert!(chips >= 1, "{summary}");
+    assert!(shots_after_receiving >= 1, "{summary}");
+    assert!(held_in_play_s > 0.5, "{summary}");
 }

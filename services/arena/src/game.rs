@@ -9,7 +9,7 @@ use crate::stack::TeamStack;
 use prost::Message;
 use proto::sim::RobotControl;
 use simulator::{Simulator, SimulatorSetup, Stage, TeamColor};
-use stack_config::{SimulatorConfig, StackConfig};
+use stack_config::{Personality, SimulatorConfig, StackConfig};
 
 /// The physics step the runner observes at (s).
 const STEP_S: f64 = 0.001;
@@ -19,8 +19,8 @@ const STEP_S: f64 = 0.001;
 pub enum Side {
     /// Our stack with this configuration (its team colour and goal side are set by the game).
     Stack(Box<StackConfig>),
-    /// The built-in simulator's scripted opponent.
-    Scripted,
+    /// The built-in simulator's scripted opponent, defending the way the personality says.
+    Scripted(Personality),
 }
 
 /// A game to play.
@@ -71,14 +71,19 @@ pub fn play_watching(setup: &GameSetup, mut watch: impl FnMut(&Simulator)) -> Re
                 stack(y, TeamColor::Yellow, setup.seed),
             ],
             TeamColor::Blue,
-            false,
+            None,
         ),
-        (Side::Stack(b), Side::Scripted) => (vec![stack(b, TeamColor::Blue, setup.seed)], TeamColor::Blue, true),
-        (Side::Scripted, Side::Stack(y)) => (vec![stack(y, TeamColor::Yellow, setup.seed)], TeamColor::Yellow, true),
-        (Side::Scripted, Side::Scripted) => return Err(GameError::NoStack),
+        (Side::Stack(b), Side::Scripted(p)) => (vec![stack(b, TeamColor::Blue, setup.seed)], TeamColor::Blue, Some(*p)),
+        (Side::Scripted(p), Side::Stack(y)) => (
+            vec![stack(y, TeamColor::Yellow, setup.seed)],
+            TeamColor::Yellow,
+            Some(*p),
+        ),
+        (Side::Scripted(_), Side::Scripted(_)) => return Err(GameError::NoStack),
     };
     let mut config = SimulatorConfig {
-        scripted_opponent: scripted,
+        scripted_opponent: scripted.is_some(),
+        opponent: scripted.unwrap_or_default(),
         seed: setup.seed,
         ..setup.simulator.clone()
     };

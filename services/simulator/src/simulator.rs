@@ -133,7 +133,7 @@ impl Simulator {
         let opponent = config.scripted_opponent.then(|| {
             let team = setup.our_team.other();
             let own_goal_positive_x = (team == TeamColor::Blue) == blue_on_positive_half;
-            ScriptedOpponent::new(team, own_goal_positive_x, field, &params)
+            ScriptedOpponent::new(team, own_goal_positive_x, field, &params).with_personality(config.opponent)
         });
         let geometry = wire::geometry(&field, &params.ball, params.robot.body.radius);
         let mut simulator = Simulator {

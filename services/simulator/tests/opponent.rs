@@ -84,7 +84,9 @@ fn during_our_free_kick_the_opponent_keeps_goal_defends_marks_and_walls() {
                 );
                 assert_ne!(*target, 1, "the free-kick taker is left to the wall");
             }
-            Tactic::Attacker | Tactic::Placer | Tactic::Off => panic!("no {tactic:?} during our free kick"),
+            Tactic::Attacker | Tactic::Placer | Tactic::Support | Tactic::Off => {
+                panic!("no {tactic:?} during our free kick")
+            }
         }
     }
     let count = |f: fn(&Tactic) -> bool| tactics.iter().filter(|(_, t)| f(t)).count();
@@ -233,11 +235,10 @@ fn the_opponent_takes_its_own_kickoff_after_normal_start() {
         "the kicker waits at the ball"
     );
     run(&mut sim, 1.5, |_| {});
+    // Taken (a shot or a pass to a supporter), forward: yellow attacks the goal at -x.
     assert!(
-        sim.ball().pos.norm() > 0.5,
+        sim.ball().pos.norm() > 0.3 && sim.ball().pos.x < 0.0,
         "the kickoff was taken: ball at {:?}",
         sim.ball().pos
     );
-    // Yellow attacks the goal at -x.
-    assert!(sim.ball().vel.x < 0.0 || sim.ball().pos.x < -0.5);
 }

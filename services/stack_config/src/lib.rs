@@ -11,7 +11,7 @@ mod stages;
 
 pub use process::{ProcessConfig, Processes, RestartPolicy};
 pub use referee::{BallPlacement, RefereeRules};
-pub use simulator::{Division, Preset, Realism, RealismOverrides, SimulatorConfig};
+pub use simulator::{Division, Personality, Preset, Realism, RealismOverrides, SimulatorConfig};
 pub use stages::{
     BallModelConfig, EstimatorConfig, MotionConfig, RadioBackend, RadioConfig, StrategyConfig, VisionConfig,
 };

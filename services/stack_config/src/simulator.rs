@@ -21,6 +21,51 @@ pub enum Preset {
     Realistic,
 }
 
+/// How the scripted opponent spreads its robots over the seed's tactics (`[simulator]
+/// opponent`); each robot's tactic is published as truth.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Personality {
+    /// A keeper, one primary defender, one attacker and markers for the rest; one robot forms
+    /// the wall at the rivals' free kicks.
+    #[default]
+    Balanced,
+    /// Every field robot not at the ball marks a rival: no primary defender.
+    Marking,
+    /// No marking: the keeper, the attacker and the rest spread along the defense area.
+    Zonal,
+    /// Like `balanced` in play, three in the wall at the rivals' free kicks.
+    WallHeavy,
+    /// Two at the ball (the attacker and a presser marking the rival nearest to it), one
+    /// primary defender, markers for the rest.
+    Aggressive,
+}
+
+impl Personality {
+    pub const ALL: [Personality; 5] = [
+        Personality::Balanced,
+        Personality::Marking,
+        Personality::Zonal,
+        Personality::WallHeavy,
+        Personality::Aggressive,
+    ];
+
+    /// The name in the configuration and on the arena's command line.
+    pub fn name(self) -> &'static str {
+        match self {
+            Personality::Balanced => "balanced",
+            Personality::Marking => "marking",
+            Personality::Zonal => "zonal",
+            Personality::WallHeavy => "wall-heavy",
+            Personality::Aggressive => "aggressive",
+        }
+    }
+
+    pub fn from_name(name: &str) -> Option<Personality> {
+        Self::ALL.into_iter().find(|p| p.name() == name)
+    }
+}
+
 /// The truth's departures from the stack's models, in the robots, the ball and the kicker.
 /// Every draw comes from the simulator's seed.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -217,8 +262,10 @@ pub struct SimulatorConfig {
     /// The built-in referee's rules (`[simulator.referee]`).
     pub referee: RefereeRules,
     /// Whether the team that is not `stack.team_color` is played by the built-in scripted
-    /// opponent.
+    /// opponent ...
     pub scripted_opponent: bool,
+    /// ... and how it defends.
+    pub opponent: Personality,
     pub seed: u64,
     /// Lockstep: instead of following the wall clock, the binary advances the simulation by one
     /// camera period (1 / `camera_rate_hz`) for every `RobotControl` packet of our team, so
@@ -277,6 +324,7 @@ impl Default for SimulatorConfig {
             referee_rate_hz: 10.0,
             referee: RefereeRules::default(),
             scripted_opponent: true,
+            opponent: Personality::Balanced,
             seed: 1,
             lockstep: false,
             lockstep_timeout_ms: 50.0,

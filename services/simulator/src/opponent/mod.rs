@@ -15,11 +15,13 @@ use domain::game::RefereeCommand;
 use domain::geometry::{cross, wrap_angle};
 use domain::rules::{STOP_BALL_DISTANCE, STOP_MAX_SPEED};
 use domain::{Field, Vec2, ROBOT};
-use stack_config::TeamColor;
+use stack_config::{Personality, TeamColor};
 use std::collections::BTreeMap;
 use std::f64::consts::PI;
 
+mod attack;
 mod restarts;
+use attack::{Play, Shape, CHIP_ANGLE};
 use restarts::PLACER_DRIBBLER_RPM;
 
 /// The behaviour a scripted robot runs.
@@ -37,6 +39,8 @@ pub enum Tactic {
     Attacker,
     /// Brings the ball to the referee's spot for its team's free kick.
     Placer,
+    /// Offers itself for a pass while its team has the ball, and receives it.
+    Support,
     /// Off the field while a yellow card runs.
     Off,
 }
@@ -144,8 +148,23 @@ struct Intent {
     target: Vec2,
     orientation: f64,
     kick_speed: f64,
-    /// Dribbler on (the ball placer).
+    /// Dribbler on (placing, receiving, dribbling).
     dribble: bool,
+    /// The kick is a chip.
+    chip: bool,
+}
+
+impl Intent {
+    /// Stand at `target` facing `ball`, nothing more.
+    fn watching(target: Vec2, ball: Vec2) -> Intent {
+        Intent {
+            target,
+            orientation: angle_of(ball - target),
+            kick_speed: 0.0,
+            dribble: false,
+            chip: false,
+        }
+    }
 }
 
 /// A robot in the team frame.
@@ -170,6 +189,13 @@ pub struct ScriptedOpponent {
     /// The robots' command latency (s): every robot is seen where it will be when the command
     /// acts (at its velocity), so that the proportional control does not swing.
     latency: f64,
+    personality: Personality,
+    /// The robot that attacked at the last decision (kept unless another is clearly nearer).
+    attacker_id: Option<u32>,
+    /// Where the attacker took the ball in its dribbler (the rules limit dribbling to 1 m).
+    dribble_from: Option<Vec2>,
+    /// The team has the ball (its robot is the nearest to it).
+    attacking: bool,
     /// The mode of the last decision.
     last_mode: Option<Mode>,
     /// The robot that took our last set piece, kept off the ball until another robot touches
@@ -186,6 +212,10 @@ impl ScriptedOpponent {
             touch_distance: robot_front_touch_distance(params),
             tactics: Vec::new(),
             marks: BTreeMap::new(),
+            personality: Personality::Balanced,
+            attacker_id: None,
+            dribble_from: None,
+            attacking: false,
             last_mode: None,
             barred: None,
             latency: params.robot.command_latency_us as f64 * 1e-6,
@@ -194,6 +224,12 @@ impl ScriptedOpponent {
 
     pub fn team(&self) -> TeamColor {
         self.team
+    }
+
+    /// The team defending the way `personality` says.
+    pub fn with_personality(mut self, personality: Personality) -> Self {
+        self.personality = personality;
+        self
     }
 
     /// The team defends the goal at positive x (the teams change sides at halftime).
@@ -228,6 +264,7 @@ impl ScriptedOpponent {
             return own.iter().map(|r| (r.id, ActuatorCommand::stop())).collect();
         }
         self.follow_kicker(mode, inputs.last_touch);
+        self.attacking = Self::has_ball(&own, &rivals, ball);
         if let Some(barred) = self.barred {
             // The set piece's kicker plays on as a supporter: the next robot attacks.
             if let Some(i) = own.iter().position(|r| r.id == barred) {
@@ -245,7 +282,8 @@ impl ScriptedOpponent {
         self.assign_tactics(mode, &own, &rivals, ball);
         self.tactics.extend(off.iter().map(|r| (r.id, Tactic::Off)));
         let everyone: Vec<Body> = own.iter().chain(&off).chain(rivals.iter()).copied().collect();
-        let holding = |id: u32| inputs.ball_holder == Some((self.team, id));
+        let team = self.team;
+        let holding = |id: u32| inputs.ball_holder == Some((team, id));
         let mut commands = Vec::new();
         let mut wall_index = 0;
         let mut defense_index = 0;
@@ -274,8 +312,20 @@ impl ScriptedOpponent {
                         } => Mode::Play,
                         other => other,
                     };
-                    self.attacker(robot, ball, playing, &rivals)
+                    let play = Play {
+                        robot,
+                        ball,
+                        ball_vel,
+                        own: &own,
+                        rivals: &rivals,
+                        holding: holding(robot.id),
+                    };
+                    match playing {
+                        Mode::Play | Mode::OwnSetPiece => self.attack(&play),
+                        other => self.attacker(robot, ball, other, &rivals),
+                    }
                 }
+                Tactic::Support => self.support(robot, ball, ball_vel, &rivals),
                 Tactic::Placer => match mode {
                     Mode::OwnPlacement { spot } => self.placer(robot, ball, spot, holding(robot.id)),
                     _ => self.attacker(robot, ball, mode, &rivals),
@@ -297,7 +347,8 @@ impl ScriptedOpponent {
                 Mode::RivalPlacement { spot } => closest_on_segment(robot.pos, ball_ahead, spot),
                 _ => ball_ahead,
             });
-            let command = if tactic == Tactic::Placer && holding(robot.id) && intent.dribble {
+            let carrying = matches!(tactic, Tactic::Placer | Tactic::Attacker) && holding(robot.id) && intent.dribble;
+            let command = if carrying {
                 self.carry(robot, &intent)
             } else {
                 self.drive(robot, &intent, speed_limit, &everyone, keep_off)
@@ -386,8 +437,10 @@ impl ScriptedOpponent {
             .map_or(Tactic::PrimaryDefense, |(_, t)| *t)
     }
 
-    /// Robot 0 keeps the goal (the referee names it), the next defends the area, the next
-    /// attacks (or forms the wall at a rival free kick), and the rest mark rival robots.
+    /// Robot 0 keeps the goal (the referee names it); of the field robots the one nearest the
+    /// ball attacks (or forms the wall at a rival free kick, or places the ball), the first
+    /// by id defend the area, and the rest mark rival robots, in the numbers the personality
+    /// gives. With the ball, the markers offer themselves for passes instead.
     fn assign_tactics(&mut self, mode: Mode, own: &[Body], rivals: &[Body], ball: Vec2) {
         let wall_time = matches!(
             mode,
@@ -396,25 +449,53 @@ impl ScriptedOpponent {
                     rival_free_kick_next: true
                 }
         );
+        let shape = Shape::of(self.personality, wall_time);
         let mut tactics = Vec::new();
-        let mut markers = Vec::new();
-        let mut field_rank = 0;
+        let mut field: Vec<&Body> = Vec::new();
         for robot in own {
             if robot.id == 0 {
                 tactics.push((0, Tactic::Goalkeeper));
-                continue;
+            } else {
+                field.push(robot);
             }
-            let tactic = match field_rank {
-                0 => Some(Tactic::PrimaryDefense),
-                1 if wall_time => Some(Tactic::Wall),
-                1 if matches!(mode, Mode::OwnPlacement { .. }) => Some(Tactic::Placer),
-                1 => Some(Tactic::Attacker),
-                _ => None,
+        }
+        let attacker = self.choose_attacker(&field, ball);
+        field.retain(|r| Some(r.id) != attacker);
+        if let Some(id) = attacker {
+            let tactic = match mode {
+                _ if wall_time => Tactic::Wall,
+                Mode::OwnPlacement { .. } => Tactic::Placer,
+                _ => Tactic::Attacker,
             };
-            field_rank += 1;
-            match tactic {
-                Some(tactic) => tactics.push((robot.id, tactic)),
-                None => markers.push(robot.id),
+            tactics.push((id, tactic));
+        }
+        let mut markers = Vec::new();
+        let mut walls = usize::from(attacker.is_some() && wall_time);
+        let mut defenders = 0;
+        let presser = shape.presser.then(|| {
+            rivals
+                .iter()
+                .filter(|r| r.id != 0)
+                .min_by(|a, b| (a.pos - ball).norm().total_cmp(&(b.pos - ball).norm()))
+                .map(|r| r.id)
+        });
+        let mut presser = presser.flatten();
+        let attacking = self.attacking && matches!(mode, Mode::Play | Mode::OwnSetPiece);
+        for robot in field {
+            if defenders < shape.defenders {
+                defenders += 1;
+                tactics.push((robot.id, Tactic::PrimaryDefense));
+            } else if walls < shape.walls {
+                walls += 1;
+                tactics.push((robot.id, Tactic::Wall));
+            } else if let Some(target) = presser.take() {
+                tactics.push((robot.id, Tactic::Mark(target)));
+            } else if !shape.marks {
+                tactics.push((robot.id, Tactic::PrimaryDefense));
+            } else if attacking {
+                tactics.push((robot.id, Tactic::Support));
+            } else {
+                markers.push(robot.id);
             }
         }
         // Rivals worth marking: not their goalkeeper, not the free-kick taker (the wall covers
@@ -428,7 +509,14 @@ impl ScriptedOpponent {
             })
             .flatten()
             .map(|r| r.id);
-        let mut threats: Vec<&Body> = rivals.iter().filter(|r| r.id != 0 && Some(r.id) != kicker).collect();
+        let pressed = tactics.iter().find_map(|(_, t)| match t {
+            Tactic::Mark(target) => Some(*target),
+            _ => None,
+        });
+        let mut threats: Vec<&Body> = rivals
+            .iter()
+            .filter(|r| r.id != 0 && Some(r.id) != kicker && Some(r.id) != pressed)
+            .collect();
         threats.sort_by(|a, b| (a.pos - own_goal).norm().total_cmp(&(b.pos - own_goal).norm()));
         threats.truncate(markers.len());
         let threat_ids: Vec<u32> = threats.iter().map(|r| r.id).collect();
@@ -487,6 +575,7 @@ impl ScriptedOpponent {
             orientation: facing,
             kick_speed: 0.0,
             dribble: false,
+            chip: false,
         }
     }
 
@@ -514,12 +603,7 @@ impl ScriptedOpponent {
             target += Vec2::new(-direction.y, direction.x) * (side * step);
         }
         target = self.outside_own_defense_area(target, DEFENSE_MARGIN);
-        Intent {
-            target,
-            orientation: angle_of(ball - target),
-            kick_speed: 0.0,
-            dribble: false,
-        }
+        Intent::watching(target, ball)
     }
 
     fn mark(&self, marked: Vec2, ball: Vec2) -> Intent {
@@ -527,12 +611,7 @@ impl ScriptedOpponent {
         // Between the marked robot and both the ball (pass) and our goal (shot).
         let blend = unit_or(ball - marked, Vec2::zeros()) + unit_or(goal - marked, Vec2::zeros());
         let target = marked + unit_or(blend, unit_or(goal - marked, -Vec2::x())) * MARK_DISTANCE;
-        Intent {
-            target,
-            orientation: angle_of(ball - target),
-            kick_speed: 0.0,
-            dribble: false,
-        }
+        Intent::watching(target, ball)
     }
 
     fn wall(&self, ball: Vec2, index: usize) -> Intent {
@@ -545,12 +624,7 @@ impl ScriptedOpponent {
             0.19 * index.div_ceil(2) as f64 * if index % 2 == 1 { 1.0 } else { -1.0 }
         };
         let target = ball + toward_goal * WALL_DISTANCE + side * offset;
-        Intent {
-            target,
-            orientation: angle_of(ball - target),
-            kick_speed: 0.0,
-            dribble: false,
-        }
+        Intent::watching(target, ball)
     }
 
     fn attacker(&self, robot: &Body, ball: Vec2, mode: Mode, rivals: &[Body]) -> Intent {
@@ -563,6 +637,7 @@ impl ScriptedOpponent {
                     orientation: 0.0,
                     kick_speed: 0.0,
                     dribble: false,
+                    chip: false,
                 }
             }
             Mode::Play | Mode::OwnSetPiece => {
@@ -581,12 +656,7 @@ impl ScriptedOpponent {
                 // Waiting: between the ball and our goal, at the distance the rules ask for.
                 let goal = Vec2::new(-self.field.half_length(), 0.0);
                 let target = ball + unit_or(goal - ball, -Vec2::x()) * (BALL_KEEP_OFF + 0.05);
-                Intent {
-                    target,
-                    orientation: angle_of(ball - target),
-                    kick_speed: 0.0,
-                    dribble: false,
-                }
+                Intent::watching(target, ball)
             }
         }
     }
@@ -606,6 +676,7 @@ impl ScriptedOpponent {
                 orientation,
                 kick_speed,
                 dribble: false,
+                chip: false,
             };
         }
         let staging = ball - direction * (self.touch_distance + 0.08);
@@ -621,6 +692,7 @@ impl ScriptedOpponent {
             orientation,
             kick_speed: 0.0,
             dribble: false,
+            chip: false,
         }
     }
 
@@ -768,7 +840,7 @@ impl ScriptedOpponent {
                 angular: field_angular,
             },
             kick_speed: intent.kick_speed,
-            kick_angle: 0.0,
+            kick_angle: if intent.chip { CHIP_ANGLE } else { 0.0 },
             dribbler_rpm: if intent.dribble { PLACER_DRIBBLER_RPM } else { 0.0 },
         }
     }

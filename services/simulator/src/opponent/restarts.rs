@@ -19,6 +19,8 @@ const CARRY_SPEED: f64 = 0.8;
 /// on the spot (1/s).
 const CARRY_DECEL: f64 = 1.0;
 const CARRY_GAIN: f64 = 2.0;
+/// A held ball is turned with at most this angular speed (rad/s): its grip holds it.
+const HELD_TURN_RATE: f64 = 2.0;
 /// While carrying, a command differs from the robot's velocity by at most this (m/s): a robot
 /// that follows its command with a lag then accelerates gently (0.03 m/s over a 50 ms lag is
 /// 0.6 m/s^2), one that follows at once within 3 m/s^2 at 100 Hz.
@@ -50,6 +52,7 @@ impl ScriptedOpponent {
                 orientation: facing,
                 kick_speed: 0.0,
                 dribble: false,
+                chip: false,
             };
         }
         if holding {
@@ -59,6 +62,7 @@ impl ScriptedOpponent {
                 orientation: robot.orientation,
                 kick_speed: 0.0,
                 dribble: true,
+                chip: false,
             };
         }
         let direction = unit_or(to_ball, Vec2::x());
@@ -74,11 +78,12 @@ impl ScriptedOpponent {
             orientation: facing,
             kick_speed: 0.0,
             dribble: true,
+            chip: false,
         }
     }
 
-    /// Carrying the ball: toward the intent without turning, braking gently so the dribbler
-    /// keeps it.
+    /// Carrying the ball: toward the intent, braking gently and turning slowly so the
+    /// dribbler keeps it.
     pub(super) fn carry(&self, robot: &Body, intent: &Intent) -> ActuatorCommand {
         let error = intent.target - robot.pos;
         let distance = error.norm();
@@ -92,9 +97,11 @@ impl ScriptedOpponent {
             motion: MotionRequest::Global {
                 vx: velocity.x,
                 vy: velocity.y,
-                angular: 0.0,
+                angular: (wrap_angle(intent.orientation - robot.orientation) * 6.0)
+                    .clamp(-HELD_TURN_RATE, HELD_TURN_RATE)
+                    * self.flip,
             },
-            kick_speed: 0.0,
+            kick_speed: intent.kick_speed,
             kick_angle: 0.0,
             dribbler_rpm: PLACER_DRIBBLER_RPM,
         }
@@ -121,6 +128,7 @@ impl ScriptedOpponent {
             orientation: 0.0,
             kick_speed: 0.0,
             dribble: false,
+            chip: false,
         }
     }
 

@@ -41,25 +41,47 @@ fn six_blue() -> Vec<(u32, Vec2)> {
         .collect()
 }
 
-#[test]
-fn in_play_the_team_keeps_goal_defends_attacks_and_marks() {
-    let mut team = opponent();
+fn decide_at(team: &mut ScriptedOpponent, ball: Vec2, referee: RefereeView) -> Vec<(u32, Tactic)> {
     let all = robots(&six_yellow(), &six_blue());
     let inputs = OpponentInputs {
-        ball_pos: Vec2::new(0.5, 0.5),
+        ball_pos: ball,
         ball_vel: Vec2::zeros(),
         robots: &all,
         ball_holder: None,
         last_touch: None,
-        referee: view(RefereeCommand::ForceStart, false),
+        referee,
     };
-    let commands = team.decide(&inputs);
-    assert_eq!(commands.len(), 6);
-    let tactics = team.tactics();
+    assert_eq!(team.decide(&inputs).len(), 6);
+    team.tactics()
+}
+
+/// How many robots run each tactic: goalkeeper, primary defense, attacker, wall, mark, support.
+fn counts(tactics: &[(u32, Tactic)]) -> [usize; 6] {
+    let mut counts = [0; 6];
+    for (_, t) in tactics {
+        counts[match t {
+            Tactic::Goalkeeper => 0,
+            Tactic::PrimaryDefense => 1,
+            Tactic::Attacker => 2,
+            Tactic::Wall => 3,
+            Tactic::Mark(_) => 4,
+            Tactic::Support => 5,
+            other => panic!("{other:?} in play"),
+        }] += 1;
+    }
+    counts
+}
+
+#[test]
+fn in_play_the_team_keeps_goal_defends_attacks_and_marks() {
+    let mut team = opponent();
+    // Blue (robot 3 at 0.1, -0.3) is nearer the ball than any yellow robot: yellow defends.
+    let tactics = decide_at(&mut team, Vec2::new(0.5, 0.5), view(RefereeCommand::ForceStart, false));
     assert_eq!(tactics[0], (0, Tactic::Goalkeeper));
-    assert_eq!(tactics[1], (1, Tactic::PrimaryDefense));
-    assert_eq!(tactics[2], (2, Tactic::Attacker));
-    let marked: Vec<u32> = tactics[3..]
+    // The yellow robot nearest the ball attacks, the first of the others by id defends.
+    assert_eq!(tactics[1], (1, Tactic::Attacker));
+    assert_eq!(tactics[2], (2, Tactic::PrimaryDefense));
+    let mut marked: Vec<u32> = tactics[3..]
         .iter()
         .map(|(_, t)| match t {
             Tactic::Mark(id) => *id,
@@ -67,33 +89,73 @@ fn in_play_the_team_keeps_goal_defends_attacks_and_marks() {
         })
         .collect();
     // Yellow defends +x: the three blue robots nearest to it are marked, never the keeper.
-    let mut sorted = marked.clone();
-    sorted.sort();
-    assert_eq!(sorted, vec![3, 4, 5]);
+    marked.sort();
+    assert_eq!(marked, vec![3, 4, 5]);
 }
 
 #[test]
 fn at_a_rival_free_kick_one_robot_forms_the_wall() {
     let mut team = opponent();
-    let all = robots(&six_yellow(), &six_blue());
     let ball = Vec2::new(1.0, -1.0);
-    let inputs = OpponentInputs {
-        ball_pos: ball,
-        ball_vel: Vec2::zeros(),
-        robots: &all,
-        ball_holder: None,
-        last_touch: None,
-        referee: view(RefereeCommand::DirectFree(domain::game::Color::Blue), true),
-    };
-    team.decide(&inputs);
-    let tactics = team.tactics();
-    assert_eq!(tactics[2], (2, Tactic::Wall));
-    assert!(tactics.iter().filter(|(_, t)| matches!(t, Tactic::Mark(_))).count() == 3);
+    let tactics = decide_at(
+        &mut team,
+        ball,
+        view(RefereeCommand::DirectFree(domain::game::Color::Blue), true),
+    );
+    assert_eq!(tactics[1], (1, Tactic::Wall), "the robot nearest the ball");
+    assert_eq!(counts(&tactics), [1, 1, 0, 1, 3, 0]);
     // The wall stands on the line from the ball to yellow's goal (+x), 0.65 m from the ball.
     let wall = team.wall(team.to_team(ball), 0);
     let field_target = team.to_team(wall.target);
     let toward_goal = (Vec2::new(4.5, 0.0) - ball).normalize();
     assert!((field_target - (ball + toward_goal * WALL_DISTANCE)).norm() < 1e-9);
+}
+
+#[test]
+fn each_personality_spreads_the_team_over_the_tactics_its_own_way() {
+    // [goalkeeper, primary defense, attacker, wall, mark, support] in play and at a rival free kick.
+    let cases = [
+        (Personality::Balanced, [1, 1, 1, 0, 3, 0], [1, 1, 0, 1, 3, 0]),
+        (Personality::Marking, [1, 0, 1, 0, 4, 0], [1, 0, 0, 1, 4, 0]),
+        (Personality::Zonal, [1, 4, 1, 0, 0, 0], [1, 4, 0, 1, 0, 0]),
+        (Personality::WallHeavy, [1, 1, 1, 0, 3, 0], [1, 1, 0, 3, 1, 0]),
+        (Personality::Aggressive, [1, 1, 1, 0, 3, 0], [1, 1, 0, 1, 3, 0]),
+    ];
+    let free_kick = view(RefereeCommand::DirectFree(domain::game::Color::Blue), true);
+    for (personality, in_play, at_free_kick) in cases {
+        let mut team = opponent().with_personality(personality);
+        let play = decide_at(&mut team, Vec2::new(0.5, 0.5), view(RefereeCommand::ForceStart, false));
+        assert_eq!(counts(&play), in_play, "{personality:?} in play: {play:?}");
+        let mut team = opponent().with_personality(personality);
+        let set_piece = decide_at(&mut team, Vec2::new(1.0, -1.0), free_kick);
+        assert_eq!(
+            counts(&set_piece),
+            at_free_kick,
+            "{personality:?} at their free kick: {set_piece:?}"
+        );
+    }
+    // The aggressive presser marks the rival nearest the ball (blue 1 at -1.3, 0.9), whom
+    // the balanced team leaves alone (it marks those nearest its goal).
+    let marked = |personality| -> Vec<u32> {
+        let mut team = opponent().with_personality(personality);
+        let play = decide_at(&mut team, Vec2::new(-1.3, 1.2), view(RefereeCommand::ForceStart, false));
+        play.iter()
+            .filter_map(|(_, t)| match t {
+                Tactic::Mark(id) => Some(*id),
+                _ => None,
+            })
+            .collect()
+    };
+    assert!(marked(Personality::Aggressive).contains(&1));
+    assert!(!marked(Personality::Balanced).contains(&1));
+}
+
+#[test]
+fn with_the_ball_the_markers_offer_themselves_for_passes() {
+    let mut team = opponent();
+    // Yellow robot 1 (1.5, -0.5) is the nearest to this ball.
+    let tactics = decide_at(&mut team, Vec2::new(1.6, -0.6), view(RefereeCommand::ForceStart, false));
+    assert_eq!(counts(&tactics), [1, 1, 1, 0, 0, 3], "{tactics:?}");
 }
 
 #[test]
