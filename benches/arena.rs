@@ -2,15 +2,17 @@
 //! table of what happened in them, read from the simulator's truth.
 //!
 //! `cargo bench -p benches --bench arena -- [--games N] [--seed S] [--half-minutes M]
-//! [--blue PLAYER] [--yellow PLAYER] [--preset realistic|ideal]
-//! [--json FILE]`
+//! [--blue PLAYER] [--yellow PLAYER] [--preset realistic|ideal] [--scenario NAME
+//! [--trial-seconds T]] [--json FILE]`
 //!
 //! `baseline` is today's stack with `config/sim.toml` (the realistic simulator); `scripted` the
 //! built-in scripted opponent (`balanced`), or one of its personalities by name: `marking`,
 //! `zonal`, `wall-heavy`, `aggressive`. Game g plays seed S + g: two halves of M simulated minutes
-//! (default 1), the teams changing sides at the break.
+//! (default 1), the teams changing sides at the break. `--scenario` plays `--games` trials of
+//! one situation instead (`our-free-kick`, `their-free-kick`, `their-attack`; blue is "our"),
+//! each `--trial-seconds` (10) long from a spot drawn from its seed, and prints how they ended.
 
-use arena::{play, GameRecord, GameSetup, Side, TeamStats};
+use arena::{play, Event, GameRecord, GameSetup, Scenario, SetPieceEnd, Side, TeamStats};
 use benches::{date, machine, wilson};
 use integration_tests::workspace;
 use simulator::FoulKind;
@@ -26,6 +28,8 @@ struct Args {
     blue: String,
     yellow: String,
     preset: Option<Preset>,
+    scenario: Option<Scenario>,
+    trial_seconds: f64,
     json: Option<std::path::PathBuf>,
 }
 
@@ -37,6 +41,8 @@ fn args() -> Args {
         blue: "baseline".into(),
         yellow: "scripted".into(),
         preset: None,
+        scenario: None,
+        trial_seconds: 10.0,
         json: None,
     };
     let mut it = std::env::args().skip(1);
@@ -49,6 +55,13 @@ fn args() -> Args {
             "--blue" => args.blue = value(),
             "--yellow" => args.yellow = value(),
             "--json" => args.json = Some(value().into()),
+            "--trial-seconds" => args.trial_seconds = value().parse().expect("--trial-seconds T"),
+            "--scenario" => {
+                let name = value();
+                args.scenario = Some(Scenario::from_name(&name).unwrap_or_else(|| {
+                    panic!("--scenario {}, got {name}", Scenario::ALL.map(Scenario::name).join("|"))
+                }))
+            }
             "--preset" => {
                 args.preset = Some(match value().as_str() {
                     "realistic" => Preset::Realistic,
@@ -120,6 +133,25 @@ fn passes(records: &[GameRecord], blue: bool) -> String {
     )
 }
 
+/// How long receivers stood where they took the ball before it came: the arrival difference
+/// of ball and receiver (0: they came together).
+fn receptions(records: &[GameRecord], team: simulator::TeamColor) -> String {
+    let mut waits: Vec<f64> = records
+        .iter()
+        .flat_map(|r| &r.events)
+        .filter_map(|e| match e {
+            Event::Reception { team: t, waited_s, .. } if *t == team => Some(*waited_s),
+            _ => None,
+        })
+        .collect();
+    if waits.is_empty() {
+        return "-".into();
+    }
+    waits.sort_by(f64::total_cmp);
+    let at = |q: f64| waits[((waits.len() - 1) as f64 * q).round() as usize];
+    format!("{:.2}, {:.2} (n {})", at(0.5), at(0.9), waits.len())
+}
+
 fn main() {
     let args = args();
     let mut config = stack_config::load(&workspace().join("config/sim.toml")).unwrap_or_else(|e| panic!("{e}"));
@@ -129,10 +161,14 @@ fn main() {
     let setups: Vec<GameSetup> = (0..args.games)
         .map(|g| GameSetup {
             seed: args.seed + g as u64,
-            duration_s: 2.0 * args.half_minutes * 60.0,
+            duration_s: match args.scenario {
+                Some(_) => args.trial_seconds,
+                None => 2.0 * args.half_minutes * 60.0,
+            },
             simulator: config.simulator.clone(),
             blue: side(&args.blue),
             yellow: side(&args.yellow),
+            scenario: args.scenario,
         })
         .collect();
     let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
@@ -166,9 +202,12 @@ fn main() {
     println!("- machine: {}", machine());
     println!("- date: {} (UTC)", date());
     println!(
-        "- {} games of two halves of {} simulated minutes, seeds {}-{}, simulator preset {:?}",
+        "- {} {}, seeds {}-{}, simulator preset {:?}",
         records.len(),
-        args.half_minutes,
+        match args.scenario {
+            Some(s) => format!("trials of {} s of the scenario {}", args.trial_seconds, s.name()),
+            None => format!("games of two halves of {} simulated minutes", args.half_minutes),
+        },
         args.seed,
         args.seed + args.games as u64 - 1,
         config.simulator.preset
@@ -179,6 +218,10 @@ fn main() {
         simulated / wall,
         simulated / wall / threads as f64
     );
+    if let Some(scenario) = args.scenario {
+        scenario_table(scenario, &records);
+        return;
+    }
     let (mut wins, mut draws, mut losses) = (0, 0, 0);
     for r in &records {
         match r.blue.goals.cmp(&r.yellow.goals) {
@@ -234,6 +277,11 @@ fn main() {
         passes(&records, true),
         passes(&records, false)
     );
+    println!(
+        "| receiver's wait for the ball, completed passes (median, p90 s) | {} | {} |",
+        receptions(&records, simulator::TeamColor::Blue),
+        receptions(&records, simulator::TeamColor::Yellow)
+    );
     if let Some(path) = args.json {
         let games: Vec<serde_json::Value> = records
             .iter()
@@ -255,5 +303,64 @@ fn main() {
             .collect();
         let out = serde_json::json!({"blue": args.blue, "yellow": args.yellow, "games": games, "wall_s": wall});
         std::fs::write(&path, serde_json::to_string_pretty(&out).unwrap()).expect("--json FILE is writable");
+    }
+}
+
+/// How the trials of a scenario ended: goals of the favoured team and of the other, shots,
+/// and for a free kick how the set piece ended, each with Wilson's interval.
+fn scenario_table(scenario: Scenario, records: &[GameRecord]) {
+    let n = records.len();
+    let attacker_blue = scenario.attacker() == simulator::TeamColor::Blue;
+    let pick = |r: &GameRecord, attacker: bool| if attacker == attacker_blue { r.blue } else { r.yellow };
+    let share = |k: usize| {
+        let (lo, hi) = wilson(k, n);
+        format!(
+            "{k} / {n} ({:.0} %, {:.0}-{:.0} %)",
+            100.0 * k as f64 / n as f64,
+            lo * 100.0,
+            hi * 100.0
+        )
+    };
+    let count = |f: &dyn Fn(&GameRecord) -> bool| records.iter().filter(|r| f(r)).count();
+    println!("| trials ending in (Wilson 95 %) | |");
+    println!("|---|---|");
+    println!(
+        "| a goal by {} (the favoured side) | {} |",
+        if attacker_blue { "blue" } else { "yellow" },
+        share(count(&|r| pick(r, true).goals > 0))
+    );
+    println!(
+        "| a goal by the other side | {} |",
+        share(count(&|r| pick(r, false).goals > 0))
+    );
+    println!(
+        "| a shot by the favoured side | {} |",
+        share(count(&|r| pick(r, true).shots > 0))
+    );
+    println!(
+        "| a shot on target by the favoured side | {} |",
+        share(count(&|r| pick(r, true).shots_on_target > 0))
+    );
+    if scenario != Scenario::TheirAttack {
+        let ends = [
+            (SetPieceEnd::Goal, "the set piece scored"),
+            (SetPieceEnd::Lost, "the set piece lost (the rivals touched first)"),
+            (SetPieceEnd::Out, "the set piece out"),
+            (SetPieceEnd::Stopped, "the set piece stopped by the referee"),
+            (SetPieceEnd::NotTaken, "the set piece not taken in time"),
+            (SetPieceEnd::Kept, "the set piece kept 10 s"),
+        ];
+        for (end, name) in ends {
+            let k = count(&|r| {
+                r.events
+                    .iter()
+                    .find_map(|e| match e {
+                        Event::SetPiece { end, .. } => Some(*end),
+                        _ => None,
+                    })
+                    .is_some_and(|first| first == end)
+            });
+            println!("| {name} | {} |", share(k));
+        }
     }
 }

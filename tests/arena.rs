@@ -1,7 +1,7 @@
 //! The in-process game runner: deterministic for a seed, both teams played by the stack in
 //! self-play, events read from the truth.
 
-use arena::{play, play_watching, Event, GameSetup, KickKind, PassEnd, Side};
+use arena::{play, play_watching, Event, GameSetup, KickKind, PassEnd, Scenario, Side};
 use domain::game::{Color, RefereeCommand};
 use integration_tests::workspace;
 use simulator::TeamColor;
@@ -17,6 +17,7 @@ fn game(seed: u64, seconds: f64, yellow: Side) -> GameSetup {
         simulator: config.simulator.clone(),
         blue: Side::Stack(Box::new(config)),
         yellow,
+        scenario: None,
     }
 }
 
@@ -201,4 +202,41 @@ fn the_scripted_team_attacks_with_passes_chips_and_shots_after_receiving() {
     assert!(chips >= 1, "{summary}");
     assert!(shots_after_receiving >= 1, "{summary}");
     assert!(held_in_play_s > 0.5, "{summary}");
+}
+
+/// A scenario's trials start where its seed puts the ball, with the situation it names.
+#[test]
+fn a_scenario_plays_its_situation_from_the_spot_its_seed_draws() {
+    for seed in 1..=2 {
+        let mut setup = game(seed, 10.0, Side::Scripted(Personality::WallHeavy));
+        setup.scenario = Some(Scenario::OurFreeKick);
+        let mut start = None;
+        let record = play_watching(&setup, |sim| {
+            start.get_or_insert((sim.ball().pos, sim.referee_state().command));
+        })
+        .unwrap();
+        let (ball, command) = start.unwrap();
+        let spot = Scenario::OurFreeKick.spot(seed, 3.0);
+        assert!((ball - spot).norm() < 1e-6 && spot.x > 1.4, "{ball:?} {spot:?}");
+        assert_eq!(command, RefereeCommand::DirectFree(Color::Blue));
+        assert!((record.simulated_s - 10.0).abs() < 0.01, "{}", record.simulated_s);
+        // Blue's free kick is followed to its end, or still open at the trial's end.
+        let set_pieces: Vec<&Event> = record
+            .events
+            .iter()
+            .filter(|e| matches!(e, Event::SetPiece { .. }))
+            .collect();
+        assert!(
+            set_pieces.iter().all(|e| matches!(
+                e,
+                Event::SetPiece {
+                    team: TeamColor::Blue,
+                    ..
+                }
+            )),
+            "{}",
+            record.log
+        );
+    }
+    assert_ne!(Scenario::OurFreeKick.spot(1, 3.0), Scenario::OurFreeKick.spot(2, 3.0));
 }

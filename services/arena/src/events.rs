@@ -26,6 +26,11 @@ const SHOT_MARGIN: f64 = 0.3;
 /// A kick from within this fraction of the field's half length of the kicker's own goal line
 /// that is no shot is a clearance.
 const CLEAR_FROM: f64 = 0.4;
+/// The receiver's wait is read from positions sampled this often (s) over this long (s) ...
+const HISTORY_STEP_S: f64 = 0.02;
+const HISTORY_S: f64 = 3.0;
+/// ... as the time it stood within this of where it took the ball (m).
+const RECEPTION_RADIUS: f64 = 0.15;
 /// A set piece's goal: scored this long after the set piece was given, at the latest (s).
 pub const SET_PIECE_GOAL_S: f64 = 10.0;
 
@@ -129,6 +134,14 @@ pub enum Event {
         t: f64,
         team: TeamColor,
     },
+    /// A completed pass's receiver had stood where it took the ball for `waited_s` before the
+    /// ball came (0: it got there with the ball, or ran onto it).
+    Reception {
+        t: f64,
+        team: TeamColor,
+        id: u32,
+        waited_s: f64,
+    },
     /// A ball placement by `team` and how long it took.
     Placement {
         t: f64,
@@ -206,6 +219,12 @@ impl fmt::Display for Event {
                 None => write!(f, "{t:.3} foul {} {}", team(c), kind.name()),
             },
             Event::YellowCard { t, team: c } => write!(f, "{t:.3} yellow-card {}", team(c)),
+            Event::Reception {
+                t,
+                team: c,
+                id,
+                waited_s,
+            } => write!(f, "{t:.3} reception {} {id} waited {waited_s:.2}", team(c)),
             Event::Placement {
                 t,
                 team: c,
@@ -263,6 +282,9 @@ impl TeamStats {
     }
 }
 
+/// Where every robot was at a time (s).
+type Snapshot = (f64, Vec<((TeamColor, u32), Vec2)>);
+
 /// A set piece not yet ended.
 #[derive(Debug, Clone, Copy, PartialEq)]
 struct OpenSetPiece {
@@ -291,6 +313,8 @@ pub struct Observer {
     /// Robots too close to the ball at the last step.
     too_close: Vec<(TeamColor, u32)>,
     set_piece: Option<OpenSetPiece>,
+    /// Every robot's position, sampled every `HISTORY_STEP_S` over the last `HISTORY_S`.
+    history: std::collections::VecDeque<Snapshot>,
     last_time: f64,
     pub blue: TeamStats,
     pub yellow: TeamStats,
@@ -312,6 +336,7 @@ impl Observer {
             velocities: Vec::new(),
             too_close: Vec::new(),
             set_piece: None,
+            history: std::collections::VecDeque::new(),
             last_time: sim.time(),
             blue: TeamStats::default(),
             yellow: TeamStats::default(),
@@ -368,6 +393,46 @@ impl Observer {
         self.referee(sim);
         self.collisions(sim, t);
         self.keep_off(sim, t);
+        self.remember_positions(sim, t);
+    }
+
+    fn remember_positions(&mut self, sim: &Simulator, t: f64) {
+        if self
+            .history
+            .back()
+            .is_some_and(|(at, _)| t - at < HISTORY_STEP_S - 1e-9)
+        {
+            return;
+        }
+        let positions = sim
+            .robots()
+            .iter()
+            .filter(|r| r.present)
+            .map(|r| ((r.team, r.id), r.pos))
+            .collect();
+        self.history.push_back((t, positions));
+        while self.history.front().is_some_and(|(at, _)| t - at > HISTORY_S) {
+            self.history.pop_front();
+        }
+    }
+
+    /// How long `robot` had stood within `RECEPTION_RADIUS` of where it is now, at `t`.
+    fn waited_at(&self, sim: &Simulator, robot: (TeamColor, u32), t: f64) -> f64 {
+        let Some(now) = sim.robot(robot.0, robot.1).map(|r| r.pos) else {
+            return 0.0;
+        };
+        let mut since = t;
+        for (at, positions) in self.history.iter().rev() {
+            let near = positions
+                .iter()
+                .find(|(key, _)| *key == robot)
+                .is_some_and(|(_, p)| (p - now).norm() <= RECEPTION_RADIUS);
+            if !near {
+                break;
+            }
+            since = *at;
+        }
+        t - since
     }
 
     /// A set piece begins when its ball may be played (the free kick's command, the kickoff's
@@ -490,6 +555,15 @@ impl Observer {
                         team: passer_team,
                         end,
                     });
+                    if let PassEnd::Completed { receiver } = end {
+                        let waited_s = self.waited_at(sim, (touch.team, receiver), t);
+                        self.events.push(Event::Reception {
+                            t,
+                            team: touch.team,
+                            id: receiver,
+                            waited_s,
+                        });
+                    }
                 }
             }
             self.toucher = Some(who);

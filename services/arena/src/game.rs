@@ -5,6 +5,7 @@
 //! gives the same event log, byte for byte.
 
 use crate::events::{Event, Observer, TeamStats};
+use crate::scenario::Scenario;
 use crate::stack::TeamStack;
 use prost::Message;
 use proto::sim::RobotControl;
@@ -35,6 +36,8 @@ pub struct GameSetup {
     /// Blue defends the goal at negative x.
     pub blue: Side,
     pub yellow: Side,
+    /// Play one situation for `duration_s` (no halves) instead of a match.
+    pub scenario: Option<Scenario>,
 }
 
 /// What a game gave.
@@ -87,13 +90,24 @@ pub fn play_watching(setup: &GameSetup, mut watch: impl FnMut(&Simulator)) -> Re
         seed: setup.seed,
         ..setup.simulator.clone()
     };
-    config.referee.half_duration_s = setup.duration_s / 2.0;
+    config.referee.half_duration_s = match setup.scenario {
+        // A trial ends before any half would.
+        Some(_) => setup.duration_s + 1.0,
+        None => setup.duration_s / 2.0,
+    };
     let mut sim_setup = SimulatorSetup::new(config, our_team);
     // Blue defends negative x whichever side is ours.
     sim_setup.our_goal_on_negative_x = our_team == TeamColor::Blue;
     let mut sim = Simulator::new(sim_setup, setup.seed);
+    if let Some(scenario) = setup.scenario {
+        scenario.prepare(&mut sim, setup.seed);
+    }
     let mut observer = Observer::new(&sim);
-    while sim.stage() != Stage::PostGame {
+    let over = |sim: &Simulator| match setup.scenario {
+        Some(_) => sim.time() >= setup.duration_s,
+        None => sim.stage() == Stage::PostGame,
+    };
+    while !over(&sim) {
         sim.step(STEP_S);
         observer.observe(&sim);
         watch(&sim);

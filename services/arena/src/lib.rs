@@ -4,13 +4,16 @@
 //!   the stages' own library code stepped in lockstep instead of woken by iceoryx2.
 //! - `game`: the built-in simulator and one or two stacks (or the scripted opponent), stepped
 //!   1 ms at a time; the same seed gives the same event log, byte for byte.
+//! - `scenario`: one situation (our free kick, theirs, their attack) set up for trials.
 //! - `events`: touches, kicks (passes, shots, clearances), how passes ended, goals, balls out,
 //!   collisions and the referee's commands, all read from the simulator's truth.
 
 pub mod events;
 pub mod game;
+pub mod scenario;
 pub mod stack;
 
-pub use events::{Event, KickKind, Observer, PassEnd, TeamStats};
+pub use events::{Event, KickKind, Observer, PassEnd, SetPieceEnd, SetPieceKind, TeamStats};
 pub use game::{play, play_watching, GameError, GameRecord, GameSetup, Side};
+pub use scenario::Scenario;
 pub use stack::TeamStack;
