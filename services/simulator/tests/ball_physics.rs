@@ -6,13 +6,22 @@ use common::{run, simulator, STEP};
 use domain::ball::{BallModel, ChipModel};
 use domain::Vec2;
 use simulator::{ActuatorCommand, BallMotion, MotionRequest, TeamColor};
+use simulator::{OperatorRequest, Simulator};
+
+/// A Division A field with no opponent and the referee halted: nothing but physics touches
+/// the ball (a kickoff would put it back on the centre spot).
+fn field_to_ourselves() -> Simulator {
+    let mut sim = simulator(false, Division::A, 1);
+    sim.operator_request(OperatorRequest::Halt);
+    sim
+}
 use stack_config::Division;
 
 /// Rolls a ball from `start` at `v0` along +x and returns (distance to rest, time to rest) and
 /// the distance after `probe_time`.
 fn roll_out(v0: f64, probe_time: f64) -> (f64, f64, f64) {
     // Division A leaves 12 m of length; y = -4 keeps the ball clear of the robots.
-    let mut sim = simulator(false, Division::A, 1);
+    let mut sim = field_to_ourselves();
     let start = Vec2::new(-5.5, -4.0);
     sim.teleport_ball(start, Vec2::new(v0, 0.0));
     let mut rest_time = None;
@@ -62,7 +71,7 @@ fn ball_travel_distance_and_time_match_the_two_phase_closed_forms() {
 
 #[test]
 fn a_ball_kicked_by_a_robot_slides_then_rolls_like_the_model() {
-    let mut sim = simulator(false, Division::A, 1);
+    let mut sim = field_to_ourselves();
     let model = BallModel::default();
     let robot_pos = Vec2::new(-5.0, -4.0);
     sim.teleport_robot(TeamColor::Blue, 3, robot_pos, 0.0);
@@ -119,7 +128,7 @@ fn a_ball_kicked_by_a_robot_slides_then_rolls_like_the_model() {
 #[test]
 fn a_chip_lands_and_rolls_where_the_chip_model_predicts() {
     let chip = ChipModel::default();
-    let mut sim = simulator(false, Division::A, 1);
+    let mut sim = field_to_ourselves();
     let robot_pos = Vec2::new(-5.0, -4.0);
     sim.teleport_robot(TeamColor::Blue, 3, robot_pos, 0.0);
     let ball_start = robot_pos + Vec2::new(0.075 + 0.0215 + 0.005, 0.0);

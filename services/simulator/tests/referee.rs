@@ -309,7 +309,7 @@ fn the_scripted_team_forms_up_for_its_penalty_and_takes_it() {
         .map(|r| (r.id, r.pos))
     {
         let distance = (pos - mark).norm();
-        if distance < 0.3 {
+        if distance < 0.4 {
             assert!(pos.x > mark.x, "the taker {id} behind the ball: {pos:?}");
         } else if id != 0 {
             assert!(pos.x > mark.x + 1.0, "yellow {id} not a metre behind the ball: {pos:?}");

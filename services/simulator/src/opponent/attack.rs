@@ -33,6 +33,10 @@ const RECEIVE_MIN_SPEED: f64 = 0.5;
 const RECEIVE_GIVE: f64 = 0.15;
 /// A pass is redirected at the goal in one touch when the turn it takes is at most this (rad).
 const REDIRECT_MAX_TURN: f64 = 0.9;
+/// A supporter this near its spot is ready for a pass (m).
+const RECEIVER_READY: f64 = 0.3;
+/// The keeper this far off the goal's middle (m) picks the post to shoot at.
+const KEEPER_OFF_CENTRE: f64 = 0.05;
 /// Another robot takes over the attack only when this much nearer the ball (m).
 const ATTACKER_HYSTERESIS: f64 = 0.3;
 
@@ -229,28 +233,37 @@ impl ScriptedOpponent {
     }
 
     /// A shot when its way is open and in range, else a pass to the most advanced open
-    /// supporter (chipped when a robot near the ball stands in the way).
-    fn best_kick(&self, play: &Play) -> Option<Kick> {
+    /// supporter (chipped when a robot near the ball stands in the way). The choice holds
+    /// while it stays open (the post, the receiver), so the attacker does not dither.
+    fn best_kick(&mut self, play: &Play) -> Option<Kick> {
         let ball = play.ball;
         let goal_x = self.field.half_length();
         let keeper_y = play.rivals.iter().find(|r| r.id == 0).map_or(0.0, |r| r.pos.y);
+        if keeper_y.abs() > KEEPER_OFF_CENTRE {
+            // The post away from the keeper.
+            self.aim_side = -keeper_y.signum();
+        }
         let side = self.field.goal_width / 2.0 - 0.12;
-        // The post away from the keeper first, then the other.
-        for y in [side.copysign(-keeper_y), side.copysign(keeper_y)] {
-            let aim = Vec2::new(goal_x, y);
-            let field_players: Vec<&Body> = play.rivals.iter().filter(|r| r.id != 0).collect();
+        let field_players: Vec<&Body> = play.rivals.iter().filter(|r| r.id != 0).collect();
+        for sign in [self.aim_side, -self.aim_side] {
+            let aim = Vec2::new(goal_x, side * sign);
             if (aim - ball).norm() < SHOT_RANGE && lane_clear(&field_players, ball, aim, SHOT_LANE) {
+                self.pass_to = None;
                 return Some(Kick::Shot { aim });
             }
         }
         let rivals: Vec<&Body> = play.rivals.iter().collect();
+        let mut options: Vec<(u32, f64, Kick)> = Vec::new();
         let supporters = play
             .own
             .iter()
             .filter(|r| r.id != play.robot.id && r.id != 0 && self.tactic_of(r.id) == super::Tactic::Support);
-        let mut best: Option<(f64, Kick)> = None;
         for receiver in supporters {
-            let to = receiver.pos;
+            // Passes go to where a supporter stands ready, not to one still on its way.
+            let to = self.support_spot(receiver, ball, play.rivals);
+            if (receiver.pos - to).norm() > RECEIVER_READY {
+                continue;
+            }
             let distance = (to - ball).norm();
             if !(PASS_RANGE.0..PASS_RANGE.1).contains(&distance) || to.x < ball.x - 0.3 {
                 continue;
@@ -267,12 +280,12 @@ impl ScriptedOpponent {
             };
             // Forward and free of rivals.
             let space = rivals.iter().map(|r| (r.pos - to).norm()).fold(2.0, f64::min);
-            let score = to.x + space;
-            if best.is_none_or(|(s, _)| score > s) {
-                best = Some((score, kick));
-            }
+            options.push((receiver.id, to.x + space, kick));
         }
-        best.map(|(_, kick)| kick)
+        let kept = options.iter().find(|(id, _, _)| Some(*id) == self.pass_to);
+        let best = kept.or_else(|| options.iter().max_by(|a, b| a.1.total_cmp(&b.1)));
+        self.pass_to = best.map(|(id, _, _)| *id);
+        best.map(|(_, _, kick)| *kick)
     }
 
     /// Every rival in the way stands near the ball (the chip flies over it) and the landing
@@ -336,13 +349,18 @@ impl ScriptedOpponent {
         if let Some(intent) = self.receive(robot, ball, ball_vel, rivals) {
             return intent;
         }
-        // Open space in the rivals' half, on the side of the ball's lane the robot is on.
+        let target = self.support_spot(robot, ball, rivals);
+        Intent::watching(target, ball)
+    }
+
+    /// Where a supporter offers itself: open space in the rivals' half, on its side of the
+    /// ball, away from the nearest rival.
+    fn support_spot(&self, robot: &Body, ball: Vec2, rivals: &[Body]) -> Vec2 {
         let lane = if robot.pos.y >= ball.y { 1.0 } else { -1.0 };
         let mut target = Vec2::new(
             (ball.x + 1.5).clamp(-0.5, self.field.half_length() - self.field.defense_depth - 0.4),
             (ball.y + lane * 1.4).clamp(-self.field.half_width() + 0.3, self.field.half_width() - 0.3),
         );
-        // Away from the nearest rival.
         if let Some(r) = rivals
             .iter()
             .min_by(|a, b| (a.pos - target).norm().total_cmp(&(b.pos - target).norm()))
@@ -352,7 +370,7 @@ impl ScriptedOpponent {
                 target += unit_or(target - r.pos, Vec2::y()) * (0.6 - gap);
             }
         }
-        Intent::watching(target, ball)
+        target
     }
 }
 

@@ -74,6 +74,10 @@ const SHOT_SPEED: f64 = 6.0;
 const SHOT_RANGE: f64 = 4.5;
 const PUSH_SPEED: f64 = 2.5;
 const CLEAR_SPEED: f64 = 4.0;
+/// The attacker lines up this far behind the ball before it drives through it (m), further
+/// at its own set pieces.
+const STAGING_MARGIN: f64 = 0.08;
+const SET_PIECE_STAGING_MARGIN: f64 = 0.16;
 /// Robots keeping off a moving ball keep off where it will be this much later (s).
 const KEEP_OFF_LOOKAHEAD_S: f64 = 0.4;
 /// Within this of another robot (m, centres) a robot closes on it at most `AVOID_GAIN` per
@@ -194,8 +198,14 @@ pub struct ScriptedOpponent {
     attacker_id: Option<u32>,
     /// Where the attacker took the ball in its dribbler (the rules limit dribbling to 1 m).
     dribble_from: Option<Vec2>,
+    /// The receiver of the pass the attacker lines up for, and the post it shoots at (+1: +y).
+    pass_to: Option<u32>,
+    aim_side: f64,
     /// The team has the ball (its robot is the nearest to it).
     attacking: bool,
+    /// How far behind the ball the attacker lines up before it kicks (m): further at its own
+    /// set piece, where brushing the ball before the kick would make the kick a second touch.
+    staging_margin: f64,
     /// The mode of the last decision.
     last_mode: Option<Mode>,
     /// The robot that took our last set piece, kept off the ball until another robot touches
@@ -215,7 +225,10 @@ impl ScriptedOpponent {
             personality: Personality::Balanced,
             attacker_id: None,
             dribble_from: None,
+            pass_to: None,
+            aim_side: 1.0,
             attacking: false,
+            staging_margin: STAGING_MARGIN,
             last_mode: None,
             barred: None,
             latency: params.robot.command_latency_us as f64 * 1e-6,
@@ -264,9 +277,15 @@ impl ScriptedOpponent {
             return own.iter().map(|r| (r.id, ActuatorCommand::stop())).collect();
         }
         self.follow_kicker(mode, inputs.last_touch);
+        self.staging_margin = if mode == Mode::OwnSetPiece {
+            SET_PIECE_STAGING_MARGIN
+        } else {
+            STAGING_MARGIN
+        };
         self.attacking = Self::has_ball(&own, &rivals, ball);
         if let Some(barred) = self.barred {
-            // The set piece's kicker plays on as a supporter: the next robot attacks.
+            // The set piece's kicker plays on as a supporter that receives nothing: the next
+            // robot attacks.
             if let Some(i) = own.iter().position(|r| r.id == barred) {
                 let kicker = own.remove(i);
                 own.push(kicker);
@@ -325,6 +344,7 @@ impl ScriptedOpponent {
                         other => self.attacker(robot, ball, other, &rivals),
                     }
                 }
+                Tactic::Support if self.barred == Some(robot.id) => self.support(robot, ball, Vec2::zeros(), &rivals),
                 Tactic::Support => self.support(robot, ball, ball_vel, &rivals),
                 Tactic::Placer => match mode {
                     Mode::OwnPlacement { spot } => self.placer(robot, ball, spot, holding(robot.id)),
@@ -343,10 +363,19 @@ impl ScriptedOpponent {
             if tactic != Tactic::Placer {
                 self.apply_rules(&mut intent, tactic, mode, ball_ahead);
             }
-            let keep_off = Self::must_keep_off_ball(tactic, mode).then(|| match mode {
-                Mode::RivalPlacement { spot } => closest_on_segment(robot.pos, ball_ahead, spot),
-                _ => ball_ahead,
-            });
+            let keep_off = match mode {
+                _ if Self::must_keep_off_ball(tactic, mode) => Some(match mode {
+                    Mode::RivalPlacement { spot } => (closest_on_segment(robot.pos, ball_ahead, spot), BALL_KEEP_OFF),
+                    _ => (ball_ahead, BALL_KEEP_OFF),
+                }),
+                // Our kicker walks round the ball to its place behind it, not through it.
+                Mode::KickoffFormation { own_kickoff: true }
+                | Mode::Penalty {
+                    own: true,
+                    taking: false,
+                } => Some((ball, self.touch_distance + SET_PIECE_STAGING_MARGIN)),
+                _ => None,
+            };
             let carrying = matches!(tactic, Tactic::Placer | Tactic::Attacker) && holding(robot.id) && intent.dribble;
             let command = if carrying {
                 self.carry(robot, &intent)
@@ -631,7 +660,8 @@ impl ScriptedOpponent {
         let rival_goal = Vec2::new(self.field.half_length(), 0.0);
         match mode {
             Mode::KickoffFormation { own_kickoff: true } => {
-                let target = ball - Vec2::x() * (self.touch_distance + 0.12);
+                // Clear of the ball: lining up for the kick must not brush it.
+                let target = ball - Vec2::x() * (self.touch_distance + SET_PIECE_STAGING_MARGIN + 0.04);
                 Intent {
                     target,
                     orientation: 0.0,
@@ -670,7 +700,11 @@ impl ScriptedOpponent {
         let lateral = cross(direction, from_ball).abs();
         let facing_error = wrap_angle(robot.orientation - orientation).abs();
         // Lined up as closely as a robot acting 15 ms after its command holds a line.
-        if behind > 0.0 && lateral < 0.045 && facing_error < 0.2 && behind < self.touch_distance + 0.15 {
+        if behind > 0.0
+            && lateral < 0.045
+            && facing_error < 0.2
+            && behind < self.touch_distance + self.staging_margin + 0.07
+        {
             return Intent {
                 target: ball + direction * 0.1,
                 orientation,
@@ -679,7 +713,7 @@ impl ScriptedOpponent {
                 chip: false,
             };
         }
-        let staging = ball - direction * (self.touch_distance + 0.08);
+        let staging = ball - direction * (self.touch_distance + self.staging_margin);
         let target = if behind < 0.05 {
             // On the wrong side: go round the ball instead of pushing it back.
             let side = Vec2::new(-direction.y, direction.x) * cross(direction, from_ball).signum();
@@ -762,14 +796,14 @@ impl ScriptedOpponent {
     }
 
     /// A global velocity toward the target: braking in time, away from nearby robots and, when
-    /// it must keep off, from the ball.
+    /// it must keep off, from a ring of the given radius round the ball.
     fn drive(
         &self,
         robot: &Body,
         intent: &Intent,
         speed_limit: f64,
         everyone: &[Body],
-        keep_off: Option<Vec2>,
+        keep_off: Option<(Vec2, f64)>,
     ) -> ActuatorCommand {
         let error = intent.target - robot.pos;
         let distance = error.norm();
@@ -802,7 +836,7 @@ impl ScriptedOpponent {
                 }
             }
         }
-        if let Some(ball) = keep_off {
+        if let Some((ball, ring)) = keep_off {
             let away = robot.pos - ball;
             let gap = away.norm();
             if gap > 1e-9 {
@@ -811,7 +845,7 @@ impl ScriptedOpponent {
                 // lag and latency carry it on); a target across the ball is reached around it,
                 // on the side the robot was going.
                 let inward = velocity.dot(&-out);
-                let allowed = ((gap - BALL_KEEP_OFF) * KEEP_OFF_APPROACH_GAIN).max(0.0);
+                let allowed = ((gap - ring) * KEEP_OFF_APPROACH_GAIN).max(0.0);
                 if inward > allowed {
                     let excess = inward - allowed;
                     velocity += out * excess;
@@ -821,8 +855,8 @@ impl ScriptedOpponent {
                         velocity += tangent * (side * excess);
                     }
                 }
-                if gap < BALL_KEEP_OFF {
-                    velocity += out * ((BALL_KEEP_OFF - gap) / BALL_KEEP_OFF * 2.0);
+                if gap < ring {
+                    velocity += out * ((ring - gap) / ring * 2.0);
                 }
             }
         }

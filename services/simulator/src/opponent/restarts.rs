@@ -140,7 +140,7 @@ impl ScriptedOpponent {
             (Tactic::Attacker, true) => {
                 if intent.kick_speed == 0.0 && (intent.target - ball).norm() > BALL_KEEP_OFF {
                     // Not under way yet: wait just behind the ball.
-                    intent.target = ball - Vec2::x() * (self.touch_distance + 0.12);
+                    intent.target = ball - Vec2::x() * (self.touch_distance + super::SET_PIECE_STAGING_MARGIN + 0.04);
                     intent.orientation = 0.0;
                 }
             }

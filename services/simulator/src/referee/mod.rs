@@ -734,18 +734,25 @@ impl GameController {
             Restart::NormalStart => {
                 let prepared = self.command;
                 self.issue(RefereeCommand::NormalStart, now);
+                // A ball pushed off its spot while the teams formed up is put back on it.
+                let (spot, action) = match prepared {
+                    RefereeCommand::PrepareKickoff(_) => self.back_on(Vec2::zeros(), ball),
+                    RefereeCommand::PreparePenalty(c) => self.back_on(self.penalty_mark(team_of(c)), ball),
+                    _ => (ball, None),
+                };
                 match prepared {
-                    RefereeCommand::PrepareKickoff(c) => self.start_set_piece(team_of(c), now, ball),
+                    RefereeCommand::PrepareKickoff(c) => self.start_set_piece(team_of(c), now, spot),
                     RefereeCommand::PreparePenalty(c) => {
                         self.phase = Phase::Penalty {
                             taker: team_of(c),
-                            mark: ball,
+                            mark: spot,
                             deadline: now + self.settings.rules.penalty_time_s,
                             moved: false,
                         };
                     }
                     _ => self.start_running(now, ball),
                 }
+                return action;
             }
             Restart::ForceStart => {
                 self.issue(RefereeCommand::ForceStart, now);
@@ -970,18 +977,33 @@ impl GameController {
 
     /// A penalty for `team`: STOP, the ball on the mark in front of the goal it attacks.
     fn award_penalty(&mut self, team: TeamColor, now: f64) -> Option<RefereeAction> {
+        let mark = self.penalty_mark(team);
+        self.stop_then(Restart::Penalty(team), now);
+        self.last_touch = None;
+        Some(RefereeAction::PlaceBall(mark))
+    }
+
+    /// The penalty mark in front of the goal `team` attacks.
+    fn penalty_mark(&self, team: TeamColor) -> Vec2 {
         let attacked_sign = if (team == TeamColor::Blue) == self.blue_on_positive_half {
             -1.0
         } else {
             1.0
         };
-        let mark = Vec2::new(
+        Vec2::new(
             attacked_sign * (self.field.half_length() - self.field.goal_center_to_penalty_mark),
             0.0,
-        );
-        self.stop_then(Restart::Penalty(team), now);
-        self.last_touch = None;
-        Some(RefereeAction::PlaceBall(mark))
+        )
+    }
+
+    /// The ball's spot for a set piece, and the placement that puts it back there when it
+    /// was pushed off.
+    fn back_on(&self, spot: Vec2, ball: Vec2) -> (Vec2, Option<RefereeAction>) {
+        if (ball - spot).norm() > BALL_MOVED_DISTANCE {
+            (spot, Some(RefereeAction::PlaceBall(spot)))
+        } else {
+            (ball, None)
+        }
     }
 
     /// Where a free kick for a foul at `ball` is taken: inside the field lines and outside both

@@ -562,3 +562,60 @@ fn the_packet_carries_the_events_since_play_last_started() {
     gc.request(OperatorRequest::ForceStart, 6.0, Vec2::zeros());
     assert!(gc.snapshot(6.0).game_events.is_empty());
 }
+
+#[test]
+fn a_robot_near_the_path_of_the_other_teams_placement_is_a_foul() {
+    let mut gc = controller_with(RefereeRules::default());
+    gc.request(
+        OperatorRequest::Place {
+            team: TeamColor::Blue,
+            spot: Vec2::new(2.0, 0.0),
+        },
+        1.0,
+        Vec2::zeros(),
+    );
+    assert_eq!(gc.command(), RefereeCommand::BallPlacement(Color::Blue));
+    // Yellow stands beside the ball's way from (0, 0) to the spot; blue's own robots may.
+    let scene = ball(0.0, 0.0).robot(TeamColor::Yellow, 2, 1.0, 0.3, (0.0, 0.0)).robot(
+        TeamColor::Blue,
+        1,
+        0.5,
+        0.1,
+        (0.0, 0.0),
+    );
+    hold(&mut gc, 1.0, 3.5, &scene);
+    assert_eq!(fouls(&gc), vec![(FoulKind::InterferedPlacement, TeamColor::Yellow)]);
+    // 0.7 m off the way is far enough.
+    let mut clear = controller_with(RefereeRules::default());
+    clear.request(
+        OperatorRequest::Place {
+            team: TeamColor::Blue,
+            spot: Vec2::new(2.0, 0.0),
+        },
+        1.0,
+        Vec2::zeros(),
+    );
+    hold(
+        &mut clear,
+        1.0,
+        3.5,
+        &ball(0.0, 0.0).robot(TeamColor::Yellow, 2, 1.0, 0.7, (0.0, 0.0)),
+    );
+    assert!(fouls(&clear).is_empty(), "{:?}", fouls(&clear));
+}
+
+#[test]
+fn an_indirect_free_kick_is_taken_like_a_direct_one() {
+    let mut gc = controller();
+    gc.request(
+        OperatorRequest::IndirectFreeKick(TeamColor::Yellow),
+        1.0,
+        Vec2::new(1.0, 1.0),
+    );
+    assert_eq!(gc.command(), RefereeCommand::IndirectFree(Color::Yellow));
+    assert!(gc.set_piece_pending());
+    update(&mut gc, 1.5, &ball(1.0, 1.0).touch(TeamColor::Yellow, 3));
+    update(&mut gc, 1.6, &ball(1.1, 1.0));
+    assert!(!gc.set_piece_pending(), "in play once it moved");
+    assert_eq!(gc.phase, Phase::Running);
+}
