@@ -348,7 +348,10 @@ fn scenario_table(scenario: Scenario, records: &[GameRecord]) {
             (SetPieceEnd::Out, "the set piece out"),
             (SetPieceEnd::Stopped, "the set piece stopped by the referee"),
             (SetPieceEnd::NotTaken, "the set piece not taken in time"),
-            (SetPieceEnd::Kept, "the set piece kept 10 s"),
+            (
+                SetPieceEnd::Kept,
+                "the set piece still the taker's after 10 s or at the end",
+            ),
         ];
         for (end, name) in ends {
             let k = count(&|r| {

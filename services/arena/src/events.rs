@@ -56,7 +56,7 @@ pub enum SetPieceEnd {
     Stopped,
     /// Not taken in time (FORCE_START).
     NotTaken,
-    /// Still the taker's ball `SET_PIECE_GOAL_S` later.
+    /// Still the taker's ball `SET_PIECE_GOAL_S` later, or when the game or trial ended.
     Kept,
 }
 
@@ -363,7 +363,7 @@ impl Observer {
     pub fn observe(&mut self, sim: &Simulator) {
         let t = sim.time();
         let game = sim.referee_state();
-        // Possession counts while the ball is in play.
+        // Possession counts while the ball is in play (a set piece's once it is taken).
         let in_play = matches!(
             game.command,
             RefereeCommand::NormalStart
@@ -371,12 +371,16 @@ impl Observer {
                 | RefereeCommand::DirectFree(_)
                 | RefereeCommand::IndirectFree(_)
         );
-        if let (Some((c, _)), true) = (self.toucher, in_play) {
+        if let (Some((c, _)), true) = (self.toucher, in_play && !sim.set_piece_pending()) {
             self.stats(c).possession_s += t - self.last_time;
         }
         self.last_time = t;
         // The teams change sides at halftime.
         self.blue_on_positive_half = sim.blue_on_positive_half();
+        self.touches(sim, t);
+        // The referee's events first: a goal or a ball out ends the set piece as what it was
+        // before the STOP it brings ends it as stopped.
+        self.referee(sim);
         let command = game.command;
         if self.command != Some(command) {
             self.command = Some(command);
@@ -385,12 +389,10 @@ impl Observer {
             self.follow_set_pieces(t, command, game.previous_command);
         }
         if let Some(open) = self.set_piece {
-            if t - open.since > SET_PIECE_GOAL_S {
+            if t - open.since >= SET_PIECE_GOAL_S {
                 self.end_set_piece(t, SetPieceEnd::Kept);
             }
         }
-        self.touches(sim, t);
-        self.referee(sim);
         self.collisions(sim, t);
         self.keep_off(sim, t);
         self.remember_positions(sim, t);
@@ -433,6 +435,11 @@ impl Observer {
             since = *at;
         }
         t - since
+    }
+
+    /// The game is over at `t`: a set piece still open ends as kept.
+    pub fn finish(&mut self, t: f64) {
+        self.end_set_piece(t, SetPieceEnd::Kept);
     }
 
     /// A set piece begins when its ball may be played (the free kick's command, the kickoff's
@@ -796,5 +803,44 @@ mod tests {
         assert!(log.contains("kick blue 0 2.00 pass"), "{log}");
         assert!(log.contains("pass blue completed to 1"), "{log}");
         assert_eq!((observer.blue.passes, observer.blue.passes_completed), (1, 1));
+    }
+
+    #[test]
+    fn a_free_kick_shot_into_the_goal_is_a_set_piece_goal() {
+        let config = SimulatorConfig {
+            scripted_opponent: false,
+            robots_per_team: 2,
+            ..SimulatorConfig::default()
+        };
+        let mut sim = Simulator::new(SimulatorSetup::new(config, TeamColor::Blue), 1);
+        let mut observer = Observer::new(&sim);
+        // Yellow's robots stand off the field: the goal is open.
+        for id in 0..2 {
+            sim.set_robot_present(TeamColor::Yellow, id, false);
+        }
+        let touch = domain::ROBOT.front_distance + domain::rules::BALL_RADIUS + 0.005;
+        sim.teleport_robot(TeamColor::Blue, 1, Vec2::new(2.5 - touch, 0.0), 0.0);
+        sim.teleport_ball(Vec2::new(2.5, 0.0), Vec2::zeros());
+        sim.operator_request(OperatorRequest::FreeKick(TeamColor::Blue));
+        let shot = ActuatorCommand {
+            kick_speed: 5.0,
+            ..ActuatorCommand::stop()
+        };
+        run(&mut sim, &mut observer, 0.05, &[(1, shot)]);
+        run(&mut sim, &mut observer, 2.0, &[(1, ActuatorCommand::stop())]);
+        let log = observer.log();
+        assert!(log.contains("goal blue"), "{log}");
+        assert!(log.contains("set-piece blue FreeKick"), "{log}");
+        assert!(
+            observer.events().iter().any(|e| matches!(
+                e,
+                Event::SetPiece {
+                    end: SetPieceEnd::Goal,
+                    ..
+                }
+            )),
+            "{log}"
+        );
+        assert_eq!((observer.blue.set_pieces, observer.blue.set_piece_goals), (1, 1));
     }
 }

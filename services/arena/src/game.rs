@@ -134,6 +134,7 @@ pub fn play_watching(setup: &GameSetup, mut watch: impl FnMut(&Simulator)) -> Re
             }
         }
     }
+    observer.finish(sim.time());
     Ok(GameRecord {
         events: observer.events().to_vec(),
         log: observer.log(),

@@ -236,7 +236,7 @@ pub fn referee_packet(snapshot: &RefereeSnapshot, unix_origin_us: u64) -> Refere
         game_events: snapshot
             .game_events
             .iter()
-            .map(|e| game_event(e, unix_us(e.time())))
+            .filter_map(|e| game_event(e, unix_us(e.time())))
             .collect(),
         game_event_proposals: Vec::new(),
         source_identifier: Some("ssl-stack built-in simulator".to_string()),
@@ -259,8 +259,9 @@ fn metres(p: Vec2) -> Option<Vector2> {
     })
 }
 
-/// A game event as the game controller sends it (positions in metres there).
-pub fn game_event(event: &GameEvent, created_us: u64) -> proto::game_event::GameEvent {
+/// A game event as the game controller sends it (positions in metres there); a drawn crash
+/// is two fouls (one a team) but one message, sent with the blue team's.
+pub fn game_event(event: &GameEvent, created_us: u64) -> Option<proto::game_event::GameEvent> {
     let by_bot = |team: TeamColor, robot: Option<u32>, location: Vec2, value: Option<f64>| ByBot {
         by_team: gc_team(team),
         by_bot: robot,
@@ -374,22 +375,21 @@ pub fn game_event(event: &GameEvent, created_us: u64) -> proto::game_event::Game
                         speed_diff: Some(difference as f32),
                     }),
                 ),
-                FoulKind::CrashDrawn { other, speed } => {
-                    let (blue, yellow) = match foul.by {
-                        TeamColor::Blue => (foul.robot, Some(other)),
-                        TeamColor::Yellow => (Some(other), foul.robot),
-                    };
-                    (
-                        Type::BotCrashDrawn,
-                        Event::BotCrashDrawn(BotCrashDrawn {
-                            bot_yellow: yellow,
-                            bot_blue: blue,
-                            location: metres(foul.location),
-                            crash_speed: Some(speed as f32),
-                            speed_diff: None,
-                        }),
-                    )
-                }
+                FoulKind::CrashDrawn { .. } if foul.by == TeamColor::Yellow => return None,
+                FoulKind::CrashDrawn {
+                    other,
+                    speed,
+                    difference,
+                } => (
+                    Type::BotCrashDrawn,
+                    Event::BotCrashDrawn(BotCrashDrawn {
+                        bot_yellow: Some(other),
+                        bot_blue: foul.robot,
+                        location: metres(foul.location),
+                        crash_speed: Some(speed as f32),
+                        speed_diff: Some(difference as f32),
+                    }),
+                ),
                 FoulKind::TooManyRobots { allowed, on_field } => (
                     Type::TooManyRobots,
                     Event::TooManyRobots(TooManyRobots {
@@ -402,13 +402,13 @@ pub fn game_event(event: &GameEvent, created_us: u64) -> proto::game_event::Game
             }
         }
     };
-    proto::game_event::GameEvent {
+    Some(proto::game_event::GameEvent {
         r#type: Some(kind as i32),
         origin: vec!["GC".to_string()],
         created_timestamp: Some(created_us),
         id: None,
         event: Some(body),
-    }
+    })
 }
 
 fn finite_or_zero(value: Option<f32>) -> f64 {

@@ -283,6 +283,13 @@ impl ScriptedOpponent {
             STAGING_MARGIN
         };
         self.attacking = Self::has_ball(&own, &rivals, ball);
+        // While a yellow card runs, the highest ids leave the field.
+        let allowed = (inputs.referee.max_allowed_bots as usize).max(1);
+        let off: Vec<Body> = if own.len() > allowed {
+            own.split_off(allowed)
+        } else {
+            Vec::new()
+        };
         if let Some(barred) = self.barred {
             // The set piece's kicker plays on as a supporter that receives nothing: the next
             // robot attacks.
@@ -291,13 +298,6 @@ impl ScriptedOpponent {
                 own.push(kicker);
             }
         }
-        // While a yellow card runs, the highest ids leave the field.
-        let allowed = (inputs.referee.max_allowed_bots as usize).max(1);
-        let off: Vec<Body> = if own.len() > allowed {
-            own.split_off(allowed)
-        } else {
-            Vec::new()
-        };
         self.assign_tactics(mode, &own, &rivals, ball);
         self.tactics.extend(off.iter().map(|r| (r.id, Tactic::Off)));
         let everyone: Vec<Body> = own.iter().chain(&off).chain(rivals.iter()).copied().collect();

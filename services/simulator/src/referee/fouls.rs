@@ -22,6 +22,9 @@ pub const GRACE_S: f64 = 2.0;
 /// A robot's touch after this long without touching the ball is a new contact (s): a ball
 /// pushed along touches its robot on and off from step to step.
 const NEW_CONTACT_GAP_S: f64 = 0.05;
+/// A robot's same contact foul is not called again within this (s): pushing the ball along
+/// in bounces is one offence, not one a bounce.
+const CONTACT_FOUL_COOLDOWN_S: f64 = 2.0;
 /// Time a team has to take a robot off after a yellow card (s).
 pub const SUBSTITUTION_GRACE_S: f64 = 10.0;
 
@@ -42,7 +45,7 @@ pub enum FoulKind {
     Crash { victim: u32, speed: f64, difference: f64 },
     /// A crash both robots are as much to blame for; each team gets one (`other`: the robot of
     /// the other team).
-    CrashDrawn { other: u32, speed: f64 },
+    CrashDrawn { other: u32, speed: f64, difference: f64 },
     /// The set piece's kicker touched the ball again before any other robot did.
     DoubleTouch,
     /// More robots on the field than a running yellow card allows.
@@ -156,6 +159,8 @@ pub struct FoulWatch {
     kicker: Option<RobotKey>,
     /// Cards already followed by a too-many-robots call.
     cards_called: [u32; 2],
+    /// When each robot's contact fouls were last called (kind name, robot, s).
+    contact_fouls: Vec<(&'static str, RobotKey, f64)>,
 }
 
 impl FoulWatch {
@@ -169,6 +174,7 @@ impl FoulWatch {
             called: Vec::new(),
             kicker: None,
             cards_called: [0; 2],
+            contact_fouls: Vec::new(),
         }
     }
 
@@ -228,11 +234,13 @@ impl FoulWatch {
             if !new_contact || !rules.in_play {
                 continue;
             }
+            let robot = truth.robots.iter().find(|r| r.team == touch.team && r.id == touch.id);
+            let at = robot.map_or(truth.ball, |r| r.pos);
             let foul = |kind| Foul {
                 kind,
                 by: touch.team,
                 robot: Some(touch.id),
-                location: truth.ball,
+                location: at,
                 time: rules.now,
             };
             match self.kicker {
@@ -244,22 +252,35 @@ impl FoulWatch {
                 None => {}
             }
             let own = Self::goal_sign(rules, touch.team);
-            if self.in_defense_area(truth.ball, -own) {
+            if self.in_defense_area(truth.ball, -own)
+                && self.contact_foul_due(FoulKind::AttackerTouchedBallInDefenseArea, key, rules.now)
+            {
                 fouls.push(foul(FoulKind::AttackerTouchedBallInDefenseArea));
             }
             let keeper = match touch.team {
                 TeamColor::Blue => rules.blue_keeper,
                 TeamColor::Yellow => rules.yellow_keeper,
             };
-            let robot_inside = truth
-                .robots
-                .iter()
-                .find(|r| r.team == touch.team && r.id == touch.id)
-                .is_some_and(|r| self.in_defense_area(r.pos, own));
-            if touch.id != keeper && robot_inside && self.in_defense_area(truth.ball, own) {
+            let robot_inside = robot.is_some_and(|r| self.in_defense_area(r.pos, own));
+            if touch.id != keeper
+                && robot_inside
+                && self.in_defense_area(truth.ball, own)
+                && self.contact_foul_due(FoulKind::DefenderInDefenseArea, key, rules.now)
+            {
                 fouls.push(foul(FoulKind::DefenderInDefenseArea));
             }
         }
+    }
+
+    /// Whether `robot`'s contact foul of `kind` is not in its cooldown (and starts it).
+    fn contact_foul_due(&mut self, kind: FoulKind, robot: RobotKey, now: f64) -> bool {
+        let name = kind.name();
+        self.contact_fouls.retain(|(_, _, t)| now - t < CONTACT_FOUL_COOLDOWN_S);
+        if self.contact_fouls.iter().any(|(n, r, _)| *n == name && *r == robot) {
+            return false;
+        }
+        self.contact_fouls.push((name, robot, now));
+        true
     }
 
     fn speeds_and_distances(&mut self, rules: &Rules, truth: Truth<'_>, fouls: &mut Vec<Foul>) {
@@ -267,6 +288,8 @@ impl FoulWatch {
             return;
         }
         for robot in truth.robots.iter().filter(|r| r.present) {
+            // A robot taken off the field for a card keeps no distance.
+            let on_field = self.field.contains(robot.pos, -self.robot_radius);
             let foul = |kind| Foul {
                 kind,
                 by: robot.team,
@@ -283,6 +306,7 @@ impl FoulWatch {
             }
             let distance = (robot.pos - truth.ball).norm() - self.robot_radius;
             if rules.keep_off == Some(robot.team)
+                && on_field
                 && distance < STOP_BALL_DISTANCE - KEEP_OFF_SLACK
                 && self.first_call("too-close-to-kick", robot.team, rules)
             {
@@ -291,6 +315,7 @@ impl FoulWatch {
             if let Some((placer, spot)) = rules.placement {
                 let to_path = distance_to_segment(robot.pos, truth.ball, spot) - self.robot_radius;
                 if robot.team != placer
+                    && on_field
                     && to_path < STOP_BALL_DISTANCE - KEEP_OFF_SLACK
                     && self.first_call("interfered-placement", robot.team, rules)
                 {
@@ -331,7 +356,11 @@ impl FoulWatch {
                 if difference.abs() < CRASH_DRAWN_DIFFERENCE {
                     for (me, other) in [(a, b), (b, a)] {
                         fouls.push(Foul {
-                            kind: FoulKind::CrashDrawn { other: other.id, speed },
+                            kind: FoulKind::CrashDrawn {
+                                other: other.id,
+                                speed,
+                                difference: difference.abs(),
+                            },
                             by: me.team,
                             robot: Some(me.id),
                             location,

@@ -136,8 +136,8 @@ enum Phase {
     Running,
     /// Stays until an operator request (HALT or STOP by the operator).
     Held,
-    /// `team`'s timeout.
-    Timeout { team: TeamColor },
+    /// `team`'s timeout; afterwards the game goes on with `resume`.
+    Timeout { team: TeamColor, resume: Restart },
     /// The break between the halves, until `until`.
     Break { until: f64 },
     /// The match is over.
@@ -458,11 +458,14 @@ impl GameController {
                 robots: step.robots,
                 touches: step.touches,
             };
-            let fouls = self.fouls.observe(&rules, truth);
-            for foul in fouls {
-                if let Some(action) = self.call_foul(foul, step.ball.pos) {
-                    return Some(action);
-                }
+            // Every foul of the step is counted; the first that stops play restarts it.
+            let mut action = None;
+            for foul in self.fouls.observe(&rules, truth) {
+                let restart = self.call_foul(foul, step.ball.pos);
+                action = action.or(restart);
+            }
+            if action.is_some() {
+                return action;
             }
         }
         let ball = step.ball.pos;
@@ -512,11 +515,11 @@ impl GameController {
             }
             record.max_allowed_bots = robots.saturating_sub(record.card_times.len() as u32);
         }
-        if let Phase::Timeout { team } = self.phase {
+        if let Phase::Timeout { team, resume } = self.phase {
             let record = self.record_mut(team);
             record.timeout_time = (record.timeout_time - dt).max(0.0);
             if record.timeout_time <= 0.0 {
-                self.stop_then(Restart::ForceStart, self.last_update);
+                self.stop_then(resume, self.last_update);
             }
         }
     }
@@ -532,7 +535,8 @@ impl GameController {
                 self.phase = Phase::Break { until: self.stage_end };
                 None
             }
-            (Stage::HalfTime, Phase::Break { until }) if now >= until => {
+            // The break ends on time whatever the operator did during it.
+            (Stage::HalfTime, _) if now >= self.stage_end => {
                 self.stage = Stage::SecondHalf;
                 self.stage_end = now + self.settings.rules.half_duration_s;
                 self.blue_on_positive_half = !self.blue_on_positive_half;
@@ -625,7 +629,7 @@ impl GameController {
         // The clocks have run up to now in the phase before the request.
         self.run_clocks((now - self.last_update).max(0.0));
         self.last_update = self.last_update.max(now);
-        self.next_command = None;
+        let next_before = self.next_command.take();
         match request {
             OperatorRequest::Halt => {
                 self.issue(RefereeCommand::Halt, now);
@@ -670,15 +674,44 @@ impl GameController {
                 );
             }
             OperatorRequest::Timeout(team) => {
+                let resume = self.resumption();
                 let record = self.record_mut(team);
                 if record.timeouts > 0 && record.timeout_time > 0.0 {
                     record.timeouts -= 1;
                     self.issue(RefereeCommand::Timeout(color(team)), now);
-                    self.phase = Phase::Timeout { team };
+                    self.phase = Phase::Timeout { team, resume };
+                } else {
+                    // Refused: the game goes on as it was.
+                    self.next_command = next_before;
                 }
             }
         }
         None
+    }
+
+    /// How the game goes on after an interruption (a timeout) of the current phase.
+    fn resumption(&self) -> Restart {
+        match self.phase {
+            Phase::Timed { next, .. } => next,
+            Phase::Placement { kick, .. } => kick,
+            Phase::SetPiece { spot, taker, .. } => match self.command {
+                RefereeCommand::IndirectFree(_) => Restart::FreeKick {
+                    team: taker,
+                    spot,
+                    direct: false,
+                },
+                RefereeCommand::DirectFree(_) => Restart::FreeKick {
+                    team: taker,
+                    spot,
+                    direct: true,
+                },
+                _ => Restart::Kickoff(taker),
+            },
+            Phase::Timeout { resume, .. } => resume,
+            Phase::Running | Phase::Penalty { .. } | Phase::Held | Phase::Break { .. } | Phase::Over => {
+                Restart::ForceStart
+            }
+        }
     }
 
     /// The packet due at `now`: on every change, else at the packet rate.
@@ -722,9 +755,17 @@ impl GameController {
         self.command_counter = self.command_counter.wrapping_add(1);
         self.command_time = now;
         self.changed = true;
-        if matches!(command, RefereeCommand::NormalStart | RefereeCommand::ForceStart) {
+        if matches!(
+            command,
+            RefereeCommand::NormalStart
+                | RefereeCommand::ForceStart
+                | RefereeCommand::DirectFree(_)
+                | RefereeCommand::IndirectFree(_)
+        ) {
             self.events_since_play = self.events.len();
         }
+        // A kicker's second touch counts only until the next command.
+        self.fouls.set_piece_taken(None);
     }
 
     /// Goes on with `restart` now.

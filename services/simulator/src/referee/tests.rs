@@ -448,8 +448,8 @@ fn the_kicker_touching_again_before_anyone_else_is_a_double_touch() {
 fn every_third_foul_is_a_yellow_card_that_takes_a_robot_off_while_it_runs() {
     let mut gc = controller();
     in_play(&mut gc);
-    for i in 0..3 {
-        let t = 3.0 + f64::from(i);
+    // The same robot's contact foul again within 2 s is the same offence.
+    for t in [3.0, 3.5, 5.5, 8.0] {
         update(&mut gc, t, &ball(-4.0, 0.2).touch(TeamColor::Blue, 1));
     }
     let blue = gc.record(TeamColor::Blue).clone();
@@ -461,16 +461,16 @@ fn every_third_foul_is_a_yellow_card_that_takes_a_robot_off_while_it_runs() {
             ..
         })
     ));
-    update(&mut gc, 5.5, &ball(0.0, 1.0));
+    update(&mut gc, 8.5, &ball(0.0, 1.0));
     assert_eq!(gc.record(TeamColor::Blue).max_allowed_bots, 5);
     // Six blue robots still on the field 10 s after the card: too many robots.
     let six = (0..6).fold(ball(0.0, 1.0), |s, id| {
         s.robot(TeamColor::Blue, id, -1.0, f64::from(id) * 0.3, (0.0, 0.0))
     });
     gc.progress_anchor = (Vec2::zeros(), 100.0);
-    hold(&mut gc, 5.6, 14.9, &six);
+    hold(&mut gc, 8.6, 17.9, &six);
     assert_eq!(fouls(&gc).len(), 3, "within the grace");
-    hold(&mut gc, 15.0, 16.0, &six);
+    hold(&mut gc, 18.0, 19.0, &six);
     assert!(matches!(
         fouls(&gc).last(),
         Some((
@@ -484,9 +484,9 @@ fn every_third_foul_is_a_yellow_card_that_takes_a_robot_off_while_it_runs() {
     assert_eq!(fouls(&gc).len(), 4, "once per card");
     // The card runs out after 120 s of play (the STOPs of the no-progress rule between do not
     // count).
-    hold(&mut gc, 16.0, 120.0, &ball(0.0, 1.0));
+    hold(&mut gc, 19.0, 123.0, &ball(0.0, 1.0));
     assert_eq!(gc.record(TeamColor::Blue).max_allowed_bots, 5);
-    hold(&mut gc, 120.0, 150.0, &ball(0.0, 1.0));
+    hold(&mut gc, 123.0, 153.0, &ball(0.0, 1.0));
     assert_eq!(gc.record(TeamColor::Blue).max_allowed_bots, 6);
 }
 
@@ -618,4 +618,49 @@ fn an_indirect_free_kick_is_taken_like_a_direct_one() {
     update(&mut gc, 1.6, &ball(1.1, 1.0));
     assert!(!gc.set_piece_pending(), "in play once it moved");
     assert_eq!(gc.phase, Phase::Running);
+}
+
+#[test]
+fn the_break_ends_on_time_whatever_the_operator_pressed_during_it() {
+    let rules = RefereeRules {
+        half_duration_s: 20.0,
+        halftime_s: 5.0,
+        ..automatic()
+    };
+    let mut gc = controller_with(rules);
+    in_play(&mut gc);
+    update(&mut gc, 20.0, &ball(1.0, 0.0));
+    assert_eq!(gc.stage(), Stage::HalfTime);
+    gc.request(OperatorRequest::Stop, 22.0, Vec2::new(1.0, 0.0));
+    update(&mut gc, 25.0, &ball(1.0, 0.0));
+    assert_eq!(gc.stage(), Stage::SecondHalf);
+    assert_eq!(gc.command(), RefereeCommand::PrepareKickoff(Color::Blue));
+}
+
+#[test]
+fn after_a_timeout_the_pending_free_kick_is_taken_again() {
+    let rules = RefereeRules {
+        timeout_total_s: 2.0,
+        ..automatic()
+    };
+    let mut gc = controller_with(rules);
+    gc.request(OperatorRequest::FreeKick(TeamColor::Blue), 1.0, Vec2::new(1.0, 1.0));
+    gc.request(OperatorRequest::Timeout(TeamColor::Yellow), 2.0, Vec2::new(1.0, 1.0));
+    hold(&mut gc, 2.0, 4.1, &ball(1.0, 1.0));
+    assert_eq!(gc.command(), RefereeCommand::Stop);
+    assert_eq!(
+        gc.snapshot(4.1).next_command,
+        Some(RefereeCommand::DirectFree(Color::Blue))
+    );
+    hold(&mut gc, 4.1, 6.2, &ball(1.0, 1.0));
+    assert_eq!(gc.command(), RefereeCommand::DirectFree(Color::Blue));
+    // A timeout refused (none left) leaves the announced command as it was.
+    let mut none_left = controller_with(RefereeRules {
+        timeouts: 0,
+        ..automatic()
+    });
+    let before = none_left.snapshot(0.5).next_command;
+    none_left.request(OperatorRequest::Timeout(TeamColor::Blue), 0.5, Vec2::zeros());
+    assert_eq!(none_left.snapshot(0.5).next_command, before);
+    assert_eq!(none_left.command(), RefereeCommand::PrepareKickoff(Color::Yellow));
 }
