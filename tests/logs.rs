@@ -1,6 +1,7 @@
 //! SSL log files: what the stack records is a valid `SSL_LOG_FILE` (checked by a reader written
-//! here from the format description, not the project's own), and a replay through the stack
-//! reproduces the recorded vision payloads byte for byte.
+//! here from the format description, not the project's own), radio writes the commands it
+//! sent beside it, and a replay through the stack reproduces the recorded vision payloads
+//! byte for byte.
 
 use integration_tests::{stage, Stack};
 use std::path::Path;
@@ -85,6 +86,9 @@ fn a_recorded_game_is_a_valid_log_and_replays_byte_for_byte() {
     let replayed = dir.join("replayed.log");
     let _ = std::fs::remove_file(&recorded);
     let _ = std::fs::remove_file(&replayed);
+    let commands = radio::command_log::sidecar_path(&recorded);
+    // A stale file from elsewhere is started afresh, not appended to.
+    std::fs::write(&commands, "left over\n").unwrap();
 
     // Record a few seconds of the simulated game.
     let stack = Stack::start_with(
@@ -112,6 +116,29 @@ fn a_recorded_game_is_a_valid_log_and_replays_byte_for_byte() {
             .windows(2)
             .all(|w| w[0].timestamp_ns <= w[1].timestamp_ns || w[1].kind == 6),
         "in arrival order"
+    );
+
+    // Beside it, the commands radio sent: our team's, stamped on the log's clock, moving
+    // robots, and stops at the end.
+    let sent = radio::command_log::read_command_log(std::io::BufReader::new(
+        std::fs::File::open(&commands).expect("a commands file beside the log"),
+    ))
+    .expect("a readable commands file");
+    assert_eq!(sent.team, stack_config::TeamColor::Blue);
+    assert!(sent.commands.len() > 200, "{} commands", sent.commands.len());
+    let (first, last) = (original[0].timestamp_ns, original[original.len() - 2].timestamp_ns);
+    let times: Vec<i64> = sent.commands.iter().map(|c| c.sent_unix_ns).collect();
+    assert!(times.windows(2).all(|w| w[0] <= w[1]), "in send order");
+    let during = times.iter().filter(|&&t| t >= first && t <= last).count();
+    assert!(
+        during * 4 >= times.len() * 3,
+        "{during} of {} sent while the log records",
+        times.len()
+    );
+    assert!(sent.commands.iter().any(|c| !c.command.is_stop()), "no robot was moved");
+    assert!(
+        sent.commands.last().unwrap().command.is_stop(),
+        "radio stops the robots last"
     );
 
     // Replay it through the stack, four times faster, recording what vision receives.

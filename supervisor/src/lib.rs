@@ -18,7 +18,8 @@ pub const EXIT_NO_STACK: u8 = 3;
 /// Exit code of `supervisor run` when a stack of that name is already running (its supervisor
 /// answers, or stages of it are still alive).
 pub const EXIT_ALREADY_RUNNING: u8 = 4;
-/// Exit code of `supervisor calibrate` when the log cannot be read or holds nothing to fit.
+/// Exit code of `supervisor calibrate` when the log cannot be read, the commands file beside it
+/// is there but cannot be read, or they hold nothing to fit.
 pub const EXIT_NO_CALIBRATION: u8 = 5;
 
 /// What the supervisor executes for one process.

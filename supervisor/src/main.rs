@@ -74,11 +74,16 @@ enum Command {
         #[arg(long)]
         config: Option<PathBuf>,
     },
-    /// Fit the ball model to the kicks in a recorded SSL log (`run --record-log`) and print the
-    /// configuration lines that make the estimator predict with it.
+    /// Fit the ball model to the kicks in a recorded SSL log (`run --record-log`), and the
+    /// robots' command latency, lag and acceleration to the velocity steps in the commands
+    /// recorded beside it (`FILE.commands`), and print the configuration lines to paste.
     Calibrate {
         #[arg(long)]
         log: PathBuf,
+        /// The configuration the recording was made with: its `estimator.vision_latency_ms`
+        /// places the captures in time (default: the stack's default).
+        #[arg(long)]
+        config: Option<PathBuf>,
     },
     /// Run one stage in the foreground; `supervisor run` starts each stage this way. The stage
     /// reads its configuration from `SSL_STACK_CONFIG` (the simulator also takes `--config FILE`).
@@ -131,17 +136,72 @@ fn load(config: Option<PathBuf>) -> Result<(PathBuf, stack_config::StackConfig),
     }
 }
 
-/// `supervisor calibrate`: the fit per kick, then the lines to paste.
-fn calibrate(log: &std::path::Path) -> ExitCode {
-    let calibration = match calibration::ball_from_log(log) {
+/// `supervisor calibrate`: the fit per kick and per robot, then the lines to paste.
+fn calibrate(log: &std::path::Path, config: Option<PathBuf>) -> ExitCode {
+    let vision_latency_ms = match config {
+        Some(path) => match stack_config::load(&path) {
+            Ok(c) => c.estimator.vision_latency_ms,
+            Err(e) => {
+                eprintln!("error: {e}");
+                return ExitCode::from(EXIT_CONFIG);
+            }
+        },
+        None => stack_config::EstimatorConfig::default().vision_latency_ms,
+    };
+    let calibration = match calibration::calibrate_log(log, vision_latency_ms * 1e-3) {
         Ok(c) => c,
         Err(e) => {
             eprintln!("error: {e}");
             return ExitCode::from(EXIT_NO_CALIBRATION);
         }
     };
+    match &calibration.ball {
+        Ok(ball) => print_ball(log, ball),
+        Err(e) => println!("The ball: {e}"),
+    }
+    println!();
+    match &calibration.robots {
+        Ok(robots) => print_robots(log, robots),
+        Err(e) => println!("The robots: {e}"),
+    }
+    let lines = calibration.config_lines();
+    if !lines.is_empty() {
+        println!(
+            "\nPaste into the stack's configuration (the keys into its own [estimator] and [motion] \
+             sections where it has them)."
+        );
+        if calibration.ball.is_ok() {
+            println!("The ball model is the medians over the kicks.");
+        }
+        if calibration.robots.is_ok() {
+            println!(
+                "The command latency and the lag are the median robot's (the captures placed by \
+                 estimator.vision_latency_ms = {vision_latency_ms}), the acceleration the weakest \
+                 robot's, so that every robot can follow the plans."
+            );
+        }
+        println!("\n{lines}");
+    }
+    // A commands file that is there but cannot be read is an error even beside a ball fit.
+    let unreadable = matches!(
+        calibration.robots,
+        Err(calibration::RecordingError::Commands { .. } | calibration::RecordingError::Open { .. })
+    );
+    if unreadable {
+        if let Err(e) = &calibration.robots {
+            eprintln!("error: {e}");
+        }
+        return ExitCode::from(EXIT_NO_CALIBRATION);
+    }
+    if lines.is_empty() {
+        return ExitCode::from(EXIT_NO_CALIBRATION);
+    }
+    ExitCode::SUCCESS
+}
+
+fn print_ball(log: &std::path::Path, calibration: &calibration::BallCalibration) {
     println!(
-        "{} kicks fitted of {} found in {}",
+        "The ball: {} kicks fitted of {} found in {}",
         calibration.fits.len(),
         calibration.runs_found,
         log.display()
@@ -158,9 +218,32 @@ fn calibrate(log: &std::path::Path) -> ExitCode {
             fit.rms * 1000.0
         );
     }
-    println!("\nThe medians; paste into the stack's configuration:\n");
-    print!("{}", calibration.config_lines());
-    ExitCode::SUCCESS
+}
+
+fn print_robots(log: &std::path::Path, calibration: &calibration::RobotCalibration) {
+    println!(
+        "The robots: {} fitted to the velocity steps in {}",
+        calibration.robots.len(),
+        radio::command_log::sidecar_path(log).display()
+    );
+    println!("| robot | latency (ms) | acceleration (m/s^2) | lag (ms) | change reached (%) | steps fitted |");
+    println!("|---|---|---|---|---|---|");
+    for r in &calibration.robots {
+        println!(
+            "| {} | {:.1} | {:.2} | {:.1} | {:.1} | {} of {} |",
+            r.id,
+            r.latency * 1e3,
+            r.accel,
+            r.lag * 1e3,
+            r.reached * 100.0,
+            r.steps,
+            r.steps_found
+        );
+    }
+    if !calibration.unfitted.is_empty() {
+        let ids: Vec<String> = calibration.unfitted.iter().map(|id| id.to_string()).collect();
+        println!("Commanded, but no step to fit: robot {}", ids.join(", "));
+    }
 }
 
 fn main() -> ExitCode {
@@ -213,7 +296,7 @@ fn main() -> ExitCode {
         Command::Kill { stage, config } => (config, (Request::Kill { stage }, false)),
         Command::Stop { config } => (config, (Request::Stop, false)),
         Command::Stage { .. } => unreachable!("handled above"),
-        Command::Calibrate { log } => return calibrate(&log),
+        Command::Calibrate { log, config } => return calibrate(&log, config),
         Command::Referee { request, config } => {
             let (_, cfg) = match load(config) {
                 Ok(v) => v,

@@ -26,7 +26,7 @@ pub struct Options {
     pub logs: Logs,
 }
 
-/// SSL log files for the vision stage.
+/// SSL log files for the vision stage (and the commands file beside a recording, for radio).
 #[derive(Debug, Clone, Default)]
 pub struct Logs {
     pub record: Option<PathBuf>,
@@ -238,6 +238,14 @@ impl Supervisor {
                 }
                 Ok(())
             });
+        }
+        if p.name == "radio" {
+            if let Some(record) = &self.options.logs.record {
+                command.env(
+                    runtime::RECORD_COMMANDS_ENV,
+                    absolute(&radio::command_log::sidecar_path(record)),
+                );
+            }
         }
         if p.name == "vision" {
             let logs = &self.options.logs;
@@ -707,6 +715,12 @@ fn try_run(options: Options) -> anyhow::Result<ExitCode> {
     let stop_timeout = Duration::from_millis(options.config.supervisor.stop_timeout_ms);
     serve_control(listener, calls_in, stop_timeout + Duration::from_secs(5));
 
+    if let Some(record) = &options.logs.record {
+        // Radio appends to the commands file (a restarted radio continues it): this run's
+        // recording starts it afresh, as vision does the log.
+        let commands = radio::command_log::sidecar_path(record);
+        std::fs::File::create(&commands).map_err(|e| anyhow::anyhow!("commands file {}: {e}", commands.display()))?;
+    }
     let mut processes = Vec::new();
     for (name, program) in programs {
         if name == "simulator" && options.logs.replay.is_some() {

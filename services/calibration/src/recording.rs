@@ -1,7 +1,12 @@
-//! Camera frames from an SSL log file: its vision records decoded as the vision stage does.
+//! What a recording holds: camera frames from an SSL log file, its vision records decoded as
+//! the vision stage does, and the commands radio sent, from the commands file beside it.
 
+use crate::robots::Sent;
+use domain::game::Color;
 use domain::vision::CameraDetections;
 use proto::log::{LogError, LogReader, MessageType};
+use radio::command_log::{read_command_log, sidecar_path, CommandLogError};
+use stack_config::TeamColor;
 use std::fs::File;
 use std::io::BufReader;
 use std::path::{Path, PathBuf};
@@ -23,6 +28,20 @@ pub enum RecordingError {
         path.display()
     )]
     NoKicks { path: PathBuf, frames: usize },
+    #[error(
+        "{}: no commands file; the robots are fitted to the commands radio sent, which \
+         `supervisor run --record-log` records beside the log",
+        path.display()
+    )]
+    NoCommands { path: PathBuf },
+    #[error("{}: not a readable commands file: {source}", path.display())]
+    Commands { path: PathBuf, source: CommandLogError },
+    #[error(
+        "{}: no velocity step to fit in {commands} commands (a velocity held for 0.6 s, changed \
+         at once by at least 0.5 m/s without turning and held for 0.3 s, the robot in sight)",
+        path.display()
+    )]
+    NoSteps { path: PathBuf, commands: usize },
 }
 
 /// Every camera frame in the log, in file order. Records that do not decode (other message
@@ -53,4 +72,32 @@ pub fn camera_frames(path: &Path) -> Result<Vec<CameraDetections>, RecordingErro
         });
     }
     Ok(frames)
+}
+
+/// The commands radio sent while the SSL log at `log` was recorded (its commands file): our
+/// team, and each robot command with its send time (s, the log's clock).
+pub fn commands(log: &Path) -> Result<(Color, Vec<Sent>), RecordingError> {
+    let path = sidecar_path(log);
+    let file = match File::open(&path) {
+        Ok(file) => file,
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Err(RecordingError::NoCommands { path }),
+        Err(source) => return Err(RecordingError::Open { path, source }),
+    };
+    let read = read_command_log(BufReader::new(file)).map_err(|source| RecordingError::Commands {
+        path: path.clone(),
+        source,
+    })?;
+    let team = match read.team {
+        TeamColor::Blue => Color::Blue,
+        TeamColor::Yellow => Color::Yellow,
+    };
+    let sent = read
+        .commands
+        .iter()
+        .map(|c| Sent {
+            t: c.sent_unix_ns as f64 * 1e-9,
+            command: c.command,
+        })
+        .collect();
+    Ok((team, sent))
 }

@@ -9,6 +9,7 @@
 /// The process adapter: iceoryx2, sockets and the stage loop around this library's logic.
 pub mod process;
 
+pub mod command_log;
 pub mod frame;
 mod wire;
 

@@ -1,13 +1,17 @@
 //! The radio process: command frames to the robots (or the simulator), on arrival and on a
-//! 60 Hz floor of its own.
+//! 60 Hz floor of its own; optionally appending every packet sent to a commands file.
 
 mod link;
 
+use crate::command_log::CommandLogWriter;
 use crate::{decode_feedback, Audit, Encoder, Packet, Radio, Received};
 use ipc_types::{CommandFrame, FeedbackFrame, StageId, StageState, StatusFrame, Topic};
 use link::Link;
 use runtime::{clock, Input, Output, Runtime, RuntimeError, Stage, Wait, Wake};
 use stack_config::TeamColor;
+use std::fs::{File, OpenOptions};
+use std::io::BufWriter;
+use std::path::Path;
 
 pub fn main() -> std::process::ExitCode {
     runtime::main(StageId::Radio, run)
@@ -24,6 +28,10 @@ fn run(rt: &Runtime) -> Result<(), RuntimeError> {
     let link = Link::open(cfg)?;
     tracing::info!("sending by {}", link.describe(cfg));
     let commands = rt.subscribe::<CommandFrame>(Topic::Commands)?;
+    let recorder = match std::env::var_os(runtime::RECORD_COMMANDS_ENV) {
+        Some(path) => Some(open_recorder(Path::new(&path), rt.config.stack.team_color)?),
+        None => None,
+    };
     let mut stage = RadioStage {
         radio: Radio::new(cfg),
         audit: Audit::new(cfg),
@@ -33,12 +41,29 @@ fn run(rt: &Runtime) -> Result<(), RuntimeError> {
         feedback: rt.publish(Topic::Feedback)?,
         send_errors: 0,
         buffer: vec![0; 65_536],
+        recorder,
     };
     let mut waits = vec![Wait::input(&commands, Source::Commands)];
     if let Some(socket) = link.feedback_socket() {
         waits.push(Wait::socket(socket, Source::Feedback));
     }
     rt.run(&waits, &mut stage)
+}
+
+/// The commands file, appended to: a restarted radio continues the recording.
+fn open_recorder(path: &Path, team: TeamColor) -> Result<CommandLogWriter<BufWriter<File>>, RuntimeError> {
+    let error =
+        |e: std::io::Error| RuntimeError::Io(std::io::Error::other(format!("commands file {}: {e}", path.display())));
+    let file = OpenOptions::new().create(true).append(true).open(path).map_err(error)?;
+    let appending = file.metadata().map_err(error)?.len() > 0;
+    tracing::info!(file = %path.display(), "recording the commands sent");
+    CommandLogWriter::new(BufWriter::new(file), team, appending).map_err(error)
+}
+
+fn unix_ns() -> i64 {
+    std::time::SystemTime::now()
+        .duration_since(std::time::UNIX_EPOCH)
+        .map_or(0, |d| d.as_nanos() as i64)
 }
 
 struct RadioStage<'a> {
@@ -50,6 +75,7 @@ struct RadioStage<'a> {
     feedback: Output<FeedbackFrame>,
     send_errors: u64,
     buffer: Vec<u8>,
+    recorder: Option<CommandLogWriter<BufWriter<File>>>,
 }
 
 impl RadioStage<'_> {
@@ -57,7 +83,16 @@ impl RadioStage<'_> {
         let bytes = self.encoder.encode(&packet.commands, clock::ns_to_s(now_ns));
         match self.link.send(&bytes) {
             // Counted from what went out, at the time it went out.
-            Ok(()) => self.audit.sent(packet, clock::now_ns()),
+            Ok(()) => {
+                self.audit.sent(packet, clock::now_ns());
+                // Stamped on the SSL log's clock (its records' Unix time), after the send.
+                if let Some(recorder) = &mut self.recorder {
+                    if let Err(e) = recorder.packet(unix_ns(), &self.encoder.clamped(&packet.commands)) {
+                        tracing::error!("recording the commands stopped: {e}");
+                        self.recorder = None;
+                    }
+                }
+            }
             Err(e) => {
                 // The peer may not be up yet (connection refused on loopback), a serial port's
                 // buffer may be full: keep streaming, the next packet supersedes this one.

@@ -86,6 +86,11 @@ impl Encoder {
         }
     }
 
+    /// The commands as `encode` sends them: within the limits.
+    pub fn clamped(&self, commands: &[RobotCommand]) -> Vec<RobotCommand> {
+        commands.iter().map(|c| clamp(c, &self.limits)).collect()
+    }
+
     /// One send's bytes, clamped to the limits. `time_s` is the send time (grSim's timestamp).
     pub fn encode(&mut self, commands: &[RobotCommand], time_s: f64) -> Vec<u8> {
         let sequence = self.next_sequence;

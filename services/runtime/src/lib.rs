@@ -27,6 +27,9 @@ pub const CONFIG_ENV: &str = "SSL_STACK_CONFIG";
 
 /// Set by `supervisor run --record-log FILE` for the vision stage: record raw packets there.
 pub const RECORD_LOG_ENV: &str = "SSL_STACK_RECORD_LOG";
+/// Set by `supervisor run --record-log FILE` for the radio stage: append the commands it sends
+/// there (`FILE.commands`, `radio::command_log`).
+pub const RECORD_COMMANDS_ENV: &str = "SSL_STACK_RECORD_COMMANDS";
 /// Set by `supervisor run --replay-log FILE`: vision replays that log instead of the network.
 pub const REPLAY_LOG_ENV: &str = "SSL_STACK_REPLAY_LOG";
 /// Replay speed factor (1 = real time).
