@@ -764,15 +764,21 @@ mod tests {
         }
     }
 
-    #[test]
-    fn a_pass_after_a_ball_out_is_followed_to_its_receiver() {
+    /// Two robots a side, no scripted opponent, and an observer from the start.
+    fn two_a_side() -> (Simulator, Observer) {
         let config = SimulatorConfig {
             scripted_opponent: false,
             robots_per_team: 2,
             ..SimulatorConfig::default()
         };
-        let mut sim = Simulator::new(SimulatorSetup::new(config, TeamColor::Blue), 1);
-        let mut observer = Observer::new(&sim);
+        let sim = Simulator::new(SimulatorSetup::new(config, TeamColor::Blue), 1);
+        let observer = Observer::new(&sim);
+        (sim, observer)
+    }
+
+    #[test]
+    fn a_pass_after_a_ball_out_is_followed_to_its_receiver() {
+        let (mut sim, mut observer) = two_a_side();
         // In play, the ball rolls out over the touch line first.
         sim.operator_request(OperatorRequest::ForceStart);
         sim.teleport_ball(Vec2::new(0.0, 2.8), Vec2::new(0.0, 1.5));
@@ -807,13 +813,7 @@ mod tests {
 
     #[test]
     fn a_free_kick_shot_into_the_goal_is_a_set_piece_goal() {
-        let config = SimulatorConfig {
-            scripted_opponent: false,
-            robots_per_team: 2,
-            ..SimulatorConfig::default()
-        };
-        let mut sim = Simulator::new(SimulatorSetup::new(config, TeamColor::Blue), 1);
-        let mut observer = Observer::new(&sim);
+        let (mut sim, mut observer) = two_a_side();
         // Yellow's robots stand off the field: the goal is open.
         for id in 0..2 {
             sim.set_robot_present(TeamColor::Yellow, id, false);

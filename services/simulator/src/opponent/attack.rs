@@ -6,7 +6,7 @@
 //! personality's `Shape`. Team frame, attacking +x.
 
 use super::{angle_of, unit_or, Body, Intent, ScriptedOpponent, SHOT_RANGE, SHOT_SPEED};
-use domain::geometry::{cross, wrap_angle};
+use domain::geometry::{cross, distance_to_segment, wrap_angle};
 use domain::Vec2;
 use stack_config::Personality;
 
@@ -377,8 +377,4 @@ impl ScriptedOpponent {
 /// No robot within `width` of the segment from `from` to `to`.
 fn lane_clear(robots: &[&Body], from: Vec2, to: Vec2, width: f64) -> bool {
     robots.iter().all(|r| distance_to_segment(r.pos, from, to) >= width)
-}
-
-fn distance_to_segment(p: Vec2, a: Vec2, b: Vec2) -> f64 {
-    (super::closest_on_segment(p, a, b) - p).norm()
 }

@@ -12,7 +12,7 @@
 use crate::physics::{robot_front_touch_distance, ActuatorCommand, MotionRequest, PhysicsParams, Robot};
 use crate::referee::color;
 use domain::game::RefereeCommand;
-use domain::geometry::{cross, wrap_angle};
+use domain::geometry::{closest_point_on_segment, cross, wrap_angle};
 use domain::rules::{STOP_BALL_DISTANCE, STOP_MAX_SPEED};
 use domain::{Field, Vec2, ROBOT};
 use stack_config::{Personality, TeamColor};
@@ -365,7 +365,9 @@ impl ScriptedOpponent {
             }
             let keep_off = match mode {
                 _ if Self::must_keep_off_ball(tactic, mode) => Some(match mode {
-                    Mode::RivalPlacement { spot } => (closest_on_segment(robot.pos, ball_ahead, spot), BALL_KEEP_OFF),
+                    Mode::RivalPlacement { spot } => {
+                        (closest_point_on_segment(robot.pos, ball_ahead, spot), BALL_KEEP_OFF)
+                    }
                     _ => (ball_ahead, BALL_KEEP_OFF),
                 }),
                 // Our kicker walks round the ball to its place behind it, not through it.
@@ -767,7 +769,7 @@ impl ScriptedOpponent {
         if Self::must_keep_off_ball(tactic, mode) {
             // Off the ball, or off the whole way of a placed ball.
             let near = match mode {
-                Mode::RivalPlacement { spot } => closest_on_segment(intent.target, ball, spot),
+                Mode::RivalPlacement { spot } => closest_point_on_segment(intent.target, ball, spot),
                 _ => ball,
             };
             let offset = intent.target - near;
@@ -940,15 +942,6 @@ fn unit_or(v: Vec2, fallback: Vec2) -> Vec2 {
 
 fn angle_of(v: Vec2) -> f64 {
     v.y.atan2(v.x)
-}
-
-fn closest_on_segment(p: Vec2, a: Vec2, b: Vec2) -> Vec2 {
-    let ab = b - a;
-    let length2 = ab.norm_squared();
-    if length2 < 1e-12 {
-        return a;
-    }
-    a + ab * ((p - a).dot(&ab) / length2).clamp(0.0, 1.0)
 }
 
 #[cfg(test)]

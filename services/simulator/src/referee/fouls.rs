@@ -4,6 +4,7 @@
 //! many robots on the field.
 
 use crate::physics::{BallTouch, Robot};
+use domain::geometry::distance_to_segment;
 use domain::rules::{STOP_BALL_DISTANCE, STOP_MAX_SPEED};
 use domain::{Field, Vec2};
 use stack_config::TeamColor;
@@ -418,15 +419,4 @@ impl FoulWatch {
             }
         }
     }
-}
-
-fn distance_to_segment(p: Vec2, a: Vec2, b: Vec2) -> f64 {
-    let ab = b - a;
-    let length2 = ab.norm_squared();
-    let t = if length2 < 1e-12 {
-        0.0
-    } else {
-        ((p - a).dot(&ab) / length2).clamp(0.0, 1.0)
-    };
-    (a + ab * t - p).norm()
 }

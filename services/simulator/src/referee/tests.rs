@@ -563,17 +563,23 @@ fn the_packet_carries_the_events_since_play_last_started() {
     assert!(gc.snapshot(6.0).game_events.is_empty());
 }
 
-#[test]
-fn a_robot_near_the_path_of_the_other_teams_placement_is_a_foul() {
+/// Blue asked at t 1 s to place the ball lying at the centre at `spot`.
+fn blue_places_to(spot: Vec2) -> GameController {
     let mut gc = controller_with(RefereeRules::default());
     gc.request(
         OperatorRequest::Place {
             team: TeamColor::Blue,
-            spot: Vec2::new(2.0, 0.0),
+            spot,
         },
         1.0,
         Vec2::zeros(),
     );
+    gc
+}
+
+#[test]
+fn a_robot_near_the_path_of_the_other_teams_placement_is_a_foul() {
+    let mut gc = blue_places_to(Vec2::new(2.0, 0.0));
     assert_eq!(gc.command(), RefereeCommand::BallPlacement(Color::Blue));
     // Yellow stands beside the ball's way from (0, 0) to the spot; blue's own robots may.
     let scene = ball(0.0, 0.0).robot(TeamColor::Yellow, 2, 1.0, 0.3, (0.0, 0.0)).robot(
@@ -586,15 +592,7 @@ fn a_robot_near_the_path_of_the_other_teams_placement_is_a_foul() {
     hold(&mut gc, 1.0, 3.5, &scene);
     assert_eq!(fouls(&gc), vec![(FoulKind::InterferedPlacement, TeamColor::Yellow)]);
     // 0.7 m off the way is far enough.
-    let mut clear = controller_with(RefereeRules::default());
-    clear.request(
-        OperatorRequest::Place {
-            team: TeamColor::Blue,
-            spot: Vec2::new(2.0, 0.0),
-        },
-        1.0,
-        Vec2::zeros(),
-    );
+    let mut clear = blue_places_to(Vec2::new(2.0, 0.0));
     hold(
         &mut clear,
         1.0,
