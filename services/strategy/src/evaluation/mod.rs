@@ -1,0 +1,7 @@
+//! What the plays and tactics weigh their choices with, on domain types only (no frames, no
+//! IPC, no clock): the open angle on a goal (`shot`), the value of a pass location (`pass`, seed
+//! section 3.1) and the pass-ahead schedule as a Simple Temporal Network (`stn`, seed 3.2).
+
+pub mod pass;
+pub mod shot;
+pub mod stn;
