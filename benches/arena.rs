@@ -5,7 +5,10 @@
 //! [--blue PLAYER] [--yellow PLAYER] [--preset realistic|ideal] [--scenario NAME
 //! [--trial-seconds T]] [--json FILE]`
 //!
-//! `baseline` is today's stack with `config/sim.toml` (the realistic simulator); `scripted` the
+//! `playbook` is our stack with `config/sim.toml` (the realistic simulator), `baseline` the same
+//! with `[strategy] policy = "baseline"` (the first strategy), and `playbook-no-ahead`,
+//! `playbook-c1` the playbook's ablations (the receiver goes at once; pass values from c1
+//! alone); `scripted` the
 //! built-in scripted opponent (`balanced`), or one of its personalities by name: `marking`,
 //! `zonal`, `wall-heavy`, `aggressive`. Game g plays seed S + g: two halves of M simulated minutes
 //! (default 1), the teams changing sides at the break. `--scenario` plays `--games` trials of
@@ -16,7 +19,7 @@ use arena::{play, Event, GameRecord, GameSetup, Scenario, SetPieceEnd, Side, Tea
 use benches::{date, machine, wilson};
 use integration_tests::workspace;
 use simulator::FoulKind;
-use stack_config::{Personality, Preset};
+use stack_config::{PassValue, Personality, Policy, Preset};
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::Mutex;
 use std::time::Instant;
@@ -38,7 +41,7 @@ fn args() -> Args {
         games: 8,
         seed: 1,
         half_minutes: 1.0,
-        blue: "baseline".into(),
+        blue: "playbook".into(),
         yellow: "scripted".into(),
         preset: None,
         scenario: None,
@@ -79,15 +82,22 @@ fn args() -> Args {
 fn side(name: &str) -> Side {
     match name {
         "scripted" => Side::Scripted(Personality::Balanced),
-        "baseline" => {
+        "playbook" | "baseline" | "playbook-no-ahead" | "playbook-c1" => {
             let path = workspace().join("config/sim.toml");
-            let config = stack_config::load(&path).unwrap_or_else(|e| panic!("{e}"));
+            let mut config = stack_config::load(&path).unwrap_or_else(|e| panic!("{e}"));
+            let strategy = &mut config.strategy;
+            match name {
+                "baseline" => strategy.policy = Policy::Baseline,
+                "playbook-no-ahead" => strategy.pass_ahead = false,
+                "playbook-c1" => strategy.pass_value = PassValue::C1Only,
+                _ => strategy.policy = Policy::Playbook,
+            }
             Side::Stack(Box::new(config))
         }
         other => match Personality::from_name(other) {
             Some(personality) => Side::Scripted(personality),
             None => panic!(
-                "unknown player {other}: baseline, scripted or a scripted personality ({})",
+                "unknown player {other}: playbook, baseline, playbook-no-ahead, playbook-c1, scripted or a scripted personality ({})",
                 Personality::ALL.map(Personality::name).join(", ")
             ),
         },

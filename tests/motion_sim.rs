@@ -390,6 +390,55 @@ fn a_robot_kicks_the_ball_toward_the_target_from_any_side() {
     }
 }
 
+/// A chip: the plan's `chip_speed` (and no flat kick) lifts the ball over an opponent standing
+/// 0.6 m in front of it, which a flat kick would hit; it lands beyond without touching it.
+#[test]
+fn a_chip_kick_lifts_the_ball_over_a_robot_in_the_way() {
+    let spot = Vec2::new(0.0, 0.0);
+    let target = Vec2::new(3.0, 0.0);
+    let mut sim = simulator(41);
+    keep_only(&mut sim, &[1], &[2]);
+    teleport(
+        &mut sim,
+        Placement::at_rest(TeamColor::Blue, 1, Vec2::new(-0.5, 0.0), 0.0),
+    );
+    teleport(
+        &mut sim,
+        Placement::at_rest(TeamColor::Yellow, 2, Vec2::new(0.6, 0.0), 0.0),
+    );
+    sim.teleport_ball(spot, Vec2::zeros());
+    let plan = move |w: &World| Plan {
+        time: w.time,
+        robots: vec![RobotPlan {
+            id: 1,
+            skill: Skill::Kick,
+            kick_target: target,
+            chip_speed: 3.0,
+            ..RobotPlan::default()
+        }],
+    };
+    let (mut highest, mut touched_by_them) = (0.0_f64, false);
+    run_ours(
+        &mut sim,
+        &mut MotionState::default(),
+        Run {
+            seconds: 4.0,
+            situation: Some(Situation::Play),
+            plans: &plan,
+            latency_error: 0.0,
+        },
+        &mut |sim, _| {
+            highest = highest.max(sim.ball().z);
+            touched_by_them |= matches!(sim.last_touch(), Some((t, _)) if t.team == TeamColor::Yellow);
+        },
+    );
+    let ball = sim.ball();
+    println!("chip: highest {highest:.3} m, ball at {:.2?}", ball.pos);
+    assert!(highest > 0.15, "never above a robot: {highest} m");
+    assert!(!touched_by_them, "the opponent touched it");
+    assert!(ball.pos.x > 1.0, "landed short: {:?}", ball.pos);
+}
+
 /// One robot 0.25 m from the ball in STOP, its spot 0.65 m beyond the ball on the other side
 /// (`toward`): the closest its centre comes to the ball after the first second, and where it
 /// ends. Before issue 9 it passed the ball at 0.43 m (centre; hull 0.32 m) in the open field.

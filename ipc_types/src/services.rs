@@ -15,6 +15,8 @@ pub enum Topic {
     World,
     /// Strategy's plan (strategy -> motion).
     Plan,
+    /// What strategy decided besides the plan (strategy -> viewers).
+    StrategyDebug,
     /// Velocity commands (motion -> radio).
     Commands,
     /// Robot feedback (radio -> estimator, strategy).
@@ -37,6 +39,7 @@ impl Topic {
             Topic::GameState => "ssl/game_state".into(),
             Topic::World => "ssl/world".into(),
             Topic::Plan => "ssl/plan".into(),
+            Topic::StrategyDebug => "ssl/strategy_debug".into(),
             Topic::Commands => "ssl/commands".into(),
             Topic::Feedback => "ssl/feedback".into(),
             Topic::Status(stage) => format!("ssl/status/{}", stage.name()),

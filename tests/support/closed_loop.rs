@@ -149,6 +149,7 @@ pub fn world_of(sim: &Simulator, situation: Situation) -> World {
         field: *sim.field(),
         ball_model: ball_model(),
         stale: false,
+        ..World::default()
     }
 }
 
@@ -162,8 +163,9 @@ pub fn local(c: &RobotCommand) -> proto::sim::RobotCommand {
                 angular: c.angular as f32,
             })),
         }),
-        kick_speed: Some(c.kick_speed as f32),
-        kick_angle: Some(0.0),
+        // As radio sends it: a chip is a kick at the chip angle.
+        kick_speed: Some(if c.chip_speed > 0.0 { c.chip_speed } else { c.kick_speed } as f32),
+        kick_angle: Some(if c.chip_speed > 0.0 { radio::CHIP_ANGLE_DEG } else { 0.0 }),
         dribbler_speed: Some((c.dribbler * 1000.0) as f32),
     }
 }

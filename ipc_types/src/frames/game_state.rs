@@ -5,7 +5,7 @@ use iceoryx2::prelude::ZeroCopySend;
 /// The referee state as received (vision -> all), absolute colours and coordinates.
 #[derive(Debug, Clone, Copy, Default, PartialEq, ZeroCopySend)]
 #[repr(C)]
-#[type_name("ssl.GameStateFrame.v1")]
+#[type_name("ssl.GameStateFrame.v2")]
 pub struct GameStateFrame {
     pub header: FrameHeader,
     /// `Referee.command` wire value.
@@ -23,7 +23,10 @@ pub struct GameStateFrame {
     pub designated_x: f64,
     pub designated_y: f64,
     pub received: u32,
-    pub _reserved: u32,
+    /// `max_allowed_bots` of each team, 0 when the referee does not send it.
+    pub blue_max_robots: u8,
+    pub yellow_max_robots: u8,
+    pub _reserved: [u8; 2],
 }
 
 pin_layout!(GameStateFrame, size 88, {
@@ -41,7 +44,9 @@ pin_layout!(GameStateFrame, size 88, {
     designated_x: 64,
     designated_y: 72,
     received: 80,
-    _reserved: 84,
+    blue_max_robots: 84,
+    yellow_max_robots: 85,
+    _reserved: 86,
 });
 
 impl GameStateFrame {
@@ -61,7 +66,9 @@ impl GameStateFrame {
             designated_x: g.designated_position.map_or(0.0, |p| p.x),
             designated_y: g.designated_position.map_or(0.0, |p| p.y),
             received: g.received as u32,
-            _reserved: 0,
+            blue_max_robots: g.blue_max_robots,
+            yellow_max_robots: g.yellow_max_robots,
+            _reserved: [0; 2],
         }
     }
 }
@@ -86,6 +93,8 @@ impl From<&GameStateFrame> for GameState {
                 1 => Some(true),
                 _ => None,
             },
+            blue_max_robots: f.blue_max_robots,
+            yellow_max_robots: f.yellow_max_robots,
             received: f.received != 0,
         }
     }

@@ -18,6 +18,7 @@ macro_rules! pin_layout {
 
 mod camera;
 mod command;
+mod debug;
 mod game_state;
 mod geometry;
 mod plan;
@@ -26,6 +27,7 @@ mod world;
 
 pub use camera::{BallDetectionFrame, CameraFrame, RobotDetectionFrame};
 pub use command::{CommandFrame, FeedbackFrame, RobotCommandFrame, RobotFeedbackFrame};
+pub use debug::{PassFrame, PassSampleFrame, RoleFrame, ShotFrame, StrategyDebugFrame, MAX_PASS_SAMPLES};
 pub use game_state::GameStateFrame;
 pub use geometry::{FieldFrame, GeometryFrame};
 pub use plan::{PlanFrame, RobotPlanFrame};

@@ -3,7 +3,8 @@ use super::{fill, finite, flag, keep_finite, valid, Checked, FieldFrame, FrameHe
 use crate::MAX_ROBOTS;
 use domain::ball::{BallModel, BallPhase};
 use domain::game::TeamGame;
-use domain::{BallState, RobotState, Situation, Vec2, World};
+use domain::world::Kick;
+use domain::{BallState, RobotState, Situation, Team, Vec2, World};
 use iceoryx2::prelude::ZeroCopySend;
 
 #[derive(Debug, Clone, Copy, Default, PartialEq, ZeroCopySend)]
@@ -69,6 +70,22 @@ impl From<&BallModelFrame> for BallModel {
     }
 }
 
+/// The newest kick the estimator detected. `team` 0 none (no kick yet), 1 ours, 2 theirs,
+/// 3 nobody near; `flags` bit 0 chip, bit 1 confirmed.
+#[derive(Debug, Clone, Copy, Default, PartialEq, ZeroCopySend)]
+#[repr(C)]
+pub struct KickFrame {
+    pub team: u8,
+    pub id: u8,
+    pub flags: u8,
+    pub _reserved: [u8; 5],
+    pub time: f64,
+    pub detected: f64,
+    pub origin_x: f64,
+    pub origin_y: f64,
+    pub speed: f64,
+}
+
 /// The game from our side; `situation` numbers [`Situation`] variants, `ours` their team flag.
 #[derive(Debug, Clone, Copy, Default, PartialEq, ZeroCopySend)]
 #[repr(C)]
@@ -81,16 +98,20 @@ pub struct TeamGameFrame {
     pub our_score: u32,
     pub their_score: u32,
     pub has_designated_position: u32,
-    pub _reserved: u32,
+    /// The robots we may have on the field, 0 unknown.
+    pub our_max_robots: u8,
+    pub indirect_free_kick: u8,
+    pub _reserved: [u8; 2],
     pub designated_x: f64,
     pub designated_y: f64,
 }
 
 /// The estimated world (estimator -> strategy, motion), team-relative: we attack +x. v3: the
-/// field as in `GeometryFrame.v2`.
+/// field as in `GeometryFrame.v2`; v4: the robots we may field, the indirect free kick, the
+/// newest kick and who has the ball.
 #[derive(Debug, Clone, Copy, Default, PartialEq, ZeroCopySend)]
 #[repr(C)]
-#[type_name("ssl.WorldFrame.v3")]
+#[type_name("ssl.WorldFrame.v4")]
 pub struct WorldFrame {
     pub header: FrameHeader,
     /// Stack time (s) at which the state holds.
@@ -108,6 +129,11 @@ pub struct WorldFrame {
     pub ball_model: BallModelFrame,
     pub game: TeamGameFrame,
     pub field: FieldFrame,
+    pub kick: KickFrame,
+    /// The robot the ball lies on the front of: team 0 none, 1 ours, 2 theirs.
+    pub possession_team: u8,
+    pub possession_id: u8,
+    pub _reserved3: [u8; 6],
     pub ours: [RobotFrame; MAX_ROBOTS],
     pub theirs: [RobotFrame; MAX_ROBOTS],
 }
@@ -142,11 +168,24 @@ pin_layout!(TeamGameFrame, size 40, {
     our_score: 8,
     their_score: 12,
     has_designated_position: 16,
-    _reserved: 20,
+    our_max_robots: 20,
+    indirect_free_kick: 21,
+    _reserved: 22,
     designated_x: 24,
     designated_y: 32,
 });
-pin_layout!(WorldFrame, size 264 + 2 * 56 * MAX_ROBOTS, {
+pin_layout!(KickFrame, size 48, {
+    team: 0,
+    id: 1,
+    flags: 2,
+    _reserved: 3,
+    time: 8,
+    detected: 16,
+    origin_x: 24,
+    origin_y: 32,
+    speed: 40,
+});
+pin_layout!(WorldFrame, size 320 + 2 * 56 * MAX_ROBOTS, {
     header: 0,
     time: 24,
     our_color: 32,
@@ -160,9 +199,60 @@ pin_layout!(WorldFrame, size 264 + 2 * 56 * MAX_ROBOTS, {
     ball_model: 104,
     game: 128,
     field: 168,
-    ours: 264,
-    theirs: 264 + 56 * MAX_ROBOTS,
+    kick: 264,
+    possession_team: 312,
+    possession_id: 313,
+    _reserved3: 314,
+    ours: 320,
+    theirs: 320 + 56 * MAX_ROBOTS,
 });
+
+fn team_code(team: Option<Team>) -> u8 {
+    match team {
+        None => 0,
+        Some(Team::Ours) => 1,
+        Some(Team::Theirs) => 2,
+    }
+}
+
+fn team_from_code(code: u8) -> Option<Team> {
+    match code {
+        1 => Some(Team::Ours),
+        2 => Some(Team::Theirs),
+        _ => None,
+    }
+}
+
+fn kick_frame(k: &Kick) -> KickFrame {
+    KickFrame {
+        team: k.robot.map_or(3, |(team, _)| team_code(Some(team))),
+        id: k.robot.map_or(0, |(_, id)| id),
+        flags: flag(k.chip) | (flag(k.confirmed) << 1),
+        _reserved: [0; 5],
+        time: k.time,
+        detected: k.detected,
+        origin_x: k.origin.x,
+        origin_y: k.origin.y,
+        speed: k.speed,
+    }
+}
+
+/// The kick of a frame, unless there is none or a number of it is not finite.
+fn kick(f: &KickFrame) -> Option<Kick> {
+    let numbers = [f.time, f.detected, f.origin_x, f.origin_y, f.speed];
+    if f.team == 0 || !numbers.iter().all(|v| v.is_finite()) {
+        return None;
+    }
+    Some(Kick {
+        time: f.time,
+        detected: f.detected,
+        origin: Vec2::new(f.origin_x, f.origin_y),
+        speed: f.speed,
+        robot: team_from_code(f.team).map(|team| (team, f.id)),
+        chip: f.flags & 1 != 0,
+        confirmed: f.flags & 2 != 0,
+    })
+}
 
 fn situation_code(s: Situation) -> (u8, u8) {
     use Situation::*;
@@ -275,12 +365,17 @@ impl WorldFrame {
                 our_score: g.our_score,
                 their_score: g.their_score,
                 has_designated_position: g.designated_position.is_some() as u32,
-                _reserved: 0,
+                our_max_robots: g.our_max_robots,
+                indirect_free_kick: flag(g.indirect_free_kick),
+                _reserved: [0; 2],
                 designated_x: g.designated_position.map_or(0.0, |p| p.x),
                 designated_y: g.designated_position.map_or(0.0, |p| p.y),
             },
             field: (&world.field).into(),
             ball_model: (&world.ball_model).into(),
+            kick: world.last_kick.as_ref().map(kick_frame).unwrap_or_default(),
+            possession_team: team_code(world.possession.map(|(team, _)| team)),
+            possession_id: world.possession.map_or(0, |(_, id)| id),
             ..Default::default()
         };
         if let Some(b) = &world.ball {
@@ -339,10 +434,14 @@ impl From<&WorldFrame> for Checked<World> {
                     designated_position: (g.has_designated_position != 0)
                         .then(|| Vec2::new(g.designated_x, g.designated_y))
                         .filter(|p| p.x.is_finite() && p.y.is_finite()),
+                    our_max_robots: g.our_max_robots,
+                    indirect_free_kick: g.indirect_free_kick != 0,
                 },
                 field: (&f.field).into(),
                 ball_model: (&f.ball_model).into(),
                 stale: f.stale != 0,
+                last_kick: kick(&f.kick),
+                possession: team_from_code(f.possession_team).map(|team| (team, f.possession_id)),
             },
             dropped: ball.dropped + ours.dropped + theirs.dropped,
         }
@@ -395,6 +494,51 @@ mod tests {
                 our_goal_on_negative_x: true,
             },
         ))
+    }
+
+    #[test]
+    fn kicks_possession_and_the_robot_count_survive_the_frame() {
+        let identity = WorldIdentity {
+            our_color: domain::game::Color::Yellow,
+            our_goal_on_negative_x: false,
+        };
+        let kick = |robot| Kick {
+            time: 3.25,
+            detected: 3.3,
+            origin: Vec2::new(-1.0, 0.5),
+            speed: 4.5,
+            robot,
+            chip: true,
+            confirmed: false,
+        };
+        for (last_kick, possession) in [
+            (None, None),
+            (Some(kick(Some((Team::Ours, 4)))), Some((Team::Theirs, 9))),
+            (Some(kick(Some((Team::Theirs, 0)))), Some((Team::Ours, 0))),
+            (Some(kick(None)), None),
+        ] {
+            let world = World {
+                last_kick,
+                possession,
+                game: domain::game::TeamGame {
+                    our_max_robots: 5,
+                    indirect_free_kick: true,
+                    ..Default::default()
+                },
+                ..World::default()
+            };
+            let back = World::from(&WorldFrame::new(FrameHeader::default(), &world, identity));
+            assert_eq!((back.last_kick, back.possession), (last_kick, possession));
+            assert_eq!((back.game.our_max_robots, back.game.indirect_free_kick), (5, true));
+        }
+        // A kick with a non-finite time is none.
+        let world = World {
+            last_kick: Some(kick(None)),
+            ..World::default()
+        };
+        let mut frame = WorldFrame::new(FrameHeader::default(), &world, identity);
+        frame.kick.time = f64::NAN;
+        assert_eq!(World::from(&frame).last_kick, None);
     }
 
     #[test]

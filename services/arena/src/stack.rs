@@ -14,7 +14,8 @@ use domain::{BallInPlay, Plan, RobotCommand, World};
 use estimator::{CommandModel, Estimator, Flush, Team};
 use motion::{control, Inputs, MotionState};
 use radio::Encoder;
-use stack_config::{MotionConfig, StackConfig, StrategyConfig, TeamColor};
+use stack_config::{MotionConfig, StackConfig, TeamColor};
+use strategy::Strategy;
 use vision::{decode_vision, RefereeTracker};
 
 /// A team played by the stack.
@@ -24,7 +25,7 @@ pub struct TeamStack {
     referee: RefereeTracker,
     estimator: Estimator,
     ball_in_play: BallInPlay,
-    strategy: StrategyConfig,
+    strategy: Strategy,
     motion_config: MotionConfig,
     motion: MotionState,
     dt: f64,
@@ -57,7 +58,7 @@ impl TeamStack {
             referee: RefereeTracker::default(),
             estimator,
             ball_in_play: BallInPlay::default(),
-            strategy: config.strategy.clone(),
+            strategy: Strategy::for_stack(config, motion_seed),
             motion_config: config.motion.clone(),
             motion: MotionState::new(motion_seed),
             dt: 1.0 / config.stack.frame_rate_hz,
@@ -113,7 +114,7 @@ impl TeamStack {
             },
             &self.motion_config,
         );
-        self.plan = Some(strategy::plan(&world, &self.strategy));
+        self.plan = Some(self.strategy.step(&world, now).0);
         self.estimator.set_commands(&commands, now);
         Some(self.encoder.encode(&commands, now))
     }

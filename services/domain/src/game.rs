@@ -104,6 +104,9 @@ pub struct GameState {
     /// Ball placement target (m, vision coordinates).
     pub designated_position: Option<Vec2>,
     pub blue_on_positive_half: Option<bool>,
+    /// Each team's `max_allowed_bots` (fewer while yellow cards run); 0 when not sent.
+    pub blue_max_robots: u8,
+    pub yellow_max_robots: u8,
     /// False until a referee packet has been received.
     pub received: bool,
 }
@@ -270,6 +273,11 @@ pub struct TeamGame {
     pub their_goalkeeper: u8,
     /// Ball placement target, team-relative.
     pub designated_position: Option<Vec2>,
+    /// The robots we may have on the field (the referee's `max_allowed_bots`: fewer while a
+    /// yellow card runs); 0 when the referee does not say.
+    pub our_max_robots: u8,
+    /// The free kick (ours or theirs) is indirect: no goal may be scored by its kicker.
+    pub indirect_free_kick: bool,
 }
 
 #[cfg(test)]

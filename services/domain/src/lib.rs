@@ -4,6 +4,7 @@
 
 pub mod ball;
 pub mod calc_motion;
+pub mod debug;
 pub mod field;
 pub mod firmware;
 pub mod game;

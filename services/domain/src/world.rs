@@ -32,6 +32,25 @@ pub struct BallState {
     pub phase: BallPhase,
 }
 
+/// A kick (or another sudden velocity change of the ball) the estimator detected.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Kick {
+    /// Estimated stack time (s) of the kick.
+    pub time: f64,
+    /// Stack time (s) of the capture instant in which it was detected.
+    pub detected: f64,
+    /// Where the ball was kicked from, team-relative.
+    pub origin: Vec2,
+    /// Estimated kick speed v0 (m/s).
+    pub speed: f64,
+    /// The robot within `KICK_ROBOT_DISTANCE` of the origin, if any: ours or theirs, and id.
+    pub robot: Option<(Team, u8)>,
+    /// A chip: our command asked for one, or the ball was seen in the air after the kick.
+    pub chip: bool,
+    /// The velocity change was confirmed by the following frames (else still tentative).
+    pub confirmed: bool,
+}
+
 /// Everything strategy and motion know at one instant.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct World {
@@ -47,6 +66,10 @@ pub struct World {
     /// True when no camera has been heard from for longer than the vision timeout: positions
     /// are predictions, and motion brakes.
     pub stale: bool,
+    /// The newest kick the estimator detected (who, when, how fast).
+    pub last_kick: Option<Kick>,
+    /// The robot whose front the ball lies on (in its dribbler), seen or hidden there.
+    pub possession: Option<(Team, u8)>,
 }
 
 impl World {

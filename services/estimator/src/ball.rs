@@ -520,6 +520,13 @@ impl BallTrack {
         on_front.then_some(AtFront { color, id, local })
     }
 
+    /// The robot whose front the ball lies on at `t`: seen there last, or hidden in its
+    /// dribbler since.
+    pub fn on_front_of(&self, t: f64) -> Option<(Color, u8)> {
+        let fresh = t - self.last_seen <= HELD_HIDDEN_MAX_S;
+        fresh.then_some(self.at_front).flatten().map(|f| (f.color, f.id))
+    }
+
     /// When the ball was last seen, if it is hidden in a dribbler at `t`.
     pub fn held_since(&self, t: f64) -> Option<f64> {
         self.hidden_at(t).map(|_| self.last_seen)

@@ -61,24 +61,7 @@ const KICKER_ZONE: (f64, f64, f64) = (0.07, 0.14, 0.05);
 pub use commands::CommandModel;
 pub use tracks::mirror;
 
-/// A kick (or another sudden velocity change of the ball) the estimator detected.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Kick {
-    /// Estimated stack time (s) of the kick.
-    pub time: f64,
-    /// Stack time (s) of the capture instant in which it was detected.
-    pub detected: f64,
-    /// Where the ball was kicked from, team-relative.
-    pub origin: Vec2,
-    /// Estimated kick speed v0 (m/s).
-    pub speed: f64,
-    /// The robot within `KICK_ROBOT_DISTANCE` of the origin, if any: ours or theirs, and id.
-    pub robot: Option<(domain::Team, u8)>,
-    /// A chip: our command asked for one, or the ball was seen in the air after the kick.
-    pub chip: bool,
-    /// The velocity change was confirmed by the following frames (else still tentative).
-    pub confirmed: bool,
-}
+pub use domain::world::Kick;
 
 /// What became of the camera frames since start.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
@@ -222,6 +205,14 @@ impl Estimator {
         self.predict_world(now).ball.map(|b| b.phase)
     }
 
+    fn team_of(&self, color: Color) -> domain::Team {
+        if color == self.us {
+            domain::Team::Ours
+        } else {
+            domain::Team::Theirs
+        }
+    }
+
     /// The newest kick detected, team-relative, times on the stack clock.
     pub fn last_kick(&self) -> Option<Kick> {
         let k = self.tracks.ball.last_kick()?;
@@ -232,14 +223,7 @@ impl Estimator {
             detected: k.detected + offset,
             origin: mirror::point(k.origin, mirrored),
             speed: k.speed,
-            robot: k.robot.map(|(color, id)| {
-                let team = if color == self.us {
-                    domain::Team::Ours
-                } else {
-                    domain::Team::Theirs
-                };
-                (team, id)
-            }),
+            robot: k.robot.map(|(color, id)| (self.team_of(color), id)),
             chip: k.chip,
             confirmed: k.confirmed,
         })
@@ -493,18 +477,20 @@ impl Estimator {
             .states(t, drop_after, self.config.confirm_detections, commanded)
             .collect();
         let situation = Situation::from_referee(&self.game, self.us);
-        let (our_gk, their_gk, our_score, their_score) = match self.us {
+        let (our_gk, their_gk, our_score, their_score, our_max_robots) = match self.us {
             Color::Blue => (
                 self.game.blue_goalkeeper,
                 self.game.yellow_goalkeeper,
                 self.game.blue_score,
                 self.game.yellow_score,
+                self.game.blue_max_robots,
             ),
             Color::Yellow => (
                 self.game.yellow_goalkeeper,
                 self.game.blue_goalkeeper,
                 self.game.yellow_score,
                 self.game.blue_score,
+                self.game.yellow_max_robots,
             ),
         };
         let robots = self.tracks.robots(None, t);
@@ -529,10 +515,18 @@ impl Estimator {
                 our_goalkeeper: our_gk,
                 their_goalkeeper: their_gk,
                 designated_position: self.game.designated_position.map(|p| mirror::point(p, mirrored)),
+                our_max_robots,
+                indirect_free_kick: matches!(self.game.command, domain::RefereeCommand::IndirectFree(_)),
             },
             field: self.field,
             ball_model: self.ball_model,
             stale: now - self.last_received > self.config.vision_timeout_ms * 1e-3,
+            last_kick: self.last_kick(),
+            possession: self
+                .tracks
+                .ball
+                .on_front_of(t)
+                .map(|(color, id)| (self.team_of(color), id)),
         }
     }
 }

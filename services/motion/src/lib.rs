@@ -308,6 +308,8 @@ struct Aim {
     carrying: bool,
     /// Keep off the ball on the way (a kicker going around it).
     avoid_ball: bool,
+    /// The kick is a chip (the plan asked for one and its way was free).
+    chip: bool,
     /// A pull at the ball: the target keeps only the trajectories' margins from the walls (as a
     /// kick's does), so that a ball by a wall is reached, and the command's safeguard lets the
     /// robot next to the one the ball rests against.
@@ -322,6 +324,7 @@ impl Aim {
             orientation,
             kick: 0.0,
             dribbler,
+            chip: false,
             meeting: None,
             give_way: None,
             carrying: false,
@@ -465,6 +468,8 @@ fn kick_aim(robot: &RobotState, plan: &RobotPlan, ball: &BallState, world: &Worl
     Aim {
         kick: step.kick,
         avoid_ball: step.avoid_ball,
+        // A chip goes over what is in the way: only the plan's own, not a turned touch.
+        chip: plan.chip_speed > 0.0 && plan.kick_speed <= 0.0 && !way.touch,
         ..Aim::at(target, step.orientation, plan.dribbler)
     }
 }
@@ -543,7 +548,8 @@ fn kick_way(robot: &RobotState, plan: &RobotPlan, ball_state: &BallState, world:
     let ball = ball_state.pos;
     let planned = KickWay {
         target: plan.kick_target,
-        speed: plan.kick_speed,
+        // A chip's speed where the plan asks for one (`Aim::chip` makes the kick a chip).
+        speed: plan.kick_speed.max(plan.chip_speed),
         touch: false,
         pull: None,
     };
@@ -700,8 +706,8 @@ fn drive(robot: &RobotState, aim: &Aim, frame: &Frame<'_>, state: &MotionState) 
         forward: velocity.x * cos + velocity.y * sin,
         left: -velocity.x * sin + velocity.y * cos,
         angular,
-        kick_speed: aim.kick,
-        chip_speed: 0.0,
+        kick_speed: if aim.chip { 0.0 } else { aim.kick },
+        chip_speed: if aim.chip { aim.kick } else { 0.0 },
         dribbler: aim.dribbler,
     };
     let detour = choice

@@ -13,7 +13,7 @@ pub mod command_log;
 pub mod frame;
 mod wire;
 
-pub use wire::{decode_feedback, Encoder, Limits};
+pub use wire::{decode_feedback, Encoder, Limits, CHIP_ANGLE_DEG};
 
 use domain::RobotCommand;
 use ipc_types::RadioCounters;

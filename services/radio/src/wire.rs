@@ -63,7 +63,7 @@ fn finite_or_zero(x: f64) -> f64 {
 /// Maximum dribbler speed in the simulation protocol's unit (rpm).
 const DRIBBLER_RPM: f64 = 1000.0;
 /// Angle of a chip kick (degrees).
-const CHIP_ANGLE_DEG: f32 = 45.0;
+pub const CHIP_ANGLE_DEG: f32 = 45.0;
 
 /// Turns each send into the configured backend's bytes. Holds the frame sequence number, which
 /// counts every packet encoded (every backend counts, only the real-robot frame carries it).

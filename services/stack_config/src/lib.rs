@@ -13,7 +13,8 @@ pub use process::{ProcessConfig, Processes, RestartPolicy};
 pub use referee::{BallPlacement, RefereeRules};
 pub use simulator::{Division, Personality, Preset, Realism, RealismOverrides, SimulatorConfig};
 pub use stages::{
-    BallModelConfig, EstimatorConfig, MotionConfig, RadioBackend, RadioConfig, StrategyConfig, VisionConfig,
+    BallModelConfig, EstimatorConfig, MotionConfig, PassValue, Policy, RadioBackend, RadioConfig, StrategyConfig,
+    VisionConfig,
 };
 
 use serde::Deserialize;

@@ -196,21 +196,66 @@ impl EstimatorConfig {
     }
 }
 
+/// Which strategy plays (`[strategy] policy`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Policy {
+    /// Plays that assign tactics for each game situation, passing with pass-ahead.
+    #[default]
+    Playbook,
+    /// The first strategy, stateless: the nearest robot shoots, fixed lanes, no passes.
+    Baseline,
+}
+
+/// How pass locations are valued (`[strategy] pass_value`): the seed's nine factors, or the
+/// first alone (the ablation).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum PassValue {
+    #[default]
+    Full,
+    C1Only,
+}
+
 /// `[strategy]`.
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct StrategyConfig {
+    pub policy: Policy,
     /// Our goalkeeper when the referee does not name one.
     pub default_goalkeeper: u8,
     /// Speed of a shot on goal (m/s, at most 6.5 by the rules).
     pub shot_speed: f64,
+    /// A robot keeps its role until another is this much sooner there (s): no swapping back
+    /// and forth between two robots at similar distances.
+    pub role_hysteresis_s: f64,
+    /// In open play we shoot once the chance of scoring is at least this (0..1) ...
+    pub shot_threshold: f64,
+    /// ... and at least this once an opponent is about to take the ball from us (0..1).
+    pub pressed_shot_threshold: f64,
+    /// A pass is made when its value is at least this (0..1) and above the shot's chance.
+    pub pass_threshold: f64,
+    /// Pass-ahead: the passer and the receiver scheduled so that the ball and the receiver
+    /// arrive together (false: the receiver goes at once, the ablation).
+    pub pass_ahead: bool,
+    pub pass_value: PassValue,
+    /// Seeds the pass-location searches: the same seed and worlds give the same plans.
+    pub seed: u64,
 }
 
 impl Default for StrategyConfig {
     fn default() -> Self {
         StrategyConfig {
+            policy: Policy::default(),
             default_goalkeeper: 0,
             shot_speed: 5.0,
+            role_hysteresis_s: 0.3,
+            shot_threshold: 0.3,
+            pressed_shot_threshold: 0.1,
+            pass_threshold: 0.05,
+            pass_ahead: true,
+            pass_value: PassValue::default(),
+            seed: 1,
         }
     }
 }
@@ -220,6 +265,16 @@ impl StrategyConfig {
         positive("strategy.shot_speed", self.shot_speed)?;
         if self.shot_speed > 6.5 {
             return Err(Violation::new("strategy.shot_speed", "must be at most 6.5 m/s (rules)"));
+        }
+        non_negative("strategy.role_hysteresis_s", self.role_hysteresis_s)?;
+        for (key, value) in [
+            ("strategy.shot_threshold", self.shot_threshold),
+            ("strategy.pressed_shot_threshold", self.pressed_shot_threshold),
+            ("strategy.pass_threshold", self.pass_threshold),
+        ] {
+            if !(0.0..=1.0).contains(&value) {
+                return Err(Violation::new(key, "must be a probability between 0 and 1"));
+            }
         }
         Ok(())
     }

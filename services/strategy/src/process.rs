@@ -1,10 +1,10 @@
-//! The strategy process: the newest world in, a plan out. Off the latency-critical path: motion
+//! The strategy process: the newest world in, a plan out (and what it decided, for viewers). Off the latency-critical path: motion
 //! always uses the newest plan, so a slow or restarting strategy only delays decisions.
 
+use crate::Strategy;
 use domain::World;
-use ipc_types::{Checked, PlanFrame, StageId, StageState, StatusFrame, Topic, WorldFrame};
+use ipc_types::{Checked, PlanFrame, StageId, StageState, StatusFrame, StrategyDebugFrame, Topic, WorldFrame};
 use runtime::{Input, Output, Runtime, RuntimeError, Stage, Wait, Wake};
-use stack_config::StrategyConfig;
 
 pub fn main() -> std::process::ExitCode {
     runtime::main(StageId::Strategy, run)
@@ -18,9 +18,10 @@ enum Source {
 fn run(rt: &Runtime) -> Result<(), RuntimeError> {
     let world = rt.subscribe::<WorldFrame>(Topic::World)?;
     let mut stage = StrategyStage {
-        config: rt.config.strategy.clone(),
+        strategy: Strategy::for_stack(&rt.config, rt.config.strategy.seed),
         world: &world,
         plan: rt.publish(Topic::Plan)?,
+        debug: rt.publish(Topic::StrategyDebug)?,
         last_latency_ns: 0,
         rejected: 0,
     };
@@ -28,9 +29,10 @@ fn run(rt: &Runtime) -> Result<(), RuntimeError> {
 }
 
 struct StrategyStage<'a> {
-    config: StrategyConfig,
+    strategy: Strategy,
     world: &'a Input<WorldFrame>,
     plan: Output<PlanFrame>,
+    debug: Output<StrategyDebugFrame>,
     last_latency_ns: u64,
     /// Robots and balls left out of the worlds for a non-finite number.
     rejected: u64,
@@ -46,8 +48,12 @@ impl Stage for StrategyStage<'_> {
                 if let Some(frame) = self.world.latest() {
                     let world = Checked::<World>::from(&frame);
                     self.rejected += u64::from(world.dropped);
-                    let plan = crate::plan(&world.value, &self.config);
+                    let now = world.value.time;
+                    let (plan, debug) = self.strategy.step(&world.value, now);
                     self.plan.publish(frame.header.origin_ns, |h| PlanFrame::new(h, &plan));
+                    self.debug.publish(frame.header.origin_ns, |h| {
+                        StrategyDebugFrame::new(h, plan.time, &debug)
+                    });
                     self.last_latency_ns = runtime::clock::now_ns().saturating_sub(frame.header.origin_ns);
                 }
             }

@@ -218,6 +218,8 @@ impl RefereeTracker {
             .as_ref()
             .and_then(|p| Some(Vec2::new(metres(p.x)?, metres(p.y)?)));
         s.blue_on_positive_half = r.blue_team_on_positive_half;
+        s.blue_max_robots = r.blue.max_allowed_bots.map_or(0, |n| n.min(u32::from(u8::MAX)) as u8);
+        s.yellow_max_robots = r.yellow.max_allowed_bots.map_or(0, |n| n.min(u32::from(u8::MAX)) as u8);
         s.received = true;
         Ok(before != *s)
     }

@@ -498,6 +498,8 @@ fn assert_game_state_frame_finite(f: &GameStateFrame, input: &[u8]) {
         designated_x,
         designated_y,
         received: _,
+        blue_max_robots: _,
+        yellow_max_robots: _,
         _reserved: _,
     } = f;
     assert_finite("designated x", *designated_x, input);

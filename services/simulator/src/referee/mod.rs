@@ -435,6 +435,8 @@ impl GameController {
             yellow_goalkeeper: self.yellow.goalkeeper as u8,
             designated_position: self.designated_position(),
             blue_on_positive_half: Some(self.blue_on_positive_half),
+            blue_max_robots: self.blue.max_allowed_bots.min(u32::from(u8::MAX)) as u8,
+            yellow_max_robots: self.yellow.max_allowed_bots.min(u32::from(u8::MAX)) as u8,
             received: true,
         }
     }

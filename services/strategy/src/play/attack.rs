@@ -1,0 +1,359 @@
+//! Open play and our free kicks: the attacker shoots when the chance of scoring clears the
+//! situation's threshold, else passes to the supporter whose pass location is worth most
+//! (seed 3.1), the pass scheduled so that the ball and the receiver arrive together (seed
+//! 3.2); supporters stand where future passes are worth most; defenders and markers defend.
+
+use super::support::{self, Support};
+use super::{defender_demands, defenders_for, Assignments};
+use crate::evaluation::shot::Shot;
+use crate::evaluation::stn::{choose_kick, KickChoice, PassTimes};
+use crate::playbook::roles::{Cost, Demand, Role};
+use crate::playbook::scene::{Scene, CONTACT};
+use crate::playbook::{Memory, PassPlan};
+use crate::tactic::{clear_target, defender_spot, mark_spot, Tactic};
+use crate::Debug;
+use domain::debug::ShotShown;
+use domain::rules::{SetPieceTimes, MAX_KICK_SPEED};
+use domain::{RobotState, Situation, Vec2};
+
+/// A pass arrives at the receiver at least this fast (m/s: slower ones are easy to cut) ...
+const MIN_ARRIVAL_SPEED: f64 = 1.0;
+/// ... and at most this fast (the dribbler holds it).
+const MAX_ARRIVAL_SPEED: f64 = 2.2;
+/// The receiver may stand at the target this long before the ball (s), and be this late.
+const RECEIVER_EARLY: f64 = 0.3;
+const RECEIVER_LATE: f64 = 0.05;
+/// From the lined-up wait to the kick (s): the short drive through the ball.
+const KICK_DRIVE: f64 = 0.25;
+/// A planned pass whose kick has not come this long (s) after its time is given up.
+const KICK_PATIENCE: f64 = 2.0;
+/// A kicked pass is over this long (s) after the ball should have arrived.
+const PASS_OVERTIME: f64 = 1.0;
+/// A ball moving this fast (m/s) is met (a redirect, a reception) rather than kicked.
+const MOVING_BALL: f64 = 0.8;
+
+pub fn run(scene: &Scene, memory: &mut Memory, field: &[RobotState], debug: &mut Debug) -> Assignments {
+    follow_pass(scene, memory, field);
+    let demands = demands(scene, memory, field);
+    let assigned = memory.roles.assign(scene, field, &demands);
+    let defenders = assigned.iter().filter(|(_, r)| matches!(r, Role::Defender(_))).count();
+    let markers = marked_opponents(scene);
+    // Supporters first: the attacker's choice of pass reads their searches.
+    let supporters: Vec<u8> = assigned
+        .iter()
+        .filter(|(_, r)| matches!(r, Role::Supporter(_)))
+        .map(|(id, _)| *id)
+        .collect();
+    let attacker = super::holder(&assigned, Role::Attacker).and_then(|id| scene.robot(id).copied());
+    let origin = attacker.map_or(scene.ball.pos, |a| meeting_point(scene, &a));
+    let support = support::search(scene, memory, &supporters, attacker.map(|a| a.id), origin);
+    debug.pass_samples = support.samples.clone();
+    let mut out = Assignments::new();
+    for &(id, role) in &assigned {
+        let Some(robot) = scene.robot(id).copied() else {
+            continue;
+        };
+        let tactic = match role {
+            Role::Attacker => attacker_tactic(scene, memory, &robot, &support, debug),
+            Role::Receiver => match memory.pass {
+                Some(p) => Tactic::Receiver {
+                    target: p.target,
+                    arrival_time: if scene.config.pass_ahead {
+                        p.receiver_arrives
+                    } else {
+                        0.0
+                    },
+                },
+                None => Tactic::Position { target: robot.pos },
+            },
+            Role::Defender(i) => Tactic::Position {
+                target: defender_spot(scene, usize::from(i), defenders),
+            },
+            Role::Marker(i) => match markers.get(usize::from(i)) {
+                Some(o) => Tactic::Position {
+                    target: mark_spot(scene, o),
+                },
+                None => Tactic::Position { target: robot.pos },
+            },
+            Role::Supporter(_) => Tactic::Position {
+                target: support.target_of(id).unwrap_or(robot.pos),
+            },
+            _ => Tactic::Position { target: robot.pos },
+        };
+        out.push((id, role, tactic));
+    }
+    out
+}
+
+/// The roles in priority order: the attacker (the pass's passer, or after the kick its
+/// receiver), the receiver of a planned pass, defenders, then supporters and markers.
+fn demands(scene: &Scene, memory: &Memory, field: &[RobotState]) -> Vec<Demand> {
+    let mut demands = Vec::with_capacity(field.len());
+    match memory.pass {
+        Some(p) if p.kicked_at.is_some() => demands.push(Demand::new(Role::Attacker, Cost::Robot(p.receiver))),
+        Some(p) => {
+            demands.push(Demand::new(Role::Attacker, Cost::Robot(p.passer)));
+            demands.push(Demand::new(Role::Receiver, Cost::Robot(p.receiver)));
+        }
+        None => demands.push(Demand::new(Role::Attacker, Cost::Ball)),
+    }
+    let n = field.len();
+    let mut defense = defender_demands(scene, defenders_for(n)).into_iter();
+    let marked = marked_opponents(scene);
+    let mut marker = 0u8;
+    let mut supporter = 0u8;
+    // A defender, a supporter, the second defender, then supporters with markers between
+    // them once there are more than enough to attack with (11 a side).
+    if let Some(d) = defense.next() {
+        demands.push(d);
+    }
+    demands.push(Demand::new(Role::Supporter(supporter), Cost::Any));
+    supporter += 1;
+    demands.extend(defense);
+    while demands.len() < n {
+        let want_marker = supporter >= 3 && usize::from(marker) < marked.len() && marker < supporter - 2;
+        if want_marker {
+            let spot = mark_spot(scene, &marked[usize::from(marker)]);
+            demands.push(Demand::new(Role::Marker(marker), Cost::To(spot)));
+            marker += 1;
+        } else {
+            demands.push(Demand::new(Role::Supporter(supporter), Cost::Any));
+            supporter += 1;
+        }
+    }
+    demands
+}
+
+/// Their robots worth marking, most dangerous first: not their keeper, not the one at the
+/// ball, nearest our goal.
+fn marked_opponents(scene: &Scene) -> Vec<RobotState> {
+    let goal = scene.field.our_goal();
+    let keeper = scene.world.game.their_goalkeeper;
+    let at_ball = scene
+        .theirs()
+        .iter()
+        .min_by(|a, b| {
+            (a.pos - scene.ball.pos)
+                .norm()
+                .total_cmp(&(b.pos - scene.ball.pos).norm())
+        })
+        .map(|r| r.id);
+    let mut list: Vec<RobotState> = scene
+        .theirs()
+        .iter()
+        .filter(|r| r.id != keeper && Some(r.id) != at_ball)
+        .copied()
+        .collect();
+    list.sort_by(|a, b| (a.pos - goal).norm().total_cmp(&(b.pos - goal).norm()));
+    list
+}
+
+/// Where the attacker will have the ball: where it lies, or where it meets a moving one.
+fn meeting_point(scene: &Scene, attacker: &RobotState) -> Vec2 {
+    if scene.ball_speed() < MOVING_BALL {
+        scene.ball.pos
+    } else {
+        scene.ball_reach(attacker, &scene.limits).1
+    }
+}
+
+/// The pass under way: seen kicked, completed, or failed.
+fn follow_pass(scene: &Scene, memory: &mut Memory, field: &[RobotState]) {
+    let Some(mut pass) = memory.pass else {
+        return;
+    };
+    let robot = |id| field.iter().find(|r| r.id == id).copied();
+    let (Some(passer), Some(receiver)) = (robot(pass.passer), robot(pass.receiver)) else {
+        memory.pass = None;
+        return;
+    };
+    let ball = scene.ball;
+    let now = scene.now;
+    match pass.kicked_at {
+        None => {
+            let to_target = (pass.target - ball.pos).try_normalize(1e-9);
+            let heading = ball.vel.try_normalize(1e-9);
+            let toward = matches!((to_target, heading), (Some(a), Some(b)) if a.dot(&b) > 0.85);
+            let left_passer = (ball.pos - passer.pos).norm() > CONTACT + 0.04;
+            // The estimator's kick by the passer, or the ball seen on its way.
+            let detected = scene.world.last_kick.is_some_and(|k| {
+                k.robot == Some((domain::Team::Ours, pass.passer)) && k.time >= pass.planned_at && toward
+            });
+            if detected || (ball.vel.norm() > MOVING_BALL && toward && left_passer) {
+                pass.kicked_at = Some(now);
+            } else if now > pass.kick_at.max(pass.planned_at) + KICK_PATIENCE {
+                memory.pass = None;
+                return;
+            }
+        }
+        Some(_) => {
+            let received = (ball.pos - receiver.pos).norm() < CONTACT + 0.06 && (ball.vel - receiver.vel).norm() < 1.0;
+            let lost = scene
+                .theirs()
+                .iter()
+                .any(|o| (o.pos - ball.pos).norm() < CONTACT + 0.04);
+            let dead = ball.vel.norm() < 0.2 && (ball.pos - receiver.pos).norm() > 0.5;
+            if received || lost || dead || now > pass.ball_arrives + PASS_OVERTIME {
+                memory.pass = None;
+                return;
+            }
+        }
+    }
+    memory.pass = Some(pass);
+}
+
+/// What the attacker does: go on with the planned pass, or choose between a shot and a pass.
+fn attacker_tactic(
+    scene: &Scene,
+    memory: &mut Memory,
+    robot: &RobotState,
+    support: &Support,
+    debug: &mut Debug,
+) -> Tactic {
+    match memory.pass {
+        // After the kick the attacker is the receiver.
+        Some(p) if p.kicked_at.is_some() => {
+            return Tactic::Receiver {
+                target: p.target,
+                arrival_time: 0.0,
+            }
+        }
+        Some(p) => {
+            return Tactic::Kicker {
+                target: p.target,
+                speed: p.kick_speed,
+                chip: p.chip,
+                not_before: if scene.config.pass_ahead {
+                    p.kick_at - KICK_DRIVE
+                } else {
+                    0.0
+                },
+            }
+        }
+        None => {}
+    }
+    let from = meeting_point(scene, robot);
+    let shot = support::shot_chance(scene, robot, from);
+    debug.shot = shot.map(|(chance, s)| ShotShown {
+        from,
+        target: s.target,
+        open_angle: s.open_angle,
+        total_open_angle: s.total_open_angle,
+        chance,
+    });
+    let chance = shot.map_or(0.0, |(p, _)| p);
+    let indirect = scene.situation == (Situation::FreeKick { ours: true }) && scene.world.game.indirect_free_kick;
+    let threshold = if pressed(scene, robot) {
+        scene.config.pressed_shot_threshold
+    } else {
+        scene.config.shot_threshold
+    };
+    let best_pass = support.best();
+    let pass_value = best_pass.map_or(0.0, |b| b.value);
+    let moving = scene.ball_speed() >= MOVING_BALL;
+    let shoot = |shot: Shot| {
+        if moving {
+            Tactic::Redirect {
+                target: shot.target,
+                speed: scene.config.shot_speed,
+            }
+        } else {
+            Tactic::Kicker {
+                target: shot.target,
+                speed: scene.config.shot_speed,
+                chip: false,
+                not_before: 0.0,
+            }
+        }
+    };
+    if let (false, Some((_, s))) = (indirect, shot) {
+        if chance >= threshold && chance >= pass_value {
+            return shoot(s);
+        }
+    }
+    if moving {
+        // Take the ball first: passes leave from a controlled ball.
+        let facing = best_pass.map_or(scene.field.their_goal(), |b| b.target);
+        return Tactic::Collect { facing };
+    }
+    let passes = support.ranked();
+    for candidate in passes.iter().filter(|c| c.value >= scene.config.pass_threshold) {
+        if let Some(plan) = plan_pass(scene, robot, candidate) {
+            memory.pass = Some(plan);
+            return Tactic::Kicker {
+                target: plan.target,
+                speed: plan.kick_speed,
+                chip: plan.chip,
+                not_before: if scene.config.pass_ahead {
+                    plan.kick_at - KICK_DRIVE
+                } else {
+                    0.0
+                },
+            };
+        }
+    }
+    match (indirect, shot) {
+        (false, Some((_, s))) => shoot(s),
+        _ => Tactic::Kicker {
+            target: best_pass.map_or_else(|| clear_target(scene, scene.ball.pos), |b| b.target),
+            speed: 3.5,
+            chip: false,
+            not_before: 0.0,
+        },
+    }
+}
+
+/// Whether an opponent is about to take the ball from `robot`.
+fn pressed(scene: &Scene, robot: &RobotState) -> bool {
+    let ours = scene.ball_reach(robot, &scene.limits).0;
+    scene
+        .theirs()
+        .iter()
+        .any(|o| (o.pos - scene.ball.pos).norm() < 0.5 || scene.ball_reach(o, &scene.limits).0 < ours + 0.3)
+}
+
+/// The pass to `candidate` as a schedule (pass-ahead), or none when no kick speed makes one.
+fn plan_pass(scene: &Scene, passer: &RobotState, candidate: &support::Candidate) -> Option<PassPlan> {
+    let receiver = scene.robot(candidate.receiver)?;
+    let ball = scene.ball.pos;
+    let direction = (candidate.target - ball).try_normalize(1e-9)?;
+    let pose = ball - direction * (CONTACT + 0.08);
+    let search_limit = match scene.situation {
+        // A free kick must be taken in time (its time runs from the command).
+        Situation::FreeKick { ours: true } => SetPieceTimes::for_field(scene.field).free_kick * 0.6,
+        _ => f64::INFINITY,
+    };
+    let times = PassTimes {
+        passer_to_kick_pose: scene.time_to(passer, pose),
+        kick_delay: KICK_DRIVE,
+        ball_travel: 0.0,
+        receiver_travel: scene.time_to(receiver, candidate.target),
+        receiver_early: RECEIVER_EARLY,
+        receiver_late: RECEIVER_LATE,
+        search_limit,
+    };
+    let choice = KickChoice {
+        distance: (candidate.target - ball).norm(),
+        ball_model: &scene.world.ball_model,
+        min_arrival_speed: MIN_ARRIVAL_SPEED,
+        max_arrival_speed: MAX_ARRIVAL_SPEED,
+        max_kick_speed: MAX_KICK_SPEED - 0.5,
+        times,
+    };
+    let (speed, schedule) = choose_kick(&choice)?;
+    let now = scene.now;
+    Some(PassPlan {
+        passer: passer.id,
+        receiver: receiver.id,
+        target: candidate.target,
+        kick_speed: speed,
+        chip: false,
+        kick_at: now + schedule.kick,
+        ball_arrives: now + schedule.ball_arrives,
+        receiver_arrives: now + schedule.receiver_arrives,
+        receiver_leaves: now + schedule.receiver_leaves,
+        value: candidate.value,
+        planned_at: now,
+        kicked_at: None,
+    })
+}

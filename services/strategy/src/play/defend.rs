@@ -1,0 +1,64 @@
+//! Their free kick: a wall on the ball's line to our goal at the free-kick distance, the
+//! defenders at the area, markers on the opponents nearest our goal, the rest supporting.
+
+use super::{defender_demands, defenders_for, Assignments};
+use crate::playbook::roles::{Cost, Demand, Role};
+use crate::playbook::scene::Scene;
+use crate::playbook::Memory;
+use crate::tactic::{defender_spot, mark_spot, wall_spot, Tactic};
+use domain::RobotState;
+
+pub fn run(scene: &Scene, memory: &mut Memory, field: &[RobotState]) -> Assignments {
+    let n = field.len();
+    let walls = match n {
+        0 | 1 => 0,
+        2..=4 => 1,
+        _ => 2,
+    };
+    let defenders = defenders_for(n.saturating_sub(walls)).min(n - walls);
+    let marked = marked(scene);
+    let mut demands: Vec<Demand> = (0..walls)
+        .map(|i| Demand::new(Role::Wall(i as u8), Cost::To(wall_spot(scene, i, walls))))
+        .collect();
+    demands.extend(defender_demands(scene, defenders));
+    demands.extend(
+        marked
+            .iter()
+            .enumerate()
+            .map(|(i, o)| Demand::new(Role::Marker(i as u8), Cost::To(mark_spot(scene, o)))),
+    );
+    let assigned = memory.roles.assign(scene, field, &demands);
+    assigned
+        .iter()
+        .map(|&(id, role)| {
+            let target = match role {
+                Role::Wall(i) => wall_spot(scene, usize::from(i), walls),
+                Role::Defender(i) => defender_spot(scene, usize::from(i), defenders),
+                Role::Marker(i) => mark_spot(scene, &marked[usize::from(i)]),
+                _ => scene.robot(id).map_or(scene.ball.pos, |r| r.pos),
+            };
+            (id, role, Tactic::Position { target })
+        })
+        .collect()
+}
+
+/// Their robots that could receive the free kick, nearest our goal first: not their keeper,
+/// not the kicker (the one nearest the ball).
+fn marked(scene: &Scene) -> Vec<RobotState> {
+    let keeper = scene.world.game.their_goalkeeper;
+    let ball = scene.ball.pos;
+    let kicker = scene
+        .theirs()
+        .iter()
+        .min_by(|a, b| (a.pos - ball).norm().total_cmp(&(b.pos - ball).norm()))
+        .map(|r| r.id);
+    let goal = scene.field.our_goal();
+    let mut list: Vec<RobotState> = scene
+        .theirs()
+        .iter()
+        .filter(|r| r.id != keeper && Some(r.id) != kicker && scene.field.contains(r.pos, 0.0))
+        .copied()
+        .collect();
+    list.sort_by(|a, b| (a.pos - goal).norm().total_cmp(&(b.pos - goal).norm()));
+    list
+}

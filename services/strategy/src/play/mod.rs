@@ -1,0 +1,125 @@
+//! Plays: one per game situation, each saying which roles it wants (in priority order) and
+//! what tactic each filled role runs. `run` picks the play; before it, the goalkeeper keeps
+//! goal and the robots beyond the referee's count (a yellow card) leave the field.
+//!
+//! | situation | play |
+//! |---|---|
+//! | HALT, timeout | every robot stops |
+//! | STOP, their ball placement | `stop`: ready positions, 0.5 m off the ball (motion keeps it) |
+//! | normal and force start, our free kick | `attack`: shoot, pass with pass-ahead, support, defend |
+//! | their free kick | `defend`: a wall, defenders, markers |
+//! | kickoffs | `kickoff` |
+//! | penalties (the shootout included) | `penalty` |
+//! | our ball placement | `placement` |
+
+mod attack;
+mod defend;
+mod kickoff;
+mod penalty;
+mod placement;
+mod stop;
+mod support;
+
+use crate::playbook::roles::{Cost, Demand, Role};
+use crate::playbook::scene::Scene;
+use crate::playbook::Memory;
+use crate::tactic::{defender_spot, Tactic};
+use crate::Debug;
+use domain::{RobotState, Situation, Vec2};
+
+/// The plays' output: which robot holds which role, doing what.
+pub type Assignments = Vec<(u8, Role, Tactic)>;
+
+pub fn run(scene: &Scene, memory: &mut Memory, debug: &mut Debug) -> Assignments {
+    if matches!(scene.situation, Situation::Halt | Situation::Timeout) {
+        memory.pass = None;
+        return scene
+            .ours
+            .iter()
+            .map(|r| (r.id, Role::Formation(0), Tactic::Stop))
+            .collect();
+    }
+    let mut out = Assignments::new();
+    let keeper = scene.goalkeeper;
+    if let Some(id) = keeper {
+        out.push((id, Role::Goalkeeper, Tactic::Goalkeeper));
+    }
+    let mut field: Vec<RobotState> = scene.ours.iter().filter(|r| Some(r.id) != keeper).copied().collect();
+    let allowed = scene.allowed.saturating_sub(usize::from(keeper.is_some()));
+    let mut off = 0;
+    while field.len() > allowed {
+        // The one nearest to leaving (the touch line), not a robot at the ball.
+        let i = (0..field.len())
+            .max_by(|&a, &b| off_side_score(scene, &field[a]).total_cmp(&off_side_score(scene, &field[b])))
+            .unwrap_or(0);
+        let r = field.remove(i);
+        out.push((
+            r.id,
+            Role::Off(off),
+            Tactic::Off {
+                target: off_target(scene, &r),
+            },
+        ));
+        off += 1;
+    }
+    let play = match scene.situation {
+        Situation::Play | Situation::FreeKick { ours: true } => attack::run(scene, memory, &field, debug),
+        Situation::FreeKick { ours: false } => defend::run(scene, memory, &field),
+        Situation::PrepareKickoff { ours } | Situation::Kickoff { ours } => kickoff::run(scene, memory, &field, ours),
+        Situation::PreparePenalty { ours } | Situation::Penalty { ours } => penalty::run(scene, memory, &field, ours),
+        Situation::BallPlacement { ours: true } => placement::run(scene, memory, &field),
+        Situation::Stop | Situation::BallPlacement { ours: false } | Situation::Halt | Situation::Timeout => {
+            stop::run(scene, memory, &field)
+        }
+    };
+    if !matches!(
+        scene.situation,
+        Situation::Play | Situation::FreeKick { ours: true } | Situation::Kickoff { ours: true }
+    ) {
+        memory.pass = None;
+    }
+    if !matches!(scene.situation, Situation::BallPlacement { ours: true }) {
+        memory.placement = None;
+    }
+    out.extend(play);
+    out
+}
+
+/// How readily a robot leaves: near the touch line and far from the ball.
+fn off_side_score(scene: &Scene, r: &RobotState) -> f64 {
+    let to_line = scene.field.width / 2.0 - r.pos.y.abs();
+    (r.pos - scene.ball.pos).norm() * 0.3 - to_line
+}
+
+/// Just beyond the nearer touch line, its whole body off the field.
+fn off_target(scene: &Scene, r: &RobotState) -> Vec2 {
+    let f = scene.field;
+    let side = if r.pos.y >= 0.0 { 1.0 } else { -1.0 };
+    let beyond = (f.boundary_width - 0.14).max(domain::ROBOT.radius + 0.03);
+    let x = r.pos.x.clamp(-f.length / 2.0 + 1.0, f.length / 2.0 - 1.0);
+    Vec2::new(x, side * (f.width / 2.0 + beyond))
+}
+
+/// How many primary defenders a play keeps for `field` field players.
+pub fn defenders_for(field: usize) -> usize {
+    match field {
+        0 | 1 => 0,
+        2 | 3 => 1,
+        _ => 2,
+    }
+}
+
+/// The defenders' demands (their spots on the ball's line to our goal).
+pub fn defender_demands(scene: &Scene, count: usize) -> Vec<Demand> {
+    (0..count)
+        .map(|i| Demand::new(Role::Defender(i as u8), Cost::To(defender_spot(scene, i, count))))
+        .collect()
+}
+
+/// The robot holding `role` in `assigned`.
+pub fn holder(assigned: &[(u8, Role)], role: Role) -> Option<u8> {
+    assigned.iter().find(|(_, r)| *r == role).map(|(id, _)| *id)
+}
+
+#[cfg(test)]
+mod tests;

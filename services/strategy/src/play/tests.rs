@@ -1,0 +1,315 @@
+//! Each play on a constructed scene: the rules' constraints of its game situation, and what
+//! the team does in it.
+
+use crate::playbook::Playbook;
+use crate::Strategy;
+use domain::calc_motion::MotionLimits;
+use domain::game::TeamGame;
+use domain::rules::STOP_BALL_DISTANCE;
+use domain::{BallState, Field, Plan, RobotPlan, RobotState, Situation, Skill, Vec2, World, ROBOT};
+use stack_config::StrategyConfig;
+
+/// A scene: the situation, the ball, our robots and theirs as (id, x, y).
+struct Scene {
+    situation: Situation,
+    ball: Vec2,
+    ball_vel: Vec2,
+    ours: Vec<(u8, f64, f64)>,
+    theirs: Vec<(u8, f64, f64)>,
+    designated: Option<Vec2>,
+    max_robots: u8,
+}
+
+impl Scene {
+    fn new(situation: Situation, ball: (f64, f64)) -> Scene {
+        Scene {
+            situation,
+            ball: Vec2::new(ball.0, ball.1),
+            ball_vel: Vec2::zeros(),
+            // Six a side, Division B; our keeper is 0, theirs 0.
+            ours: vec![
+                (0, -4.2, 0.0),
+                (1, -2.0, 1.0),
+                (2, -2.0, -1.0),
+                (3, 0.5, 1.5),
+                (4, 0.5, -1.5),
+                (5, 1.5, 0.0),
+            ],
+            theirs: vec![
+                (0, 4.2, 0.0),
+                (1, 2.0, 1.0),
+                (2, 2.0, -1.0),
+                (3, -0.5, 1.5),
+                (4, -0.5, -1.5),
+                (5, 1.0, 2.5),
+            ],
+            designated: None,
+            max_robots: 6,
+        }
+    }
+
+    fn world(&self, time: f64) -> World {
+        let robot = |&(id, x, y): &(u8, f64, f64)| RobotState {
+            id,
+            pos: Vec2::new(x, y),
+            ..RobotState::default()
+        };
+        World {
+            time,
+            ball: Some(BallState {
+                pos: self.ball,
+                vel: self.ball_vel,
+                ..BallState::default()
+            }),
+            ours: self.ours.iter().map(robot).collect(),
+            theirs: self.theirs.iter().map(robot).collect(),
+            game: TeamGame {
+                situation: self.situation,
+                designated_position: self.designated,
+                our_max_robots: self.max_robots,
+                ..TeamGame::default()
+            },
+            field: Field::division_b(),
+            ..World::default()
+        }
+    }
+}
+
+fn playbook() -> Playbook {
+    Playbook::new(&StrategyConfig::default(), MotionLimits::default(), 7)
+}
+
+/// The plan for the scene after `frames` frames of it (the robots standing still).
+fn plan(scene: &Scene, frames: usize) -> Plan {
+    let mut playbook = playbook();
+    let mut plan = Plan::default();
+    for k in 0..frames.max(1) {
+        let world = scene.world(1.0 + k as f64 / 60.0);
+        plan = playbook.step(&world, world.time).0;
+    }
+    plan
+}
+
+fn robot_plan(plan: &Plan, id: u8) -> RobotPlan {
+    *plan
+        .robots
+        .iter()
+        .find(|p| p.id == id)
+        .unwrap_or_else(|| panic!("no plan for {id}: {plan:?}"))
+}
+
+#[test]
+fn halt_and_timeout_stop_every_robot() {
+    for situation in [Situation::Halt, Situation::Timeout] {
+        let plan = plan(&Scene::new(situation, (0.0, 0.0)), 1);
+        assert_eq!(plan.robots.len(), 6);
+        assert!(
+            plan.robots.iter().all(|p| p.skill == Skill::Stop),
+            "{situation:?}: {plan:?}"
+        );
+    }
+}
+
+#[test]
+fn every_robot_gets_a_plan_in_every_situation() {
+    use Situation::*;
+    let all = [
+        Stop,
+        Play,
+        PrepareKickoff { ours: true },
+        PrepareKickoff { ours: false },
+        Kickoff { ours: true },
+        Kickoff { ours: false },
+        PreparePenalty { ours: true },
+        PreparePenalty { ours: false },
+        Penalty { ours: true },
+        Penalty { ours: false },
+        FreeKick { ours: true },
+        FreeKick { ours: false },
+        BallPlacement { ours: true },
+        BallPlacement { ours: false },
+    ];
+    for situation in all {
+        let mut scene = Scene::new(situation, (1.0, 0.5));
+        scene.designated = Some(Vec2::new(-1.0, -1.0));
+        let plan = plan(&scene, 3);
+        let mut ids: Vec<u8> = plan.robots.iter().map(|p| p.id).collect();
+        ids.sort();
+        assert_eq!(ids, vec![0, 1, 2, 3, 4, 5], "{situation:?}");
+        for p in &plan.robots {
+            assert!(p.target.x.is_finite() && p.target.y.is_finite(), "{situation:?}: {p:?}");
+        }
+    }
+}
+
+/// Whether a robot planned to stand at `p` keeps the STOP distance from the ball.
+fn clear_of_ball(p: Vec2, ball: Vec2) -> bool {
+    (p - ball).norm() >= STOP_BALL_DISTANCE + ROBOT.radius
+}
+
+#[test]
+fn at_stop_and_their_set_pieces_no_target_is_near_the_ball() {
+    use Situation::*;
+    for situation in [Stop, FreeKick { ours: false }, Kickoff { ours: false }] {
+        let ball = if situation == (Kickoff { ours: false }) {
+            (0.0, 0.0)
+        } else {
+            (0.6, 0.8)
+        };
+        let scene = Scene::new(situation, ball);
+        let plan = plan(&scene, 3);
+        for p in &plan.robots {
+            assert!(
+                p.skill != Skill::Kick && p.skill != Skill::Dribble,
+                "{situation:?}: {p:?}"
+            );
+            assert!(clear_of_ball(p.target, scene.ball), "{situation:?}: {p:?}");
+        }
+    }
+}
+
+#[test]
+fn at_their_free_kick_a_wall_stands_between_the_ball_and_our_goal() {
+    let scene = Scene::new(Situation::FreeKick { ours: false }, (-1.5, 1.0));
+    let plan = plan(&scene, 3);
+    let goal = Field::division_b().our_goal();
+    let on_line = |p: Vec2| domain::geometry::distance_to_segment(p, scene.ball, goal) < 0.2;
+    let wall = plan
+        .robots
+        .iter()
+        .filter(|p| p.id != 0 && on_line(p.target) && (p.target - scene.ball).norm() < 0.8)
+        .count();
+    assert!(wall >= 1, "{plan:?}");
+}
+
+#[test]
+fn kickoff_formations_keep_our_half_and_the_centre_circle() {
+    let field = Field::division_b();
+    for ours in [true, false] {
+        let scene = Scene::new(Situation::PrepareKickoff { ours }, (0.0, 0.0));
+        let plan = plan(&scene, 3);
+        let outside_circle = |p: Vec2| p.norm() >= field.center_circle_radius + ROBOT.radius;
+        let inside: Vec<_> = plan.robots.iter().filter(|p| !outside_circle(p.target)).collect();
+        // Ours: the kicker alone, behind the ball; theirs: nobody.
+        assert_eq!(inside.len(), usize::from(ours), "ours {ours}: {plan:?}");
+        for p in &plan.robots {
+            assert!(p.target.x <= -ROBOT.radius + 1e-9 || !outside_circle(p.target), "{p:?}");
+        }
+    }
+    // On NORMAL_START ours: the kicker kicks, a teammate receives.
+    let plan = plan(&Scene::new(Situation::Kickoff { ours: true }, (0.0, 0.0)), 2);
+    assert!(plan.robots.iter().any(|p| p.skill == Skill::Kick), "{plan:?}");
+    assert!(plan.robots.iter().any(|p| p.skill == Skill::Receive), "{plan:?}");
+}
+
+#[test]
+fn at_penalties_everyone_but_the_kicker_and_keeper_waits_a_metre_behind_the_ball() {
+    let field = Field::division_b();
+    for ours in [true, false] {
+        let sign = if ours { 1.0 } else { -1.0 };
+        let mark = sign * (field.length / 2.0 - field.goal_center_to_penalty_mark);
+        let scene = Scene::new(Situation::PreparePenalty { ours }, (mark, 0.0));
+        let plan = plan(&scene, 3);
+        let kicker = plan
+            .robots
+            .iter()
+            .filter(|p| p.id != 0 && (p.target - scene.ball).norm() < 0.5)
+            .count();
+        assert_eq!(kicker, usize::from(ours), "ours {ours}: {plan:?}");
+        for p in plan
+            .robots
+            .iter()
+            .filter(|p| p.id != 0 && (p.target - scene.ball).norm() >= 0.5)
+        {
+            let behind = if ours {
+                scene.ball.x - p.target.x
+            } else {
+                p.target.x - scene.ball.x
+            };
+            assert!(behind >= 1.0, "ours {ours}: {p:?}");
+        }
+        if !ours {
+            // Their penalty: our keeper on the goal line.
+            let keeper = robot_plan(&plan, 0);
+            assert!(
+                (keeper.target.x - field.our_goal().x).abs() < ROBOT.radius,
+                "{keeper:?}"
+            );
+        }
+    }
+    let plan = plan(&Scene::new(Situation::Penalty { ours: true }, (4.5 - 0.8, 0.0)), 2);
+    assert!(plan.robots.iter().any(|p| p.skill == Skill::Kick), "{plan:?}");
+}
+
+#[test]
+fn our_ball_placement_carries_the_ball_to_the_spot_and_the_others_keep_off() {
+    let mut scene = Scene::new(Situation::BallPlacement { ours: true }, (1.0, 1.0));
+    let spot = Vec2::new(-1.0, -1.0);
+    scene.designated = Some(spot);
+    let plan = plan(&scene, 3);
+    let placers: Vec<_> = plan.robots.iter().filter(|p| p.skill == Skill::Dribble).collect();
+    assert_eq!(placers.len(), 1, "{plan:?}");
+    assert_eq!(placers[0].target, spot);
+    for p in plan.robots.iter().filter(|p| p.skill != Skill::Dribble && p.id != 0) {
+        let off_way = domain::geometry::distance_to_segment(p.target, scene.ball, spot);
+        assert!(off_way >= 0.6, "{p:?}");
+    }
+    // At the spot it lets go and backs off.
+    scene.ball = spot + Vec2::new(0.02, 0.0);
+    scene.ours[5] = (5, spot.x - 0.12, spot.y);
+    let plan = self::plan(&scene, 30);
+    let placer = robot_plan(&plan, 5);
+    assert_eq!(placer.skill, Skill::GoTo, "{placer:?}");
+    assert!((placer.target - scene.ball).norm() > 0.3, "{placer:?}");
+    assert_eq!(placer.dribbler, 0.0);
+}
+
+#[test]
+fn after_a_yellow_card_a_robot_leaves_the_field() {
+    let field = Field::division_b();
+    let mut scene = Scene::new(Situation::Play, (1.0, 0.0));
+    scene.max_robots = 5;
+    let plan = plan(&scene, 2);
+    let off: Vec<_> = plan
+        .robots
+        .iter()
+        .filter(|p| !field.contains(p.target, -ROBOT.radius))
+        .collect();
+    assert_eq!(off.len(), 1, "{plan:?}");
+    assert_ne!(off[0].id, 0, "the keeper stays");
+}
+
+#[test]
+fn the_keeper_clears_a_ball_resting_in_our_defense_area() {
+    let scene = Scene::new(Situation::Play, (-4.0, 0.3));
+    let keeper = robot_plan(&plan(&scene, 1), 0);
+    assert_eq!(keeper.skill, Skill::Kick, "{keeper:?}");
+    assert!(keeper.kick_target.x > scene.ball.x + 1.0, "{keeper:?}");
+    // Not at STOP: then it only stands in goal.
+    let scene = Scene::new(Situation::Stop, (-4.0, 0.3));
+    assert_eq!(robot_plan(&plan(&scene, 1), 0).skill, Skill::GoTo);
+}
+
+#[test]
+fn the_keeper_blocks_the_predicted_path_of_a_shot_not_the_ball_goal_line() {
+    let field = Field::division_b();
+    let mut scene = Scene::new(Situation::Play, (-2.5, 1.5));
+    // Toward the lower post: the ball-goal line would put the keeper above the centre.
+    let aim = Vec2::new(field.our_goal().x, -0.4);
+    scene.ball_vel = (aim - scene.ball).normalize() * 4.0;
+    let keeper = robot_plan(&plan(&scene, 1), 0);
+    let off_path = domain::geometry::distance_to_segment(keeper.target, scene.ball, aim);
+    assert!(off_path < 0.05, "{keeper:?}");
+    assert!(keeper.target.y < 0.0, "{keeper:?}");
+}
+
+#[test]
+fn the_baseline_policy_stays_selectable() {
+    let config = StrategyConfig {
+        policy: stack_config::Policy::Baseline,
+        ..StrategyConfig::default()
+    };
+    let world = Scene::new(Situation::Play, (1.0, 0.0)).world(1.0);
+    let mut strategy = Strategy::new(&config, MotionLimits::default(), 1);
+    assert_eq!(strategy.step(&world, 1.0).0, crate::baseline::plan(&world, &config));
+}

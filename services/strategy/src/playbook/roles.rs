@@ -1,0 +1,175 @@
+//! Role assignment by cost with hysteresis: a play lists the roles it wants in priority
+//! order, each robot's cost for a role is its time to get there, and a robot keeps its role
+//! from the last frame unless another is sooner by more than the hysteresis. Without it two
+//! robots at similar distances swap the attacker back and forth and neither gets the ball.
+
+use super::scene::Scene;
+use domain::{RobotState, Vec2};
+
+pub use domain::debug::Role;
+
+/// How a robot's cost for a role is measured.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Cost {
+    /// The time to reach this point (CalcMotion2D).
+    To(Vec2),
+    /// The time to reach the ball (the minimum-time intercept of a moving one).
+    Ball,
+    /// Only this robot (a role already committed to, like a pass's receiver).
+    Robot(u8),
+    /// Any robot: the hysteresis alone decides (slots whose place depends on who fills them).
+    Any,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Demand {
+    pub role: Role,
+    pub cost: Cost,
+}
+
+impl Demand {
+    pub fn new(role: Role, cost: Cost) -> Demand {
+        Demand { role, cost }
+    }
+}
+
+/// Who held which role last frame.
+#[derive(Debug, Clone, Default)]
+pub struct Roles {
+    held: Vec<(u8, Role)>,
+}
+
+impl Roles {
+    /// Fills `demands` in order from `robots` (each at most once; roles left over when robots
+    /// run out are dropped), remembering the result for the next frame.
+    pub fn assign(&mut self, scene: &Scene, robots: &[RobotState], demands: &[Demand]) -> Vec<(u8, Role)> {
+        let hysteresis = scene.config.role_hysteresis_s;
+        let mut free: Vec<&RobotState> = robots.iter().collect();
+        let mut assigned = Vec::with_capacity(demands.len());
+        for demand in demands {
+            let cost = |r: &RobotState| {
+                let base = match demand.cost {
+                    Cost::To(p) => scene.time_to(r, p),
+                    Cost::Ball => scene.ball_reach(r, &scene.limits).0,
+                    Cost::Robot(id) if id == r.id => 0.0,
+                    Cost::Robot(_) => f64::INFINITY,
+                    Cost::Any => 0.0,
+                };
+                let kept = self.held.iter().any(|&(id, role)| id == r.id && role == demand.role);
+                // NaN (a robot with a broken state) sorts last.
+                let cost = if kept { base - hysteresis } else { base };
+                if cost.is_nan() {
+                    f64::INFINITY
+                } else {
+                    cost
+                }
+            };
+            let best = free
+                .iter()
+                .enumerate()
+                .filter(|(_, r)| cost(r).is_finite())
+                .min_by(|(_, a), (_, b)| cost(a).total_cmp(&cost(b)).then(a.id.cmp(&b.id)))
+                .map(|(i, _)| i);
+            if let Some(i) = best {
+                assigned.push((free.remove(i).id, demand.role));
+            }
+        }
+        // Forget what these robots held before; remember the roles of robots assigned
+        // elsewhere this frame (a play may assign in two rounds).
+        self.held.retain(|(id, _)| !robots.iter().any(|r| r.id == *id));
+        self.held.extend(assigned.iter().copied());
+        assigned
+    }
+
+    pub fn held(&self) -> &[(u8, Role)] {
+        &self.held
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use domain::calc_motion::MotionLimits;
+    use domain::{BallState, World};
+    use stack_config::StrategyConfig;
+
+    /// The attacker over frames in which two robots close on a resting ball at nearly the
+    /// same distance, their lead changing every frame.
+    fn attackers(hysteresis: f64) -> Vec<u8> {
+        let config = StrategyConfig {
+            role_hysteresis_s: hysteresis,
+            ..StrategyConfig::default()
+        };
+        let mut roles = Roles::default();
+        (0..20)
+            .map(|k| {
+                let wobble = if k % 2 == 0 { 0.02 } else { -0.02 };
+                let robots = vec![
+                    RobotState {
+                        id: 1,
+                        pos: Vec2::new(-1.0 - wobble, 0.0),
+                        ..RobotState::default()
+                    },
+                    RobotState {
+                        id: 2,
+                        pos: Vec2::new(1.0 - wobble, 0.0),
+                        ..RobotState::default()
+                    },
+                ];
+                let world = World {
+                    ball: Some(BallState::default()),
+                    ours: robots.clone(),
+                    ..World::default()
+                };
+                let scene = Scene::new(&world, &config, MotionLimits::default(), None);
+                let demands = [
+                    Demand::new(Role::Attacker, Cost::Ball),
+                    Demand::new(Role::Supporter(0), Cost::Any),
+                ];
+                let assigned = roles.assign(&scene, &robots, &demands);
+                assigned
+                    .iter()
+                    .find(|(_, r)| *r == Role::Attacker)
+                    .map(|(id, _)| *id)
+                    .unwrap()
+            })
+            .collect()
+    }
+
+    #[test]
+    fn a_robot_keeps_its_role_until_another_is_clearly_sooner() {
+        let swaps = |list: &[u8]| list.windows(2).filter(|w| w[0] != w[1]).count();
+        // Without hysteresis the attacker swaps every frame; with it, never.
+        assert_eq!(swaps(&attackers(0.0)), 19);
+        assert_eq!(swaps(&attackers(0.3)), 0);
+    }
+
+    #[test]
+    fn roles_are_filled_in_priority_order_and_a_committed_role_goes_to_its_robot() {
+        let config = StrategyConfig::default();
+        let robots: Vec<RobotState> = (1..=3)
+            .map(|id| RobotState {
+                id,
+                pos: Vec2::new(f64::from(id), 0.0),
+                ..RobotState::default()
+            })
+            .collect();
+        let world = World {
+            ball: Some(BallState::default()),
+            ours: robots.clone(),
+            ..World::default()
+        };
+        let scene = Scene::new(&world, &config, MotionLimits::default(), None);
+        let demands = [
+            Demand::new(Role::Receiver, Cost::Robot(3)),
+            Demand::new(Role::Attacker, Cost::Ball),
+            Demand::new(Role::Defender(0), Cost::To(Vec2::new(-3.0, 0.0))),
+            Demand::new(Role::Supporter(0), Cost::Any),
+        ];
+        let assigned = Roles::default().assign(&scene, &robots, &demands);
+        assert_eq!(
+            assigned,
+            vec![(3, Role::Receiver), (1, Role::Attacker), (2, Role::Defender(0))]
+        );
+    }
+}

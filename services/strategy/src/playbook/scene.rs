@@ -1,0 +1,126 @@
+//! One world as the plays and tactics read it: the ball (a resting one where it lies when
+//! unseen), our goalkeeper, our robots in id order, the robot limits, the time.
+
+use domain::calc_motion::{time_2d, MotionLimits};
+use domain::intercept::{min_time_intercept, FieldRect, InterceptKind, InterceptQuery, MovingBall};
+use domain::{BallState, Field, RobotState, Situation, Vec2, World, ROBOT};
+use stack_config::StrategyConfig;
+
+/// The closest a robot's centre gets to the ball's centre.
+pub const CONTACT: f64 = ROBOT.ball_contact_distance();
+
+pub struct Scene<'a> {
+    pub world: &'a World,
+    pub config: &'a StrategyConfig,
+    pub field: &'a Field,
+    pub ball: BallState,
+    /// Whether the ball was seen (an unseen ball is taken to rest where it was last given).
+    pub ball_seen: bool,
+    pub situation: Situation,
+    /// Our goalkeeper's id (the referee's, else the configured one), if that robot plays.
+    pub goalkeeper: Option<u8>,
+    /// Our robots in id order.
+    pub ours: Vec<RobotState>,
+    pub limits: MotionLimits,
+    /// How many robots we may have on the field (the referee's count after yellow cards).
+    pub allowed: usize,
+    pub now: f64,
+}
+
+impl<'a> Scene<'a> {
+    pub fn new(world: &'a World, config: &'a StrategyConfig, limits: MotionLimits, ball_memory: Option<Vec2>) -> Self {
+        let ball = world.ball.unwrap_or(BallState {
+            pos: ball_memory.unwrap_or(Vec2::zeros()),
+            ..BallState::default()
+        });
+        let mut ours = world.ours.clone();
+        ours.sort_by_key(|r| r.id);
+        let named = world.game.our_goalkeeper;
+        let goalkeeper = [named, config.default_goalkeeper]
+            .into_iter()
+            .find(|id| ours.iter().any(|r| r.id == *id));
+        let allowed = match world.game.our_max_robots {
+            0 => ours.len(),
+            n => usize::from(n),
+        };
+        Scene {
+            world,
+            config,
+            field: &world.field,
+            ball,
+            ball_seen: world.ball.is_some(),
+            situation: world.game.situation,
+            goalkeeper,
+            ours,
+            limits,
+            allowed,
+            now: world.time,
+        }
+    }
+
+    pub fn robot(&self, id: u8) -> Option<&RobotState> {
+        self.ours.iter().find(|r| r.id == id)
+    }
+
+    pub fn theirs(&self) -> &[RobotState] {
+        &self.world.theirs
+    }
+
+    pub fn ball_speed(&self) -> f64 {
+        self.ball.vel.norm()
+    }
+
+    /// The time (s) `robot` needs to reach `target` (CalcMotion2D from its state).
+    pub fn time_to(&self, robot: &RobotState, target: Vec2) -> f64 {
+        time_2d(robot.pos, robot.vel, target, &self.limits)
+    }
+
+    /// When (s from now) and where `robot` can first touch the ball: the minimum-time
+    /// intercept of a moving ball, else the way to a resting one.
+    pub fn ball_reach(&self, robot: &RobotState, limits: &MotionLimits) -> (f64, Vec2) {
+        let mut query = InterceptQuery::new(
+            *robot,
+            MovingBall::from(&self.ball),
+            self.field.their_goal(),
+            InterceptKind::Receive,
+        );
+        query.limits = *limits;
+        query.ball_model = self.world.ball_model;
+        query.field = FieldRect::from_field(self.field, 0.0);
+        query.include_rotation = false;
+        match min_time_intercept(&query) {
+            Some(i) => (i.time.max(0.0), i.ball_position),
+            None => {
+                let rest = self
+                    .world
+                    .ball_model
+                    .stop_point(self.ball.pos, self.ball.vel, self.ball.phase);
+                (time_2d(robot.pos, robot.vel, rest, limits) + 1.0, rest)
+            }
+        }
+    }
+
+    /// Every robot on the field but `except` (ours and theirs): the obstacles of a shot.
+    pub fn obstacles_except(&self, except: Option<u8>) -> Vec<Vec2> {
+        self.ours
+            .iter()
+            .filter(|r| Some(r.id) != except)
+            .chain(self.world.theirs.iter())
+            .map(|r| r.pos)
+            .collect()
+    }
+
+    /// Their goalkeeper, if it plays.
+    pub fn their_keeper(&self) -> Option<&RobotState> {
+        self.world
+            .theirs
+            .iter()
+            .find(|r| r.id == self.world.game.their_goalkeeper)
+    }
+}
+
+/// The heading from `from` toward `to`.
+pub fn face(from: Vec2, to: Vec2) -> f64 {
+    let d = to - from;
+    d.y.atan2(d.x)
+}

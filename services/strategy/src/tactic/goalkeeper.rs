@@ -1,0 +1,186 @@
+//! The goalkeeper: stands on the bisector of the goal as the ball sees it; blocks the ball's
+//! predicted path when it heads for the goal; meets a pass into the area; clears a ball that
+//! rests or rolls slowly in the area, toward the open side of the field.
+
+use super::go_to;
+use crate::playbook::scene::{face, Scene};
+use domain::geometry::closest_point_on_segment;
+use domain::{RobotPlan, RobotState, Situation, Skill, Vec2, ROBOT};
+
+/// A ball slower than this (m/s) in our defense area is cleared.
+const CLEAR_BALL_SPEED: f64 = 0.6;
+/// A ball heading for the goal mouth (grown by this, m) within this time (s) is blocked.
+const MOUTH_MARGIN: f64 = 0.15;
+const SHOT_HORIZON: f64 = 2.0;
+/// Clearances go this fast (m/s) ...
+const CLEAR_SPEED: f64 = 4.5;
+/// ... along the direction (within 70 degrees of straight up the field) that passes farthest
+/// from their robots.
+const CLEAR_CONE: f64 = 70.0 * std::f64::consts::PI / 180.0;
+/// Standing depth in front of the goal line (m), at most.
+const STAND_DEPTH: f64 = 0.45;
+
+pub fn goalkeeper(robot: &RobotState, scene: &Scene) -> RobotPlan {
+    let field = scene.field;
+    let ball = scene.ball;
+    let goal = field.our_goal();
+    let may_touch = matches!(
+        scene.situation,
+        Situation::Play | Situation::FreeKick { ours: true } | Situation::Kickoff { ours: true }
+    );
+    let in_area = field.in_our_defense_area(ball.pos, 0.0);
+    if may_touch && in_area && ball.vel.norm() < CLEAR_BALL_SPEED {
+        let target = clear_target(scene, ball.pos);
+        return RobotPlan {
+            id: robot.id,
+            skill: Skill::Kick,
+            target: ball.pos,
+            orientation: face(ball.pos, target),
+            kick_target: target,
+            kick_speed: CLEAR_SPEED,
+            ..RobotPlan::default()
+        };
+    }
+    let half_mouth = field.goal_width / 2.0;
+    let penalty = matches!(
+        scene.situation,
+        Situation::PreparePenalty { ours: false } | Situation::Penalty { ours: false }
+    );
+    // Their penalty: on the goal line until the kick.
+    let line_x = if penalty {
+        goal.x + ROBOT.radius * 0.5
+    } else {
+        goal.x + ROBOT.radius + 0.02
+    };
+    if let Some(cross) = shot_crossing(scene, line_x, half_mouth + MOUTH_MARGIN) {
+        // The point of the ball's path nearest to us, inside the area.
+        let end = Vec2::new(line_x, cross.clamp(-half_mouth, half_mouth));
+        let block = closest_point_on_segment(robot.pos, ball.pos, end);
+        let block = keep_in_area(scene, block);
+        let slow_pass = ball.vel.norm() < 3.0 && in_reach_in_area(scene, robot);
+        if may_touch && slow_pass {
+            let target = clear_target(scene, block);
+            return RobotPlan {
+                id: robot.id,
+                skill: Skill::Intercept,
+                target: block,
+                orientation: face(block, target),
+                kick_target: target,
+                kick_speed: CLEAR_SPEED,
+                ..RobotPlan::default()
+            };
+        }
+        return go_to(robot.id, block, face(block, ball.pos));
+    }
+    if may_touch && ball.vel.norm() > 0.5 && in_reach_in_area(scene, robot) {
+        // A pass or a loose ball through the area: meet it there and clear it.
+        let target = clear_target(scene, ball.pos);
+        return RobotPlan {
+            id: robot.id,
+            skill: Skill::Intercept,
+            target: robot.pos,
+            orientation: face(robot.pos, target),
+            kick_target: target,
+            kick_speed: CLEAR_SPEED,
+            ..RobotPlan::default()
+        };
+    }
+    let target = stand_point(scene, line_x, penalty);
+    go_to(robot.id, target, face(target, ball.pos))
+}
+
+/// Where the ball's path crosses the line x = `line_x` (its y), if it gets there within
+/// `SHOT_HORIZON` and within `half_width` of the goal's centre.
+fn shot_crossing(scene: &Scene, line_x: f64, half_width: f64) -> Option<f64> {
+    let ball = scene.ball;
+    if ball.vel.x >= -0.3 {
+        return None;
+    }
+    let distance_x = ball.pos.x - line_x;
+    if distance_x < -0.05 {
+        return None;
+    }
+    let speed = ball.vel.norm();
+    let along = distance_x / (-ball.vel.x / speed);
+    let path = scene.world.ball_model.path(speed, ball.phase);
+    let t = path.time_to_distance(along)?;
+    let y = ball.pos.y + ball.vel.y / speed * along;
+    (t <= SHOT_HORIZON && y.abs() <= half_width).then_some(y)
+}
+
+/// Whether the ball's path runs through our defense area where the keeper gets first.
+fn in_reach_in_area(scene: &Scene, robot: &RobotState) -> bool {
+    let ball = scene.ball;
+    let speed = ball.vel.norm();
+    if speed < 1e-3 {
+        return false;
+    }
+    let direction = ball.vel / speed;
+    let path = scene.world.ball_model.path(speed, ball.phase);
+    let reach = path.total_distance().min(scene.field.length);
+    (1..=30).any(|k| {
+        let s = reach * f64::from(k) / 30.0;
+        let p = ball.pos + direction * s;
+        if !scene.field.in_our_defense_area(p, -0.05) {
+            return false;
+        }
+        match path.time_to_distance(s) {
+            Some(t) => scene.time_to(robot, p) + 0.1 < t,
+            None => false,
+        }
+    })
+}
+
+/// On the bisector of the angle the goal mouth subtends at the ball, `STAND_DEPTH` in front
+/// of the line at most, inside the area.
+fn stand_point(scene: &Scene, line_x: f64, on_line: bool) -> Vec2 {
+    let field = scene.field;
+    let ball = scene.ball.pos;
+    let half = field.goal_width / 2.0;
+    let (left, right) = (
+        Vec2::new(field.our_goal().x, half),
+        Vec2::new(field.our_goal().x, -half),
+    );
+    let (dl, dr) = ((left - ball).norm(), (right - ball).norm());
+    // The bisector meets the mouth where it divides it in the ratio of the distances.
+    let on_mouth = left + (right - left) * (dl / (dl + dr).max(1e-9));
+    let y_on_line = on_mouth.y.clamp(-half + ROBOT.radius, half - ROBOT.radius);
+    if on_line {
+        return Vec2::new(line_x, y_on_line);
+    }
+    let toward_ball = (ball - on_mouth).try_normalize(1e-9).unwrap_or(Vec2::new(1.0, 0.0));
+    let depth = STAND_DEPTH.min((ball - on_mouth).norm() * 0.5);
+    let mut p = on_mouth + toward_ball * depth;
+    p.x = p.x.max(line_x);
+    keep_in_area(scene, p)
+}
+
+fn keep_in_area(scene: &Scene, p: Vec2) -> Vec2 {
+    let field = scene.field;
+    let inset = ROBOT.radius;
+    let max_x = field.our_goal().x + field.defense_depth - inset;
+    let max_y = field.defense_width / 2.0 - inset;
+    Vec2::new(
+        p.x.clamp(field.our_goal().x + ROBOT.radius * 0.5, max_x),
+        p.y.clamp(-max_y, max_y),
+    )
+}
+
+/// The clearance's aim: the direction up the field (within `CLEAR_CONE`) whose line passes
+/// farthest from their robots, three metres out.
+pub fn clear_target(scene: &Scene, from: Vec2) -> Vec2 {
+    let samples = 15;
+    (0..samples)
+        .map(|k| {
+            let angle = -CLEAR_CONE + 2.0 * CLEAR_CONE * f64::from(k) / f64::from(samples - 1);
+            let target = scene.field.clamp(from + Vec2::new(angle.cos(), angle.sin()) * 3.0, 0.3);
+            let clearance = scene
+                .theirs()
+                .iter()
+                .map(|o| domain::geometry::distance_to_segment(o.pos, from, target))
+                .fold(f64::INFINITY, f64::min);
+            (target, clearance)
+        })
+        .max_by(|a, b| a.1.total_cmp(&b.1))
+        .map_or(from + Vec2::new(3.0, 0.0), |(t, _)| t)
+}
