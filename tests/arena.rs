@@ -21,6 +21,16 @@ fn game(seed: u64, seconds: f64, yellow: Side) -> GameSetup {
     }
 }
 
+/// `game`, our side played by the first strategy (`policy = "baseline"`): the scripted team's
+/// own tests play against a yardstick that does not change as the playbook does.
+fn against_baseline(seed: u64, seconds: f64, yellow: Side) -> GameSetup {
+    let mut setup = game(seed, seconds, yellow);
+    if let Side::Stack(config) = &mut setup.blue {
+        config.strategy.policy = stack_config::Policy::Baseline;
+    }
+    setup
+}
+
 #[test]
 fn the_same_seed_plays_the_same_game_byte_for_byte() {
     let first = play(&game(7, 20.0, Side::Scripted(Personality::Balanced))).unwrap();
@@ -76,7 +86,7 @@ fn the_scripted_team_keeps_off_the_ball_when_the_rules_say_so() {
     // time to get clear of a ball that was near when it came), from the truth.
     let mut breaches = Vec::new();
     for seed in 1..=4 {
-        let record = play(&game(seed, 180.0, Side::Scripted(Personality::Balanced))).unwrap();
+        let record = play(&against_baseline(seed, 180.0, Side::Scripted(Personality::Balanced))).unwrap();
         breaches.extend(
             record
                 .events
@@ -153,15 +163,18 @@ fn the_scripted_team_attacks_with_passes_chips_and_shots_after_receiving() {
     let (mut completed, mut chips, mut shots_after_receiving) = (0, 0, 0);
     let mut held_in_play_s = 0.0;
     for seed in 1..=3 {
-        let record = play_watching(&game(seed, 240.0, Side::Scripted(Personality::Balanced)), |sim| {
-            let in_play = matches!(
-                sim.referee_state().command,
-                RefereeCommand::NormalStart | RefereeCommand::ForceStart
-            );
-            if in_play && sim.ball().held_by().is_some_and(|(team, _)| team == TeamColor::Yellow) {
-                held_in_play_s += 0.001;
-            }
-        })
+        let record = play_watching(
+            &against_baseline(seed, 240.0, Side::Scripted(Personality::Balanced)),
+            |sim| {
+                let in_play = matches!(
+                    sim.referee_state().command,
+                    RefereeCommand::NormalStart | RefereeCommand::ForceStart
+                );
+                if in_play && sim.ball().held_by().is_some_and(|(team, _)| team == TeamColor::Yellow) {
+                    held_in_play_s += 0.001;
+                }
+            },
+        )
         .unwrap();
         let mut received: Option<(f64, u32)> = None;
         let mut pass_kick: Option<f64> = None;

@@ -67,6 +67,15 @@ pub fn play(setup: &GameSetup) -> Result<GameRecord, GameError> {
 /// Plays the game, showing `watch` the simulator after every step (to look closer at a game,
 /// or to measure what the events do not).
 pub fn play_watching(setup: &GameSetup, mut watch: impl FnMut(&Simulator)) -> Result<GameRecord, GameError> {
+    play_observing(setup, |sim, _| watch(sim))
+}
+
+/// Plays the game, showing `watch` the simulator and the stacks (their worlds and strategy's
+/// decisions) after every step.
+pub fn play_observing(
+    setup: &GameSetup,
+    mut watch: impl FnMut(&Simulator, &[TeamStack]),
+) -> Result<GameRecord, GameError> {
     let (mut stacks, our_team, scripted) = match (&setup.blue, &setup.yellow) {
         (Side::Stack(b), Side::Stack(y)) => (
             vec![
@@ -110,7 +119,7 @@ pub fn play_watching(setup: &GameSetup, mut watch: impl FnMut(&Simulator)) -> Re
     while !over(&sim) {
         sim.step(STEP_S);
         observer.observe(&sim);
-        watch(&sim);
+        watch(&sim, &stacks);
         let now = sim.time();
         let mut radio = Vec::new();
         for packet in sim.camera_packets() {

@@ -14,6 +14,6 @@ pub mod scenario;
 pub mod stack;
 
 pub use events::{Event, KickKind, Observer, PassEnd, SetPieceEnd, SetPieceKind, TeamStats};
-pub use game::{play, play_watching, GameError, GameRecord, GameSetup, Side};
+pub use game::{play, play_observing, play_watching, GameError, GameRecord, GameSetup, Side};
 pub use scenario::Scenario;
 pub use stack::TeamStack;

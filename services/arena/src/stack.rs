@@ -15,7 +15,7 @@ use estimator::{CommandModel, Estimator, Flush, Team};
 use motion::{control, Inputs, MotionState};
 use radio::Encoder;
 use stack_config::{MotionConfig, StackConfig, TeamColor};
-use strategy::Strategy;
+use strategy::{Debug, Strategy};
 use vision::{decode_vision, RefereeTracker};
 
 /// A team played by the stack.
@@ -33,6 +33,9 @@ pub struct TeamStack {
     robot_lag: f64,
     encoder: Encoder,
     plan: Option<Plan>,
+    /// The newest world, and what strategy decided on it besides the plan.
+    world: Option<World>,
+    debug: Debug,
     /// When the estimator's waiting capture instant closes, if one waits (s).
     deadline: Option<f64>,
     /// Worlds published so far.
@@ -66,9 +69,21 @@ impl TeamStack {
             robot_lag: config.estimator.robot_lag_ms * 1e-3,
             encoder: Encoder::new(&config.radio, color == TeamColor::Yellow),
             plan: None,
+            world: None,
+            debug: Debug::default(),
             deadline: None,
             worlds: 0,
         }
+    }
+
+    /// The newest world the stack published.
+    pub fn world(&self) -> Option<&World> {
+        self.world.as_ref()
+    }
+
+    /// The plan strategy made of the newest world, and what else it decided.
+    pub fn decisions(&self) -> (Option<&Plan>, &Debug) {
+        (self.plan.as_ref(), &self.debug)
     }
 
     /// A camera packet received at `now` (s); the radio packet if a world was published.
@@ -114,7 +129,10 @@ impl TeamStack {
             },
             &self.motion_config,
         );
-        self.plan = Some(self.strategy.step(&world, now).0);
+        let (plan, debug) = self.strategy.step(&world, now);
+        self.plan = Some(plan);
+        self.debug = debug;
+        self.world = Some(world);
         self.estimator.set_commands(&commands, now);
         Some(self.encoder.encode(&commands, now))
     }

@@ -19,7 +19,7 @@ use domain::{RobotState, Situation, Vec2};
 /// A pass arrives at the receiver at least this fast (m/s: slower ones are easy to cut) ...
 const MIN_ARRIVAL_SPEED: f64 = 1.0;
 /// ... and at most this fast (the dribbler holds it).
-const MAX_ARRIVAL_SPEED: f64 = 2.2;
+const MAX_ARRIVAL_SPEED: f64 = 3.0;
 /// The receiver may stand at the target this long before the ball (s), and be this late.
 const RECEIVER_EARLY: f64 = 0.3;
 const RECEIVER_LATE: f64 = 0.05;
@@ -29,6 +29,8 @@ const KICK_DRIVE: f64 = 0.25;
 const KICK_PATIENCE: f64 = 2.0;
 /// A kicked pass is over this long (s) after the ball should have arrived.
 const PASS_OVERTIME: f64 = 1.0;
+/// A moving ball is redirected toward a target at most this far (rad) from where it came from.
+const REDIRECT_ANGLE: f64 = 1.0;
 /// A ball moving this fast (m/s) is met (a redirect, a reception) rather than kicked.
 const MOVING_BALL: f64 = 0.8;
 
@@ -219,16 +221,14 @@ fn attacker_tactic(
             }
         }
         Some(p) => {
+            // Pressed, the passer kicks at once: waiting for the receiver would lose the ball.
+            let wait = scene.config.pass_ahead && !pressed(scene, robot);
             return Tactic::Kicker {
                 target: p.target,
                 speed: p.kick_speed,
                 chip: p.chip,
-                not_before: if scene.config.pass_ahead {
-                    p.kick_at - KICK_DRIVE
-                } else {
-                    0.0
-                },
-            }
+                not_before: if wait { p.kick_at - KICK_DRIVE } else { 0.0 },
+            };
         }
         None => {}
     }
@@ -251,8 +251,15 @@ fn attacker_tactic(
     let best_pass = support.best();
     let pass_value = best_pass.map_or(0.0, |b| b.value);
     let moving = scene.ball_speed() >= MOVING_BALL;
+    // One touch only when the ball comes at the attacker's front roughly from where it shoots:
+    // a ball from behind cannot be redirected, it is kicked once caught up with.
+    let redirectable = |target: Vec2| {
+        let back = -scene.ball.vel;
+        let ahead = target - from;
+        moving && back.norm() > 1e-9 && back.angle(&ahead) < REDIRECT_ANGLE
+    };
     let shoot = |shot: Shot| {
-        if moving {
+        if redirectable(shot.target) {
             Tactic::Redirect {
                 target: shot.target,
                 speed: scene.config.shot_speed,

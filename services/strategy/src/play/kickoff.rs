@@ -41,14 +41,23 @@ pub fn run(scene: &Scene, memory: &mut Memory, field: &[RobotState], ours: bool)
             .map(|(i, &p)| Demand::new(Role::Formation(i as u8), Cost::To(p))),
     );
     let assigned = memory.roles.assign(scene, field, &demands);
+    let wide: Vec<RobotState> = assigned
+        .iter()
+        .filter(|(_, r)| matches!(r, Role::Formation(2) | Role::Formation(3)))
+        .filter_map(|(id, _)| scene.robot(*id).copied())
+        .collect();
+    // The one with the most room, kept once chosen (a kicker going round the ball for one
+    // and then the other never kicks).
+    let chosen = memory
+        .pass
+        .and_then(|p| wide.iter().find(|r| r.id == p.receiver).copied());
     let receiver = take
         .then(|| {
-            assigned
-                .iter()
-                .filter(|(_, r)| matches!(r, Role::Formation(2) | Role::Formation(3)))
-                .filter_map(|(id, _)| scene.robot(*id))
-                .max_by(|a, b| room(scene, a).total_cmp(&room(scene, b)))
-                .copied()
+            chosen.or_else(|| {
+                wide.iter()
+                    .max_by(|a, b| room(scene, a).total_cmp(&room(scene, b)))
+                    .copied()
+            })
         })
         .flatten();
     assigned

@@ -48,6 +48,8 @@ impl Support {
 pub fn params(scene: &Scene) -> PassParams {
     PassParams {
         c1_only: scene.config.pass_value == ValueMode::C1Only,
+        // The attacker's passes arrive at 1-3 m/s; valued at the middle of that.
+        receive_speed: 2.0,
         ..PassParams::default()
     }
 }

@@ -23,6 +23,8 @@ pub const PLACED: f64 = 0.07;
 const STILL_PLACED: f64 = 0.12;
 /// Frames the released ball is left to settle before the robot backs off.
 const RELEASE_FRAMES: u32 = 12;
+/// Within this of the spot (m) the carried ball is brought in without turning.
+const FINAL_APPROACH: f64 = 0.3;
 /// The placer backs off to this far (m) from the ball (0.05 m is the rules' least).
 const RETREAT_DISTANCE: f64 = 0.35;
 
@@ -44,8 +46,10 @@ pub fn ball_placer(robot: &RobotState, scene: &Scene, spot: Vec2, step: PlacerSt
     let ball = scene.ball.pos;
     match step {
         PlacerStep::Carry => {
-            // Carried forward, the dribbler toward the spot (straight at it from where it lies).
-            let orientation = if (spot - ball).norm() > 0.05 {
+            // Carried forward, the dribbler toward the spot (straight at it from where it lies);
+            // near the spot the heading is kept: re-aimed at a spot a few centimetres off, the
+            // robot would turn on the spot and swing the ball round it.
+            let orientation = if (spot - ball).norm() > FINAL_APPROACH {
                 face(ball, spot)
             } else {
                 robot.orientation
