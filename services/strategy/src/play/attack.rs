@@ -212,17 +212,40 @@ fn attacker_tactic(
     support: &Support,
     debug: &mut Debug,
 ) -> Tactic {
+    let from = meeting_point(scene, robot);
+    let moving = scene.ball_speed() >= MOVING_BALL;
+    // One touch only when the ball comes at the robot's front roughly from where it aims: a
+    // ball from behind cannot be redirected, it is kicked once caught up with.
+    let redirectable = |at: Vec2, target: Vec2| {
+        let back = -scene.ball.vel;
+        moving && back.norm() > 1e-9 && back.angle(&(target - at)) < REDIRECT_ANGLE
+    };
+    let threshold = if pressed(scene, robot) {
+        scene.config.pressed_shot_threshold
+    } else {
+        scene.config.shot_threshold
+    };
     match memory.pass {
-        // After the kick the attacker is the receiver.
+        // After the kick the attacker is the receiver: it redirects the pass at the goal in
+        // one touch when the shot from its meeting point is good enough and the angle allows
+        // (the seed's c'3), else it receives (and then shoots or passes on).
         Some(p) if p.kicked_at.is_some() => {
-            return Tactic::Receiver {
-                target: p.target,
-                arrival_time: 0.0,
-            }
+            let one_touch = support::shot_chance(scene, robot, from)
+                .filter(|(chance, shot)| *chance >= threshold && redirectable(from, shot.target));
+            return match one_touch {
+                Some((_, shot)) => Tactic::Redirect {
+                    target: shot.target,
+                    speed: scene.config.shot_speed,
+                },
+                None => Tactic::Receiver {
+                    target: p.target,
+                    arrival_time: 0.0,
+                },
+            };
         }
         Some(p) => {
             // Pressed, the passer kicks at once: waiting for the receiver would lose the ball.
-            let wait = scene.config.pass_ahead && !pressed(scene, robot);
+            let wait = scene.config.pass_ahead && !pressed(scene, robot) && !moving;
             return Tactic::Kicker {
                 target: p.target,
                 speed: p.kick_speed,
@@ -232,7 +255,6 @@ fn attacker_tactic(
         }
         None => {}
     }
-    let from = meeting_point(scene, robot);
     let shot = support::shot_chance(scene, robot, from);
     debug.shot = shot.map(|(chance, s)| ShotShown {
         from,
@@ -243,23 +265,9 @@ fn attacker_tactic(
     });
     let chance = shot.map_or(0.0, |(p, _)| p);
     let indirect = scene.situation == (Situation::FreeKick { ours: true }) && scene.world.game.indirect_free_kick;
-    let threshold = if pressed(scene, robot) {
-        scene.config.pressed_shot_threshold
-    } else {
-        scene.config.shot_threshold
-    };
     let best_pass = support.best();
-    let pass_value = best_pass.map_or(0.0, |b| b.value);
-    let moving = scene.ball_speed() >= MOVING_BALL;
-    // One touch only when the ball comes at the attacker's front roughly from where it shoots:
-    // a ball from behind cannot be redirected, it is kicked once caught up with.
-    let redirectable = |target: Vec2| {
-        let back = -scene.ball.vel;
-        let ahead = target - from;
-        moving && back.norm() > 1e-9 && back.angle(&ahead) < REDIRECT_ANGLE
-    };
     let shoot = |shot: Shot| {
-        if redirectable(shot.target) {
+        if redirectable(from, shot.target) {
             Tactic::Redirect {
                 target: shot.target,
                 speed: scene.config.shot_speed,
@@ -273,29 +281,29 @@ fn attacker_tactic(
             }
         }
     };
+    // A chance that clears the situation's threshold is taken: a pass's value is the model's
+    // (its receptions came true far less often than it promised), the shot is now.
     if let (false, Some((_, s))) = (indirect, shot) {
-        if chance >= threshold && chance >= pass_value {
+        if chance >= threshold {
             return shoot(s);
         }
     }
     if moving {
-        // Take the ball first: passes leave from a controlled ball.
+        // Take the ball first: passes leave from a controlled ball (passed on the move, they
+        // were completed a quarter as often).
         let facing = best_pass.map_or(scene.field.their_goal(), |b| b.target);
         return Tactic::Collect { facing };
     }
     let passes = support.ranked();
     for candidate in passes.iter().filter(|c| c.value >= scene.config.pass_threshold) {
-        if let Some(plan) = plan_pass(scene, robot, candidate) {
+        if let Some(plan) = plan_pass(scene, robot, from, candidate) {
             memory.pass = Some(plan);
+            let wait = scene.config.pass_ahead && !moving;
             return Tactic::Kicker {
                 target: plan.target,
                 speed: plan.kick_speed,
                 chip: plan.chip,
-                not_before: if scene.config.pass_ahead {
-                    plan.kick_at - KICK_DRIVE
-                } else {
-                    0.0
-                },
+                not_before: if wait { plan.kick_at - KICK_DRIVE } else { 0.0 },
             };
         }
     }
@@ -320,9 +328,9 @@ fn pressed(scene: &Scene, robot: &RobotState) -> bool {
 }
 
 /// The pass to `candidate` as a schedule (pass-ahead), or none when no kick speed makes one.
-fn plan_pass(scene: &Scene, passer: &RobotState, candidate: &support::Candidate) -> Option<PassPlan> {
+fn plan_pass(scene: &Scene, passer: &RobotState, from: Vec2, candidate: &support::Candidate) -> Option<PassPlan> {
     let receiver = scene.robot(candidate.receiver)?;
-    let ball = scene.ball.pos;
+    let ball = from;
     let direction = (candidate.target - ball).try_normalize(1e-9)?;
     let pose = ball - direction * (CONTACT + 0.08);
     let search_limit = match scene.situation {
