@@ -437,6 +437,18 @@ fn aim(robot: &RobotState, plan: &RobotPlan, frame: &Frame<'_>, memory: Memory) 
 }
 
 fn kick_aim(robot: &RobotState, plan: &RobotPlan, ball: &BallState, world: &World) -> Aim {
+    if plan.kick_speed <= 0.0 && plan.chip_speed <= 0.0 {
+        // A kick with no speed is one waiting for its time: lined up behind the ball, going
+        // round it (never through it: a touch would be the set piece's kick).
+        let aim = (plan.kick_target - ball.pos)
+            .try_normalize(1e-9)
+            .unwrap_or(Vec2::new(1.0, 0.0));
+        let behind = ball.pos - aim * (domain::intercept::KICKER_OFFSET + ball_skills::KICK_APPROACH);
+        return Aim {
+            avoid_ball: true,
+            ..Aim::at(behind, aim.y.atan2(aim.x), plan.dribbler)
+        };
+    }
     let way = kick_way(robot, plan, ball, world);
     if let Some(away) = way.pull {
         return pull_aim(robot, ball, away);

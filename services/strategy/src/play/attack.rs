@@ -97,7 +97,10 @@ fn demands(scene: &Scene, memory: &Memory, field: &[RobotState]) -> Vec<Demand> 
             demands.push(Demand::new(Role::Attacker, Cost::Robot(p.passer)));
             demands.push(Demand::new(Role::Receiver, Cost::Robot(p.receiver)));
         }
-        None => demands.push(Demand::new(Role::Attacker, Cost::Ball)),
+        None => demands.push(Demand::new(
+            Role::Attacker,
+            memory.barred.map_or(Cost::Ball, Cost::BallExcept),
+        )),
     }
     let n = field.len();
     let mut defense = defender_demands(scene, defenders_for(n)).into_iter();
@@ -171,6 +174,10 @@ fn follow_pass(scene: &Scene, memory: &mut Memory, field: &[RobotState]) {
     };
     let ball = scene.ball;
     let now = scene.now;
+    // Our set piece's ball came into play: its kick was the pass's.
+    if pass.kicked_at.is_none() && memory.barred == Some(pass.passer) {
+        pass.kicked_at = Some(now);
+    }
     match pass.kicked_at {
         None => {
             let to_target = (pass.target - ball.pos).try_normalize(1e-9);
@@ -296,7 +303,12 @@ fn attacker_tactic(
     }
     let passes = support.ranked();
     for candidate in passes.iter().filter(|c| c.value >= scene.config.pass_threshold) {
-        if let Some(plan) = plan_pass(scene, robot, from, candidate) {
+        let request = PassRequest {
+            passer: robot,
+            from,
+            search_limit: kick_time_left(scene, memory),
+        };
+        if let Some(plan) = plan_pass(scene, &request, candidate) {
             memory.pass = Some(plan);
             let wait = scene.config.pass_ahead && !moving;
             return Tactic::Kicker {
@@ -328,16 +340,31 @@ fn pressed(scene: &Scene, robot: &RobotState) -> bool {
 }
 
 /// The pass to `candidate` as a schedule (pass-ahead), or none when no kick speed makes one.
-fn plan_pass(scene: &Scene, passer: &RobotState, from: Vec2, candidate: &support::Candidate) -> Option<PassPlan> {
+/// A pass to plan: by whom, from where the ball will be, and how long the kick may wait (s).
+struct PassRequest<'a> {
+    passer: &'a RobotState,
+    from: Vec2,
+    search_limit: f64,
+}
+
+/// How long (s) our free kick may still wait for its kick: its time runs from the command, and
+/// a margin is left for the kick itself; unbounded in play.
+fn kick_time_left(scene: &Scene, memory: &Memory) -> f64 {
+    match scene.situation {
+        Situation::FreeKick { ours: true } => {
+            let limit = SetPieceTimes::for_field(scene.field).free_kick;
+            (limit - (scene.now - memory.situation_began.1) - 1.0).max(0.0)
+        }
+        _ => f64::INFINITY,
+    }
+}
+
+fn plan_pass(scene: &Scene, request: &PassRequest, candidate: &support::Candidate) -> Option<PassPlan> {
+    let passer = request.passer;
     let receiver = scene.robot(candidate.receiver)?;
-    let ball = from;
+    let ball = request.from;
     let direction = (candidate.target - ball).try_normalize(1e-9)?;
     let pose = ball - direction * (CONTACT + 0.08);
-    let search_limit = match scene.situation {
-        // A free kick must be taken in time (its time runs from the command).
-        Situation::FreeKick { ours: true } => SetPieceTimes::for_field(scene.field).free_kick * 0.6,
-        _ => f64::INFINITY,
-    };
     let times = PassTimes {
         passer_to_kick_pose: scene.time_to(passer, pose),
         kick_delay: KICK_DRIVE,
@@ -345,7 +372,7 @@ fn plan_pass(scene: &Scene, passer: &RobotState, from: Vec2, candidate: &support
         receiver_travel: scene.time_to(receiver, candidate.target),
         receiver_early: RECEIVER_EARLY,
         receiver_late: RECEIVER_LATE,
-        search_limit,
+        search_limit: request.search_limit,
     };
     let choice = KickChoice {
         distance: (candidate.target - ball).norm(),

@@ -27,6 +27,10 @@ pub fn run(scene: &Scene, memory: &mut Memory, field: &[RobotState]) -> Assignme
             .enumerate()
             .map(|(i, o)| Demand::new(Role::Marker(i as u8), Cost::To(mark_spot(scene, o)))),
     );
+    // Fewer opponents to mark than robots: the rest stand where they are (kept off the ball
+    // by motion), every robot with a role.
+    let spare = n.saturating_sub(demands.len());
+    demands.extend((0..spare).map(|i| Demand::new(Role::Supporter(i as u8), Cost::Any)));
     let assigned = memory.roles.assign(scene, field, &demands);
     assigned
         .iter()

@@ -12,7 +12,7 @@ use domain::{RobotState, Situation, Vec2};
 /// Formation spots (x, y) in our half as fractions of the half-length and half-width, in the
 /// order they are filled: two defenders before the goal, two supporters wide for the pass,
 /// then the rest.
-const SPOTS: [(f64, f64); 10] = [
+const SPOTS: [(f64, f64); 11] = [
     (-0.55, 0.15),
     (-0.55, -0.15),
     (-0.2, 0.55),
@@ -23,6 +23,7 @@ const SPOTS: [(f64, f64); 10] = [
     (-0.7, 0.45),
     (-0.7, -0.45),
     (-0.15, 0.25),
+    (-0.85, 0.0),
 ];
 /// The kickoff pass arrives this fast (m/s).
 const PASS_ARRIVAL: f64 = 1.5;

@@ -21,7 +21,7 @@ mod stop;
 mod support;
 
 use crate::playbook::roles::{Cost, Demand, Role};
-use crate::playbook::scene::Scene;
+use crate::playbook::scene::{bounded, Scene};
 use crate::playbook::Memory;
 use crate::tactic::{defender_spot, Tactic};
 use crate::Debug;
@@ -39,6 +39,7 @@ pub fn run(scene: &Scene, memory: &mut Memory, debug: &mut Debug) -> Assignments
             .map(|r| (r.id, Role::Formation(0), Tactic::Stop))
             .collect();
     }
+    follow_set_piece(scene, memory);
     let mut out = Assignments::new();
     let keeper = scene.goalkeeper;
     if let Some(id) = keeper {
@@ -47,10 +48,20 @@ pub fn run(scene: &Scene, memory: &mut Memory, debug: &mut Debug) -> Assignments
     let mut field: Vec<RobotState> = scene.ours.iter().filter(|r| Some(r.id) != keeper).copied().collect();
     let allowed = scene.allowed.saturating_sub(usize::from(keeper.is_some()));
     let mut off = 0;
+    let was_off = |id: u8| {
+        memory
+            .roles
+            .held()
+            .iter()
+            .any(|&(r, role)| r == id && matches!(role, Role::Off(_)))
+    };
+    // The one nearest to leaving (the touch line), not a robot at the ball; one already off
+    // stays off (else a rolling ball would swap who is out, two on the field meanwhile).
+    let score = |r: &RobotState| off_side_score(scene, r) + if was_off(r.id) { 100.0 } else { 0.0 };
+    let mut leaving = Vec::new();
     while field.len() > allowed {
-        // The one nearest to leaving (the touch line), not a robot at the ball.
         let i = (0..field.len())
-            .max_by(|&a, &b| off_side_score(scene, &field[a]).total_cmp(&off_side_score(scene, &field[b])))
+            .max_by(|&a, &b| score(&field[a]).total_cmp(&score(&field[b])))
             .unwrap_or(0);
         let r = field.remove(i);
         out.push((
@@ -60,8 +71,16 @@ pub fn run(scene: &Scene, memory: &mut Memory, debug: &mut Debug) -> Assignments
                 target: off_target(scene, &r),
             },
         ));
+        leaving.push(r);
         off += 1;
     }
+    // Remembered for the next frame's choice.
+    let offs: Vec<Demand> = leaving
+        .iter()
+        .enumerate()
+        .map(|(i, r)| Demand::new(Role::Off(i as u8), Cost::Robot(r.id)))
+        .collect();
+    memory.roles.assign(scene, &leaving, &offs);
     let play = match scene.situation {
         Situation::Play | Situation::FreeKick { ours: true } => attack::run(scene, memory, &field, debug),
         Situation::FreeKick { ours: false } => defend::run(scene, memory, &field),
@@ -85,6 +104,39 @@ pub fn run(scene: &Scene, memory: &mut Memory, debug: &mut Debug) -> Assignments
     out
 }
 
+/// Follows our set pieces: when one's ball comes into play, its kicker is barred from the ball
+/// until another robot touches it; and when each situation began.
+fn follow_set_piece(scene: &Scene, memory: &mut Memory) {
+    let situation = scene.situation;
+    let counter = scene.world.game.command_counter;
+    let ours = matches!(
+        memory.previous_situation,
+        Situation::FreeKick { ours: true } | Situation::Kickoff { ours: true } | Situation::Penalty { ours: true }
+    );
+    if ours && situation == Situation::Play {
+        memory.barred = holder(memory.roles.held(), Role::Attacker);
+    }
+    if let Some(kicker) = memory.barred {
+        let ball = scene.ball.pos;
+        let near = |r: &RobotState| (r.pos - ball).norm() < crate::playbook::scene::CONTACT + 0.03;
+        let began = memory.situation_began.1;
+        let kicked_by_other = scene
+            .world
+            .last_kick
+            .is_some_and(|k| k.time > began && k.robot.is_some_and(|(_, id)| id != kicker));
+        let touched_by_other = scene.ours.iter().filter(|r| r.id != kicker).any(near)
+            || scene.theirs().iter().any(near)
+            || kicked_by_other;
+        if touched_by_other || situation != Situation::Play {
+            memory.barred = None;
+        }
+    }
+    if situation != memory.previous_situation || counter != memory.situation_began.0 {
+        memory.situation_began = (counter, scene.now);
+    }
+    memory.previous_situation = situation;
+}
+
 /// How readily a robot leaves: near the touch line and far from the ball.
 fn off_side_score(scene: &Scene, r: &RobotState) -> f64 {
     let to_line = scene.field.width / 2.0 - r.pos.y.abs();
@@ -96,7 +148,7 @@ fn off_target(scene: &Scene, r: &RobotState) -> Vec2 {
     let f = scene.field;
     let side = if r.pos.y >= 0.0 { 1.0 } else { -1.0 };
     let beyond = (f.boundary_width - 0.14).max(domain::ROBOT.radius + 0.03);
-    let x = r.pos.x.clamp(-f.length / 2.0 + 1.0, f.length / 2.0 - 1.0);
+    let x = bounded(r.pos.x, -f.length / 2.0 + 1.0, f.length / 2.0 - 1.0);
     Vec2::new(x, side * (f.width / 2.0 + beyond))
 }
 

@@ -313,3 +313,92 @@ fn the_baseline_policy_stays_selectable() {
     let mut strategy = Strategy::new(&config, MotionLimits::default(), 1);
     assert_eq!(strategy.step(&world, 1.0).0, crate::baseline::plan(&world, &config));
 }
+
+#[test]
+fn a_field_from_the_network_too_small_for_the_plays_does_not_panic_them() {
+    use Situation::*;
+    let mut tiny = Field::division_b();
+    tiny.length = 1.5;
+    tiny.width = 1.0;
+    tiny.goal_width = 0.1;
+    tiny.defense_width = 0.15;
+    tiny.defense_depth = 0.1;
+    for situation in [
+        Play,
+        Stop,
+        FreeKick { ours: false },
+        PreparePenalty { ours: false },
+        Kickoff { ours: true },
+    ] {
+        let mut scene = Scene::new(situation, (0.2, 0.1));
+        scene.max_robots = 4;
+        let mut world = scene.world(1.0);
+        world.field = tiny;
+        let (plan, _) = playbook().step(&world, 1.0);
+        assert_eq!(plan.robots.len(), 6, "{situation:?}");
+    }
+}
+
+#[test]
+fn the_keeper_stays_in_the_area_when_a_pass_crosses_in_front_of_it() {
+    let field = Field::division_b();
+    let mut scene = Scene::new(Situation::Play, (-2.5, 1.2));
+    scene.ball_vel = Vec2::new(-0.5, -1.5);
+    let keeper = robot_plan(&plan(&scene, 1), 0);
+    assert!(field.in_our_defense_area(keeper.target, 0.0), "{keeper:?}");
+}
+
+#[test]
+fn the_robot_sent_off_stays_off_when_the_ball_rolls_up_to_it() {
+    let field = Field::division_b();
+    let mut scene = Scene::new(Situation::Play, (1.0, 0.0));
+    scene.max_robots = 5;
+    let mut playbook = playbook();
+    let world = scene.world(1.0);
+    let first = playbook.step(&world, 1.0).0;
+    let off = first
+        .robots
+        .iter()
+        .find(|p| !field.contains(p.target, -ROBOT.radius))
+        .expect("one leaves")
+        .id;
+    // It got there; now the ball rolls next to it.
+    let target = robot_plan(&first, off).target;
+    if let Some(r) = scene.ours.iter_mut().find(|r| r.0 == off) {
+        *r = (off, target.x, target.y);
+    }
+    scene.ball = Vec2::new(target.x, target.y.signum() * (field.width / 2.0 - 0.3));
+    let world = scene.world(1.1);
+    let later = playbook.step(&world, 1.1).0;
+    let still_off: Vec<u8> = later
+        .robots
+        .iter()
+        .filter(|p| !field.contains(p.target, -ROBOT.radius))
+        .map(|p| p.id)
+        .collect();
+    assert_eq!(still_off, vec![off]);
+}
+
+#[test]
+fn our_set_piece_kicker_leaves_the_ball_to_another_robot_until_someone_touches_it() {
+    let mut scene = Scene::new(Situation::FreeKick { ours: true }, (1.0, 0.0));
+    scene.ours[5] = (5, 0.8, 0.0);
+    let mut playbook = playbook();
+    let world = scene.world(1.0);
+    let plan = playbook.step(&world, 1.0).0;
+    assert_eq!(robot_plan(&plan, 5).skill, Skill::Kick, "{plan:?}");
+    // Kicked: the ball rolls on, in play, the kicker still nearest to it.
+    scene.situation = Situation::Play;
+    scene.ball = Vec2::new(1.3, 0.0);
+    scene.ball_vel = Vec2::new(0.5, 0.0);
+    scene.ours[5] = (5, 1.1, 0.0);
+    for k in 1..10 {
+        let world = scene.world(1.0 + f64::from(k) / 60.0);
+        let plan = playbook.step(&world, world.time).0;
+        let kicker = robot_plan(&plan, 5);
+        assert!(
+            !matches!(kicker.skill, Skill::Kick | Skill::Dribble | Skill::Intercept),
+            "frame {k}: {kicker:?}"
+        );
+    }
+}

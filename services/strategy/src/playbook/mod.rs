@@ -12,7 +12,7 @@ use crate::tactic::{self, PlacerStep, Tactic};
 use crate::Debug;
 use domain::calc_motion::MotionLimits;
 use domain::debug::PassShown;
-use domain::{Plan, RobotPlan, Vec2, World};
+use domain::{Plan, RobotPlan, Situation, Vec2, World};
 use roles::{Role, Roles};
 use scene::Scene;
 use stack_config::StrategyConfig;
@@ -54,6 +54,13 @@ pub struct Memory {
     pub placement: Option<Placement>,
     /// Where the ball was last seen (an unseen ball is taken to lie there).
     pub last_ball: Option<Vec2>,
+    /// The kicker of our last set piece, which may not touch the ball again until another
+    /// robot has (a double touch is a foul).
+    pub barred: Option<u8>,
+    /// Last frame's situation, and when (stack time) the current one began with which
+    /// referee command.
+    pub previous_situation: Situation,
+    pub situation_began: (u32, f64),
     pub seed: u64,
 }
 

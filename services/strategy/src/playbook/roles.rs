@@ -15,6 +15,9 @@ pub enum Cost {
     To(Vec2),
     /// The time to reach the ball (the minimum-time intercept of a moving one).
     Ball,
+    /// The same, for every robot but this one (the kicker of our set piece, barred from a
+    /// second touch).
+    BallExcept(u8),
     /// Only this robot (a role already committed to, like a pass's receiver).
     Robot(u8),
     /// Any robot: the hysteresis alone decides (slots whose place depends on who fills them).
@@ -51,6 +54,8 @@ impl Roles {
                 let base = match demand.cost {
                     Cost::To(p) => scene.time_to(r, p),
                     Cost::Ball => scene.ball_reach(r, &scene.limits).0,
+                    Cost::BallExcept(id) if id == r.id => f64::INFINITY,
+                    Cost::BallExcept(_) => scene.ball_reach(r, &scene.limits).0,
                     Cost::Robot(id) if id == r.id => 0.0,
                     Cost::Robot(_) => f64::INFINITY,
                     Cost::Any => 0.0,

@@ -124,3 +124,13 @@ pub fn face(from: Vec2, to: Vec2) -> f64 {
     let d = to - from;
     d.y.atan2(d.x)
 }
+
+/// `v` within [lo, hi]; the middle of the two when a small field makes hi fall below lo
+/// (`f64::clamp` would panic: geometry comes from the network).
+pub fn bounded(v: f64, lo: f64, hi: f64) -> f64 {
+    if lo <= hi {
+        v.clamp(lo, hi)
+    } else {
+        0.5 * (lo + hi)
+    }
+}

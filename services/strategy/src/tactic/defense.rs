@@ -36,7 +36,9 @@ pub fn defender_spot(scene: &Scene, index: usize, count: usize) -> Vec2 {
     } else {
         f64::INFINITY
     };
-    let centre = goal + direction * to_front.min(to_side);
+    // A ball behind our goal line leaves the ray through neither edge: the front then.
+    let exit = to_front.min(to_side);
+    let centre = goal + direction * if exit.is_finite() { exit } else { depth };
     let across = Vec2::new(-direction.y, direction.x);
     let offset = (index as f64 - (count.max(1) - 1) as f64 / 2.0) * SIDE_BY_SIDE;
     let spot = centre + across * offset;

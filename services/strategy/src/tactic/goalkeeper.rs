@@ -1,9 +1,10 @@
 //! The goalkeeper: stands on the bisector of the goal as the ball sees it; blocks the ball's
-//! predicted path when it heads for the goal; meets a pass into the area; clears a ball that
-//! rests or rolls slowly in the area, toward the open side of the field.
+//! predicted path when it heads for the goal; stands in the way of a pass through the area;
+//! clears a ball that rests or rolls slowly in the area, toward the open side of the field.
+//! It never leaves the area.
 
 use super::go_to;
-use crate::playbook::scene::{face, Scene};
+use crate::playbook::scene::{bounded, face, Scene};
 use domain::geometry::closest_point_on_segment;
 use domain::{RobotPlan, RobotState, Situation, Skill, Vec2, ROBOT};
 
@@ -57,33 +58,15 @@ pub fn goalkeeper(robot: &RobotState, scene: &Scene) -> RobotPlan {
         let end = Vec2::new(line_x, cross.clamp(-half_mouth, half_mouth));
         let block = closest_point_on_segment(robot.pos, ball.pos, end);
         let block = keep_in_area(scene, block);
-        let slow_pass = ball.vel.norm() < 3.0 && in_reach_in_area(scene, robot);
-        if may_touch && slow_pass {
-            let target = clear_target(scene, block);
-            return RobotPlan {
-                id: robot.id,
-                skill: Skill::Intercept,
-                target: block,
-                orientation: face(block, target),
-                kick_target: target,
-                kick_speed: CLEAR_SPEED,
-                ..RobotPlan::default()
-            };
-        }
+        // Motion's interception would meet the ball wherever it comes soonest, out of the
+        // area too: the keeper goes to the point of the path in the area instead.
         return go_to(robot.id, block, face(block, ball.pos));
     }
-    if may_touch && ball.vel.norm() > 0.5 && in_reach_in_area(scene, robot) {
-        // A pass or a loose ball through the area: meet it there and clear it.
-        let target = clear_target(scene, ball.pos);
-        return RobotPlan {
-            id: robot.id,
-            skill: Skill::Intercept,
-            target: robot.pos,
-            orientation: face(robot.pos, target),
-            kick_target: target,
-            kick_speed: CLEAR_SPEED,
-            ..RobotPlan::default()
-        };
+    if ball.vel.norm() > 0.5 {
+        if let Some(meet) = meeting_in_area(scene, robot) {
+            // A pass or a loose ball through the area: stand in its way there.
+            return go_to(robot.id, meet, face(meet, ball.pos));
+        }
     }
     let target = stand_point(scene, line_x, penalty);
     go_to(robot.id, target, face(target, ball.pos))
@@ -108,27 +91,25 @@ fn shot_crossing(scene: &Scene, line_x: f64, half_width: f64) -> Option<f64> {
     (t <= SHOT_HORIZON && y.abs() <= half_width).then_some(y)
 }
 
-/// Whether the ball's path runs through our defense area where the keeper gets first.
-fn in_reach_in_area(scene: &Scene, robot: &RobotState) -> bool {
+/// The first point of the ball's path inside our defense area that the keeper reaches before
+/// the ball, if the path runs through the area.
+fn meeting_in_area(scene: &Scene, robot: &RobotState) -> Option<Vec2> {
     let ball = scene.ball;
     let speed = ball.vel.norm();
     if speed < 1e-3 {
-        return false;
+        return None;
     }
     let direction = ball.vel / speed;
     let path = scene.world.ball_model.path(speed, ball.phase);
     let reach = path.total_distance().min(scene.field.length);
-    (1..=30).any(|k| {
-        let s = reach * f64::from(k) / 30.0;
-        let p = ball.pos + direction * s;
-        if !scene.field.in_our_defense_area(p, -0.05) {
-            return false;
-        }
-        match path.time_to_distance(s) {
-            Some(t) => scene.time_to(robot, p) + 0.1 < t,
-            None => false,
-        }
-    })
+    (1..=30)
+        .map(|k| reach * f64::from(k) / 30.0)
+        .filter(|&s| scene.field.in_our_defense_area(ball.pos + direction * s, -0.05))
+        .find(|&s| {
+            path.time_to_distance(s)
+                .is_some_and(|t| scene.time_to(robot, ball.pos + direction * s) + 0.1 < t)
+        })
+        .map(|s| keep_in_area(scene, ball.pos + direction * s))
 }
 
 /// On the bisector of the angle the goal mouth subtends at the ball, `STAND_DEPTH` in front
@@ -144,7 +125,7 @@ fn stand_point(scene: &Scene, line_x: f64, on_line: bool) -> Vec2 {
     let (dl, dr) = ((left - ball).norm(), (right - ball).norm());
     // The bisector meets the mouth where it divides it in the ratio of the distances.
     let on_mouth = left + (right - left) * (dl / (dl + dr).max(1e-9));
-    let y_on_line = on_mouth.y.clamp(-half + ROBOT.radius, half - ROBOT.radius);
+    let y_on_line = bounded(on_mouth.y, -half + ROBOT.radius, half - ROBOT.radius);
     if on_line {
         return Vec2::new(line_x, y_on_line);
     }
@@ -161,8 +142,8 @@ fn keep_in_area(scene: &Scene, p: Vec2) -> Vec2 {
     let max_x = field.our_goal().x + field.defense_depth - inset;
     let max_y = field.defense_width / 2.0 - inset;
     Vec2::new(
-        p.x.clamp(field.our_goal().x + ROBOT.radius * 0.5, max_x),
-        p.y.clamp(-max_y, max_y),
+        bounded(p.x, field.our_goal().x + ROBOT.radius * 0.5, max_x),
+        bounded(p.y, -max_y, max_y),
     )
 }
 

@@ -127,9 +127,16 @@ fn kicker(robot: &RobotState, scene: &Scene, kick: Kick) -> RobotPlan {
     let direction = (kick.target - ball).try_normalize(1e-9).unwrap_or(Vec2::new(1.0, 0.0));
     let orientation = face(ball, kick.target);
     if scene.now < kick.not_before {
-        // Wait a little off the ball, lined up: the kick follows in one short drive.
-        let behind = ball - direction * (CONTACT + 0.08);
-        return go_to(robot.id, scene.field.outside_defense_areas(behind, 0.1), orientation);
+        // Wait lined up behind the ball (a kick with no speed: motion goes round the ball,
+        // never through it), the kick following in one short drive.
+        return RobotPlan {
+            id: robot.id,
+            skill: Skill::Kick,
+            target: scene.field.outside_defense_areas(ball - direction * CONTACT, 0.1),
+            orientation,
+            kick_target: kick.target,
+            ..RobotPlan::default()
+        };
     }
     RobotPlan {
         id: robot.id,
