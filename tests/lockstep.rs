@@ -2,9 +2,10 @@
 //! radio packet, so the game runs as fast as the stack computes. An observer subscribed to the
 //! stack's world frames watches the game progress and our robots obey the referee.
 
+use domain::debug::{Role, StrategyDebug};
 use domain::{Situation, World};
 use integration_tests::{config_text, Stack};
-use ipc_types::{Topic, WorldFrame};
+use ipc_types::{StrategyDebugFrame, Topic, WorldFrame};
 
 /// Worlds of at least 20 simulated seconds: one world per camera period at 60 Hz.
 const WORLDS: usize = 25 * 60;
@@ -24,8 +25,10 @@ fn a_lockstep_game_progresses_and_the_referee_is_obeyed() {
     let observer = std::thread::spawn(move || {
         let node = runtime::open_node("observer", &format!("ssl_{name}_")).unwrap();
         let worlds = runtime::subscribe_on::<WorldFrame>(&node, Topic::World).unwrap();
+        let debugs = runtime::subscribe_on::<StrategyDebugFrame>(&node, Topic::StrategyDebug).unwrap();
         ready_tx.send(()).unwrap();
         let mut seen: Vec<World> = Vec::with_capacity(WORLDS);
+        let mut decisions: Vec<StrategyDebug> = Vec::new();
         // A stack that died would leave the observer waiting for ever.
         let deadline = std::time::Instant::now() + std::time::Duration::from_secs(300);
         while seen.len() < WORLDS {
@@ -39,15 +42,36 @@ fn a_lockstep_game_progresses_and_the_referee_is_obeyed() {
                     seen.push(World::from(f));
                 }
             });
+            debugs.drain(|f| decisions.push(StrategyDebug::from(f)));
             node.wait(std::time::Duration::from_micros(200))
                 .expect("not interrupted");
         }
-        seen
+        (seen, decisions)
     });
     ready_rx.recv().unwrap();
     let stack = Stack::start_config(name, &text, 600.0, &[]);
-    let seen = observer.join().expect("observer");
+    let (seen, decisions) = observer.join().expect("observer");
     stack.stop();
+
+    // Strategy published what it decided beside its plans: one goalkeeper, every role held
+    // by a robot of ours, and an attacker once the ball is in play.
+    assert!(decisions.len() > 100, "{} strategy debug frames", decisions.len());
+    let ours: Vec<u8> = seen.last().expect("worlds").ours.iter().map(|r| r.id).collect();
+    for d in decisions.iter().filter(|d| !d.roles.is_empty()) {
+        let keepers = d.roles.iter().filter(|(_, r)| *r == Role::Goalkeeper).count();
+        assert!(keepers <= 1, "{:?}", d.roles);
+        assert!(
+            d.roles.iter().all(|(id, _)| ours.contains(id)),
+            "{:?} of {ours:?}",
+            d.roles
+        );
+    }
+    assert!(
+        decisions
+            .iter()
+            .any(|d| d.roles.iter().any(|(_, r)| *r == Role::Attacker)),
+        "no attacker in any decision"
+    );
 
     // The game moves from a kickoff preparation to play.
     let prepare = seen.iter().position(preparing).expect("a kickoff is prepared");

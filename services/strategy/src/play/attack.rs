@@ -295,6 +295,13 @@ fn attacker_tactic(
             return shoot(s);
         }
     }
+    if let (true, false, Some((_, s))) = (moving, indirect, shot) {
+        // A loose ball in their half is shot at once: collecting it first gives their robots
+        // the time to take it.
+        if from.x > 0.0 {
+            return shoot(s);
+        }
+    }
     if moving {
         // Take the ball first: passes leave from a controlled ball (passed on the move, they
         // were completed a quarter as often).
