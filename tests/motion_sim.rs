@@ -390,6 +390,58 @@ fn a_robot_kicks_the_ball_toward_the_target_from_any_side() {
     }
 }
 
+/// A kick with no speed (a passer waiting for its kick time) goes round the ball to line up
+/// behind it and waits there: from the wrong side too, it never touches the ball.
+#[test]
+fn a_kick_with_no_speed_lines_up_behind_the_ball_without_touching_it() {
+    let spot = Vec2::new(0.5, 0.0);
+    let target = Vec2::new(-2.0, 0.0);
+    for start in [Vec2::new(-0.5, 0.0), Vec2::new(0.5, 1.0), Vec2::new(1.5, 0.3)] {
+        let mut sim = simulator(43);
+        keep_only(&mut sim, &[1], &[]);
+        teleport(&mut sim, Placement::at_rest(TeamColor::Blue, 1, start, 0.0));
+        sim.teleport_ball(spot, Vec2::zeros());
+        let plan = move |w: &World| Plan {
+            time: w.time,
+            robots: vec![RobotPlan {
+                id: 1,
+                skill: Skill::Kick,
+                kick_target: target,
+                ..RobotPlan::default()
+            }],
+        };
+        run_ours(
+            &mut sim,
+            &mut MotionState::default(),
+            Run {
+                seconds: 4.0,
+                situation: Some(Situation::Play),
+                plans: &plan,
+                latency_error: 0.0,
+            },
+            &mut |_, _| {},
+        );
+        let robot = sim.robot(TeamColor::Blue, 1).unwrap();
+        let ball = sim.ball();
+        assert!(
+            sim.last_touch().is_none(),
+            "from {start:?}: touched {:?}",
+            sim.last_touch()
+        );
+        assert!(
+            (ball.pos - spot).norm() < 0.01,
+            "from {start:?}: the ball moved to {:?}",
+            ball.pos
+        );
+        // Behind it as seen from the target: on the +x side, on the line.
+        assert!(
+            robot.pos.x > spot.x + 0.1 && robot.pos.y.abs() < 0.05,
+            "from {start:?}: at {:?}",
+            robot.pos
+        );
+    }
+}
+
 /// A chip: the plan's `chip_speed` (and no flat kick) lifts the ball over an opponent standing
 /// 0.6 m in front of it, which a flat kick would hit; it lands beyond without touching it.
 #[test]

@@ -76,18 +76,7 @@ pub fn search(scene: &Scene, memory: &mut Memory, supporters: &[u8], passer: Opt
             pos: c.target,
             ..RobotState::default()
         }));
-        let pass_scene = PassScene {
-            ball: origin,
-            receiver: &receiver,
-            teammates: &teammates,
-            opponents: scene.theirs(),
-            their_keeper: Some(scene.world.game.their_goalkeeper),
-            field: scene.field,
-            ball_model: &scene.world.ball_model,
-            our_limits: &scene.limits,
-            their_limits: &scene.limits,
-            params: &params,
-        };
+        let pass_scene = pass_scene(scene, origin, (&receiver, &teammates), &params);
         let search = memory.search(id);
         if let Some((target, value)) = search.step(&pass_scene, &settings) {
             support.samples.extend_from_slice(search.samples());
@@ -107,17 +96,27 @@ pub fn shot_chance(scene: &Scene, shooter: &RobotState, from: Vec2) -> Option<(f
     let params = params(scene);
     let teammates: Vec<RobotState> = scene.ours.iter().filter(|r| r.id != shooter.id).copied().collect();
     let at = RobotState { pos: from, ..*shooter };
-    let pass_scene = PassScene {
-        ball: from,
-        receiver: &at,
-        teammates: &teammates,
+    goal_chance(&pass_scene(scene, from, (&at, &teammates), &params), from)
+}
+
+/// The evaluation's view of a pass from `origin` to `receiver` among `teammates`
+/// (opponents and limits from the scene; theirs are taken to be ours).
+fn pass_scene<'a>(
+    scene: &'a Scene,
+    origin: Vec2,
+    (receiver, teammates): (&'a RobotState, &'a [RobotState]),
+    params: &'a PassParams,
+) -> PassScene<'a> {
+    PassScene {
+        ball: origin,
+        receiver,
+        teammates,
         opponents: scene.theirs(),
         their_keeper: Some(scene.world.game.their_goalkeeper),
         field: scene.field,
         ball_model: &scene.world.ball_model,
         our_limits: &scene.limits,
         their_limits: &scene.limits,
-        params: &params,
-    };
-    goal_chance(&pass_scene, from)
+        params,
+    }
 }

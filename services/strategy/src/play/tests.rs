@@ -402,3 +402,26 @@ fn our_set_piece_kicker_leaves_the_ball_to_another_robot_until_someone_touches_i
         );
     }
 }
+
+#[test]
+fn a_passer_waiting_for_its_kick_time_lines_up_with_a_kick_of_no_speed() {
+    use crate::tactic::{plan as tactic_plan, Tactic};
+    let scene = Scene::new(Situation::Play, (1.0, 0.0));
+    let world = scene.world(1.0);
+    let config = StrategyConfig::default();
+    let view = crate::playbook::scene::Scene::new(&world, &config, MotionLimits::default(), None);
+    let robot = world.ours[5];
+    let kick = |not_before| Tactic::Kicker {
+        target: Vec2::new(2.0, 2.0),
+        speed: 3.0,
+        chip: false,
+        not_before,
+    };
+    let waiting = tactic_plan(&robot, &kick(2.0), &view);
+    assert_eq!(
+        (waiting.skill, waiting.kick_speed, waiting.chip_speed),
+        (Skill::Kick, 0.0, 0.0)
+    );
+    let kicking = tactic_plan(&robot, &kick(0.5), &view);
+    assert_eq!((kicking.skill, kicking.kick_speed), (Skill::Kick, 3.0));
+}
