@@ -12,7 +12,7 @@
 //! built-in scripted opponent (`balanced`), or one of its personalities by name: `marking`,
 //! `zonal`, `wall-heavy`, `aggressive`. Game g plays seed S + g: two halves of M simulated minutes
 //! (default 1), the teams changing sides at the break. `--scenario` plays `--games` trials of
-//! one situation instead (`our-free-kick`, `their-free-kick`, `their-attack`; blue is "our"),
+//! one situation instead (`our-free-kick`, `their-free-kick`, `their-attack`, `ball-in-our-area`; blue is "our"),
 //! each `--trial-seconds` (10) long from a spot drawn from its seed, and prints how they ended.
 
 use arena::{play, Event, GameRecord, GameSetup, Scenario, SetPieceEnd, Side, TeamStats};
@@ -316,6 +316,9 @@ fn main() {
     }
 }
 
+/// A ball at rest in our defense area must be cleared this soon (s; issue 11).
+const CLEAR_WITHIN_S: f64 = 3.0;
+
 /// How the trials of a scenario ended: goals of the favoured team and of the other, shots,
 /// and for a free kick how the set piece ended, each with Wilson's interval.
 fn scenario_table(scenario: Scenario, records: &[GameRecord]) {
@@ -351,6 +354,19 @@ fn scenario_table(scenario: Scenario, records: &[GameRecord]) {
         "| a shot on target by the favoured side | {} |",
         share(count(&|r| pick(r, true).shots_on_target > 0))
     );
+    if scenario == Scenario::BallInOurArea {
+        // Cleared: a kick of blue's (the keeper's clearance, or any) within 3 s of the start.
+        let cleared = |r: &GameRecord| {
+            r.events
+                .iter()
+                .any(|e| matches!(e, Event::Kick { t, team: simulator::TeamColor::Blue, .. } if *t <= CLEAR_WITHIN_S))
+        };
+        println!(
+            "| the ball cleared by blue within {CLEAR_WITHIN_S} s | {} |",
+            share(count(&cleared))
+        );
+        return;
+    }
     if scenario != Scenario::TheirAttack {
         let ends = [
             (SetPieceEnd::Goal, "the set piece scored"),

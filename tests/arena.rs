@@ -253,3 +253,43 @@ fn a_scenario_plays_its_situation_from_the_spot_its_seed_draws() {
     }
     assert_ne!(Scenario::OurFreeKick.spot(1, 3.0), Scenario::OurFreeKick.spot(2, 3.0));
 }
+
+/// The ball at rest in our defense area, play on: the trial starts with the ball where its
+/// seed puts it in blue's area, and the playbook's keeper clears it (a kick of blue's from
+/// the area) in most trials; the baseline's keeper, which never clears, does not.
+#[test]
+fn a_ball_resting_in_our_area_is_cleared_by_the_keeper() {
+    let field = domain::Field::division_b();
+    let cleared = |policy: stack_config::Policy| {
+        (1..=6)
+            .filter(|&seed| {
+                let mut setup = game(seed, 4.0, Side::Scripted(Personality::Balanced));
+                setup.scenario = Some(Scenario::BallInOurArea);
+                if let Side::Stack(config) = &mut setup.blue {
+                    config.strategy.policy = policy;
+                }
+                let mut start = None;
+                let record = play_watching(&setup, |sim| {
+                    start.get_or_insert((sim.ball().pos, sim.referee_state().command));
+                })
+                .unwrap();
+                let (ball, command) = start.unwrap();
+                assert!(field.in_our_defense_area(ball, 0.0), "{ball:?}");
+                assert_eq!(command, RefereeCommand::ForceStart);
+                record
+                    .events
+                    .iter()
+                    .any(|e| matches!(e, Event::Kick { team: TeamColor::Blue, t, .. } if *t <= 3.0))
+            })
+            .count()
+    };
+    let (playbook, baseline) = (
+        cleared(stack_config::Policy::Playbook),
+        cleared(stack_config::Policy::Baseline),
+    );
+    println!("cleared within 3 s: playbook {playbook} of 6, baseline {baseline} of 6");
+    assert!(
+        playbook >= 2 && playbook > baseline,
+        "playbook {playbook}, baseline {baseline}"
+    );
+}

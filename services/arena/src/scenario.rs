@@ -15,19 +15,27 @@ pub enum Scenario {
     TheirFreeKick,
     /// Yellow's robot with the ball in blue's half, play on (FORCE_START).
     TheirAttack,
+    /// The ball at rest in blue's defense area, play on: blue's keeper must clear it.
+    BallInOurArea,
 }
 
 /// Seed stream of the scenario's spots, apart from the game's other draws.
 const SPOT_STREAM: u64 = 0x5ce7_a210_0000_0001;
 
 impl Scenario {
-    pub const ALL: [Scenario; 3] = [Scenario::OurFreeKick, Scenario::TheirFreeKick, Scenario::TheirAttack];
+    pub const ALL: [Scenario; 4] = [
+        Scenario::OurFreeKick,
+        Scenario::TheirFreeKick,
+        Scenario::TheirAttack,
+        Scenario::BallInOurArea,
+    ];
 
     pub fn name(self) -> &'static str {
         match self {
             Scenario::OurFreeKick => "our-free-kick",
             Scenario::TheirFreeKick => "their-free-kick",
             Scenario::TheirAttack => "their-attack",
+            Scenario::BallInOurArea => "ball-in-our-area",
         }
     }
 
@@ -38,7 +46,7 @@ impl Scenario {
     /// The team the situation favours: its goal within the trial is the scenario's goal.
     pub fn attacker(self) -> TeamColor {
         match self {
-            Scenario::OurFreeKick => TeamColor::Blue,
+            Scenario::OurFreeKick | Scenario::BallInOurArea => TeamColor::Blue,
             Scenario::TheirFreeKick | Scenario::TheirAttack => TeamColor::Yellow,
         }
     }
@@ -56,13 +64,27 @@ impl Scenario {
         }
     }
 
+    /// Where the ball lies in blue's defense area for the trial of `seed`: anywhere in it but
+    /// 0.1 m off its edges and the goal line.
+    pub fn area_spot(seed: u64, field: &domain::Field) -> Vec2 {
+        let mut draws = SplitMix64::new(seed ^ SPOT_STREAM);
+        let goal_line = -field.length / 2.0;
+        let x = draws.uniform(goal_line + 0.1, goal_line + field.defense_depth - 0.1);
+        let y = draws.uniform(-(field.defense_width / 2.0 - 0.1), field.defense_width / 2.0 - 0.1);
+        Vec2::new(x, y)
+    }
+
     /// Sets the situation up at the start of a game.
     pub fn prepare(self, sim: &mut Simulator, seed: u64) {
-        let spot = self.spot(seed, sim.field().half_width());
+        let spot = match self {
+            Scenario::BallInOurArea => Self::area_spot(seed, sim.field()),
+            _ => self.spot(seed, sim.field().half_width()),
+        };
         sim.teleport_ball(spot, Vec2::zeros());
         match self {
             Scenario::OurFreeKick => sim.operator_request(OperatorRequest::FreeKick(TeamColor::Blue)),
             Scenario::TheirFreeKick => sim.operator_request(OperatorRequest::FreeKick(TeamColor::Yellow)),
+            Scenario::BallInOurArea => sim.operator_request(OperatorRequest::ForceStart),
             Scenario::TheirAttack => {
                 // A yellow robot just behind the ball, facing blue's goal.
                 let behind = spot + Vec2::new(0.12, 0.0);

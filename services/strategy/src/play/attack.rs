@@ -10,7 +10,7 @@ use crate::evaluation::stn::{choose_kick, KickChoice, PassTimes};
 use crate::playbook::roles::{Cost, Demand, Role};
 use crate::playbook::scene::{Scene, CONTACT};
 use crate::playbook::{Memory, PassPlan};
-use crate::tactic::{clear_target, defender_spot, mark_spot, Tactic};
+use crate::tactic::{clear_direction, clear_target, defender_spot, mark_spot, Tactic};
 use crate::Debug;
 use domain::debug::ShotShown;
 use domain::rules::{SetPieceTimes, MAX_KICK_SPEED};
@@ -329,7 +329,16 @@ fn attacker_tactic(
     match (indirect, shot) {
         (false, Some((_, s))) => shoot(s),
         _ => Tactic::Kicker {
-            target: best_pass.map_or_else(|| clear_target(scene, scene.ball.pos), |b| b.target),
+            target: best_pass.map_or_else(
+                || {
+                    clear_target(
+                        scene,
+                        scene.ball.pos,
+                        clear_direction(scene, scene.ball.pos, memory.clear_aim),
+                    )
+                },
+                |b| b.target,
+            ),
             speed: 3.5,
             chip: false,
             not_before: 0.0,

@@ -23,7 +23,7 @@ mod support;
 use crate::playbook::roles::{Cost, Demand, Role};
 use crate::playbook::scene::{bounded, Scene};
 use crate::playbook::Memory;
-use crate::tactic::{defender_spot, Tactic};
+use crate::tactic::{clear_direction, defender_spot, Tactic};
 use crate::Debug;
 use domain::{RobotState, Situation, Vec2};
 
@@ -43,7 +43,9 @@ pub fn run(scene: &Scene, memory: &mut Memory, debug: &mut Debug) -> Assignments
     let mut out = Assignments::new();
     let keeper = scene.goalkeeper;
     if let Some(id) = keeper {
-        out.push((id, Role::Goalkeeper, Tactic::Goalkeeper));
+        let clear = clear_direction(scene, scene.ball.pos, memory.clear_aim);
+        memory.clear_aim = Some(clear);
+        out.push((id, Role::Goalkeeper, Tactic::Goalkeeper { clear }));
     }
     let mut field: Vec<RobotState> = scene.ours.iter().filter(|r| Some(r.id) != keeper).copied().collect();
     let allowed = scene.allowed.saturating_sub(usize::from(keeper.is_some()));

@@ -425,3 +425,22 @@ fn a_passer_waiting_for_its_kick_time_lines_up_with_a_kick_of_no_speed() {
     let kicking = tactic_plan(&robot, &kick(0.5), &view);
     assert_eq!((kicking.skill, kicking.kick_speed), (Skill::Kick, 3.0));
 }
+
+#[test]
+fn the_keepers_clearance_keeps_its_aim_while_the_opponents_shift_a_little() {
+    let mut scene = Scene::new(Situation::Play, (-3.65, -0.34));
+    // Opponents on both sides of the way out: either side is about as free.
+    scene.theirs = vec![(0, 4.2, 0.0), (1, -2.6, 0.9), (2, -2.6, -1.5), (3, -1.5, 0.0)];
+    let mut playbook = playbook();
+    let mut aims = Vec::new();
+    for k in 0..20 {
+        let wobble = if k % 2 == 0 { 0.1 } else { -0.1 };
+        scene.theirs[1] = (1, -2.6, 0.9 + wobble);
+        scene.theirs[2] = (2, -2.6, -1.5 + wobble);
+        let world = scene.world(1.0 + f64::from(k) / 60.0);
+        let keeper = robot_plan(&playbook.step(&world, world.time).0, 0);
+        assert_eq!(keeper.skill, Skill::Kick, "{keeper:?}");
+        aims.push(keeper.kick_target);
+    }
+    assert!(aims.windows(2).all(|w| (w[0] - w[1]).norm() < 1e-9), "{aims:?}");
+}

@@ -61,6 +61,8 @@ pub struct Memory {
     /// referee command.
     pub previous_situation: Situation,
     pub situation_began: (u32, f64),
+    /// The direction our clearances go, kept from frame to frame.
+    pub clear_aim: Option<Vec2>,
     pub seed: u64,
 }
 

@@ -18,10 +18,15 @@ const CLEAR_SPEED: f64 = 4.5;
 /// ... along the direction (within 70 degrees of straight up the field) that passes farthest
 /// from their robots.
 const CLEAR_CONE: f64 = 70.0 * std::f64::consts::PI / 180.0;
+/// A clearance's line passing this far (m) from their robots is free enough.
+const CLEAR_ROOM: f64 = 1.0;
+/// The aim kept unless another is this much better (m of room).
+const CLEAR_KEEP: f64 = 0.3;
 /// Standing depth in front of the goal line (m), at most.
 const STAND_DEPTH: f64 = 0.45;
 
-pub fn goalkeeper(robot: &RobotState, scene: &Scene) -> RobotPlan {
+/// `clear` is the direction a clearance goes (the play keeps it from frame to frame).
+pub fn goalkeeper(robot: &RobotState, scene: &Scene, clear: Vec2) -> RobotPlan {
     let field = scene.field;
     let ball = scene.ball;
     let goal = field.our_goal();
@@ -31,7 +36,7 @@ pub fn goalkeeper(robot: &RobotState, scene: &Scene) -> RobotPlan {
     );
     let in_area = field.in_our_defense_area(ball.pos, 0.0);
     if may_touch && in_area && ball.vel.norm() < CLEAR_BALL_SPEED {
-        let target = clear_target(scene, ball.pos);
+        let target = clear_target(scene, ball.pos, clear);
         return RobotPlan {
             id: robot.id,
             skill: Skill::Kick,
@@ -147,21 +152,40 @@ fn keep_in_area(scene: &Scene, p: Vec2) -> Vec2 {
     )
 }
 
-/// The clearance's aim: the direction up the field (within `CLEAR_CONE`) whose line passes
-/// farthest from their robots, three metres out.
-pub fn clear_target(scene: &Scene, from: Vec2) -> Vec2 {
+/// The clearance's direction from `from`, up the field (within `CLEAR_CONE`): among the
+/// directions whose line (three metres out) passes at least `CLEAR_ROOM` from their robots,
+/// the one most directly away from our goal; else the one that passes farthest from them.
+/// The `previous` direction keeps `CLEAR_KEEP` of a lead: a kicker whose aim swings from frame
+/// to frame circles the ball and never kicks.
+pub fn clear_direction(scene: &Scene, from: Vec2, previous: Option<Vec2>) -> Vec2 {
     let samples = 15;
-    (0..samples)
+    let away = (from - scene.field.our_goal())
+        .try_normalize(1e-9)
+        .unwrap_or(Vec2::new(1.0, 0.0));
+    let score = |direction: Vec2| {
+        let target = scene.field.clamp(from + direction * 3.0, 0.3);
+        let room = scene
+            .theirs()
+            .iter()
+            .map(|o| domain::geometry::distance_to_segment(o.pos, from, target))
+            .fold(f64::INFINITY, f64::min)
+            .min(CLEAR_ROOM);
+        room + 0.1 * direction.dot(&away)
+    };
+    let best = (0..samples)
         .map(|k| {
             let angle = -CLEAR_CONE + 2.0 * CLEAR_CONE * f64::from(k) / f64::from(samples - 1);
-            let target = scene.field.clamp(from + Vec2::new(angle.cos(), angle.sin()) * 3.0, 0.3);
-            let clearance = scene
-                .theirs()
-                .iter()
-                .map(|o| domain::geometry::distance_to_segment(o.pos, from, target))
-                .fold(f64::INFINITY, f64::min);
-            (target, clearance)
+            Vec2::new(angle.cos(), angle.sin())
         })
-        .max_by(|a, b| a.1.total_cmp(&b.1))
-        .map_or(from + Vec2::new(3.0, 0.0), |(t, _)| t)
+        .max_by(|a, b| score(*a).total_cmp(&score(*b)))
+        .unwrap_or(Vec2::new(1.0, 0.0));
+    match previous.filter(|p| p.x.is_finite() && p.y.is_finite() && p.x >= CLEAR_CONE.cos() - 1e-9) {
+        Some(p) if score(p) + CLEAR_KEEP >= score(best) => p,
+        _ => best,
+    }
+}
+
+/// The point three metres out along `direction` from `from`, in the field.
+pub fn clear_target(scene: &Scene, from: Vec2, direction: Vec2) -> Vec2 {
+    scene.field.clamp(from + direction * 3.0, 0.3)
 }

@@ -10,7 +10,7 @@ use crate::playbook::scene::{face, Scene, CONTACT};
 use domain::{RobotPlan, RobotState, Skill, Vec2};
 
 pub use defense::{defender_spot, mark_spot, wall_spot};
-pub use goalkeeper::{clear_target, goalkeeper};
+pub use goalkeeper::{clear_direction, clear_target, goalkeeper};
 pub use placer::{ball_placer, PlacerStep};
 
 /// What a robot does this frame.
@@ -18,8 +18,9 @@ pub use placer::{ball_placer, PlacerStep};
 pub enum Tactic {
     /// Brake and stand (HALT).
     Stop,
-    /// Keep goal: block the ball's path, intercept passes into the area, clear a resting ball.
-    Goalkeeper,
+    /// Keep goal: block the ball's path, stand in the way of passes through the area, clear a
+    /// resting ball along `clear` (a direction).
+    Goalkeeper { clear: Vec2 },
     /// Kick the ball toward `target` at `speed` (a shot, a pass, a clearance); `chip` lifts it.
     /// Until `not_before` (stack time) it waits lined up behind the ball (pass-ahead).
     Kicker {
@@ -54,7 +55,7 @@ pub fn plan(robot: &RobotState, tactic: &Tactic, scene: &Scene) -> RobotPlan {
             skill: Skill::Stop,
             ..RobotPlan::default()
         },
-        Tactic::Goalkeeper => goalkeeper(robot, scene),
+        Tactic::Goalkeeper { clear } => goalkeeper(robot, scene, clear),
         Tactic::Kicker {
             target,
             speed,
