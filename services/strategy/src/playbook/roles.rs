@@ -69,12 +69,14 @@ impl Roles {
                     cost
                 }
             };
+            // Each robot's cost once (a CalcMotion2D time or an interception each).
             let best = free
                 .iter()
                 .enumerate()
-                .filter(|(_, r)| cost(r).is_finite())
-                .min_by(|(_, a), (_, b)| cost(a).total_cmp(&cost(b)).then(a.id.cmp(&b.id)))
-                .map(|(i, _)| i);
+                .map(|(i, r)| (i, r.id, cost(r)))
+                .filter(|(_, _, c)| c.is_finite())
+                .min_by(|(_, a_id, a), (_, b_id, b)| a.total_cmp(b).then(a_id.cmp(b_id)))
+                .map(|(i, _, _)| i);
             if let Some(i) = best {
                 assigned.push((free.remove(i).id, demand.role));
             }
