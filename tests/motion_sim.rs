@@ -8,6 +8,7 @@ use integration_tests::closed_loop::*;
 use motion::rules::{Rules, BALL_KEEP_OFF};
 use motion::{legal_target, MotionState, ROBOT_CONTACT};
 use simulator::{BallMotion, OperatorRequest, Robot, Simulator, TeamColor, TouchKind};
+use stack_config::{Preset, SimulatorConfig};
 
 /// 100 random poses among six robots moving at 1 m/s (`drive_to_random_poses`). Asserted: the
 /// driver never touches another robot (centre distance above 0.18 m at every physics step),
@@ -575,6 +576,20 @@ struct Outcome {
     moved: f64,
 }
 
+/// Robot `id` told to kick the ball to `kick_target` at 4 m/s, every frame.
+fn kick_plan(id: u8, kick_target: Vec2) -> impl Fn(&World) -> Plan {
+    move |w: &World| Plan {
+        time: w.time,
+        robots: vec![RobotPlan {
+            id,
+            skill: Skill::Kick,
+            kick_target,
+            kick_speed: 4.0,
+            ..RobotPlan::default()
+        }],
+    }
+}
+
 /// Our robot told to kick the resting ball, starting 1 m off, for `seconds`.
 fn kick_blocked(case: &Blocked, seconds: f64) -> Outcome {
     let mut sim = simulator(3);
@@ -594,16 +609,7 @@ fn kick_blocked(case: &Blocked, seconds: f64) -> Outcome {
     );
     teleport(&mut sim, Placement::at_rest(TeamColor::Blue, 0, start, 0.0));
     let kick_target = case.kick_target;
-    let plans = move |w: &World| Plan {
-        time: w.time,
-        robots: vec![RobotPlan {
-            id: 0,
-            skill: Skill::Kick,
-            kick_target,
-            kick_speed: 4.0,
-            ..RobotPlan::default()
-        }],
-    };
+    let plans = kick_plan(0, kick_target);
     let began = sim.time();
     let mut touched = None;
     run_ours(
@@ -692,4 +698,135 @@ fn the_attacker_gets_to_a_ball_whose_approach_is_blocked() {
         })
         .collect();
     assert!(failed.is_empty(), "{failed:?}");
+}
+
+/// A ball rolling at `speed` in direction `heading` (rad) from the centre, our robot starting
+/// at `offset` from it at rest, told to kick it at their goal: when (s) it kicked, if it did,
+/// and how far (degrees) the kicked ball's direction is from the goal's.
+fn kick_rolling(preset: Preset, heading: f64, speed: f64, offset: Vec2) -> (Option<f64>, f64) {
+    let goal = Vec2::new(4.5, 0.0);
+    let mut sim = simulator_with(
+        40,
+        SimulatorConfig {
+            preset,
+            ..SimulatorConfig::default()
+        },
+    );
+    keep_only(&mut sim, &[1], &[]);
+    teleport(&mut sim, Placement::at_rest(TeamColor::Blue, 1, offset, 0.0));
+    sim.teleport_ball(Vec2::zeros(), Vec2::new(heading.cos(), heading.sin()) * speed);
+    let plan = kick_plan(1, goal);
+    let began = sim.time();
+    let mut kick = None;
+    run_ours(
+        &mut sim,
+        &mut MotionState::default(),
+        Run {
+            seconds: 3.0,
+            situation: Some(Situation::Play),
+            plans: &plan,
+            latency_error: 0.0,
+        },
+        &mut |sim, _| {
+            let kicked = sim.last_touch().filter(|(t, _)| t.kind == TouchKind::Kick);
+            if let (None, Some((_, at))) = (kick, kicked) {
+                kick = Some((at - began, sim.ball().vel, sim.ball().pos));
+            }
+        },
+    );
+    kick.map_or((None, 180.0), |(at, vel, pos)| {
+        let aim = (goal - pos).normalize();
+        (Some(at), vel.normalize().dot(&aim).clamp(-1.0, 1.0).acos().to_degrees())
+    })
+}
+
+/// A rolling ball is kicked where the robot meets it, not chased where it was: from beside
+/// it, whichever way it rolls (toward the kick, across, away), the robot kicks it within
+/// 2 s (3 s when it rolls away at 1.2 m/s: it has to be caught up with), toward the target
+/// within 20 degrees. Before, the robot aimed behind where the ball was: balls rolling
+/// against the kick (135 and 180 degrees) and fast ones across were never kicked in 3 s.
+#[test]
+fn a_robot_kicks_a_rolling_ball_toward_the_target() {
+    let mut failed = Vec::new();
+    for preset in [Preset::Ideal, Preset::Realistic] {
+        for k in 0..8 {
+            let heading = f64::from(k) * std::f64::consts::FRAC_PI_4;
+            for (speed, side) in [(0.8, 0.6), (1.2, -0.6)] {
+                let (at, error) = kick_rolling(preset, heading, speed, Vec2::new(0.0, side));
+                let degrees = heading.to_degrees();
+                println!("{preset:?}: rolling {degrees:.0} deg at {speed} m/s, robot {side} m aside: kicked at {at:?} s, {error:.1} degrees off");
+                let away = heading.cos() > 0.1 && speed > 1.0;
+                let limit = if away { 2.5 } else { 2.0 };
+                if !at.is_some_and(|t| t <= limit) || error > 20.0 {
+                    failed.push(format!(
+                        "{preset:?} {degrees:.0} deg {speed} m/s: {at:?} s, {error:.1} deg"
+                    ));
+                }
+            }
+        }
+    }
+    assert!(failed.is_empty(), "{failed:?}");
+}
+
+/// While our kickoff is prepared, the robot planned to the ball (the kicker) waits lined up
+/// behind it, going round it from the far side without touching it, while every other robot
+/// keeps the STOP distance (one planned 0.3 m from the ball stops 0.5 m off). Before, motion
+/// kept the kicker off too: it came in only after NORMAL_START, seconds of the kickoff lost.
+#[test]
+fn at_our_kickoff_preparation_the_kicker_waits_at_the_ball_and_the_others_keep_off() {
+    let mut sim = simulator(17);
+    keep_only(&mut sim, &[1, 2], &[]);
+    let spot = Vec2::new(-0.21, 0.0);
+    // The kicker starts on the wrong side of the ball: it must go round it.
+    teleport(
+        &mut sim,
+        Placement::at_rest(TeamColor::Blue, 1, Vec2::new(0.6, 0.1), 0.0),
+    );
+    teleport(
+        &mut sim,
+        Placement::at_rest(TeamColor::Blue, 2, Vec2::new(-1.0, -1.0), 0.0),
+    );
+    sim.teleport_ball(Vec2::zeros(), Vec2::zeros());
+    let plans = move |w: &World| Plan {
+        time: w.time,
+        robots: vec![
+            RobotPlan {
+                id: 1,
+                skill: Skill::GoTo,
+                target: spot,
+                ..RobotPlan::default()
+            },
+            RobotPlan {
+                id: 2,
+                skill: Skill::GoTo,
+                target: Vec2::new(-0.3, -0.05),
+                ..RobotPlan::default()
+            },
+        ],
+    };
+    let mut touched = false;
+    let mut closest_other = f64::INFINITY;
+    run_ours(
+        &mut sim,
+        &mut MotionState::default(),
+        Run {
+            seconds: 4.0,
+            situation: Some(Situation::PrepareKickoff { ours: true }),
+            plans: &plans,
+            latency_error: 0.0,
+        },
+        &mut |sim, _| {
+            touched |= sim.last_touch().is_some();
+            let other = sim.robot(TeamColor::Blue, 2).unwrap();
+            closest_other = closest_other.min((other.pos - sim.ball().pos).norm());
+        },
+    );
+    let kicker = sim.robot(TeamColor::Blue, 1).unwrap().pos;
+    println!("kicker at {kicker:?} (spot {spot:?}), the other's closest centre to the ball {closest_other:.3} m, touched {touched}");
+    assert!(
+        (kicker - spot).norm() < 0.05,
+        "the kicker at {kicker:?}, not at {spot:?}"
+    );
+    assert!(!touched, "the ball was touched while the kickoff was prepared");
+    assert!(closest_other >= BALL_KEEP_OFF, "{closest_other}");
 }

@@ -29,7 +29,7 @@ use domain::intercept::{
 use domain::{BallState, Field, RobotState, Vec2};
 
 /// A ball this high (m) flies: it is not met in the air.
-const FLYING_HEIGHT: f64 = 0.05;
+pub const FLYING_HEIGHT: f64 = 0.05;
 /// Below this speed (m/s) a ball is not intercepted but collected where it lies.
 pub const MOVING_BALL_SPEED: f64 = 0.3;
 /// The robot plans to be at the meeting point this long (s) before the ball.
@@ -359,38 +359,73 @@ pub struct KickStep {
     pub kick: f64,
     /// Not lined up yet: the ball is an obstacle (`BALL_AVOID_DISTANCE`).
     pub avoid_ball: bool,
+    /// Where the ball is met: where it will be at the contact when lined up, else where it
+    /// will be when the robot has come round to it.
+    pub ball: Vec2,
 }
 
+/// The ball a kick goes for: where it is, its velocity, and where it will be when the robot
+/// gets to it (`now` for a ball at rest).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct KickBall {
+    pub now: Vec2,
+    pub vel: Vec2,
+    pub ahead: Vec2,
+}
+
+impl KickBall {
+    pub fn at_rest(pos: Vec2) -> KickBall {
+        KickBall {
+            now: pos,
+            vel: Vec2::zeros(),
+            ahead: pos,
+        }
+    }
+}
+
+/// A lined-up robot's drive to a rolling ball is led by at most this (s).
+const KICK_CONTACT_LEAD: f64 = 0.5;
+
 /// Behind the ball on the line to `kick_target`, facing along it; once lined up, through the
-/// ball with the kicker armed at `kick_speed`.
-pub fn kick(robot: &RobotState, ball: Vec2, kick_target: Vec2, kick_speed: f64) -> KickStep {
-    let aim = (kick_target - ball).try_normalize(1e-9).unwrap_or(Vec2::new(1.0, 0.0));
+/// ball with the kicker armed at `kick_speed`. Lined up is judged in the frame of a rolling
+/// ball (with a ball that rolls across the line the robot moves across with it); the approach
+/// point is behind where the ball will be (`ball.ahead`), and the drive through goes to where
+/// it will be at the contact.
+pub fn kick(robot: &RobotState, ball: KickBall, kick_target: Vec2, kick_speed: f64) -> KickStep {
+    let aim = (kick_target - ball.now)
+        .try_normalize(1e-9)
+        .unwrap_or(Vec2::new(1.0, 0.0));
     let orientation = aim.y.atan2(aim.x);
-    let offset = robot.pos - ball;
+    let offset = robot.pos - ball.now;
     let along = offset.dot(&aim); // negative: behind the ball
     let lateral = (offset - aim * along).norm();
     let facing = wrap_angle(orientation - robot.orientation).abs() < KICK_HEADING_LINED_UP;
-    let toward = robot.vel.dot(&aim);
-    let crossing = (robot.vel - aim * toward).norm();
+    let relative = robot.vel - ball.vel;
+    let toward = relative.dot(&aim);
+    let crossing = (relative - aim * toward).norm();
     let lined_up = lateral < KICK_LINE_TOLERANCE && crossing < KICK_CROSSING_SPEED;
+    let to_contact = (-along - KICKER_OFFSET).max(0.0);
     let committed = toward > KICK_COMMITTED_SPEED && lateral < KICK_COMMITTED_TOLERANCE && {
         let across = Vec2::new(-aim.y, aim.x);
-        let to_contact = (-along - KICKER_OFFSET).max(0.0) / toward;
-        (offset.dot(&across) + robot.vel.dot(&across) * to_contact).abs() < KICK_COMMITTED_TOLERANCE
+        (offset.dot(&across) + relative.dot(&across) * to_contact / toward).abs() < KICK_COMMITTED_TOLERANCE
     };
     if along < 0.0 && facing && (lined_up || committed) {
+        let lead = (to_contact / toward.max(KICK_COMMITTED_SPEED)).min(KICK_CONTACT_LEAD);
+        let contact = ball.now + ball.vel * lead;
         KickStep {
-            target: ball + aim * KICK_FOLLOW_THROUGH,
+            target: contact + aim * KICK_FOLLOW_THROUGH,
             orientation,
             kick: kick_speed,
             avoid_ball: false,
+            ball: contact,
         }
     } else {
         KickStep {
-            target: ball - aim * (KICKER_OFFSET + KICK_APPROACH),
+            target: ball.ahead - aim * (KICKER_OFFSET + KICK_APPROACH),
             orientation,
             kick: 0.0,
             avoid_ball: true,
+            ball: ball.ahead,
         }
     }
 }
@@ -629,7 +664,7 @@ mod tests {
             vel,
             ..robot_at(x, y, 0.0)
         };
-        let step = kick(&robot, Vec2::zeros(), Vec2::new(4.0, 0.0), 4.0);
+        let step = kick(&robot, KickBall::at_rest(Vec2::zeros()), Vec2::new(4.0, 0.0), 4.0);
         assert_eq!(step.kick > 0.0, expect_armed, "at ({x}, {y}) driving {vel:?}: {step:?}");
         assert_eq!(
             step.avoid_ball, !expect_armed,

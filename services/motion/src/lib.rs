@@ -12,7 +12,7 @@
 
 use domain::calc_motion::{calc_rotation, time_2d, MotionLimits};
 use domain::rules::BALL_RADIUS;
-use domain::{BallState, Plan, RobotCommand, RobotPlan, RobotState, Skill, Vec2, World, ROBOT};
+use domain::{BallState, Plan, RobotCommand, RobotPlan, RobotState, Situation, Skill, Vec2, World, ROBOT};
 use stack_config::MotionConfig;
 
 pub mod avoidance;
@@ -24,7 +24,7 @@ pub mod rules;
 
 use avoidance::{choose, Disc, Obstacles, Request};
 use ball_skills::{
-    carry_limits, comes_toward, dribble, give_way, holding, kick, meet, GiveWay, Meeting, MeetingRequest,
+    carry_limits, comes_toward, dribble, give_way, holding, kick, meet, GiveWay, KickBall, Meeting, MeetingRequest,
 };
 use domain::firmware::Tracking;
 use domain::geometry::Pose;
@@ -154,6 +154,16 @@ pub fn control(state: &mut MotionState, inputs: Inputs<'_>, config: &MotionConfi
         dt: inputs.dt,
         robot_lag: inputs.robot_lag,
     };
+    // Our kickoff's or penalty's kicker waits at the ball while the others keep off it (the
+    // rules let it in; coming in only after NORMAL_START cost seconds of the set piece).
+    let kicker = set_piece_kicker(world, inputs.plan);
+    let kicker_frame = Frame {
+        rules: Rules {
+            keep_off_ball: None,
+            ..frame.rules
+        },
+        ..frame
+    };
     let mut detours = Vec::with_capacity(world.ours.len());
     let mut meetings = Vec::new();
     let mut giving_way = Vec::new();
@@ -168,14 +178,18 @@ pub fn control(state: &mut MotionState, inputs: Inputs<'_>, config: &MotionConfi
                         meeting: state.meeting(robot.id),
                         gave_way: state.giving_way.contains(&robot.id),
                     };
-                    let aim = aim(robot, p, &frame, memory);
+                    let is_kicker = kicker == Some(robot.id);
+                    let frame = if is_kicker { &kicker_frame } else { &frame };
+                    let mut aim = aim(robot, p, frame, memory);
+                    // It goes round the ball to its place, never through it.
+                    aim.avoid_ball |= is_kicker;
                     if let Some(point) = aim.meeting {
                         meetings.push((robot.id, point));
                     }
                     if aim.give_way.is_some() {
                         giving_way.push(robot.id);
                     }
-                    let (command, detour) = drive(robot, &aim, &frame, state);
+                    let (command, detour) = drive(robot, &aim, frame, state);
                     if let Some((waypoint, switch)) = detour {
                         detours.push((robot.id, waypoint, switch));
                     }
@@ -195,7 +209,25 @@ pub fn control(state: &mut MotionState, inputs: Inputs<'_>, config: &MotionConfi
     commands
 }
 
+/// The robot that may stand at the ball while our kickoff or penalty is prepared: the one
+/// whose plan's target is nearest the ball, within the distance the others keep.
+fn set_piece_kicker(world: &World, plan: Option<&Plan>) -> Option<u8> {
+    let ours = matches!(
+        world.game.situation,
+        Situation::PrepareKickoff { ours: true } | Situation::PreparePenalty { ours: true }
+    );
+    let ball = world.ball?.pos;
+    let distance = |p: &&RobotPlan| (p.target - ball).norm();
+    plan.filter(|_| ours)?
+        .robots
+        .iter()
+        .filter(|p| distance(p) < BALL_KEEP_OFF)
+        .min_by(|a, b| distance(a).total_cmp(&distance(b)))
+        .map(|p| p.id)
+}
+
 /// What every robot's command of one frame depends on besides its own plan and memory.
+#[derive(Clone, Copy)]
 struct Frame<'a> {
     world: &'a World,
     rules: Rules,
@@ -379,7 +411,7 @@ fn aim(robot: &RobotState, plan: &RobotPlan, frame: &Frame<'_>, memory: Memory) 
         Skill::Intercept => match meet_ball(InterceptKind::Redirect) {
             Some(m) => Aim::meeting(&m, plan.dribbler),
             // A slow ball: take it like a kick (or, without a kick, collect it).
-            None if plan.kick_speed > 0.0 => kick_aim(robot, plan, &ball, world),
+            None if plan.kick_speed > 0.0 => kick_aim(robot, plan, &ball, world, limits),
             None => {
                 let step = dribble(robot, &ball, Pose::new(ball.pos, plan.orientation), COLLECT_DISTANCE);
                 Aim::at(step.target, step.orientation, dribbler)
@@ -431,12 +463,73 @@ fn aim(robot: &RobotState, plan: &RobotPlan, frame: &Frame<'_>, memory: Memory) 
                 ..Aim::at(step.target, step.orientation, dribbler)
             }
         }
-        Skill::Kick => kick_aim(robot, plan, &ball, world),
+        Skill::Kick => {
+            // A ball rolling at the kicker's side of the line is met and redirected; going
+            // behind it would mean going round a ball that keeps coming.
+            let redirect = (plan.kick_speed > 0.0 && rolls_at_kicker(robot, &ball, plan.kick_target))
+                .then(|| meet_ball(InterceptKind::Redirect))
+                .flatten();
+            match redirect {
+                Some(m) => Aim::meeting(&m, plan.dribbler),
+                None => kick_aim(robot, plan, &ball, world, limits),
+            }
+        }
         Skill::GoTo | Skill::Stop => Aim::at(plan.target, plan.orientation, plan.dribbler),
     }
 }
 
-fn kick_aim(robot: &RobotState, plan: &RobotPlan, ball: &BallState, world: &World) -> Aim {
+/// A ball rolling against the kick, within this (rad) of straight at the kicker, is
+/// redirected (met on its path facing the target) ...
+const KICK_REDIRECT_ANGLE: f64 = 75.0 * std::f64::consts::PI / 180.0;
+/// ... and within this (rad) when the robot is already ahead of it on its way (caught up
+/// with, it comes at the robot); one rolling away or further across is caught up with.
+const KICK_REDIRECT_AHEAD_ANGLE: f64 = 100.0 * std::f64::consts::PI / 180.0;
+/// A rolling ball is predicted at most this far ahead (s) for a kick's approach.
+const KICK_LEAD_HORIZON: f64 = 1.5;
+
+/// Whether the ball rolls on the ground at the front of `robot` kicking it to `kick_target`.
+fn rolls_at_kicker(robot: &RobotState, ball: &BallState, kick_target: Vec2) -> bool {
+    let speed = ball.vel.norm();
+    let Some(aim) = (kick_target - ball.pos).try_normalize(1e-9) else {
+        return false;
+    };
+    let ahead = (robot.pos - ball.pos).dot(&ball.vel) > 0.0;
+    let limit = if ahead {
+        KICK_REDIRECT_AHEAD_ANGLE
+    } else {
+        KICK_REDIRECT_ANGLE
+    };
+    speed >= ball_skills::MOVING_BALL_SPEED
+        && ball.z <= ball_skills::FLYING_HEIGHT
+        && (-ball.vel / speed).dot(&aim) >= limit.cos()
+}
+
+/// Where a rolling ball will be when the robot gets to it: predicted by the ball model to the
+/// time the robot needs to its approach point behind it (a few fixed-point steps); a ball at
+/// rest or in the air as it is. A kick aimed at where the ball was trails it for as long as it rolls.
+fn ball_ahead(
+    robot: &RobotState,
+    plan: &RobotPlan,
+    ball: &BallState,
+    world: &World,
+    limits: &MotionLimits,
+) -> BallState {
+    if ball.vel.norm() < ball_skills::MOVING_BALL_SPEED || ball.z > ball_skills::FLYING_HEIGHT {
+        return *ball;
+    }
+    let aim = (plan.kick_target - ball.pos).try_normalize(1e-9).unwrap_or(Vec2::x());
+    let mut t = 0.0;
+    let mut ahead = *ball;
+    for _ in 0..3 {
+        let (pos, vel) = world.ball_model.predict(ball.pos, ball.vel, ball.phase, t);
+        ahead = BallState { pos, vel, ..*ball };
+        let approach = pos - aim * (domain::intercept::KICKER_OFFSET + ball_skills::KICK_APPROACH);
+        t = time_2d(robot.pos, robot.vel, approach, limits).min(KICK_LEAD_HORIZON);
+    }
+    ahead
+}
+
+fn kick_aim(robot: &RobotState, plan: &RobotPlan, ball: &BallState, world: &World, limits: &MotionLimits) -> Aim {
     if plan.kick_speed <= 0.0 && plan.chip_speed <= 0.0 {
         // A kick with no speed is one waiting for its time: lined up behind the ball, going
         // round it (never through it: a touch would be the set piece's kick).
@@ -449,12 +542,22 @@ fn kick_aim(robot: &RobotState, plan: &RobotPlan, ball: &BallState, world: &Worl
             ..Aim::at(behind, aim.y.atan2(aim.x), plan.dribbler)
         };
     }
-    let way = kick_way(robot, plan, ball, world);
+    let ahead = ball_ahead(robot, plan, ball, world, limits);
+    let way = kick_way(robot, plan, &ahead, world);
     if let Some(away) = way.pull {
-        return pull_aim(robot, ball, away);
+        return pull_aim(robot, &ahead, away);
     }
-    let direction = (way.target - ball.pos).try_normalize(1e-9).unwrap_or(Vec2::zeros());
-    let step = kick(robot, ball.pos, way.target, way.speed);
+    let direction = (way.target - ahead.pos).try_normalize(1e-9).unwrap_or(Vec2::zeros());
+    let kick_ball = KickBall {
+        now: ball.pos,
+        vel: if ahead.pos == ball.pos { Vec2::zeros() } else { ball.vel },
+        ahead: ahead.pos,
+    };
+    let step = kick(robot, kick_ball, way.target, way.speed);
+    let ball = &BallState {
+        pos: step.ball,
+        ..ahead
+    };
     // A touch pushes the ball just off its place: the robot goes no further than the contact
     // and a little, not through the ball toward what blocked the way.
     let pressed = -PRESSED_CONTACT;
