@@ -212,9 +212,17 @@ impl PassValue {
 
 /// The value of receiving the pass at `x` (seed equation 4, approximated as in 3.1).
 pub fn evaluate(scene: &PassScene, x: Vec2) -> PassValue {
+    evaluate_above(scene, x, f64::NEG_INFINITY).unwrap_or_else(PassValue::impossible)
+}
+
+/// `evaluate`, or `None` as soon as the value is known to be at most `floor`: the cheap
+/// factors first (c3 at its larger of the flat and the chip pass, c4, c5, the chance of
+/// scoring), then c1, and the interception race c2 (the dearest) last. A search keeping the
+/// best of its samples chooses the same with `floor` its best so far.
+pub fn evaluate_above(scene: &PassScene, x: Vec2, floor: f64) -> Option<PassValue> {
     let params = scene.params;
     if !(is_finite(x) && is_finite(scene.ball) && is_finite(scene.receiver.pos)) {
-        return PassValue::impossible();
+        return Some(PassValue::impossible());
     }
     let line = PassLine::new(scene.ball, x);
 
@@ -225,33 +233,11 @@ pub fn evaluate(scene: &PassScene, x: Vec2) -> PassValue {
         .max(0.0);
     let flat = scene.ball_model.kicked(flat_speed);
     let flat_time = flat.time_to_distance(line.distance).unwrap_or(f64::INFINITY);
-    let flat_c2 = if flat_time.is_finite() {
-        interception(scene, &line, PassBall::Flat(&flat), NEGLIGIBLE_FREE)
-    } else {
-        0.0
-    };
-    // A chip's c2 is at most its prior: only worth a look when the flat pass is worse, and only
-    // until it falls below the flat pass.
     let chip_prior = probability(params.chip_prior);
-    let chip = (chip_prior > flat_c2)
-        .then(|| ChipPass::new(params, line.distance))
-        .flatten()
-        .filter(|chip| chip.arrival_time.is_finite());
-    let chip_c2 = chip.as_ref().map_or(0.0, |chip| {
-        let give_up = (flat_c2 / chip_prior).max(NEGLIGIBLE_FREE);
-        chip_prior * interception(scene, &line, PassBall::Chip(chip), give_up)
-    });
-    let chipped = chip_c2 > flat_c2;
-    let (c2, kick_speed, ball_time) = match chip {
-        Some(chip) if chipped => (chip_c2, chip.launch_speed, chip.arrival_time),
-        _ => (flat_c2, flat_speed, flat_time),
-    };
-
-    let c1 = reception_race(scene, x);
-    let c3 = logistic((ball_time - params.min_pass_time) / params.min_pass_time_scale);
+    let chip_option = ChipPass::new(params, line.distance).filter(|chip| chip.arrival_time.is_finite());
+    let c3_of = |ball_time: f64| logistic((ball_time - params.min_pass_time) / params.min_pass_time_scale);
     let c4 = logistic((params.max_pass_distance - line.distance) / params.max_pass_distance_scale);
     let c5 = reception_room(scene, x);
-
     let Scoring {
         shot,
         target,
@@ -266,6 +252,43 @@ pub fn evaluate(scene: &PassScene, x: Vec2) -> PassValue {
         params.turn_prior,
         logistic((params.redirect_angle - turn) / params.redirect_angle_scale),
     );
+    let score = g1 * g2 * g3 * g4;
+    // c3 grows with the ball's time: the slower of the two passes bounds it.
+    let slowest = chip_option
+        .as_ref()
+        .map_or(flat_time, |chip| chip.arrival_time.max(flat_time));
+    let below = |bound: f64| bound <= floor;
+    if !params.c1_only && below(c3_of(slowest) * c4 * c5 * score) {
+        return None;
+    }
+    let c1 = reception_race(scene, x);
+    let bound = if params.c1_only {
+        c1
+    } else {
+        c1 * c3_of(slowest) * c4 * c5 * score
+    };
+    if below(bound) {
+        return None;
+    }
+
+    let flat_c2 = if flat_time.is_finite() {
+        interception(scene, &line, PassBall::Flat(&flat), NEGLIGIBLE_FREE)
+    } else {
+        0.0
+    };
+    // A chip's c2 is at most its prior: only worth a look when the flat pass is worse, and only
+    // until it falls below the flat pass.
+    let chip = chip_option.filter(|_| chip_prior > flat_c2);
+    let chip_c2 = chip.as_ref().map_or(0.0, |chip| {
+        let give_up = (flat_c2 / chip_prior).max(NEGLIGIBLE_FREE);
+        chip_prior * interception(scene, &line, PassBall::Chip(chip), give_up)
+    });
+    let chipped = chip_c2 > flat_c2;
+    let (c2, kick_speed, ball_time) = match chip {
+        Some(chip) if chipped => (chip_c2, chip.launch_speed, chip.arrival_time),
+        _ => (flat_c2, flat_speed, flat_time),
+    };
+    let c3 = c3_of(ball_time);
 
     let factors = Factors {
         c1,
@@ -279,8 +302,7 @@ pub fn evaluate(scene: &PassScene, x: Vec2) -> PassValue {
         g4,
     };
     let receive = c1 * c2 * c3 * c4 * c5;
-    let score = g1 * g2 * g3 * g4;
-    PassValue {
+    Some(PassValue {
         value: if params.c1_only { c1 } else { receive * score },
         receive,
         score,
@@ -289,7 +311,7 @@ pub fn evaluate(scene: &PassScene, x: Vec2) -> PassValue {
         ball_time: if ball_time.is_nan() { f64::INFINITY } else { ball_time },
         chip: chipped,
         shot,
-    }
+    })
 }
 
 /// What scoring from x depends on besides the pass: the best shot (past every robot but the
@@ -919,6 +941,8 @@ pub struct PassSearch {
     best: Option<Vec2>,
     rng: SplitMix64,
     samples: Vec<(Vec2, f64)>,
+    /// Skip the samples that cannot beat the step's best (`step_with`).
+    prune: bool,
 }
 
 impl PassSearch {
@@ -927,6 +951,7 @@ impl PassSearch {
             best: None,
             rng: SplitMix64::new(seed),
             samples: Vec::new(),
+            prune: true,
         }
     }
 
@@ -935,7 +960,8 @@ impl PassSearch {
         self.best
     }
 
-    /// The last step's sampled points and their values (the seed's figure 2, for a viewer).
+    /// The last step's sampled points and their values (the seed's figure 2, for a viewer):
+    /// those evaluated in full, the ones shown unable to beat the step's best being skipped.
     pub fn samples(&self) -> &[(Vec2, f64)] {
         &self.samples
     }
@@ -943,7 +969,13 @@ impl PassSearch {
     /// Re-evaluates the previous best, samples around it and over the field, and keeps the
     /// best; `None` only when nothing could be sampled (no samples, a non-finite field).
     pub fn step(&mut self, scene: &PassScene, search: &SearchParams) -> Option<(Vec2, PassValue)> {
+        self.step_with(scene, search, true)
+    }
+
+    /// `step`; with `prune` off every sample is evaluated in full (the same choice, dearer).
+    fn step_with(&mut self, scene: &PassScene, search: &SearchParams, prune: bool) -> Option<(Vec2, PassValue)> {
         self.samples.clear();
+        self.prune = prune;
         let previous = self.best.filter(|&p| is_finite(p));
         let radius = search.local_radius.max(0.0);
         let mut near: Option<(Vec2, PassValue)> = None;
@@ -951,22 +983,34 @@ impl PassSearch {
         let mut global_samples = search.global_samples;
         match previous {
             Some(center) => {
-                self.consider(scene, center, &mut near);
+                self.consider(scene, center, &mut near, f64::NEG_INFINITY);
                 for _ in 0..search.local_samples {
                     let offset = self.point_in_disc(radius);
-                    self.consider(scene, scene.field.clamp(center + offset, 0.0), &mut near);
+                    self.consider(
+                        scene,
+                        scene.field.clamp(center + offset, 0.0),
+                        &mut near,
+                        f64::NEG_INFINITY,
+                    );
                 }
             }
             // Nothing to stay near: every sample is global.
             None => global_samples += search.local_samples,
         }
+        let jump = 1.0 + search.jump_gain.max(0.0);
         for _ in 0..global_samples {
             let point = self.point_on_field(scene);
             let is_near = previous.is_some_and(|center| (point - center).norm() <= radius);
-            self.consider(scene, point, if is_near { &mut near } else { &mut far });
+            if is_near {
+                self.consider(scene, point, &mut near, f64::NEG_INFINITY);
+            } else {
+                // A far point is taken only with the jump margin over the near best.
+                let floor = near.map_or(f64::NEG_INFINITY, |(_, n)| n.value * jump);
+                self.consider(scene, point, &mut far, floor);
+            }
         }
         let chosen = match (near, far) {
-            (Some(near), Some(far)) if far.1.value > near.1.value * (1.0 + search.jump_gain.max(0.0)) => far,
+            (Some(near), Some(far)) if far.1.value > near.1.value * jump => far,
             (Some(near), _) => near,
             (None, far) => far?,
         };
@@ -977,8 +1021,17 @@ impl PassSearch {
         Some(chosen)
     }
 
-    fn consider(&mut self, scene: &PassScene, point: Vec2, best: &mut Option<(Vec2, PassValue)>) {
-        let value = evaluate(scene, point);
+    /// Evaluates `point` and keeps it if it beats `best` (and `floor`); a point shown unable
+    /// to is skipped before its dearest factors are computed, and is not among the samples.
+    fn consider(&mut self, scene: &PassScene, point: Vec2, best: &mut Option<(Vec2, PassValue)>, floor: f64) {
+        let floor = match best {
+            _ if !self.prune => f64::NEG_INFINITY,
+            Some((_, current)) => current.value.max(floor),
+            None => floor,
+        };
+        let Some(value) = evaluate_above(scene, point, floor) else {
+            return;
+        };
         self.samples.push((point, value.value));
         if best.is_none_or(|(_, current)| value.value > current.value) {
             *best = Some((point, value));
@@ -1452,14 +1505,19 @@ mod tests {
             best.x > 0.0 && !setup.field.in_their_defense_area(best, 0.3),
             "{best:?}"
         );
-        assert_eq!(pass_search.samples().len(), 1 + 20 + 8);
+        // The previous best is always evaluated; the samples that cannot beat the best are
+        // skipped.
+        let shown = pass_search.samples().len();
+        assert!((1..=1 + 20 + 8).contains(&shown), "{shown}");
         // Deterministic: the same seed gives the same answer.
         let mut again = PassSearch::new(7);
         again.best = Some(start);
         assert_eq!(search(&mut again, &setup, &SearchParams::default(), 60).0, best);
         // Without a previous best, every sample is global.
         let mut fresh = PassSearch::new(3);
-        fresh.step(&setup.scene(), &SearchParams::default()).unwrap();
+        fresh
+            .step_with(&setup.scene(), &SearchParams::default(), false)
+            .unwrap();
         assert_eq!(fresh.samples().len(), 28);
         // Nothing to sample: no answer.
         let none = SearchParams {
@@ -1468,6 +1526,48 @@ mod tests {
             ..SearchParams::default()
         };
         assert!(PassSearch::new(1).step(&setup.scene(), &none).is_none());
+    }
+
+    /// Skipping the samples whose bound cannot beat the best changes nothing but the work: on
+    /// scenes with opponents, from a start and from nothing, step after step, the pruned search
+    /// and one evaluating every sample in full choose the same location with the same value,
+    /// and the samples it shows are the full search's with their full values.
+    #[test]
+    fn the_pruned_search_chooses_what_evaluating_every_sample_chooses() {
+        let scenes = [
+            Setup::new()
+                .ball(-1.0, 0.5)
+                .keeper(4.3, 0.0)
+                .opponent(1.0, 1.0)
+                .opponent(2.5, -0.5),
+            Setup::new()
+                .ball(2.0, -1.5)
+                .keeper(4.3, 0.2)
+                .opponent(3.0, 0.0)
+                .teammate(0.0, 1.0),
+            Setup::new()
+                .ball(0.0, 0.0)
+                .opponent(0.5, 0.5)
+                .opponent(2.0, 2.0)
+                .opponent(3.5, -1.0),
+        ];
+        let mut pruned_total = 0;
+        for (k, setup) in scenes.iter().enumerate() {
+            for start in [None, Some(Vec2::new(1.0, -1.0))] {
+                let mut pruned = PassSearch::new(11 + k as u64);
+                pruned.best = start;
+                let mut full = pruned.clone();
+                for _ in 0..20 {
+                    let a = pruned.step_with(&setup.scene(), &SearchParams::default(), true);
+                    let b = full.step_with(&setup.scene(), &SearchParams::default(), false);
+                    assert_eq!(a, b, "scene {k}, start {start:?}");
+                    assert!(pruned.samples().iter().all(|s| full.samples().contains(s)));
+                    pruned_total += full.samples().len() - pruned.samples().len();
+                }
+            }
+        }
+        // And it does skip work.
+        assert!(pruned_total > 0);
     }
 
     #[test]

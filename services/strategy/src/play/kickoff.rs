@@ -26,7 +26,8 @@ const SPOTS: [(f64, f64); 11] = [
     (-0.85, 0.0),
 ];
 /// The kickoff pass arrives this fast (m/s).
-const PASS_ARRIVAL: f64 = 1.5;
+/// (At 1.5 m/s, 21 % of our passes were completed in 20 arena games; at 3.0 m/s, 67 %.)
+const PASS_ARRIVAL: f64 = 3.0;
 
 pub fn run(scene: &Scene, memory: &mut Memory, field: &[RobotState], ours: bool) -> Assignments {
     let take = scene.situation == (Situation::Kickoff { ours: true });
