@@ -290,6 +290,29 @@ fn the_keeper_clears_a_ball_resting_in_our_defense_area() {
     assert_eq!(robot_plan(&plan(&scene, 1), 0).skill, Skill::GoTo);
 }
 
+/// With the ball at rest in the field the keeper stands just before the goal's centre on the
+/// ball's line to it (the defenders stand on that line at the edge of the area), wherever the
+/// ball is: straight in front, on a wing, near the goal line.
+#[test]
+fn the_keeper_stands_before_the_goal_on_the_balls_line_to_it() {
+    let field = Field::division_b();
+    let goal = field.our_goal();
+    for ball in [(-1.0, 0.0), (-2.5, 1.5), (-3.0, -2.0), (-4.0, 2.5), (0.5, -1.0)] {
+        let scene = Scene::new(Situation::Play, ball);
+        let keeper = robot_plan(&plan(&scene, 1), 0);
+        let from_goal = keeper.target - goal;
+        let to_ball = scene.ball - goal;
+        let off_line = (from_goal.x * to_ball.y - from_goal.y * to_ball.x).abs() / to_ball.norm();
+        assert!(field.in_our_defense_area(keeper.target, 0.0), "{ball:?}: {keeper:?}");
+        assert!(
+            from_goal.norm() < 0.35 && keeper.target.x > goal.x + ROBOT.radius,
+            "{ball:?}: {keeper:?}"
+        );
+        // On the line, but for the post's side near the goal line (the keeper stays in front of it).
+        assert!(off_line < 0.1, "{ball:?}: {off_line} m off the line: {keeper:?}");
+    }
+}
+
 #[test]
 fn the_keeper_blocks_the_predicted_path_of_a_shot_not_the_ball_goal_line() {
     let field = Field::division_b();

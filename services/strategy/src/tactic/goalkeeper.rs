@@ -1,4 +1,4 @@
-//! The goalkeeper: stands on the bisector of the goal as the ball sees it; blocks the ball's
+//! The goalkeeper: stands before the goal's centre toward the ball; blocks the ball's
 //! predicted path when it heads for the goal; stands in the way of a pass through the area;
 //! clears a ball that rests or rolls slowly in the area, toward the open side of the field.
 //! It never leaves the area.
@@ -22,8 +22,10 @@ const CLEAR_CONE: f64 = 70.0 * std::f64::consts::PI / 180.0;
 const CLEAR_ROOM: f64 = 1.0;
 /// The aim kept unless another is this much better (m of room).
 const CLEAR_KEEP: f64 = 0.3;
-/// Standing depth in front of the goal line (m), at most.
-const STAND_DEPTH: f64 = 0.45;
+/// The keeper stands this far (m) from the goal's centre toward the ball. (On the bisector
+/// 0.45 m out it let in 50 % of the scripted attacks of `--scenario their-attack`, here 25 %:
+/// docs/BENCHMARKS.md.)
+const STAND_DISTANCE: f64 = ROBOT.radius + 0.15;
 
 /// `clear` is the direction a clearance goes (the play keeps it from frame to frame).
 pub fn goalkeeper(robot: &RobotState, scene: &Scene, clear: Vec2) -> RobotPlan {
@@ -117,27 +119,25 @@ fn meeting_in_area(scene: &Scene, robot: &RobotState) -> Option<Vec2> {
         .map(|s| keep_in_area(scene, ball.pos + direction * s))
 }
 
-/// On the bisector of the angle the goal mouth subtends at the ball, `STAND_DEPTH` in front
-/// of the line at most, inside the area.
+/// On the line from the goal's centre to the ball, `STAND_DISTANCE` from the centre, in front
+/// of the goal line (the defenders stand on the same line at the edge of the area); at their
+/// penalty on the goal line where the bisector of the mouth's angle at the ball meets it.
 fn stand_point(scene: &Scene, line_x: f64, on_line: bool) -> Vec2 {
     let field = scene.field;
     let ball = scene.ball.pos;
+    let goal = field.our_goal();
     let half = field.goal_width / 2.0;
-    let (left, right) = (
-        Vec2::new(field.our_goal().x, half),
-        Vec2::new(field.our_goal().x, -half),
-    );
-    let (dl, dr) = ((left - ball).norm(), (right - ball).norm());
-    // The bisector meets the mouth where it divides it in the ratio of the distances.
-    let on_mouth = left + (right - left) * (dl / (dl + dr).max(1e-9));
-    let y_on_line = bounded(on_mouth.y, -half + ROBOT.radius, half - ROBOT.radius);
     if on_line {
-        return Vec2::new(line_x, y_on_line);
+        let (left, right) = (Vec2::new(goal.x, half), Vec2::new(goal.x, -half));
+        let (dl, dr) = ((left - ball).norm(), (right - ball).norm());
+        // The bisector meets the mouth where it divides it in the ratio of the distances.
+        let on_mouth = left + (right - left) * (dl / (dl + dr).max(1e-9));
+        return Vec2::new(line_x, bounded(on_mouth.y, -half + ROBOT.radius, half - ROBOT.radius));
     }
-    let toward_ball = (ball - on_mouth).try_normalize(1e-9).unwrap_or(Vec2::new(1.0, 0.0));
-    let depth = STAND_DEPTH.min((ball - on_mouth).norm() * 0.5);
-    let mut p = on_mouth + toward_ball * depth;
+    let toward_ball = (ball - goal).try_normalize(1e-9).unwrap_or(Vec2::new(1.0, 0.0));
+    let mut p = goal + toward_ball * STAND_DISTANCE;
     p.x = p.x.max(line_x);
+    p.y = bounded(p.y, -half - ROBOT.radius, half + ROBOT.radius);
     keep_in_area(scene, p)
 }
 
