@@ -250,14 +250,20 @@ fn attacker_tactic(
                 },
             };
         }
-        Some(p) => {
+        Some(mut p) => {
             // Pressed, the passer kicks at once: waiting for the receiver would lose the ball.
+            // The kick time is brought forward for good: a passer told to kick, then to wait
+            // again as the press flickers, starts its drive and bumps the ball.
             let wait = scene.config.pass_ahead && !pressed(scene, robot) && !moving;
+            if !wait && p.kick_at > scene.now {
+                p.kick_at = scene.now;
+                memory.pass = Some(p);
+            }
             return Tactic::Kicker {
                 target: p.target,
                 speed: p.kick_speed,
                 chip: p.chip,
-                not_before: if wait { p.kick_at - KICK_DRIVE } else { 0.0 },
+                not_before: p.kick_at - KICK_DRIVE,
             };
         }
         None => {}

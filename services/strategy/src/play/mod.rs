@@ -27,6 +27,11 @@ use crate::tactic::{clear_direction, defender_spot, Tactic};
 use crate::Debug;
 use domain::{RobotState, Situation, Vec2};
 
+/// Our set piece's barred kicker within this (m, centre to ball) of the ball backs away to
+/// this far first.
+const BARRED_CLEARANCE: f64 = 0.4;
+const BARRED_BACK_OFF: f64 = 0.5;
+
 /// The plays' output: which robot holds which role, doing what.
 pub type Assignments = Vec<(u8, Role, Tactic)>;
 
@@ -83,7 +88,7 @@ pub fn run(scene: &Scene, memory: &mut Memory, debug: &mut Debug) -> Assignments
         .map(|(i, r)| Demand::new(Role::Off(i as u8), Cost::Robot(r.id)))
         .collect();
     memory.roles.assign(scene, &leaving, &offs);
-    let play = match scene.situation {
+    let mut play = match scene.situation {
         Situation::Play | Situation::FreeKick { ours: true } => attack::run(scene, memory, &field, debug),
         Situation::FreeKick { ours: false } => defend::run(scene, memory, &field),
         Situation::PrepareKickoff { ours } | Situation::Kickoff { ours } => kickoff::run(scene, memory, &field, ours),
@@ -101,6 +106,24 @@ pub fn run(scene: &Scene, memory: &mut Memory, debug: &mut Debug) -> Assignments
     }
     if !matches!(scene.situation, Situation::BallPlacement { ours: true }) {
         memory.placement = None;
+    }
+    // The kicker of our set piece may not touch the ball again before another robot has: near
+    // it, whatever its role, it first backs away from the ball (a supporter's way could run
+    // through it: a double touch).
+    if let Some(kicker) = memory.barred.and_then(|id| scene.robot(id).copied()) {
+        let ball = scene.ball.pos;
+        let away = kicker.pos - ball;
+        if away.norm() < BARRED_CLEARANCE {
+            let direction = away.try_normalize(1e-9).unwrap_or(Vec2::new(-1.0, 0.0));
+            let target = scene
+                .field
+                .clamp(ball + direction * BARRED_BACK_OFF, domain::ROBOT.radius);
+            for (id, _, tactic) in play.iter_mut() {
+                if *id == kicker.id {
+                    *tactic = Tactic::Position { target };
+                }
+            }
+        }
     }
     out.extend(play);
     out

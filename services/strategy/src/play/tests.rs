@@ -467,3 +467,26 @@ fn the_keepers_clearance_keeps_its_aim_while_the_opponents_shift_a_little() {
     }
     assert!(aims.windows(2).all(|w| (w[0] - w[1]).norm() < 1e-9), "{aims:?}");
 }
+
+/// The kicker of our free kick, once the ball is in play, may not touch it again before
+/// another robot has: standing near the ball it backs away from it, whatever role it holds
+/// (as a supporter it had driven through the ball it had just nudged: a double touch).
+#[test]
+fn our_set_pieces_kicker_backs_away_from_the_ball_it_put_in_play() {
+    let mut playbook = playbook();
+    let mut scene = Scene::new(Situation::FreeKick { ours: true }, (1.0, 0.0));
+    scene.ours[5] = (5, 0.8, 0.0);
+    for k in 0..5 {
+        let world = scene.world(1.0 + k as f64 / 60.0);
+        playbook.step(&world, world.time);
+    }
+    // The ball rolled off a little; the kicker stands 0.2 m from it.
+    let mut scene = Scene::new(Situation::Play, (1.1, 0.0));
+    scene.ours[5] = (5, 0.9, 0.0);
+    let world = scene.world(1.2);
+    let plan = playbook.step(&world, world.time).0;
+    let kicker = robot_plan(&plan, 5);
+    assert_ne!(kicker.skill, Skill::Kick, "{kicker:?}");
+    assert!((kicker.target - scene.ball).norm() >= 0.45, "{kicker:?}");
+    assert!(kicker.target.x < 0.9, "it backs away, not past the ball: {kicker:?}");
+}
