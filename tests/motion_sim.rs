@@ -411,17 +411,7 @@ fn a_kick_with_no_speed_lines_up_behind_the_ball_without_touching_it() {
                 ..RobotPlan::default()
             }],
         };
-        run_ours(
-            &mut sim,
-            &mut MotionState::default(),
-            Run {
-                seconds: 4.0,
-                situation: Some(Situation::Play),
-                plans: &plan,
-                latency_error: 0.0,
-            },
-            &mut |_, _| {},
-        );
+        play_for(&mut sim, 4.0, &plan, &mut |_, _| {});
         let robot = sim.robot(TeamColor::Blue, 1).unwrap();
         let ball = sim.ball();
         assert!(
@@ -471,20 +461,10 @@ fn a_chip_kick_lifts_the_ball_over_a_robot_in_the_way() {
         }],
     };
     let (mut highest, mut touched_by_them) = (0.0_f64, false);
-    run_ours(
-        &mut sim,
-        &mut MotionState::default(),
-        Run {
-            seconds: 4.0,
-            situation: Some(Situation::Play),
-            plans: &plan,
-            latency_error: 0.0,
-        },
-        &mut |sim, _| {
-            highest = highest.max(sim.ball().z);
-            touched_by_them |= matches!(sim.last_touch(), Some((t, _)) if t.team == TeamColor::Yellow);
-        },
-    );
+    play_for(&mut sim, 4.0, &plan, &mut |sim, _| {
+        highest = highest.max(sim.ball().z);
+        touched_by_them |= matches!(sim.last_touch(), Some((t, _)) if t.team == TeamColor::Yellow);
+    });
     let ball = sim.ball();
     println!("chip: highest {highest:.3} m, ball at {:.2?}", ball.pos);
     assert!(highest > 0.15, "never above a robot: {highest} m");
@@ -574,6 +554,27 @@ struct Blocked {
 struct Outcome {
     first_touch: Option<f64>,
     moved: f64,
+}
+
+/// Our blue robots under motion in normal play for `seconds` with `plans` (the simulator's
+/// true latency told to motion), observing every physics step.
+fn play_for(
+    sim: &mut Simulator,
+    seconds: f64,
+    plans: &dyn Fn(&World) -> Plan,
+    observe: &mut dyn FnMut(&Simulator, &MotionState),
+) {
+    run_ours(
+        sim,
+        &mut MotionState::default(),
+        Run {
+            seconds,
+            situation: Some(Situation::Play),
+            plans,
+            latency_error: 0.0,
+        },
+        observe,
+    );
 }
 
 /// Robot `id` told to kick the ball to `kick_target` at 4 m/s, every frame.
@@ -718,22 +719,12 @@ fn kick_rolling(preset: Preset, heading: f64, speed: f64, offset: Vec2) -> (Opti
     let plan = kick_plan(1, goal);
     let began = sim.time();
     let mut kick = None;
-    run_ours(
-        &mut sim,
-        &mut MotionState::default(),
-        Run {
-            seconds: 3.0,
-            situation: Some(Situation::Play),
-            plans: &plan,
-            latency_error: 0.0,
-        },
-        &mut |sim, _| {
-            let kicked = sim.last_touch().filter(|(t, _)| t.kind == TouchKind::Kick);
-            if let (None, Some((_, at))) = (kick, kicked) {
-                kick = Some((at - began, sim.ball().vel, sim.ball().pos));
-            }
-        },
-    );
+    play_for(&mut sim, 3.0, &plan, &mut |sim, _| {
+        let kicked = sim.last_touch().filter(|(t, _)| t.kind == TouchKind::Kick);
+        if let (None, Some((_, at))) = (kick, kicked) {
+            kick = Some((at - began, sim.ball().vel, sim.ball().pos));
+        }
+    });
     kick.map_or((None, 180.0), |(at, vel, pos)| {
         let aim = (goal - pos).normalize();
         (Some(at), vel.normalize().dot(&aim).clamp(-1.0, 1.0).acos().to_degrees())

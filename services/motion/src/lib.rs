@@ -499,9 +499,12 @@ fn rolls_at_kicker(robot: &RobotState, ball: &BallState, kick_target: Vec2) -> b
     } else {
         KICK_REDIRECT_ANGLE
     };
-    speed >= ball_skills::MOVING_BALL_SPEED
-        && ball.z <= ball_skills::FLYING_HEIGHT
-        && (-ball.vel / speed).dot(&aim) >= limit.cos()
+    rolling(ball) && (-ball.vel / speed).dot(&aim) >= limit.cos()
+}
+
+/// A ball on the ground moving fast enough to be met rather than collected where it lies.
+fn rolling(ball: &BallState) -> bool {
+    ball.vel.norm() >= ball_skills::MOVING_BALL_SPEED && ball.z <= ball_skills::FLYING_HEIGHT
 }
 
 /// Where a rolling ball will be when the robot gets to it: predicted by the ball model to the
@@ -514,7 +517,7 @@ fn ball_ahead(
     world: &World,
     limits: &MotionLimits,
 ) -> BallState {
-    if ball.vel.norm() < ball_skills::MOVING_BALL_SPEED || ball.z > ball_skills::FLYING_HEIGHT {
+    if !rolling(ball) {
         return *ball;
     }
     let aim = (plan.kick_target - ball.pos).try_normalize(1e-9).unwrap_or(Vec2::x());
@@ -550,7 +553,7 @@ fn kick_aim(robot: &RobotState, plan: &RobotPlan, ball: &BallState, world: &Worl
     let direction = (way.target - ahead.pos).try_normalize(1e-9).unwrap_or(Vec2::zeros());
     let kick_ball = KickBall {
         now: ball.pos,
-        vel: if ahead.pos == ball.pos { Vec2::zeros() } else { ball.vel },
+        vel: if rolling(ball) { ball.vel } else { Vec2::zeros() },
         ahead: ahead.pos,
     };
     let step = kick(robot, kick_ball, way.target, way.speed);
