@@ -297,6 +297,14 @@ impl Simulator {
                 self.clear_robots_from_ball();
                 self.previous_scene = self.scene();
             }
+            RefereeAction::ChangeSides => {
+                // The reflection through the centre keeps every distance between robots.
+                for robot in self.physics.robots.iter_mut() {
+                    robot.clear_commands();
+                    robot.teleport(-robot.pos, robot.orientation + std::f64::consts::PI, Vec2::zeros(), 0.0);
+                }
+                self.perform(RefereeAction::PlaceBall(Vec2::zeros()));
+            }
         }
     }
 

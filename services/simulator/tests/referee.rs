@@ -366,3 +366,47 @@ fn a_yellow_card_takes_a_scripted_robot_off_the_field() {
         sim.game_events()
     );
 }
+
+#[test]
+fn at_the_break_the_handlers_carry_every_robot_to_its_teams_new_half() {
+    let mut sim = simulator_with(1, |config| {
+        config.referee.half_duration_s = 2.0;
+        config.referee.halftime_s = 1.0;
+    });
+    // Both teams' robots stay where the first half's kickoff put them: nobody commands ours,
+    // and the scripted team stands still in the break's HALT.
+    run(&mut sim, 2.5, |_| {});
+    assert_eq!(sim.referee_state().command, RefereeCommand::Halt);
+    let before: Vec<(Vec2, bool)> = sim.robots().iter().map(|r| (r.pos, r.present)).collect();
+    let blue_positive = sim.blue_on_positive_half();
+    run(&mut sim, 0.6, |_| {});
+    assert_ne!(sim.blue_on_positive_half(), blue_positive, "the sides changed");
+    assert!(matches!(sim.referee_state().command, RefereeCommand::PrepareKickoff(_)));
+    for (robot, (pos, present)) in sim.robots().iter().zip(before) {
+        if !present {
+            continue;
+        }
+        let moved = (robot.pos + pos).norm();
+        assert!(
+            moved < 0.05,
+            "{:?} {} at {:?}, was at {:?}",
+            robot.team,
+            robot.id,
+            robot.pos,
+            pos
+        );
+        let own_half = if (robot.team == TeamColor::Blue) == sim.blue_on_positive_half() {
+            1.0
+        } else {
+            -1.0
+        };
+        assert!(
+            robot.pos.x * own_half >= -0.1,
+            "{:?} {} in its own half: {:?}",
+            robot.team,
+            robot.id,
+            robot.pos
+        );
+    }
+    assert!(sim.ball().pos.norm() < 1e-9, "the ball on the centre mark");
+}

@@ -149,6 +149,11 @@ enum Phase {
 pub enum RefereeAction {
     /// Place the ball here, at rest (the game controller's automatic ball placement).
     PlaceBall(Vec2),
+    /// The teams changed sides at the end of the break: the handlers carry every robot to the
+    /// same place in its team's new half (through the centre), and the ball to the centre
+    /// mark. Robots cannot move in the break's HALT, so without them the second half's kickoff
+    /// would find each team in the other's half, its keeper across the field.
+    ChangeSides,
 }
 
 /// The referee's state as it goes on the wire.
@@ -544,7 +549,7 @@ impl GameController {
                 self.blue_on_positive_half = !self.blue_on_positive_half;
                 self.last_touch = None;
                 self.prepare_kickoff(self.settings.first_kickoff.other(), now);
-                Some(RefereeAction::PlaceBall(Vec2::zeros()))
+                Some(RefereeAction::ChangeSides)
             }
             (Stage::SecondHalf, _) if now >= self.stage_end => {
                 self.stage = Stage::PostGame;

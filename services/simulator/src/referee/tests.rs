@@ -504,7 +504,7 @@ fn the_halves_change_sides_and_the_second_starts_with_the_other_kickoff() {
     assert_eq!((gc.stage(), gc.command()), (Stage::HalfTime, RefereeCommand::Halt));
     assert!(gc.blue_on_positive_half());
     let action = update(&mut gc, 25.0, &ball(1.0, 0.0));
-    assert_eq!(action, Some(RefereeAction::PlaceBall(Vec2::zeros())));
+    assert_eq!(action, Some(RefereeAction::ChangeSides), "the robots carried over");
     assert_eq!(gc.stage(), Stage::SecondHalf);
     assert!(!gc.blue_on_positive_half(), "sides changed");
     assert_eq!(
