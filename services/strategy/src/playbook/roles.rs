@@ -151,6 +151,53 @@ mod tests {
         assert_eq!(swaps(&attackers(0.3)), 0);
     }
 
+    /// Their kickoff's slow shot rolls at our attacker, which stands in its path drifting a
+    /// little sideways (as avoidance moves it), a teammate 1.2 m behind it on the same line:
+    /// the ball comes to the attacker first and it keeps the role. Before, the intercept (at
+    /// rest on the path before the ball) was missed by centimetres, the attacker's reach jumped
+    /// to a point behind its teammate, the role went to the teammate, and the ball rolled past
+    /// both.
+    #[test]
+    fn the_robot_in_the_balls_path_keeps_the_attacker_role() {
+        let config = StrategyConfig::default();
+        let limits = MotionLimits {
+            max_speed: 2.5,
+            max_accel: 3.0,
+            ..MotionLimits::default()
+        };
+        let in_path = RobotState {
+            id: 5,
+            pos: Vec2::new(-1.65, 0.04),
+            vel: Vec2::new(-0.02, -0.26),
+            ..RobotState::default()
+        };
+        let behind = RobotState {
+            id: 3,
+            pos: Vec2::new(-2.83, -0.32),
+            vel: Vec2::new(-1.13, 0.40),
+            ..RobotState::default()
+        };
+        let robots = vec![in_path, behind];
+        let world = World {
+            ball: Some(BallState {
+                pos: Vec2::new(-1.18, 0.04),
+                vel: Vec2::new(-1.51, 0.05),
+                ..BallState::default()
+            }),
+            ours: robots.clone(),
+            ..World::default()
+        };
+        let scene = Scene::new(&world, &config, limits, None);
+        let (reach, at) = scene.ball_reach(&in_path, &limits);
+        assert!(reach < 0.4, "the ball is at the robot in {reach} s (at {at:?})");
+        let demands = [
+            Demand::new(Role::Attacker, Cost::Ball),
+            Demand::new(Role::Supporter(0), Cost::Any),
+        ];
+        let assigned = Roles::default().assign(&scene, &robots, &demands);
+        assert_eq!(assigned[0], (5, Role::Attacker));
+    }
+
     #[test]
     fn roles_are_filled_in_priority_order_and_a_committed_role_goes_to_its_robot() {
         let config = StrategyConfig::default();

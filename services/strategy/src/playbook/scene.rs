@@ -8,6 +8,8 @@ use stack_config::StrategyConfig;
 
 /// The closest a robot's centre gets to the ball's centre.
 pub const CONTACT: f64 = ROBOT.ball_contact_distance();
+/// A robot slower than this (m/s) in the ball's path is touched by it where it stands.
+const IN_THE_WAY_SPEED: f64 = 0.5;
 
 pub struct Scene<'a> {
     pub world: &'a World,
@@ -88,9 +90,17 @@ impl<'a> Scene<'a> {
         query.ball_model = self.world.ball_model;
         query.field = FieldRect::from_field(self.field, 0.0);
         query.include_rotation = false;
-        match min_time_intercept(&query) {
-            Some(i) => (i.time.max(0.0), i.ball_position),
-            None => {
+        let intercept = min_time_intercept(&query).map(|i| (i.time.max(0.0), i.ball_position));
+        match (intercept, self.in_the_way(robot)) {
+            (Some(i), Some(w)) => {
+                if w.0 < i.0 {
+                    w
+                } else {
+                    i
+                }
+            }
+            (Some(reach), None) | (None, Some(reach)) => reach,
+            (None, None) => {
                 let rest = self
                     .world
                     .ball_model
@@ -98,6 +108,31 @@ impl<'a> Scene<'a> {
                 (time_2d(robot.pos, robot.vel, rest, limits) + 1.0, rest)
             }
         }
+    }
+
+    /// When (s from now) and where the ball comes to `robot` itself: a robot nearly at rest in
+    /// the ball's path is touched by it where it stands. The intercept asks the robot to be at
+    /// rest on the path before the ball: one standing there but drifting a little sideways
+    /// misses that by a few centimetres and its reach jumped to a point far behind it (the
+    /// attacker in the way of their kickoff's slow shot lost its role as the ball came, and the
+    /// ball rolled past it into our goal).
+    fn in_the_way(&self, robot: &RobotState) -> Option<(f64, Vec2)> {
+        let ball = &self.ball;
+        let speed = ball.vel.norm();
+        if speed < 0.3 || robot.vel.norm() > IN_THE_WAY_SPEED {
+            return None;
+        }
+        let direction = ball.vel / speed;
+        let offset = robot.pos - ball.pos;
+        let along = offset.dot(&direction);
+        let across = (offset - direction * along).norm();
+        if along <= 0.0 || across > ROBOT.radius {
+            return None;
+        }
+        let contact = along - (CONTACT * CONTACT - across * across).max(0.0).sqrt();
+        let path = self.world.ball_model.path(speed, ball.phase);
+        let t = path.time_to_distance(contact.max(0.0))?;
+        Some((t, ball.pos + direction * contact.max(0.0)))
     }
 
     /// Every robot on the field but `except` (ours and theirs): the obstacles of a shot.
