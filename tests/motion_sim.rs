@@ -821,3 +821,75 @@ fn at_our_kickoff_preparation_the_kicker_waits_at_the_ball_and_the_others_keep_o
     assert!(!touched, "the ball was touched while the kickoff was prepared");
     assert!(closest_other >= BALL_KEEP_OFF, "{closest_other}");
 }
+
+/// Our robot 1 at the origin facing +x with the ball on its front, an opponent standing
+/// `opponent` (if any), told to kick to `target` at 4 m/s: when it kicked (s), how far
+/// (degrees) the ball's direction was from the target's, and the farthest the ball got from
+/// the robot's front before the kick (m).
+fn kick_held(target: Vec2, opponent: Option<Vec2>) -> (Option<f64>, f64, f64) {
+    let mut sim = simulator_with(
+        41,
+        SimulatorConfig {
+            preset: Preset::Realistic,
+            ..SimulatorConfig::default()
+        },
+    );
+    let blockers: &[u32] = if opponent.is_some() { &[0] } else { &[] };
+    keep_only(&mut sim, &[1], blockers);
+    teleport(&mut sim, Placement::at_rest(TeamColor::Blue, 1, Vec2::zeros(), 0.0));
+    if let Some(at) = opponent {
+        teleport(
+            &mut sim,
+            Placement::at_rest(TeamColor::Yellow, 0, at, std::f64::consts::PI),
+        );
+    }
+    sim.teleport_ball(Vec2::new(ROBOT.front_distance + 0.0215 + 0.002, 0.0), Vec2::zeros());
+    let plan = kick_plan(1, target);
+    let began = sim.time();
+    let (mut kick, mut loose) = (None, 0.0_f64);
+    play_for(&mut sim, 3.0, &plan, &mut |sim, _| {
+        if kick.is_some() {
+            return;
+        }
+        if sim.last_touch().is_some_and(|(t, _)| t.kind == TouchKind::Kick) {
+            kick = Some((sim.time() - began, sim.ball().vel, sim.ball().pos));
+            return;
+        }
+        let r = sim.robot(TeamColor::Blue, 1).unwrap();
+        let front = r.pos + domain::geometry::unit_from_angle(r.orientation) * ROBOT.front_distance;
+        loose = loose.max((sim.ball().pos - front).norm());
+    });
+    match kick {
+        Some((at, vel, pos)) => {
+            let aim = (target - pos).normalize();
+            let error = vel.normalize().dot(&aim).clamp(-1.0, 1.0).acos().to_degrees();
+            (Some(at), error, loose)
+        }
+        None => (None, 180.0, loose),
+    }
+}
+
+/// A robot with the ball on its dribbler kicks it toward a target to its side or behind it by
+/// turning with the ball, not by going round it: within 2 s (a half turn at the carry's 2
+/// rad/s takes 1.7 s), within 6 degrees, the ball never more than 5 cm from its front
+/// meanwhile, also with an opponent standing beside the ball. Before, it let the ball go
+/// (0.2 m and more from its front) to get behind it; in games, with an opponent pressing
+/// there, it circled and lost the ball.
+#[test]
+fn a_robot_holding_the_ball_turns_with_it_and_kicks() {
+    let mut failed = Vec::new();
+    for degrees in [45.0_f64, 90.0, 135.0, 180.0, -90.0] {
+        let a = degrees.to_radians();
+        let target = Vec2::new(3.0 * a.cos(), 3.0 * a.sin());
+        for opponent in [None, Some(Vec2::new(0.15, -0.2))] {
+            let (at, error, loose) = kick_held(target, opponent);
+            println!("target at {degrees} deg, opponent {opponent:?}: kicked at {at:?} s, {error:.1} deg off, ball up to {loose:.3} m from the front");
+            if !at.is_some_and(|t| t <= 2.0) || error > 6.0 || loose > 0.05 {
+                failed.push(format!(
+                    "{degrees} deg {opponent:?}: {at:?} s, {error:.1} deg, {loose:.3} m"
+                ));
+            }
+        }
+    }
+    assert!(failed.is_empty(), "{failed:?}");
+}

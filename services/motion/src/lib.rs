@@ -545,6 +545,9 @@ fn kick_aim(robot: &RobotState, plan: &RobotPlan, ball: &BallState, world: &Worl
             ..Aim::at(behind, aim.y.atan2(aim.x), plan.dribbler)
         };
     }
+    if ball_skills::holding(robot, ball) && ball.z <= ball_skills::FLYING_HEIGHT {
+        return held_kick_aim(robot, plan);
+    }
     let ahead = ball_ahead(robot, plan, ball, world, limits);
     let way = kick_way(robot, plan, &ahead, world);
     if let Some(away) = way.pull {
@@ -589,6 +592,33 @@ fn kick_aim(robot: &RobotState, plan: &RobotPlan, ball: &BallState, world: &Worl
         // A chip goes over what is in the way: only the plan's own, not a turned touch.
         chip: plan.chip_speed > 0.0 && plan.kick_speed <= 0.0 && !way.touch,
         ..Aim::at(target, step.orientation, plan.dribbler)
+    }
+}
+
+/// A held ball is kicked once the robot faces the target within this (rad): it leaves along
+/// the heading (0.05 rad is 0.2 m at 4 m).
+const HELD_KICK_HEADING: f64 = 0.05;
+
+/// A ball held on the dribbler is turned with, not gone round: the robot turns where it
+/// stands (at the carry's angular speed, the dribbler on) until it faces the target, then
+/// kicks. Going round to get behind it let the ball go, and an opponent pressing at the ball
+/// took it while the robot circled (a received pass was never passed on).
+fn held_kick_aim(robot: &RobotState, plan: &RobotPlan) -> Aim {
+    let heading = (plan.kick_target - robot.pos)
+        .try_normalize(1e-9)
+        .unwrap_or_else(|| domain::geometry::unit_from_angle(robot.orientation));
+    let orientation = heading.y.atan2(heading.x);
+    let ready = domain::geometry::wrap_angle(orientation - robot.orientation).abs() < HELD_KICK_HEADING;
+    let chip = plan.chip_speed > 0.0 && plan.kick_speed <= 0.0;
+    Aim {
+        kick: if ready {
+            plan.kick_speed.max(plan.chip_speed)
+        } else {
+            0.0
+        },
+        carrying: true,
+        chip,
+        ..Aim::at(robot.pos, orientation, 1.0)
     }
 }
 
