@@ -202,13 +202,32 @@ fn follow_pass(scene: &Scene, memory: &mut Memory, field: &[RobotState]) {
                 .iter()
                 .any(|o| (o.pos - ball.pos).norm() < CONTACT + 0.04);
             let dead = ball.vel.norm() < 0.2 && (ball.pos - receiver.pos).norm() > 0.5;
-            if received || lost || dead || now > pass.ball_arrives + PASS_OVERTIME {
+            if received || lost || dead || deflected(&ball, &pass, &receiver) || now > pass.ball_arrives + PASS_OVERTIME
+            {
                 memory.pass = None;
                 return;
             }
         }
     }
     memory.pass = Some(pass);
+}
+
+/// A kicked pass's ball heading away from the target by more than this (rad) was deflected ...
+const DEFLECTED_ANGLE: f64 = 0.6;
+/// ... unless it is this near (m) the receiver, which takes it where it comes.
+const DEFLECTED_NEAR_RECEIVER: f64 = 0.5;
+
+/// Whether the ball of a kicked pass no longer goes to the target: touched on its way (a
+/// teammate's run through it, an opponent's brush), it rolls elsewhere. The receiver went on
+/// waiting at the target as the attacker while the deflected ball rolled loose to them.
+fn deflected(ball: &domain::BallState, pass: &PassPlan, receiver: &RobotState) -> bool {
+    let (Some(heading), Some(to_target)) = (
+        ball.vel.try_normalize(MOVING_BALL * 0.5),
+        (pass.target - ball.pos).try_normalize(1e-9),
+    ) else {
+        return false;
+    };
+    (ball.pos - receiver.pos).norm() > DEFLECTED_NEAR_RECEIVER && heading.dot(&to_target) < DEFLECTED_ANGLE.cos()
 }
 
 /// What the attacker does: go on with the planned pass, or choose between a shot and a pass.
@@ -420,4 +439,72 @@ fn plan_pass(scene: &Scene, request: &PassRequest, candidate: &support::Candidat
         planned_at: now,
         kicked_at: None,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use domain::calc_motion::MotionLimits;
+    use domain::{BallState, World};
+    use stack_config::StrategyConfig;
+
+    /// A pass kicked from (0, 0) to robot 2 waiting at (2, 1); the ball now at `ball` moving at
+    /// `vel`: whether the pass is still under way after one frame.
+    fn under_way(ball: Vec2, vel: Vec2) -> bool {
+        let robot = |id, x, y| RobotState {
+            id,
+            pos: Vec2::new(x, y),
+            ..RobotState::default()
+        };
+        let ours = vec![robot(1, -0.2, 0.0), robot(2, 2.0, 1.0), robot(3, 0.8, 0.2)];
+        let world = World {
+            time: 10.0,
+            ball: Some(BallState {
+                pos: ball,
+                vel,
+                ..BallState::default()
+            }),
+            ours: ours.clone(),
+            ..World::default()
+        };
+        let config = StrategyConfig::default();
+        let scene = Scene::new(&world, &config, MotionLimits::default(), None);
+        let mut memory = Memory {
+            pass: Some(PassPlan {
+                passer: 1,
+                receiver: 2,
+                target: Vec2::new(2.0, 1.0),
+                kick_speed: 3.0,
+                chip: false,
+                kick_at: 9.6,
+                ball_arrives: 10.6,
+                receiver_arrives: 10.6,
+                receiver_leaves: 10.3,
+                value: 0.3,
+                planned_at: 9.0,
+                kicked_at: Some(9.6),
+            }),
+            ..Memory::default()
+        };
+        follow_pass(&scene, &mut memory, &ours);
+        memory.pass.is_some()
+    }
+
+    /// A pass goes on while its ball rolls toward the target; once a teammate's run deflects it
+    /// elsewhere, it is over (the receiver stops waiting and the nearest robot goes for the
+    /// ball), except right at the receiver, which takes the ball where it comes.
+    #[test]
+    fn a_deflected_pass_is_over() {
+        let toward = Vec2::new(2.0, 1.0).normalize();
+        assert!(under_way(Vec2::new(0.8, 0.4), toward * 2.0), "on its way");
+        assert!(
+            !under_way(Vec2::new(0.8, 0.4), Vec2::new(0.3, -0.8)),
+            "deflected across"
+        );
+        assert!(!under_way(Vec2::new(0.8, 0.4), -toward), "deflected back");
+        assert!(
+            under_way(Vec2::new(1.7, 0.8), Vec2::new(0.8, 0.7)),
+            "at the receiver, a little off the line"
+        );
+    }
 }
