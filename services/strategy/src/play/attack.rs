@@ -36,6 +36,9 @@ const MOVING_BALL: f64 = 0.8;
 
 pub fn run(scene: &Scene, memory: &mut Memory, field: &[RobotState], debug: &mut Debug) -> Assignments {
     follow_pass(scene, memory, field);
+    if their_ball(scene) {
+        memory.defending_until = scene.now + DEFENDING_HOLD;
+    }
     let demands = demands(scene, memory, field);
     let assigned = memory.roles.assign(scene, field, &demands);
     let defenders = assigned.iter().filter(|(_, r)| matches!(r, Role::Defender(_))).count();
@@ -105,18 +108,33 @@ fn demands(scene: &Scene, memory: &Memory, field: &[RobotState]) -> Vec<Demand> 
     let n = field.len();
     let mut defense = defender_demands(scene, defenders_for(n)).into_iter();
     let marked = marked_opponents(scene);
+    let defending = scene.now < memory.defending_until;
     let mut marker = 0u8;
     let mut supporter = 0u8;
     // A defender, a supporter, the second defender, then supporters with markers between
-    // them once there are more than enough to attack with (11 a side).
+    // them once there are more than enough to attack with (11 a side). While they have the
+    // ball, markers instead of supporters: their goals came from passes received unmarked.
     if let Some(d) = defense.next() {
         demands.push(d);
     }
-    demands.push(Demand::new(Role::Supporter(supporter), Cost::Any));
-    supporter += 1;
+    if defending && !marked.is_empty() {
+        demands.push(Demand::new(
+            Role::Marker(marker),
+            Cost::To(mark_spot(scene, &marked[0])),
+        ));
+        marker += 1;
+    } else {
+        demands.push(Demand::new(Role::Supporter(supporter), Cost::Any));
+        supporter += 1;
+    }
     demands.extend(defense);
     while demands.len() < n {
-        let want_marker = supporter >= 3 && usize::from(marker) < marked.len() && marker < supporter - 2;
+        let enough = if defending {
+            true
+        } else {
+            supporter >= 3 && marker < supporter - 2
+        };
+        let want_marker = enough && usize::from(marker) < marked.len();
         if want_marker {
             let spot = mark_spot(scene, &marked[usize::from(marker)]);
             demands.push(Demand::new(Role::Marker(marker), Cost::To(spot)));
@@ -127,6 +145,28 @@ fn demands(scene: &Scene, memory: &Memory, field: &[RobotState]) -> Vec<Demand> 
         }
     }
     demands
+}
+
+/// Once they have had the ball, the team defends for at least this long (s): no flicker
+/// between marking and supporting as the ball goes from robot to robot.
+const DEFENDING_HOLD: f64 = 0.5;
+
+/// Whether they have the ball: on an opponent's dribbler, kicked by one of theirs and still
+/// under way, or at an opponent's front with none of ours near.
+fn their_ball(scene: &Scene) -> bool {
+    let world = scene.world;
+    if world.possession.is_some_and(|(team, _)| team == domain::Team::Theirs) {
+        return true;
+    }
+    let kicked = world
+        .last_kick
+        .is_some_and(|k| k.robot.is_some_and(|(team, _)| team == domain::Team::Theirs) && scene.now - k.time < 1.5);
+    if kicked && scene.ball_speed() >= MOVING_BALL {
+        return true;
+    }
+    let ball = scene.ball.pos;
+    let near = |r: &RobotState, d: f64| (r.pos - ball).norm() < d;
+    scene.theirs().iter().any(|o| near(o, CONTACT + 0.1)) && !scene.ours.iter().any(|r| near(r, 0.5))
 }
 
 /// Their robots worth marking, most dangerous first: not their keeper, not the one at the

@@ -490,3 +490,38 @@ fn our_set_pieces_kicker_backs_away_from_the_ball_it_put_in_play() {
     assert!((kicker.target - scene.ball).norm() >= 0.45, "{kicker:?}");
     assert!(kicker.target.x < 0.9, "it backs away, not past the ball: {kicker:?}");
 }
+
+/// The roles after `frames` frames of the scene.
+fn roles(scene: &Scene, frames: usize) -> Vec<(u8, crate::playbook::roles::Role)> {
+    let mut playbook = playbook();
+    let mut roles = Vec::new();
+    for k in 0..frames.max(1) {
+        let world = scene.world(1.0 + k as f64 / 60.0);
+        roles = playbook.step(&world, world.time).1.roles;
+    }
+    roles
+}
+
+/// In open play, while they have the ball, the robots not attacking or defending the goal
+/// mark their robots nearest our goal (their goals came from passes received unmarked); while
+/// we have it, they support (six a side: no markers). The one marked first is the opponent
+/// nearest our goal but the one at the ball.
+#[test]
+fn while_they_have_the_ball_our_supporters_mark() {
+    use crate::playbook::roles::Role;
+    let markers = |roles: &[(u8, Role)]| roles.iter().filter(|(_, r)| matches!(r, Role::Marker(_))).count();
+    // Their robot 3 at (-0.5, 1.5) has the ball at its front; none of ours is near.
+    let theirs = Scene::new(Situation::Play, (-0.39, 1.5));
+    let defending = roles(&theirs, 3);
+    assert_eq!(markers(&defending), 2, "{defending:?}");
+    let plan = plan(&theirs, 3);
+    let (marker, _) = *defending.iter().find(|(_, r)| *r == Role::Marker(0)).unwrap();
+    let spot = robot_plan(&plan, marker).target;
+    assert!(
+        (spot - Vec2::new(-0.5, -1.5)).norm() < 0.4,
+        "marks their robot 4: {spot:?}"
+    );
+    // Our robot 5 at (1.5, 0) has it.
+    let ours = Scene::new(Situation::Play, (1.61, 0.0));
+    assert_eq!(markers(&roles(&ours, 3)), 0);
+}

@@ -63,6 +63,8 @@ pub struct Memory {
     pub situation_began: (u32, f64),
     /// The direction our clearances go, kept from frame to frame.
     pub clear_aim: Option<Vec2>,
+    /// Until when (stack time) open play defends: they had the ball.
+    pub defending_until: f64,
     pub seed: u64,
 }
 
