@@ -399,7 +399,7 @@ fn attacker_tactic(
                     clear_target(
                         scene,
                         scene.ball.pos,
-                        clear_direction(scene, scene.ball.pos, memory.clear_aim),
+                        clear_direction(scene, scene.ball.pos, memory.clear_aim, Some(robot.pos)),
                     )
                 },
                 |b| b.target,

@@ -48,7 +48,8 @@ pub fn run(scene: &Scene, memory: &mut Memory, debug: &mut Debug) -> Assignments
     let mut out = Assignments::new();
     let keeper = scene.goalkeeper;
     if let Some(id) = keeper {
-        let clear = clear_direction(scene, scene.ball.pos, memory.clear_aim);
+        let at = scene.robot(id).map(|k| k.pos);
+        let clear = clear_direction(scene, scene.ball.pos, memory.clear_aim, at);
         memory.clear_aim = Some(clear);
         out.push((id, Role::Goalkeeper, Tactic::Goalkeeper { clear }));
     }

@@ -525,3 +525,46 @@ fn while_they_have_the_ball_our_supporters_mark() {
     let ours = Scene::new(Situation::Play, (1.61, 0.0));
     assert_eq!(markers(&roles(&ours, 3)), 0);
 }
+
+/// The keeper lined up at a ball at rest in our area keeps its clearance's aim when another
+/// way out becomes freer (an opponent walking into the first way but not onto it), where a
+/// keeper deciding afresh would turn to the other way: turning there, it circled the ball
+/// while the aim swung by a radian and cleared within 3 s in half the trials.
+#[test]
+fn the_keeper_at_the_ball_keeps_its_clearance_aim() {
+    let mut scene = Scene::new(Situation::Play, (-3.65, -0.34));
+    let aim_after = |scene: &Scene, playbook: &mut Playbook, frames: usize, t0: f64| {
+        let mut aim = Vec2::zeros();
+        for k in 0..frames {
+            let world = scene.world(t0 + k as f64 / 60.0);
+            aim = robot_plan(&playbook.step(&world, world.time).0, 0).kick_target;
+        }
+        aim
+    };
+    // Our keeper right behind the ball for a clearance down the right; the others away.
+    scene.ours = vec![
+        (0, -3.87, -0.21),
+        (1, 0.0, 2.5),
+        (2, 0.5, -2.5),
+        (3, 1.0, 0.0),
+        (4, 2.0, 1.0),
+        (5, 2.0, -1.0),
+    ];
+    scene.theirs = vec![(0, 4.2, 0.0), (1, -1.0, 2.0), (2, 3.0, 0.0)];
+    let mut playbook = playbook();
+    let first = aim_after(&scene, &mut playbook, 10, 1.0);
+    // An opponent walks toward the first way out.
+    let toward = scene.ball + (first - scene.ball) * 0.5;
+    scene.theirs[2] = (2, toward.x + 0.5, toward.y - 0.6);
+    let kept = aim_after(&scene, &mut playbook, 10, 2.0);
+    let fresh = aim_after(&scene, &mut crate::play::tests::playbook(), 1, 2.0);
+    println!("first {first:?} kept {kept:?} fresh {fresh:?}");
+    assert!(
+        (fresh - first).norm() > 0.3,
+        "afresh the keeper would turn: {fresh:?} against {first:?}"
+    );
+    assert!(
+        (kept - first).norm() < 1e-9,
+        "the keeper at the ball keeps its aim: {kept:?} against {first:?}"
+    );
+}

@@ -20,8 +20,15 @@ const CLEAR_SPEED: f64 = 4.5;
 const CLEAR_CONE: f64 = 70.0 * std::f64::consts::PI / 180.0;
 /// A clearance's line passing this far (m) from their robots is free enough.
 const CLEAR_ROOM: f64 = 1.0;
-/// The aim kept unless another is this much better (m of room).
+/// The aim kept unless another is this much better (m of room) ...
 const CLEAR_KEEP: f64 = 0.3;
+/// ... this much once the kicker is this near the ball (m, centre to ball: lining up).
+const CLEAR_KEEP_NEAR: f64 = 0.8;
+const CLEAR_KICKER_AT: f64 = 0.35;
+/// A kicker within this (m) of the ball prefers the directions it stands behind: the score
+/// gains this (m of room) times the cosine to its side of the ball.
+const CLEAR_KICKER_NEAR: f64 = 1.0;
+const CLEAR_ALIGNED: f64 = 0.3;
 /// The keeper stands this far (m) from the goal's centre toward the ball. (On the bisector
 /// 0.45 m out it let in 50 % of the scripted attacks of `--scenario their-attack`, here 25 %:
 /// docs/BENCHMARKS.md.)
@@ -155,10 +162,21 @@ fn keep_in_area(scene: &Scene, p: Vec2) -> Vec2 {
 /// The clearance's direction from `from`, up the field (within `CLEAR_CONE`): among the
 /// directions whose line (three metres out) passes at least `CLEAR_ROOM` from their robots,
 /// the one most directly away from our goal; else the one that passes farthest from them.
-/// The `previous` direction keeps `CLEAR_KEEP` of a lead: a kicker whose aim swings from frame
-/// to frame circles the ball and never kicks.
-pub fn clear_direction(scene: &Scene, from: Vec2, previous: Option<Vec2>) -> Vec2 {
+/// The `previous` direction keeps `CLEAR_KEEP` of a lead (`CLEAR_KEEP_NEAR` once the `kicker`
+/// is at the ball), and a kicker near the ball prefers the directions it already stands
+/// behind (`CLEAR_ALIGNED`): a kicker whose aim swings from frame to frame circles the ball
+/// and never kicks (the keeper with a ball at rest in our area cleared it within 3 s in half
+/// the trials, its aim moving round by a radian as the opponents came).
+pub fn clear_direction(scene: &Scene, from: Vec2, previous: Option<Vec2>, kicker: Option<Vec2>) -> Vec2 {
     let samples = 15;
+    // The kicker's side of the ball, seen from the ball toward where it kicks from behind.
+    let near = kicker.filter(|k| (k - from).norm() < CLEAR_KICKER_NEAR);
+    let behind = near.and_then(|k| (from - k).try_normalize(1e-9));
+    let keep = if near.is_some_and(|k| (k - from).norm() < CLEAR_KICKER_AT) {
+        CLEAR_KEEP_NEAR
+    } else {
+        CLEAR_KEEP
+    };
     let away = (from - scene.field.our_goal())
         .try_normalize(1e-9)
         .unwrap_or(Vec2::new(1.0, 0.0));
@@ -170,7 +188,8 @@ pub fn clear_direction(scene: &Scene, from: Vec2, previous: Option<Vec2>) -> Vec
             .map(|o| domain::geometry::distance_to_segment(o.pos, from, target))
             .fold(f64::INFINITY, f64::min)
             .min(CLEAR_ROOM);
-        room + 0.1 * direction.dot(&away)
+        let aligned = behind.map_or(0.0, |b| CLEAR_ALIGNED * direction.dot(&b));
+        room + 0.1 * direction.dot(&away) + aligned
     };
     let best = (0..samples)
         .map(|k| {
@@ -180,7 +199,7 @@ pub fn clear_direction(scene: &Scene, from: Vec2, previous: Option<Vec2>) -> Vec
         .max_by(|a, b| score(*a).total_cmp(&score(*b)))
         .unwrap_or(Vec2::new(1.0, 0.0));
     match previous.filter(|p| p.x.is_finite() && p.y.is_finite() && p.x >= CLEAR_CONE.cos() - 1e-9) {
-        Some(p) if score(p) + CLEAR_KEEP >= score(best) => p,
+        Some(p) if score(p) + keep >= score(best) => p,
         _ => best,
     }
 }
