@@ -129,11 +129,7 @@ fn demands(scene: &Scene, memory: &Memory, field: &[RobotState]) -> Vec<Demand> 
     }
     demands.extend(defense);
     while demands.len() < n {
-        let enough = if defending {
-            true
-        } else {
-            supporter >= 3 && marker < supporter - 2
-        };
+        let enough = defending || (supporter >= 3 && marker < supporter - 2);
         let want_marker = enough && usize::from(marker) < marked.len();
         if want_marker {
             let spot = mark_spot(scene, &marked[usize::from(marker)]);

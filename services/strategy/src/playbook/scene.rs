@@ -90,24 +90,20 @@ impl<'a> Scene<'a> {
         query.ball_model = self.world.ball_model;
         query.field = FieldRect::from_field(self.field, 0.0);
         query.include_rotation = false;
+        // The intercept unless the ball comes to the robot sooner where it stands (ties: the
+        // intercept).
         let intercept = min_time_intercept(&query).map(|i| (i.time.max(0.0), i.ball_position));
-        match (intercept, self.in_the_way(robot)) {
-            (Some(i), Some(w)) => {
-                if w.0 < i.0 {
-                    w
-                } else {
-                    i
-                }
-            }
-            (Some(reach), None) | (None, Some(reach)) => reach,
-            (None, None) => {
+        intercept
+            .into_iter()
+            .chain(self.in_the_way(robot))
+            .reduce(|best, reach| if reach.0 < best.0 { reach } else { best })
+            .unwrap_or_else(|| {
                 let rest = self
                     .world
                     .ball_model
                     .stop_point(self.ball.pos, self.ball.vel, self.ball.phase);
                 (time_2d(robot.pos, robot.vel, rest, limits) + 1.0, rest)
-            }
-        }
+            })
     }
 
     /// When (s from now) and where the ball comes to `robot` itself: a robot nearly at rest in
