@@ -5,11 +5,11 @@
 
 use super::support::{self, Support};
 use super::{defender_demands, defenders_for, Assignments};
-use crate::evaluation::shot::Shot;
+use crate::evaluation::shot::{open_intervals, GoalMouth, Shot};
 use crate::evaluation::stn::{choose_kick, KickChoice, PassTimes};
 use crate::playbook::roles::{Cost, Demand, Role};
 use crate::playbook::scene::{Scene, CONTACT};
-use crate::playbook::{Memory, PassPlan};
+use crate::playbook::{KeptAim, Memory, PassPlan};
 use crate::tactic::{clear_direction, clear_target, defender_spot, mark_spot, Tactic};
 use crate::Debug;
 use domain::debug::ShotShown;
@@ -33,6 +33,10 @@ const PASS_OVERTIME: f64 = 1.0;
 const REDIRECT_ANGLE: f64 = 1.0;
 /// A ball moving this fast (m/s) is met (a redirect, a reception) rather than kicked.
 const MOVING_BALL: f64 = 0.8;
+/// An attacker this near the ball (m) keeps its aim (`keep_aim`) ...
+const KEEP_AIM_NEAR: f64 = 0.5;
+/// ... a shot's while the target is this far (m) inside an open interval.
+const SHOT_EDGE_MARGIN: f64 = 0.03;
 
 pub fn run(scene: &Scene, memory: &mut Memory, field: &[RobotState], debug: &mut Debug) -> Assignments {
     follow_pass(scene, memory, field);
@@ -266,7 +270,8 @@ fn deflected(ball: &domain::BallState, pass: &PassPlan, receiver: &RobotState) -
     (ball.pos - receiver.pos).norm() > DEFLECTED_NEAR_RECEIVER && heading.dot(&to_target) < DEFLECTED_ANGLE.cos()
 }
 
-/// What the attacker does: go on with the planned pass, or choose between a shot and a pass.
+/// What the attacker does: `choose_attack`, its aim at a shot or a kick that is no pass kept
+/// from frame to frame near the ball (`keep_aim`).
 fn attacker_tactic(
     scene: &Scene,
     memory: &mut Memory,
@@ -274,6 +279,89 @@ fn attacker_tactic(
     support: &Support,
     debug: &mut Debug,
 ) -> Tactic {
+    let (tactic, aim) = choose_attack(scene, memory, robot, support, debug);
+    keep_aim(scene, memory, robot, tactic, aim)
+}
+
+/// What an attacker's kick is aimed at, for keeping its aim.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum AimKind {
+    /// A shot whose chance clears the threshold.
+    Shot,
+    /// A kick with no better use: at the goal from afar, to the best pass location without a
+    /// pass, or a clearance.
+    Punt,
+    /// A pass, a redirect, a collection: not kept here (a pass is kept in `Memory::pass`).
+    Other,
+}
+
+/// Near the ball the attacker keeps last frame's aim while the kick stays of the same kind
+/// (and a shot's target stays open): the middle of the widest open interval, a punt's target
+/// and the shot/punt choice itself swing from frame to frame as robots move, and each swing
+/// sent the kicker round the ball again (a kick came 1.8 s after the attacker reached the
+/// ball, median, and an opponent took the ball first in twice as many of those visits).
+fn keep_aim(scene: &Scene, memory: &mut Memory, robot: &RobotState, tactic: Tactic, aim: AimKind) -> Tactic {
+    let Tactic::Kicker {
+        target,
+        speed,
+        chip,
+        not_before,
+    } = tactic
+    else {
+        memory.attack_aim = None;
+        return tactic;
+    };
+    if aim == AimKind::Other {
+        memory.attack_aim = None;
+        return tactic;
+    }
+    let near = (robot.pos - scene.ball.pos).norm() < KEEP_AIM_NEAR;
+    let still_open = |kept: Vec2| aim == AimKind::Punt || shot_open(scene, robot, kept);
+    let target = memory
+        .attack_aim
+        .filter(|k| near && k.robot == robot.id && k.shot == (aim == AimKind::Shot) && still_open(k.target))
+        .map_or(target, |k| k.target);
+    memory.attack_aim = Some(KeptAim {
+        robot: robot.id,
+        target,
+        shot: aim == AimKind::Shot,
+    });
+    Tactic::Kicker {
+        target,
+        speed,
+        chip,
+        not_before,
+    }
+}
+
+/// Whether `target` on their goal line lies in an open interval seen from the ball, at least
+/// `SHOT_EDGE_MARGIN` inside it.
+fn shot_open(scene: &Scene, shooter: &RobotState, target: Vec2) -> bool {
+    let obstacles: Vec<Vec2> = scene
+        .ours
+        .iter()
+        .filter(|r| r.id != shooter.id)
+        .chain(scene.theirs())
+        .map(|r| r.pos)
+        .collect();
+    let mouth = GoalMouth::their(scene.field);
+    open_intervals(scene.ball.pos, &mouth, &obstacles, CONTACT)
+        .iter()
+        .any(|i| {
+            let (low, high) = (i.start.y.min(i.end.y), i.start.y.max(i.end.y));
+            target.y > low + SHOT_EDGE_MARGIN && target.y < high - SHOT_EDGE_MARGIN
+        })
+}
+
+/// What the attacker does, and what kind of aim it is: go on with the planned pass, or choose
+/// between a shot and a pass.
+fn choose_attack(
+    scene: &Scene,
+    memory: &mut Memory,
+    robot: &RobotState,
+    support: &Support,
+    debug: &mut Debug,
+) -> (Tactic, AimKind) {
     let from = meeting_point(scene, robot);
     let moving = scene.ball_speed() >= MOVING_BALL;
     // One touch only when the ball comes at the robot's front roughly from where it aims: a
@@ -294,7 +382,7 @@ fn attacker_tactic(
         Some(p) if p.kicked_at.is_some() => {
             let one_touch = support::shot_chance(scene, robot, from)
                 .filter(|(chance, shot)| *chance >= threshold && redirectable(from, shot.target));
-            return match one_touch {
+            let tactic = match one_touch {
                 Some((_, shot)) => Tactic::Redirect {
                     target: shot.target,
                     speed: scene.config.shot_speed,
@@ -304,6 +392,7 @@ fn attacker_tactic(
                     arrival_time: 0.0,
                 },
             };
+            return (tactic, AimKind::Other);
         }
         Some(mut p) => {
             // Pressed, the passer kicks at once: waiting for the receiver would lose the ball.
@@ -314,12 +403,13 @@ fn attacker_tactic(
                 p.kick_at = scene.now;
                 memory.pass = Some(p);
             }
-            return Tactic::Kicker {
+            let tactic = Tactic::Kicker {
                 target: p.target,
                 speed: p.kick_speed,
                 chip: p.chip,
                 not_before: p.kick_at - KICK_DRIVE,
             };
+            return (tactic, AimKind::Other);
         }
         None => {}
     }
@@ -353,21 +443,21 @@ fn attacker_tactic(
     // (its receptions came true far less often than it promised), the shot is now.
     if let (false, Some((_, s))) = (indirect, shot) {
         if chance >= threshold {
-            return shoot(s);
+            return (shoot(s), AimKind::Shot);
         }
     }
     if let (true, false, Some((_, s))) = (moving, indirect, shot) {
         // A loose ball in their half is shot at once: collecting it first gives their robots
         // the time to take it.
         if from.x > 0.0 {
-            return shoot(s);
+            return (shoot(s), AimKind::Other);
         }
     }
     if moving {
         // Take the ball first: passes leave from a controlled ball (passed on the move, they
         // were completed a quarter as often).
         let facing = best_pass.map_or(scene.field.their_goal(), |b| b.target);
-        return Tactic::Collect { facing };
+        return (Tactic::Collect { facing }, AimKind::Other);
     }
     let passes = support.ranked();
     for candidate in passes.iter().filter(|c| c.value >= scene.config.pass_threshold) {
@@ -379,15 +469,16 @@ fn attacker_tactic(
         if let Some(plan) = plan_pass(scene, &request, candidate) {
             memory.pass = Some(plan);
             let wait = scene.config.pass_ahead && !moving;
-            return Tactic::Kicker {
+            let tactic = Tactic::Kicker {
                 target: plan.target,
                 speed: plan.kick_speed,
                 chip: plan.chip,
                 not_before: if wait { plan.kick_at - KICK_DRIVE } else { 0.0 },
             };
+            return (tactic, AimKind::Other);
         }
     }
-    match (indirect, shot) {
+    let punt = match (indirect, shot) {
         (false, Some((_, s))) => shoot(s),
         _ => Tactic::Kicker {
             target: best_pass.map_or_else(
@@ -404,7 +495,8 @@ fn attacker_tactic(
             chip: false,
             not_before: 0.0,
         },
-    }
+    };
+    (punt, AimKind::Punt)
 }
 
 /// Whether an opponent is about to take the ball from `robot`.

@@ -526,6 +526,16 @@ fn while_they_have_the_ball_our_supporters_mark() {
     assert_eq!(markers(&roles(&ours, 3)), 0);
 }
 
+/// Robot `id`'s kick target after `frames` frames of the scene from time `t0`.
+fn kick_target_after(scene: &Scene, playbook: &mut Playbook, id: u8, (frames, t0): (usize, f64)) -> Vec2 {
+    let mut aim = Vec2::zeros();
+    for k in 0..frames {
+        let world = scene.world(t0 + k as f64 / 60.0);
+        aim = robot_plan(&playbook.step(&world, world.time).0, id).kick_target;
+    }
+    aim
+}
+
 /// The keeper lined up at a ball at rest in our area keeps its clearance's aim when another
 /// way out becomes freer (an opponent walking into the first way but not onto it), where a
 /// keeper deciding afresh would turn to the other way: turning there, it circled the ball
@@ -534,12 +544,7 @@ fn while_they_have_the_ball_our_supporters_mark() {
 fn the_keeper_at_the_ball_keeps_its_clearance_aim() {
     let mut scene = Scene::new(Situation::Play, (-3.65, -0.34));
     let aim_after = |scene: &Scene, playbook: &mut Playbook, frames: usize, t0: f64| {
-        let mut aim = Vec2::zeros();
-        for k in 0..frames {
-            let world = scene.world(t0 + k as f64 / 60.0);
-            aim = robot_plan(&playbook.step(&world, world.time).0, 0).kick_target;
-        }
-        aim
+        kick_target_after(scene, playbook, 0, (frames, t0))
     };
     // Our keeper right behind the ball for a clearance down the right; the others away.
     scene.ours = vec![
@@ -566,5 +571,36 @@ fn the_keeper_at_the_ball_keeps_its_clearance_aim() {
     assert!(
         (kept - first).norm() < 1e-9,
         "the keeper at the ball keeps its aim: {kept:?} against {first:?}"
+    );
+}
+
+/// The attacker at the ball keeps its shot's aim while that side of the goal stays open, when
+/// their keeper's step makes the other side the wider one, where an attacker deciding afresh
+/// would aim there: the aim swinging between the posts sent the kicker round the ball again
+/// and again (in games, a kick came 1.8 s after the attacker reached the ball, median).
+#[test]
+fn the_attacker_at_the_ball_keeps_its_shots_aim_while_that_side_stays_open() {
+    let mut scene = Scene::new(Situation::Play, (3.0, 0.0));
+    let aim_after = |scene: &Scene, playbook: &mut Playbook, frames: usize, t0: f64| {
+        kick_target_after(scene, playbook, 5, (frames, t0))
+    };
+    // Our attacker right behind the ball, their keeper a little off the middle of the goal.
+    scene.ours[5] = (5, 2.8, 0.0);
+    scene.theirs[0] = (0, 4.3, 0.06);
+    let mut playbook = playbook();
+    let first = aim_after(&scene, &mut playbook, 10, 1.0);
+    // The keeper steps across: the other side is now the wider.
+    scene.theirs[0] = (0, 4.3, -0.06);
+    let kept = aim_after(&scene, &mut playbook, 10, 2.0);
+    let fresh = aim_after(&scene, &mut crate::play::tests::playbook(), 1, 2.0);
+    println!("first {first:?} kept {kept:?} fresh {fresh:?}");
+    assert!(first.x > 4.4 && first.y < 0.0, "a shot at the wider side: {first:?}");
+    assert!(
+        fresh.y > 0.0,
+        "afresh the attacker would aim at the other side: {fresh:?}"
+    );
+    assert!(
+        (kept - first).norm() < 1e-9,
+        "the attacker at the ball keeps its aim: {kept:?} against {first:?}"
     );
 }

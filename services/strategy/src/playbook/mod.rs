@@ -65,6 +65,8 @@ pub struct Memory {
     pub clear_aim: Option<Vec2>,
     /// Until when (stack time) open play defends: they had the ball.
     pub defending_until: f64,
+    /// The attacker's aim at a shot or a punt, kept from frame to frame near the ball.
+    pub attack_aim: Option<KeptAim>,
     pub seed: u64,
 }
 
@@ -76,6 +78,14 @@ impl Memory {
             .entry(id)
             .or_insert_with(|| PassSearch::new(seed ^ (u64::from(id) + 1).wrapping_mul(0x9e37_79b9_7f4a_7c15)))
     }
+}
+
+/// An attacker's aim kept from frame to frame: by whom, where, and whether at a shot.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct KeptAim {
+    pub robot: u8,
+    pub target: Vec2,
+    pub shot: bool,
 }
 
 #[derive(Clone)]
