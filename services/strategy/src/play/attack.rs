@@ -35,8 +35,10 @@ const REDIRECT_ANGLE: f64 = 1.0;
 const MOVING_BALL: f64 = 0.8;
 /// An attacker this near the ball (m) keeps its aim (`keep_aim`) ...
 const KEEP_AIM_NEAR: f64 = 0.5;
-/// ... a shot's while the target is this far (m) inside an open interval.
+/// ... a shot's while the target is this far (m) inside an open interval, and only an aim
+/// kept at most this long ago (s: a frame or two).
 const SHOT_EDGE_MARGIN: f64 = 0.03;
+const KEEP_AIM_GAP: f64 = 0.1;
 
 pub fn run(scene: &Scene, memory: &mut Memory, field: &[RobotState], debug: &mut Debug) -> Assignments {
     follow_pass(scene, memory, field);
@@ -319,12 +321,18 @@ fn keep_aim(scene: &Scene, memory: &mut Memory, robot: &RobotState, tactic: Tact
     let still_open = |kept: Vec2| aim == AimKind::Punt || shot_open(scene, robot, kept);
     let target = memory
         .attack_aim
-        .filter(|k| near && k.robot == robot.id && k.shot == (aim == AimKind::Shot) && still_open(k.target))
+        .filter(|k| {
+            // Last frame's only: an aim from before a stoppage (a punt at their goal kept
+            // into our indirect free kick) is not this kick's.
+            let fresh = scene.now - k.at < KEEP_AIM_GAP;
+            fresh && near && k.robot == robot.id && k.shot == (aim == AimKind::Shot) && still_open(k.target)
+        })
         .map_or(target, |k| k.target);
     memory.attack_aim = Some(KeptAim {
         robot: robot.id,
         target,
         shot: aim == AimKind::Shot,
+        at: scene.now,
     });
     Tactic::Kicker {
         target,

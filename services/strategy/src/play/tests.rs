@@ -577,7 +577,8 @@ fn the_keeper_at_the_ball_keeps_its_clearance_aim() {
 /// The attacker at the ball keeps its shot's aim while that side of the goal stays open, when
 /// their keeper's step makes the other side the wider one, where an attacker deciding afresh
 /// would aim there: the aim swinging between the posts sent the kicker round the ball again
-/// and again (in games, a kick came 1.8 s after the attacker reached the ball, median).
+/// and again (in games, a kick came 1.8 s after the attacker reached the ball, median). Only
+/// last frame's aim is kept, not one from before a gap.
 #[test]
 fn the_attacker_at_the_ball_keeps_its_shots_aim_while_that_side_stays_open() {
     let mut scene = Scene::new(Situation::Play, (3.0, 0.0));
@@ -589,11 +590,19 @@ fn the_attacker_at_the_ball_keeps_its_shots_aim_while_that_side_stays_open() {
     scene.theirs[0] = (0, 4.3, 0.06);
     let mut playbook = playbook();
     let first = aim_after(&scene, &mut playbook, 10, 1.0);
+    let mut stale = crate::play::tests::playbook();
+    aim_after(&scene, &mut stale, 10, 1.0);
     // The keeper steps across: the other side is now the wider.
     scene.theirs[0] = (0, 4.3, -0.06);
-    let kept = aim_after(&scene, &mut playbook, 10, 2.0);
+    let kept = aim_after(&scene, &mut playbook, 10, 1.0 + 10.0 / 60.0);
     let fresh = aim_after(&scene, &mut crate::play::tests::playbook(), 1, 2.0);
-    println!("first {first:?} kept {kept:?} fresh {fresh:?}");
+    // An aim from a second ago (before a stoppage) is not this kick's.
+    let after_a_gap = aim_after(&scene, &mut stale, 1, 2.0);
+    println!("first {first:?} kept {kept:?} fresh {fresh:?} after a gap {after_a_gap:?}");
+    assert!(
+        (after_a_gap - fresh).norm() < 1e-9,
+        "an old aim is not kept: {after_a_gap:?} against {fresh:?}"
+    );
     assert!(first.x > 4.4 && first.y < 0.0, "a shot at the wider side: {first:?}");
     assert!(
         fresh.y > 0.0,

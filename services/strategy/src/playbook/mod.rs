@@ -80,12 +80,14 @@ impl Memory {
     }
 }
 
-/// An attacker's aim kept from frame to frame: by whom, where, and whether at a shot.
+/// An attacker's aim kept from frame to frame: by whom, where, whether at a shot, and when
+/// (stack time).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct KeptAim {
     pub robot: u8,
     pub target: Vec2,
     pub shot: bool,
+    pub at: f64,
 }
 
 #[derive(Clone)]
