@@ -244,6 +244,55 @@ pub fn intercept_at(query: &InterceptQuery, t: f64) -> Option<Intercept> {
     }
 }
 
+/// A walk over candidates: ball times `from + k * step` for k = 1, 2, ... `steps` (s from
+/// now), and the robot's positions it may take.
+#[derive(Clone, Copy)]
+pub struct GridWalk<'a> {
+    pub from: f64,
+    pub step: f64,
+    pub steps: usize,
+    pub allowed: &'a dyn Fn(Vec2) -> bool,
+}
+
+/// The first candidate of the walk at an allowed position that `accept`s, its times in order
+/// while the ball is in the field (the walk ends at the first time it is not): what calling
+/// [`intercept_at`] at each time in turn finds, but with one setup for the whole walk, and
+/// with no slack computed (CalcMotion2D) for a position not allowed. A receiver's or a
+/// redirect's points inside our defense area are all refused, and the scans that refused
+/// them one CalcMotion2D each cost one robot 0.5 ms a frame.
+pub fn first_intercept_on_grid(
+    query: &InterceptQuery,
+    walk: &GridWalk<'_>,
+    accept: &mut dyn FnMut(&Intercept) -> bool,
+) -> Option<Intercept> {
+    match Setup::new(query)? {
+        // Every time gives the same candidate.
+        Setup::Slow(intercept) => (walk.steps > 0
+            && query.field.contains(intercept.ball_position)
+            && (walk.allowed)(intercept.position)
+            && accept(&intercept))
+        .then_some(intercept),
+        Setup::Moving(search) => {
+            for k in 1..=walk.steps {
+                let t = (walk.from + k as f64 * walk.step).max(0.0);
+                let ball = search.ball_at(t);
+                if !query.field.contains(ball) {
+                    return None;
+                }
+                let pose = search.pose(ball);
+                if !(walk.allowed)(pose.0) {
+                    continue;
+                }
+                let candidate = search.candidate_for(t, ball, pose);
+                if accept(&candidate) {
+                    return Some(candidate);
+                }
+            }
+            None
+        }
+    }
+}
+
 enum Setup<'a> {
     Slow(Intercept),
     Moving(Search<'a>),
@@ -458,7 +507,11 @@ impl Search<'_> {
     /// The pose and slack for ball time `t`.
     fn candidate(&self, t: f64) -> Intercept {
         let ball = self.ball_at(t);
-        let (position, orientation) = self.pose(ball);
+        self.candidate_for(t, ball, self.pose(ball))
+    }
+
+    /// The candidate for ball time `t`, the ball then at `ball` and the robot's pose against it.
+    fn candidate_for(&self, t: f64, ball: Vec2, (position, orientation): (Vec2, f64)) -> Intercept {
         Intercept {
             time: t,
             position,
@@ -921,6 +974,41 @@ mod tests {
         }
         eprintln!("step {step}: {feasible}/{cases} feasible, worst min-time error {worst_time} s, worst slack excess {worst_slack} s");
         (feasible, worst_time, worst_slack)
+    }
+
+    /// The grid walk finds what calling `intercept_at` at each time in turn finds, for several
+    /// slack thresholds and with some positions not allowed (it passes those over unevaluated,
+    /// never one that is accepted).
+    #[test]
+    fn a_walk_over_a_time_grid_finds_what_evaluating_each_time_finds() {
+        let mut rng = SplitMix64::new(0x9a1d_3a1c);
+        let (mut found, mut none) = (0, 0);
+        for case in 0..2000 {
+            let q = random_query(&mut rng);
+            let from = rng.uniform(-0.2, 1.0);
+            let forbidden = Vec2::new(rng.uniform(-6.0, 6.0), rng.uniform(-4.5, 4.5));
+            let allowed = |p: Vec2| (p - forbidden).norm() > 2.0;
+            let walk = GridWalk {
+                from,
+                step: FRAME,
+                steps: 240,
+                allowed: &allowed,
+            };
+            for min_slack in [-1.0, 0.0, 0.2, 0.6] {
+                let plain = (1..=walk.steps)
+                    .map(|k| intercept_at(&q, walk.from + k as f64 * walk.step))
+                    .take_while(|c| c.is_some_and(|c| q.field.contains(c.ball_position)))
+                    .flatten()
+                    .filter(|c| allowed(c.position))
+                    .find(|c| c.slack >= min_slack);
+                let walked = first_intercept_on_grid(&q, &walk, &mut |c| c.slack >= min_slack);
+                assert_eq!(walked, plain, "case {case}, min slack {min_slack}");
+                found += usize::from(plain.is_some());
+                none += usize::from(plain.is_none());
+            }
+        }
+        // Both outcomes are exercised.
+        assert!(found > 1000 && none > 1000, "{found} found, {none} none");
     }
 
     #[test]

@@ -23,8 +23,8 @@ use domain::ball::BallModel;
 use domain::calc_motion::MotionLimits;
 use domain::geometry::{wrap_angle, Pose};
 use domain::intercept::{
-    intercept_at, max_slack_intercept, min_time_intercept, FieldRect, Intercept, InterceptKind, InterceptQuery,
-    MovingBall, FRAME, KICKER_OFFSET,
+    first_intercept_on_grid, intercept_at, max_slack_intercept, min_time_intercept, FieldRect, GridWalk, Intercept,
+    InterceptKind, InterceptQuery, MovingBall, FRAME, KICKER_OFFSET,
 };
 use domain::{BallState, Field, RobotState, Vec2};
 
@@ -177,18 +177,17 @@ fn earliest_with_slack(query: &InterceptQuery, allowed: &dyn Fn(Vec2) -> bool) -
     if enough(&first) && allowed(first.position) {
         return Some(first);
     }
-    let scan = || {
-        (1..=SLACK_SCAN_STEPS)
-            .map(|k| intercept_at(query, first.time + k as f64 * FRAME))
-            .take_while(|c| c.is_some_and(|c| query.field.contains(c.ball_position)))
-            .flatten()
-            .filter(|c| allowed(c.position))
+    // The frames after the first intercept, while the ball is in the field.
+    let walk = GridWalk {
+        from: first.time,
+        step: FRAME,
+        steps: SLACK_SCAN_STEPS,
+        allowed,
     };
-    scan()
-        .find(enough)
+    first_intercept_on_grid(query, &walk, &mut |c| enough(c))
         .or_else(|| max_slack_intercept(query).filter(|c| allowed(c.position)))
         .or_else(|| Some(first).filter(|c| allowed(c.position)))
-        .or_else(|| scan().find(|c| c.slack >= 0.0))
+        .or_else(|| first_intercept_on_grid(query, &walk, &mut |c| c.slack >= 0.0))
 }
 
 /// How a receiver on the ball's path gives way to the ball.
