@@ -318,9 +318,7 @@ fn obstacles(robot: &RobotState, world: &World, rules: &Rules, avoid_ball: bool)
     }
     Obstacles {
         discs,
-        boxes: rules::forbidden_areas(robot, world)
-            .chain(rules::goal_walls_grown(robot, world, rules::GOAL_WALL_PATH_MARGIN))
-            .collect(),
+        boxes: rules::keep_out_boxes(robot, world, rules::DEFENSE_PATH_MARGIN, rules::GOAL_WALL_PATH_MARGIN),
         region: Some(rules::allowed_region(world)),
     }
 }
@@ -707,9 +705,7 @@ fn kick_way(robot: &RobotState, plan: &RobotPlan, ball_state: &BallState, world:
     let others: Vec<Vec2> = other_robots(robot, world).map(|o| o.pos).collect();
     // Where trajectories may go: inside the walls' margin, out of the areas it may not enter.
     let (low, high) = rules::allowed_region(world);
-    let areas: Vec<(Vec2, Vec2)> = rules::forbidden_areas(robot, world)
-        .chain(rules::goal_walls_grown(robot, world, rules::GOAL_WALL_PATH_MARGIN))
-        .collect();
+    let areas = rules::keep_out_boxes(robot, world, rules::DEFENSE_PATH_MARGIN, rules::GOAL_WALL_PATH_MARGIN);
     let within = |p: Vec2, (a, b): (Vec2, Vec2)| p.x > a.x && p.x < b.x && p.y > a.y && p.y < b.y;
     let out_of_areas = |p: Vec2| !areas.iter().any(|&area| within(p, area));
     let reachable = |p: Vec2, inset: f64, clearance: f64| {
@@ -834,9 +830,7 @@ fn drive(robot: &RobotState, aim: &Aim, frame: &Frame<'_>, state: &MotionState) 
     };
     let velocity = avoidance::keep_clear(robot.pos, velocity, &obstacles.discs, floor);
     // ... and none into an area it may not enter (its hull, with a centimetre to spare).
-    let areas: Vec<_> = rules::forbidden_areas_grown(robot, world, ROBOT_RADIUS + 0.01)
-        .chain(rules::goal_walls_grown(robot, world, ROBOT_RADIUS))
-        .collect();
+    let areas = rules::keep_out_boxes(robot, world, ROBOT_RADIUS + 0.01, ROBOT_RADIUS);
     let velocity = avoidance::keep_out(robot.pos, velocity, &areas, limits.max_accel, dt);
     let velocity = if velocity.norm() > limits.max_speed {
         velocity.normalize() * limits.max_speed

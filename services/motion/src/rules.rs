@@ -212,6 +212,20 @@ pub fn goal_walls_grown(robot: &RobotState, world: &World, m: f64) -> impl Itera
     })
 }
 
+/// At most this many boxes keep a robot out: two defense areas, or one and our goal's walls.
+const MAX_KEEP_OUT_BOXES: usize = 4;
+
+/// The boxes (min, max) the robot's centre must keep out of: the defense areas it may not
+/// enter grown by `area_margin`, our goal's walls by `wall_margin` (m). In a vector sized up
+/// front: collected from the chained iterators it grew once per robot, three times a frame,
+/// and the reallocations were 8 % of motion's instructions.
+pub fn keep_out_boxes(robot: &RobotState, world: &World, area_margin: f64, wall_margin: f64) -> Vec<(Vec2, Vec2)> {
+    let mut boxes = Vec::with_capacity(MAX_KEEP_OUT_BOXES);
+    boxes.extend(forbidden_areas_grown(robot, world, area_margin));
+    boxes.extend(goal_walls_grown(robot, world, wall_margin));
+    boxes
+}
+
 /// The rectangle the robot's centre must stay in (the walls).
 pub fn allowed_region(world: &World) -> (Vec2, Vec2) {
     let field = &world.field;
