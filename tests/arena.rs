@@ -296,3 +296,26 @@ fn a_ball_resting_in_our_area_is_cleared_by_the_keeper() {
         "playbook {playbook}, baseline {baseline}"
     );
 }
+
+/// Tactic detection graded against the scripted team's true tactics on a few trials of our
+/// free kick (`cargo bench -p benches --bench tactic_detection` plays 200 a personality): the
+/// keeper is always found, and so is the wall once it stands in its place.
+#[test]
+fn tactic_detection_finds_their_keeper_and_wall_at_our_free_kick() {
+    let mut total = arena::Agreement::default();
+    for seed in 1..=3 {
+        let mut setup = game(seed, 6.0, Side::Scripted(Personality::Balanced));
+        setup.scenario = Some(Scenario::OurFreeKick);
+        let agreement =
+            arena::tactic_agreement(&setup, strategy::evaluation::tactics::TacticModels::default()).unwrap();
+        total.add(&agreement);
+    }
+    let rate = |tally: &std::collections::BTreeMap<&str, (usize, usize)>, name: &str| {
+        let (agree, n) = tally.get(name).copied().unwrap_or((0, 0));
+        assert!(n > 100, "{name}: {n} samples");
+        agree as f64 / n as f64
+    };
+    println!("{total:?}");
+    assert!(rate(&total.per_tactic, "goalkeeper") > 0.95, "{total:?}");
+    assert!(rate(&total.settled, "wall") > 0.9, "{total:?}");
+}

@@ -8,11 +8,13 @@
 //! - `events`: touches, kicks (passes, shots, clearances), how passes ended, goals, balls out,
 //!   collisions and the referee's commands, all read from the simulator's truth.
 
+pub mod detection;
 pub mod events;
 pub mod game;
 pub mod scenario;
 pub mod stack;
 
+pub use detection::{tactic_agreement, Agreement};
 pub use events::{Event, KickKind, Observer, PassEnd, SetPieceEnd, SetPieceKind, TeamStats};
 pub use game::{play, play_observing, play_watching, GameError, GameRecord, GameSetup, Side};
 pub use scenario::Scenario;

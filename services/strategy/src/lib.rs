@@ -13,6 +13,8 @@ pub mod playbook;
 /// The process adapter: iceoryx2, sockets and the stage loop around this library's logic.
 pub mod process;
 pub mod tactic;
+#[cfg(test)]
+mod test_world;
 
 use domain::calc_motion::MotionLimits;
 use domain::{Plan, World};

@@ -1,31 +1,13 @@
 use super::*;
 use domain::game::TeamGame;
-use domain::BallState;
 
 fn scene(situation: Situation, ball: Vec2, ours: &[(u8, f64, f64)]) -> World {
-    World {
-        time: 1.0,
-        ball: Some(BallState {
-            pos: ball,
-            ..BallState::default()
-        }),
-        ours: ours
-            .iter()
-            .map(|&(id, x, y)| RobotState {
-                id,
-                pos: Vec2::new(x, y),
-                ..RobotState::default()
-            })
-            .collect(),
-        theirs: vec![],
-        game: TeamGame {
-            situation,
-            ..TeamGame::default()
-        },
-        field: Field::division_b(),
-        stale: false,
-        ..World::default()
-    }
+    let mut world = crate::test_world::world(ball, ours, &[]);
+    world.game = TeamGame {
+        situation,
+        ..TeamGame::default()
+    };
+    world
 }
 
 fn plan_of(world: &World, id: u8) -> RobotPlan {

@@ -844,9 +844,9 @@ fn keeper_race(scene: &PassScene, x: Vec2, target: Vec2) -> f64 {
 }
 
 /// An axis-aligned box as (min corner, max corner).
-type Box2 = (Vec2, Vec2);
+pub(crate) type Box2 = (Vec2, Vec2);
 
-fn their_defense_area(field: &Field) -> Box2 {
+pub(crate) fn their_defense_area(field: &Field) -> Box2 {
     let (x, half) = (field.half_length(), field.defense_width / 2.0);
     (Vec2::new(x - field.defense_depth, -half), Vec2::new(x, half))
 }
@@ -857,7 +857,7 @@ fn our_defense_area(field: &Field) -> Box2 {
 }
 
 /// The distance from `p` to the box, negative inside (minus the depth).
-fn signed_distance_to_box(p: Vec2, (min, max): Box2) -> f64 {
+pub(crate) fn signed_distance_to_box(p: Vec2, (min, max): Box2) -> f64 {
     let dx = (min.x - p.x).max(p.x - max.x);
     let dy = (min.y - p.y).max(p.y - max.y);
     if dx <= 0.0 && dy <= 0.0 {
@@ -874,12 +874,12 @@ fn usable(robot: &RobotState) -> Option<(Vec2, Vec2)> {
     is_finite(robot.pos).then_some((robot.pos, vel))
 }
 
-fn is_finite(p: Vec2) -> bool {
+pub(crate) fn is_finite(p: Vec2) -> bool {
     p.x.is_finite() && p.y.is_finite()
 }
 
 /// 1 / (1 + e^-z), with NaN (a race between two unknowns) taken as lost: 0.
-fn logistic(z: f64) -> f64 {
+pub(crate) fn logistic(z: f64) -> f64 {
     if z.is_nan() {
         0.0
     } else {
