@@ -1,6 +1,6 @@
 use super::{finite, FrameHeader};
 use crate::MAX_ROBOTS;
-use domain::debug::{PassShown, Role, ShotShown, StrategyDebug};
+use domain::debug::{OpponentTactic, PassShown, Role, ShotShown, StrategyDebug, TacticOdds, TacticShown};
 use domain::Vec2;
 use iceoryx2::prelude::ZeroCopySend;
 
@@ -56,11 +56,31 @@ pub struct PassSampleFrame {
     pub value: f64,
 }
 
+/// One opponent's tactic odds (seed 4.1) and the tactic detected.
+#[derive(Debug, Clone, Copy, Default, PartialEq, ZeroCopySend)]
+#[repr(C)]
+pub struct TacticFrame {
+    pub id: u8,
+    /// 0 none, 1 goalkeeper, 2 primary defense, 3 mark (of `marked`), 4 wall.
+    pub detected: u8,
+    /// Our robot the best mark follows, `NO_ROBOT` for none.
+    pub marked: u8,
+    pub _reserved: [u8; 5],
+    pub goalkeeper: f64,
+    pub primary_defense: f64,
+    pub mark: f64,
+    pub wall: f64,
+}
+
+/// `TacticFrame::marked` when no robot of ours is marked.
+pub const NO_ROBOT: u8 = u8::MAX;
+
 /// What strategy decided besides the plan (strategy -> viewers), team-relative: roles, the
-/// pass under way and its schedule, the pass locations sampled, the attacker's shot.
+/// pass under way and its schedule, the pass locations sampled, the attacker's shot, each
+/// opponent's tactic. v2: the tactics.
 #[derive(Debug, Clone, Copy, PartialEq, ZeroCopySend)]
 #[repr(C)]
-#[type_name("ssl.StrategyDebugFrame.v1")]
+#[type_name("ssl.StrategyDebugFrame.v2")]
 pub struct StrategyDebugFrame {
     pub header: FrameHeader,
     /// World time the decisions were made for.
@@ -69,10 +89,13 @@ pub struct StrategyDebugFrame {
     pub sample_count: u32,
     pub has_pass: u32,
     pub has_shot: u32,
+    pub tactic_count: u32,
+    pub _reserved: u32,
     pub roles: [RoleFrame; MAX_ROBOTS],
     pub pass: PassFrame,
     pub shot: ShotFrame,
     pub samples: [PassSampleFrame; MAX_PASS_SAMPLES],
+    pub tactics: [TacticFrame; MAX_ROBOTS],
 }
 
 impl Default for StrategyDebugFrame {
@@ -84,10 +107,13 @@ impl Default for StrategyDebugFrame {
             sample_count: 0,
             has_pass: 0,
             has_shot: 0,
+            tactic_count: 0,
+            _reserved: 0,
             roles: [RoleFrame::default(); MAX_ROBOTS],
             pass: PassFrame::default(),
             shot: ShotFrame::default(),
             samples: [PassSampleFrame::default(); MAX_PASS_SAMPLES],
+            tactics: [TacticFrame::default(); MAX_ROBOTS],
         }
     }
 }
@@ -119,18 +145,51 @@ pin_layout!(ShotFrame, size 56, {
     chance: 48,
 });
 pin_layout!(PassSampleFrame, size 24, { x: 0, y: 8, value: 16 });
-pin_layout!(StrategyDebugFrame, size 48 + 4 * MAX_ROBOTS + 80 + 56 + 24 * MAX_PASS_SAMPLES, {
+pin_layout!(TacticFrame, size 40, {
+    id: 0,
+    detected: 1,
+    marked: 2,
+    _reserved: 3,
+    goalkeeper: 8,
+    primary_defense: 16,
+    mark: 24,
+    wall: 32,
+});
+pin_layout!(StrategyDebugFrame, size 56 + 4 * MAX_ROBOTS + 80 + 56 + 24 * MAX_PASS_SAMPLES + 40 * MAX_ROBOTS, {
     header: 0,
     time: 24,
     role_count: 32,
     sample_count: 36,
     has_pass: 40,
     has_shot: 44,
-    roles: 48,
-    pass: 48 + 4 * MAX_ROBOTS,
-    shot: 48 + 4 * MAX_ROBOTS + 80,
-    samples: 48 + 4 * MAX_ROBOTS + 136,
+    tactic_count: 48,
+    _reserved: 52,
+    roles: 56,
+    pass: 56 + 4 * MAX_ROBOTS,
+    shot: 56 + 4 * MAX_ROBOTS + 80,
+    samples: 56 + 4 * MAX_ROBOTS + 136,
+    tactics: 56 + 4 * MAX_ROBOTS + 136 + 24 * MAX_PASS_SAMPLES,
 });
+
+fn tactic_code(tactic: Option<OpponentTactic>) -> (u8, u8) {
+    match tactic {
+        None => (0, NO_ROBOT),
+        Some(OpponentTactic::Goalkeeper) => (1, NO_ROBOT),
+        Some(OpponentTactic::PrimaryDefense) => (2, NO_ROBOT),
+        Some(OpponentTactic::Mark(id)) => (3, id),
+        Some(OpponentTactic::Wall) => (4, NO_ROBOT),
+    }
+}
+
+fn tactic_from_code(code: u8, marked: u8) -> Option<OpponentTactic> {
+    match code {
+        1 => Some(OpponentTactic::Goalkeeper),
+        2 => Some(OpponentTactic::PrimaryDefense),
+        3 => Some(OpponentTactic::Mark(marked)),
+        4 => Some(OpponentTactic::Wall),
+        _ => None,
+    }
+}
 
 fn role_code(role: Role) -> (u8, u8) {
     match role {
@@ -203,6 +262,24 @@ impl StrategyDebugFrame {
                 kicked_at: p.kicked_at.unwrap_or(0.0),
             };
         }
+        for (slot, t) in f.tactics.iter_mut().zip(&debug.tactics) {
+            let (detected, marked) = tactic_code(t.detected);
+            *slot = TacticFrame {
+                id: t.id,
+                detected,
+                marked: if detected == 3 {
+                    marked
+                } else {
+                    t.odds.marked.unwrap_or(NO_ROBOT)
+                },
+                _reserved: [0; 5],
+                goalkeeper: t.odds.goalkeeper,
+                primary_defense: t.odds.primary_defense,
+                mark: t.odds.mark,
+                wall: t.odds.wall,
+            };
+        }
+        f.tactic_count = debug.tactics.len().min(MAX_ROBOTS) as u32;
         if let Some(s) = &debug.shot {
             f.has_shot = 1;
             f.shot = ShotFrame {
@@ -254,11 +331,26 @@ impl From<&StrategyDebugFrame> for StrategyDebug {
             total_open_angle: finite(s.total_open_angle),
             chance: finite(s.chance),
         });
+        let tactics = f.tactics[..(f.tactic_count as usize).min(MAX_ROBOTS)]
+            .iter()
+            .map(|t| TacticShown {
+                id: t.id,
+                odds: TacticOdds {
+                    goalkeeper: finite(t.goalkeeper),
+                    primary_defense: finite(t.primary_defense),
+                    mark: finite(t.mark),
+                    marked: (t.marked != NO_ROBOT).then_some(t.marked),
+                    wall: finite(t.wall),
+                },
+                detected: tactic_from_code(t.detected, t.marked),
+            })
+            .collect();
         StrategyDebug {
             roles,
             pass,
             pass_samples,
             shot,
+            tactics,
         }
     }
 }
@@ -299,6 +391,33 @@ mod tests {
                 total_open_angle: 0.3,
                 chance: 0.6,
             }),
+            tactics: vec![
+                TacticShown {
+                    id: 0,
+                    odds: TacticOdds {
+                        goalkeeper: 0.9,
+                        marked: Some(3),
+                        mark: 0.1,
+                        ..TacticOdds::default()
+                    },
+                    detected: Some(OpponentTactic::Goalkeeper),
+                },
+                TacticShown {
+                    id: 4,
+                    odds: TacticOdds {
+                        mark: 0.7,
+                        marked: Some(6),
+                        wall: 0.2,
+                        ..TacticOdds::default()
+                    },
+                    detected: Some(OpponentTactic::Mark(6)),
+                },
+                TacticShown {
+                    id: 5,
+                    odds: TacticOdds::default(),
+                    detected: None,
+                },
+            ],
         };
         let frame = StrategyDebugFrame::new(FrameHeader::default(), 9.0, &debug);
         assert_eq!(StrategyDebug::from(&frame), debug);

@@ -106,7 +106,11 @@ pub fn tactic_agreement(setup: &GameSetup, models: TacticModels) -> Result<Agree
             return;
         }
         last_world = world.time;
-        let detected: BTreeMap<u8, Option<OpponentTactic>> = detector.update(world, world.time).into_iter().collect();
+        let detected: BTreeMap<u8, Option<OpponentTactic>> = detector
+            .update(world, world.time)
+            .into_iter()
+            .map(|t| (t.id, t.detected))
+            .collect();
         for (id, tactic) in sim.opponent_tactics() {
             let Some(seen) = u8::try_from(id).ok().and_then(|id| detected.get(&id)) else {
                 continue;

@@ -1,6 +1,7 @@
 //! What strategy decided besides the plan, as plain data for a viewer: each robot's role, the
 //! pass under way with its schedule (seed 3.2), the pass locations sampled and their values
-//! (the seed's figure 2), the attacker's shot and its open angle (figure 3).
+//! (the seed's figure 2), the attacker's shot and its open angle (figure 3), each opponent's
+//! detected tactic with the odds of each (figure 5).
 
 use crate::Vec2;
 
@@ -49,6 +50,88 @@ pub struct ShotShown {
     pub chance: f64,
 }
 
+/// A tactic an opponent may be running.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum OpponentTactic {
+    Goalkeeper,
+    PrimaryDefense,
+    /// Following our robot with this id.
+    Mark(u8),
+    Wall,
+}
+
+impl OpponentTactic {
+    /// Goalkeeper and primary defense follow the ball; mark and wall follow our robots.
+    pub fn follows_ball(self) -> bool {
+        matches!(self, OpponentTactic::Goalkeeper | OpponentTactic::PrimaryDefense)
+    }
+}
+
+/// How well each tactic explains one opponent's place: goalkeeper, primary defense, mark (and
+/// of which of our robots), wall; each in [0, 1].
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct TacticOdds {
+    pub goalkeeper: f64,
+    pub primary_defense: f64,
+    pub mark: f64,
+    pub marked: Option<u8>,
+    pub wall: f64,
+}
+
+impl TacticOdds {
+    /// The tactic with the highest probability, if it clears `threshold`.
+    pub fn detected(&self, threshold: f64) -> Option<OpponentTactic> {
+        let candidates = [
+            (self.goalkeeper, Some(OpponentTactic::Goalkeeper)),
+            (self.primary_defense, Some(OpponentTactic::PrimaryDefense)),
+            (self.mark, self.marked.map(OpponentTactic::Mark)),
+            (self.wall, Some(OpponentTactic::Wall)),
+        ];
+        candidates
+            .into_iter()
+            .filter(|(p, tactic)| *p > threshold && tactic.is_some())
+            .max_by(|a, b| a.0.total_cmp(&b.0))
+            .and_then(|(_, tactic)| tactic)
+    }
+
+    /// Each tactic's better odds of the two (the mark's with its robot).
+    pub fn max(&self, other: &TacticOdds) -> TacticOdds {
+        let (mark, marked) = if other.mark > self.mark {
+            (other.mark, other.marked)
+        } else {
+            (self.mark, self.marked)
+        };
+        TacticOdds {
+            goalkeeper: self.goalkeeper.max(other.goalkeeper),
+            primary_defense: self.primary_defense.max(other.primary_defense),
+            mark,
+            marked,
+            wall: self.wall.max(other.wall),
+        }
+    }
+
+    /// These odds moved toward `new` by `weight` (0: unchanged, 1: `new`); the marked robot is
+    /// the new one.
+    pub fn blend(&self, new: &TacticOdds, weight: f64) -> TacticOdds {
+        let mix = |old: f64, new: f64| old + (new - old) * weight;
+        TacticOdds {
+            goalkeeper: mix(self.goalkeeper, new.goalkeeper),
+            primary_defense: mix(self.primary_defense, new.primary_defense),
+            mark: mix(self.mark, new.mark),
+            marked: new.marked,
+            wall: mix(self.wall, new.wall),
+        }
+    }
+}
+
+/// One opponent's odds for each tactic and the tactic detected (the seed's figure 5 as data).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TacticShown {
+    pub id: u8,
+    pub odds: TacticOdds,
+    pub detected: Option<OpponentTactic>,
+}
+
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct StrategyDebug {
     pub roles: Vec<(u8, Role)>,
@@ -56,4 +139,6 @@ pub struct StrategyDebug {
     /// Pass locations sampled this frame and their values.
     pub pass_samples: Vec<(Vec2, f64)>,
     pub shot: Option<ShotShown>,
+    /// Every opponent's tactic odds and detection (seed 4.1).
+    pub tactics: Vec<TacticShown>,
 }

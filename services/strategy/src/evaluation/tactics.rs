@@ -13,26 +13,10 @@
 //! world and the time come in, the smoothed probabilities are the only state.
 
 use super::pass::{is_finite, logistic, signed_distance_to_box, their_defense_area};
+pub use domain::debug::{OpponentTactic, TacticOdds, TacticShown};
 use domain::geometry::{cross, distance_to_segment};
 use domain::{RobotState, Vec2, World};
 use std::collections::BTreeMap;
-
-/// A tactic an opponent may be running.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum OpponentTactic {
-    Goalkeeper,
-    PrimaryDefense,
-    /// Following our robot with this id.
-    Mark(u8),
-    Wall,
-}
-
-impl OpponentTactic {
-    /// Goalkeeper and primary defense follow the ball; mark and wall follow our robots.
-    pub fn follows_ball(self) -> bool {
-        matches!(self, OpponentTactic::Goalkeeper | OpponentTactic::PrimaryDefense)
-    }
-}
 
 /// The models' shapes (m) and the thresholds alpha_t.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -79,63 +63,6 @@ impl Default for TacticModels {
             threshold: 0.3,
             smoothing: 0.1,
             lookahead: 0.5,
-        }
-    }
-}
-
-/// How well each tactic explains one opponent's place: goalkeeper, primary defense, mark (and
-/// of which of our robots), wall; each in [0, 1].
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct TacticOdds {
-    pub goalkeeper: f64,
-    pub primary_defense: f64,
-    pub mark: f64,
-    pub marked: Option<u8>,
-    pub wall: f64,
-}
-
-impl TacticOdds {
-    /// The tactic with the highest probability, if it clears `threshold`.
-    pub fn detected(&self, threshold: f64) -> Option<OpponentTactic> {
-        let candidates = [
-            (self.goalkeeper, Some(OpponentTactic::Goalkeeper)),
-            (self.primary_defense, Some(OpponentTactic::PrimaryDefense)),
-            (self.mark, self.marked.map(OpponentTactic::Mark)),
-            (self.wall, Some(OpponentTactic::Wall)),
-        ];
-        candidates
-            .into_iter()
-            .filter(|(p, tactic)| *p > threshold && tactic.is_some())
-            .max_by(|a, b| a.0.total_cmp(&b.0))
-            .and_then(|(_, tactic)| tactic)
-    }
-
-    /// Each tactic's better odds of the two (the mark's with its robot).
-    fn max(&self, other: &TacticOdds) -> TacticOdds {
-        let (mark, marked) = if other.mark > self.mark {
-            (other.mark, other.marked)
-        } else {
-            (self.mark, self.marked)
-        };
-        TacticOdds {
-            goalkeeper: self.goalkeeper.max(other.goalkeeper),
-            primary_defense: self.primary_defense.max(other.primary_defense),
-            mark,
-            marked,
-            wall: self.wall.max(other.wall),
-        }
-    }
-
-    /// These odds moved toward `new` by `weight` (0: unchanged, 1: `new`); the marked robot is
-    /// the new one.
-    fn blend(&self, new: &TacticOdds, weight: f64) -> TacticOdds {
-        let mix = |old: f64, new: f64| old + (new - old) * weight;
-        TacticOdds {
-            goalkeeper: mix(self.goalkeeper, new.goalkeeper),
-            primary_defense: mix(self.primary_defense, new.primary_defense),
-            mark: mix(self.mark, new.mark),
-            marked: new.marked,
-            wall: mix(self.wall, new.wall),
         }
     }
 }
@@ -223,9 +150,10 @@ impl TacticDetector {
         }
     }
 
-    /// Takes in the world at time `now` (s) and gives each opponent seen its detected tactic.
-    /// The first frame, or one after a gap of a second or more, starts the smoothing afresh.
-    pub fn update(&mut self, world: &World, now: f64) -> Vec<(u8, Option<OpponentTactic>)> {
+    /// Takes in the world at time `now` (s) and gives each opponent seen its smoothed odds and
+    /// detected tactic. The first frame, or one after a gap of a second or more, starts the
+    /// smoothing afresh.
+    pub fn update(&mut self, world: &World, now: f64) -> Vec<TacticShown> {
         let dt = self.last.map_or(f64::INFINITY, |t| now - t);
         self.last = Some(now);
         let fresh = !(0.0..1.0).contains(&dt);
@@ -247,7 +175,11 @@ impl TacticDetector {
                     _ => now_odds,
                 };
                 self.odds.insert(r.id, odds);
-                (r.id, odds.detected(models.threshold))
+                TacticShown {
+                    id: r.id,
+                    odds,
+                    detected: odds.detected(models.threshold),
+                }
             })
             .collect()
     }
@@ -351,7 +283,8 @@ mod tests {
         let mut detector = TacticDetector::new(TacticModels::default());
         let wall = BALL + toward_goal(BALL) * 0.65;
         let far = Vec2::new(-2.0, 2.5);
-        let detected = |d: &mut TacticDetector, at: Vec2, t: f64| d.update(&world(BALL, &OURS, &[(4, at)]), t)[0].1;
+        let detected =
+            |d: &mut TacticDetector, at: Vec2, t: f64| d.update(&world(BALL, &OURS, &[(4, at)]), t)[0].detected;
         assert_eq!(detected(&mut detector, far, 0.0), None);
         assert_eq!(detected(&mut detector, wall, 1.0 / 60.0), None, "one frame at the wall");
         assert_eq!(detected(&mut detector, far, 2.0 / 60.0), None);

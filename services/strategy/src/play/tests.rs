@@ -613,3 +613,20 @@ fn the_attacker_at_the_ball_keeps_its_shots_aim_while_that_side_stays_open() {
         "the attacker at the ball keeps its aim: {kept:?} against {first:?}"
     );
 }
+
+/// Every frame's debug shows each opponent's tactic odds and detection (the seed's figure 5
+/// as data): here their keeper in its area on the ball's line to the goal.
+#[test]
+fn the_debug_shows_each_opponents_detected_tactic() {
+    let scene = Scene::new(Situation::Play, (2.0, 0.0));
+    let mut playbook = playbook();
+    let world = scene.world(1.0);
+    let (_, debug) = playbook.step(&world, world.time);
+    assert_eq!(debug.tactics.len(), scene.theirs.len(), "{:?}", debug.tactics);
+    let keeper = debug.tactics.iter().find(|t| t.id == 0).expect("their keeper");
+    assert_eq!(
+        keeper.detected,
+        Some(domain::debug::OpponentTactic::Goalkeeper),
+        "{keeper:?}"
+    );
+}

@@ -7,6 +7,7 @@ pub mod roles;
 pub mod scene;
 
 use crate::evaluation::pass::PassSearch;
+use crate::evaluation::tactics::TacticDetector;
 use crate::play;
 use crate::tactic::{self, PlacerStep, Tactic};
 use crate::Debug;
@@ -67,6 +68,8 @@ pub struct Memory {
     pub defending_until: f64,
     /// The attacker's aim at a shot or a punt, kept from frame to frame near the ball.
     pub attack_aim: Option<KeptAim>,
+    /// Each opponent's tactic (seed 4.1), smoothed over frames.
+    pub tactics: TacticDetector,
     pub seed: u64,
 }
 
@@ -130,6 +133,7 @@ impl Playbook {
             .filter_map(|(id, _, t)| scene.robot(*id).map(|r| tactic::plan(r, t, &scene)))
             .collect();
         debug.roles = assigned.iter().map(|&(id, role, _)| (id, role)).collect();
+        debug.tactics = self.memory.tactics.update(world, now);
         debug.pass = self.memory.pass.map(|p| PassShown {
             passer: p.passer,
             receiver: p.receiver,
