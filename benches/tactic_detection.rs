@@ -22,7 +22,7 @@ fn main() {
         date(),
         config.simulator.preset
     );
-    println!("Samples: every world before the kick (all), and those where the robot moved under 0.3 m/s (in place).\n");
+    println!("Samples: every world before the kick (all), and those where the robot moved under 0.3 m/s (still).\n");
     println!("| personality, samples | goalkeeper | primary defense | mark (the same robot of ours) | wall | none of the four, detected as one |");
     println!("|---|---|---|---|---|---|");
     let rate = |(agree, n): (usize, usize)| {
@@ -55,7 +55,7 @@ fn main() {
         }) {
             total.add(&agreement);
         }
-        for (samples, tally) in [("all", &total.per_tactic), ("in place", &total.settled)] {
+        for (samples, tally) in [("all", &total.per_tactic), ("still", &total.settled)] {
             let of = |name: &str| tally.get(name).copied().unwrap_or((0, 0));
             println!(
                 "| `{}`, {samples} | {} | {} | {} | {} | {} |",
@@ -71,7 +71,7 @@ fn main() {
             *confusion.entry(*key).or_insert(0) += n;
         }
     }
-    println!("\nWhat was detected for robots in place, every personality together (samples):\n");
+    println!("\nWhat was detected for robots standing still, every personality together (samples):\n");
     println!("| true tactic | detected | samples |");
     println!("|---|---|---|");
     for ((truth, seen), n) in &confusion {

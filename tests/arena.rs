@@ -299,7 +299,8 @@ fn a_ball_resting_in_our_area_is_cleared_by_the_keeper() {
 
 /// Tactic detection graded against the scripted team's true tactics on a few trials of our
 /// free kick (`cargo bench -p benches --bench tactic_detection` plays 200 a personality): the
-/// keeper is always found, and so is the wall once it stands in its place.
+/// keeper is found in more than 95 % of the worlds, and the wall in more than 90 % of those
+/// where it stands still.
 #[test]
 fn tactic_detection_finds_their_keeper_and_wall_at_our_free_kick() {
     let mut total = arena::Agreement::default();

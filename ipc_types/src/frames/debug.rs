@@ -417,9 +417,28 @@ mod tests {
                     odds: TacticOdds::default(),
                     detected: None,
                 },
+                TacticShown {
+                    id: 6,
+                    odds: TacticOdds {
+                        primary_defense: 0.8,
+                        ..TacticOdds::default()
+                    },
+                    detected: Some(OpponentTactic::PrimaryDefense),
+                },
+                TacticShown {
+                    id: 7,
+                    odds: TacticOdds {
+                        wall: 0.6,
+                        ..TacticOdds::default()
+                    },
+                    detected: Some(OpponentTactic::Wall),
+                },
             ],
         };
         let frame = StrategyDebugFrame::new(FrameHeader::default(), 9.0, &debug);
+        // The codes as the frame documents them (a swap both ways would round-trip).
+        let codes: Vec<(u8, u8)> = frame.tactics[..5].iter().map(|t| (t.detected, t.marked)).collect();
+        assert_eq!(codes, [(1, 3), (3, 6), (0, NO_ROBOT), (2, NO_ROBOT), (4, NO_ROBOT)]);
         assert_eq!(StrategyDebug::from(&frame), debug);
         // Samples beyond the capacity are left out, not wrapped.
         let many = StrategyDebug {

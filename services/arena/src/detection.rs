@@ -15,11 +15,12 @@ use strategy::evaluation::tactics::{OpponentTactic, TacticDetector, TacticModels
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct Agreement {
     pub per_tactic: BTreeMap<&'static str, (usize, usize)>,
-    /// The same over the samples where the robot stood nearly still (in its place).
+    /// The same over the samples where the robot stood nearly still (mostly at its place; one
+    /// still at its STOP spot just after the command counts too).
     pub settled: BTreeMap<&'static str, (usize, usize)>,
     pub others: (usize, usize),
-    /// (true tactic, detected: a tactic's name, "mark, another robot" or "none") -> samples in
-    /// place.
+    /// (true tactic, detected: a tactic's name, "mark, another robot" or "none") -> samples
+    /// standing still.
     pub confusion: BTreeMap<(&'static str, &'static str), usize>,
 }
 
@@ -54,7 +55,7 @@ fn expected(tactic: Tactic) -> Option<(&'static str, OpponentTactic)> {
     }
 }
 
-/// A robot slower than this (m/s) stands in its place.
+/// A robot slower than this (m/s) stands still.
 const SETTLED_SPEED: f64 = 0.3;
 
 /// The scripted team's colour against our stack's.

@@ -137,8 +137,9 @@ fn mark_odds(p: Vec2, robot: &RobotState, ball: Vec2, goal: Vec2, models: &Tacti
 #[derive(Debug, Clone, Default)]
 pub struct TacticDetector {
     models: TacticModels,
-    /// (last update's time, each opponent's smoothed odds by id).
+    /// Each opponent's smoothed odds by id (an opponent unseen for a frame starts afresh).
     odds: BTreeMap<u8, TacticOdds>,
+    /// The last update's time (s).
     last: Option<f64>,
 }
 

@@ -35,9 +35,9 @@ const REDIRECT_ANGLE: f64 = 1.0;
 const MOVING_BALL: f64 = 0.8;
 /// An attacker this near the ball (m) keeps its aim (`keep_aim`) ...
 const KEEP_AIM_NEAR: f64 = 0.5;
-/// ... a shot's while the target is this far (m) inside an open interval, and only an aim
-/// kept at most this long ago (s: a frame or two).
+/// ... a shot's while the target is this far (m) inside an open interval ...
 const SHOT_EDGE_MARGIN: f64 = 0.03;
+/// ... and only an aim kept at most this long ago (s: a few frames; a stoppage is longer).
 const KEEP_AIM_GAP: f64 = 0.1;
 
 pub fn run(scene: &Scene, memory: &mut Memory, field: &[RobotState], debug: &mut Debug) -> Assignments {
@@ -319,18 +319,22 @@ fn keep_aim(scene: &Scene, memory: &mut Memory, robot: &RobotState, tactic: Tact
     }
     let near = (robot.pos - scene.ball.pos).norm() < KEEP_AIM_NEAR;
     let still_open = |kept: Vec2| aim == AimKind::Punt || shot_open(scene, robot, kept);
-    let target = memory
+    // The kept kick whole, its speed and chip with its target: a punt at their goal goes at
+    // the shot's speed, one to a pass location or a clearance slower.
+    let (target, speed, chip) = memory
         .attack_aim
         .filter(|k| {
             // Last frame's only: an aim from before a stoppage (a punt at their goal kept
             // into our indirect free kick) is not this kick's.
-            let fresh = scene.now - k.at < KEEP_AIM_GAP;
+            let fresh = (0.0..KEEP_AIM_GAP).contains(&(scene.now - k.at));
             fresh && near && k.robot == robot.id && k.shot == (aim == AimKind::Shot) && still_open(k.target)
         })
-        .map_or(target, |k| k.target);
+        .map_or((target, speed, chip), |k| (k.target, k.speed, k.chip));
     memory.attack_aim = Some(KeptAim {
         robot: robot.id,
         target,
+        speed,
+        chip,
         shot: aim == AimKind::Shot,
         at: scene.now,
     });

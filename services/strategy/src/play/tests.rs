@@ -612,6 +612,13 @@ fn the_attacker_at_the_ball_keeps_its_shots_aim_while_that_side_stays_open() {
         (kept - first).norm() < 1e-9,
         "the attacker at the ball keeps its aim: {kept:?} against {first:?}"
     );
+    // Their keeper steps onto the kept side: that side is shut, and the aim leaves it.
+    scene.theirs[0] = (0, 4.35, first.y);
+    let shut = aim_after(&scene, &mut playbook, 1, 1.0 + 20.0 / 60.0);
+    assert!(
+        (shut - first).norm() > 0.1,
+        "a shut side is not kept: {shut:?} against {first:?}"
+    );
 }
 
 /// Every frame's debug shows each opponent's tactic odds and detection (the seed's figure 5

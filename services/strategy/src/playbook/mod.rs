@@ -83,12 +83,14 @@ impl Memory {
     }
 }
 
-/// An attacker's aim kept from frame to frame: by whom, where, whether at a shot, and when
-/// (stack time).
+/// An attacker's kick kept from frame to frame: by whom, where to, how hard (a chip or not),
+/// whether a shot, and when (stack time).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct KeptAim {
     pub robot: u8,
     pub target: Vec2,
+    pub speed: f64,
+    pub chip: bool,
     pub shot: bool,
     pub at: f64,
 }
