@@ -3,8 +3,8 @@
 //! scripted robot's detected tactic is compared with the one the scripted team says it runs.
 
 use crate::game::{play_observing, GameError, GameSetup};
-use domain::game::{Color, RefereeCommand};
-use simulator::{Tactic, TeamColor};
+use domain::game::RefereeCommand;
+use simulator::Tactic;
 use std::collections::BTreeMap;
 use strategy::evaluation::tactics::{OpponentTactic, TacticDetector, TacticModels};
 
@@ -58,14 +58,6 @@ fn expected(tactic: Tactic) -> Option<(&'static str, OpponentTactic)> {
 /// A robot slower than this (m/s) stands still.
 const SETTLED_SPEED: f64 = 0.3;
 
-/// The scripted team's colour against our stack's.
-fn opponent_of(ours: TeamColor) -> TeamColor {
-    match ours {
-        TeamColor::Blue => TeamColor::Yellow,
-        TeamColor::Yellow => TeamColor::Blue,
-    }
-}
-
 fn detected_name(tactic: OpponentTactic) -> &'static str {
     match tactic {
         OpponentTactic::Goalkeeper => "goalkeeper",
@@ -85,10 +77,7 @@ pub fn tactic_agreement(setup: &GameSetup, models: TacticModels) -> Result<Agree
     let mut given: Option<f64> = None;
     play_observing(setup, |sim, stacks| {
         let Some(stack) = stacks.first() else { return };
-        let ours = match stack.color {
-            TeamColor::Blue => Color::Blue,
-            TeamColor::Yellow => Color::Yellow,
-        };
+        let ours = simulator::referee::color(stack.color);
         let free_kick = matches!(
             sim.referee_state().command,
             RefereeCommand::DirectFree(c) | RefereeCommand::IndirectFree(c) if c == ours
@@ -123,7 +112,7 @@ pub fn tactic_agreement(setup: &GameSetup, models: TacticModels) -> Result<Agree
             };
             let agree = usize::from(*seen == Some(truth));
             let in_place = sim
-                .robot(opponent_of(stack.color), id)
+                .robot(stack.color.other(), id)
                 .is_some_and(|r| r.vel.norm() < SETTLED_SPEED);
             let tally = |counts: &mut BTreeMap<&'static str, (usize, usize)>| {
                 let entry = counts.entry(name).or_default();

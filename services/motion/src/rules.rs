@@ -179,12 +179,6 @@ pub fn may_stand(p: Vec2, robot: &RobotState, world: &World) -> bool {
     (legal_target(p, robot, world, &open) - p).norm() < 1e-6
 }
 
-/// The defense areas the robot's trajectory must stay out of, as rectangles for its centre
-/// (`min`, `max`), grown by `DEFENSE_PATH_MARGIN`.
-pub fn forbidden_areas(robot: &RobotState, world: &World) -> impl Iterator<Item = (Vec2, Vec2)> {
-    forbidden_areas_grown(robot, world, DEFENSE_PATH_MARGIN)
-}
-
 /// The defense areas the robot may not enter, grown by `m` (m).
 pub fn forbidden_areas_grown(robot: &RobotState, world: &World, m: f64) -> impl Iterator<Item = (Vec2, Vec2)> {
     let field = world.field;
