@@ -7,19 +7,20 @@
 //!
 //! `playbook` is our stack with `config/sim.toml` (the realistic simulator), `baseline` the same
 //! with `[strategy] policy = "baseline"` (the first strategy), and `playbook-no-ahead`,
-//! `playbook-c1` the playbook's ablations (the receiver goes at once; pass values from c1
-//! alone); `scripted` the
+//! `playbook-c1`, `playbook-ball-line` the playbook's ablations (the receiver goes at once;
+//! pass values from c1 alone; a ball-following defense instead of the threats); `scripted` the
 //! built-in scripted opponent (`balanced`), or one of its personalities by name: `marking`,
 //! `zonal`, `wall-heavy`, `aggressive`. Game g plays seed S + g: two halves of M simulated minutes
 //! (default 1), the teams changing sides at the break. `--scenario` plays `--games` trials of
-//! one situation instead (`our-free-kick`, `their-free-kick`, `their-attack`, `ball-in-our-area`; blue is "our"),
+//! one situation instead (`our-free-kick`, `their-free-kick`, `their-attack`, `their-passing-attack`, `ball-in-our-area`;
+//! blue is "our"),
 //! each `--trial-seconds` (10) long from a spot drawn from its seed, and prints how they ended.
 
-use arena::{play, Event, GameRecord, GameSetup, Scenario, SetPieceEnd, Side, TeamStats};
+use arena::{cover_while_attacked, play, Event, GameRecord, GameSetup, Scenario, SetPieceEnd, Side, TeamStats};
 use benches::{date, machine, wilson};
 use integration_tests::workspace;
 use simulator::FoulKind;
-use stack_config::{PassValue, Personality, Policy, Preset};
+use stack_config::{Defense, PassValue, Personality, Policy, Preset};
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::Mutex;
 use std::time::Instant;
@@ -82,7 +83,7 @@ fn args() -> Args {
 fn side(name: &str) -> Side {
     match name {
         "scripted" => Side::Scripted(Personality::Balanced),
-        "playbook" | "baseline" | "playbook-no-ahead" | "playbook-c1" => {
+        "playbook" | "baseline" | "playbook-no-ahead" | "playbook-c1" | "playbook-ball-line" => {
             let path = workspace().join("config/sim.toml");
             let mut config = stack_config::load(&path).unwrap_or_else(|e| panic!("{e}"));
             let strategy = &mut config.strategy;
@@ -90,6 +91,7 @@ fn side(name: &str) -> Side {
                 "baseline" => strategy.policy = Policy::Baseline,
                 "playbook-no-ahead" => strategy.pass_ahead = false,
                 "playbook-c1" => strategy.pass_value = PassValue::C1Only,
+                "playbook-ball-line" => strategy.defense = Defense::BallLine,
                 _ => strategy.policy = Policy::Playbook,
             }
             Side::Stack(Box::new(config))
@@ -97,7 +99,7 @@ fn side(name: &str) -> Side {
         other => match Personality::from_name(other) {
             Some(personality) => Side::Scripted(personality),
             None => panic!(
-                "unknown player {other}: playbook, baseline, playbook-no-ahead, playbook-c1, scripted or a scripted personality ({})",
+                "unknown player {other}: playbook, baseline, playbook-no-ahead, playbook-c1, playbook-ball-line, scripted or a scripted personality ({})",
                 Personality::ALL.map(Personality::name).join(", ")
             ),
         },
@@ -185,13 +187,24 @@ fn main() {
     let next = AtomicUsize::new(0);
     let done = AtomicUsize::new(0);
     let records = Mutex::new(vec![None; setups.len()]);
+    // Their attacks: the uncovered share of our goal in each frame they have the ball.
+    let uncovered = Mutex::new(Vec::new());
     let started = Instant::now();
     std::thread::scope(|scope| {
         for _ in 0..threads {
             scope.spawn(|| loop {
                 let g = next.fetch_add(1, Ordering::Relaxed);
                 let Some(setup) = setups.get(g) else { break };
-                let record = play(setup).expect("a game with our stack");
+                let record = if setup
+                    .scenario
+                    .is_some_and(|s| s.attacker() == simulator::TeamColor::Yellow && s != Scenario::TheirFreeKick)
+                {
+                    let (record, shares) = cover_while_attacked(setup).expect("a game with our stack");
+                    uncovered.lock().unwrap().extend(shares);
+                    record
+                } else {
+                    play(setup).expect("a game with our stack")
+                };
                 let finished = done.fetch_add(1, Ordering::Relaxed) + 1;
                 eprintln!(
                     "[{finished}/{}] seed {}: {} : {}",
@@ -230,6 +243,17 @@ fn main() {
     );
     if let Some(scenario) = args.scenario {
         scenario_table(scenario, &records);
+        let mut shares = uncovered.into_inner().unwrap();
+        if !shares.is_empty() {
+            shares.sort_by(f64::total_cmp);
+            let at = |q: f64| shares[((shares.len() - 1) as f64 * q).round() as usize];
+            println!(
+                "| blue's goal uncovered seen from the ball while yellow has it in blue's half, median / p90 (frames) | {:.2} / {:.2} ({}) |",
+                at(0.5),
+                at(0.9),
+                shares.len()
+            );
+        }
         return;
     }
     let (mut wins, mut draws, mut losses) = (0, 0, 0);
@@ -354,6 +378,10 @@ fn scenario_table(scenario: Scenario, records: &[GameRecord]) {
         "| a shot on target by the favoured side | {} |",
         share(count(&|r| pick(r, true).shots_on_target > 0))
     );
+    println!(
+        "| a pass by the favoured side | {} |",
+        share(count(&|r| pick(r, true).passes > 0))
+    );
     if scenario == Scenario::BallInOurArea {
         // Cleared: a kick of blue's (the keeper's clearance, or any) within 3 s of the start.
         let cleared = |r: &GameRecord| {
@@ -367,7 +395,7 @@ fn scenario_table(scenario: Scenario, records: &[GameRecord]) {
         );
         return;
     }
-    if scenario != Scenario::TheirAttack {
+    if !matches!(scenario, Scenario::TheirAttack | Scenario::TheirPassingAttack) {
         let ends = [
             (SetPieceEnd::Goal, "the set piece scored"),
             (SetPieceEnd::Lost, "the set piece lost (the rivals touched first)"),

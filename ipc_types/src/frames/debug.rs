@@ -1,6 +1,8 @@
 use super::{finite, FrameHeader};
 use crate::MAX_ROBOTS;
-use domain::debug::{OpponentTactic, PassShown, Role, ShotShown, StrategyDebug, TacticOdds, TacticShown};
+use domain::debug::{
+    Block, DefenseShown, GuardShown, OpponentTactic, PassShown, Role, ShotShown, StrategyDebug, TacticOdds, TacticShown,
+};
 use domain::Vec2;
 use iceoryx2::prelude::ZeroCopySend;
 
@@ -75,12 +77,48 @@ pub struct TacticFrame {
 /// `TacticFrame::marked` when no robot of ours is marked.
 pub const NO_ROBOT: u8 = u8::MAX;
 
+/// Most secondary defenders' spots a debug frame carries: a shot and a pass guard for each
+/// opponent.
+pub const MAX_GUARDS: usize = 2 * MAX_ROBOTS;
+
+/// The open-play defense's first-level threat (seed 5.1).
+#[derive(Debug, Clone, Copy, Default, PartialEq, ZeroCopySend)]
+#[repr(C)]
+pub struct ThreatFrame {
+    pub x: f64,
+    pub y: f64,
+    /// 1 when the frame has a defense (open play).
+    pub present: u8,
+    /// The opponent about to receive an imminent pass, `NO_ROBOT` when the threat is the ball.
+    pub receiver: u8,
+    pub _reserved: [u8; 2],
+    pub guard_count: u32,
+}
+
+/// One secondary defender's spot (seed 5.2).
+#[derive(Debug, Clone, Copy, Default, PartialEq, ZeroCopySend)]
+#[repr(C)]
+pub struct GuardFrame {
+    /// The opponent guarded, `NO_ROBOT` for a ball-line marker's spot.
+    pub opponent: u8,
+    /// 0 none, 1 its shot, 2 the pass to it.
+    pub block: u8,
+    /// Our robot sent there, `NO_ROBOT` for none.
+    pub robot: u8,
+    /// 1 for the held task.
+    pub held: u8,
+    pub _reserved: u32,
+    pub x: f64,
+    pub y: f64,
+}
+
 /// What strategy decided besides the plan (strategy -> viewers), team-relative: roles, the
 /// pass under way and its schedule, the pass locations sampled, the attacker's shot, each
-/// opponent's tactic. v2: the tactics.
+/// opponent's tactic, the threats to our goal and their guards. v2: the tactics; v3: the
+/// threats.
 #[derive(Debug, Clone, Copy, PartialEq, ZeroCopySend)]
 #[repr(C)]
-#[type_name("ssl.StrategyDebugFrame.v2")]
+#[type_name("ssl.StrategyDebugFrame.v3")]
 pub struct StrategyDebugFrame {
     pub header: FrameHeader,
     /// World time the decisions were made for.
@@ -96,6 +134,8 @@ pub struct StrategyDebugFrame {
     pub shot: ShotFrame,
     pub samples: [PassSampleFrame; MAX_PASS_SAMPLES],
     pub tactics: [TacticFrame; MAX_ROBOTS],
+    pub threat: ThreatFrame,
+    pub guards: [GuardFrame; MAX_GUARDS],
 }
 
 impl Default for StrategyDebugFrame {
@@ -114,6 +154,8 @@ impl Default for StrategyDebugFrame {
             shot: ShotFrame::default(),
             samples: [PassSampleFrame::default(); MAX_PASS_SAMPLES],
             tactics: [TacticFrame::default(); MAX_ROBOTS],
+            threat: ThreatFrame::default(),
+            guards: [GuardFrame::default(); MAX_GUARDS],
         }
     }
 }
@@ -155,7 +197,24 @@ pin_layout!(TacticFrame, size 40, {
     mark: 24,
     wall: 32,
 });
-pin_layout!(StrategyDebugFrame, size 56 + 4 * MAX_ROBOTS + 80 + 56 + 24 * MAX_PASS_SAMPLES + 40 * MAX_ROBOTS, {
+pin_layout!(ThreatFrame, size 24, {
+    x: 0,
+    y: 8,
+    present: 16,
+    receiver: 17,
+    _reserved: 18,
+    guard_count: 20,
+});
+pin_layout!(GuardFrame, size 24, {
+    opponent: 0,
+    block: 1,
+    robot: 2,
+    held: 3,
+    _reserved: 4,
+    x: 8,
+    y: 16,
+});
+pin_layout!(StrategyDebugFrame, size 56 + 4 * MAX_ROBOTS + 80 + 56 + 24 * MAX_PASS_SAMPLES + 40 * MAX_ROBOTS + 24 + 24 * MAX_GUARDS, {
     header: 0,
     time: 24,
     role_count: 32,
@@ -169,6 +228,8 @@ pin_layout!(StrategyDebugFrame, size 56 + 4 * MAX_ROBOTS + 80 + 56 + 24 * MAX_PA
     shot: 56 + 4 * MAX_ROBOTS + 80,
     samples: 56 + 4 * MAX_ROBOTS + 136,
     tactics: 56 + 4 * MAX_ROBOTS + 136 + 24 * MAX_PASS_SAMPLES,
+    threat: 56 + 4 * MAX_ROBOTS + 136 + 24 * MAX_PASS_SAMPLES + 40 * MAX_ROBOTS,
+    guards: 56 + 4 * MAX_ROBOTS + 136 + 24 * MAX_PASS_SAMPLES + 40 * MAX_ROBOTS + 24,
 });
 
 fn tactic_code(tactic: Option<OpponentTactic>) -> (u8, u8) {
@@ -280,6 +341,32 @@ impl StrategyDebugFrame {
             };
         }
         f.tactic_count = debug.tactics.len().min(MAX_ROBOTS) as u32;
+        if let Some(d) = &debug.defense {
+            f.threat = ThreatFrame {
+                x: d.threat.x,
+                y: d.threat.y,
+                present: 1,
+                receiver: d.receiver.unwrap_or(NO_ROBOT),
+                _reserved: [0; 2],
+                guard_count: d.guards.len().min(MAX_GUARDS) as u32,
+            };
+            for (slot, g) in f.guards.iter_mut().zip(&d.guards) {
+                let (opponent, block) = match g.guarded {
+                    None => (NO_ROBOT, 0),
+                    Some((id, Block::Shot)) => (id, 1),
+                    Some((id, Block::Pass)) => (id, 2),
+                };
+                *slot = GuardFrame {
+                    opponent,
+                    block,
+                    robot: g.robot.unwrap_or(NO_ROBOT),
+                    held: g.held as u8,
+                    _reserved: 0,
+                    x: g.pos.x,
+                    y: g.pos.y,
+                };
+            }
+        }
         if let Some(s) = &debug.shot {
             f.has_shot = 1;
             f.shot = ShotFrame {
@@ -345,12 +432,31 @@ impl From<&StrategyDebugFrame> for StrategyDebug {
                 detected: tactic_from_code(t.detected, t.marked),
             })
             .collect();
+        let t = &f.threat;
+        let defense = (t.present != 0).then(|| DefenseShown {
+            threat: Vec2::new(finite(t.x), finite(t.y)),
+            receiver: (t.receiver != NO_ROBOT).then_some(t.receiver),
+            guards: f.guards[..(t.guard_count as usize).min(MAX_GUARDS)]
+                .iter()
+                .map(|g| GuardShown {
+                    pos: Vec2::new(finite(g.x), finite(g.y)),
+                    guarded: match g.block {
+                        1 => Some((g.opponent, Block::Shot)),
+                        2 => Some((g.opponent, Block::Pass)),
+                        _ => None,
+                    },
+                    robot: (g.robot != NO_ROBOT).then_some(g.robot),
+                    held: g.held != 0,
+                })
+                .collect(),
+        });
         StrategyDebug {
             roles,
             pass,
             pass_samples,
             shot,
             tactics,
+            defense,
         }
     }
 }
@@ -434,8 +540,38 @@ mod tests {
                     detected: Some(OpponentTactic::Wall),
                 },
             ],
+            defense: Some(DefenseShown {
+                threat: Vec2::new(-1.0, 0.5),
+                receiver: Some(4),
+                guards: vec![
+                    GuardShown {
+                        pos: Vec2::new(-2.0, 1.0),
+                        guarded: Some((5, Block::Shot)),
+                        robot: Some(6),
+                        held: true,
+                    },
+                    GuardShown {
+                        pos: Vec2::new(-1.5, 0.0),
+                        guarded: Some((5, Block::Pass)),
+                        robot: None,
+                        held: false,
+                    },
+                    GuardShown {
+                        pos: Vec2::new(-3.0, -1.0),
+                        guarded: None,
+                        robot: Some(2),
+                        held: false,
+                    },
+                ],
+            }),
         };
         let frame = StrategyDebugFrame::new(FrameHeader::default(), 9.0, &debug);
+        // The guards' codes as the frame documents them.
+        let guards: Vec<(u8, u8, u8, u8)> = frame.guards[..3]
+            .iter()
+            .map(|g| (g.opponent, g.block, g.robot, g.held))
+            .collect();
+        assert_eq!(guards, [(5, 1, 6, 1), (5, 2, NO_ROBOT, 0), (NO_ROBOT, 0, 2, 0)]);
         // The codes as the frame documents them (a swap both ways would round-trip).
         let codes: Vec<(u8, u8)> = frame.tactics[..5].iter().map(|t| (t.detected, t.marked)).collect();
         assert_eq!(codes, [(1, 3), (3, 6), (0, NO_ROBOT), (2, NO_ROBOT), (4, NO_ROBOT)]);

@@ -15,6 +15,9 @@ pub enum Scenario {
     TheirFreeKick,
     /// Yellow's robot with the ball in blue's half, play on (FORCE_START).
     TheirAttack,
+    /// Yellow's robot with the ball at the halfway line, out of its shooting range: its
+    /// attack goes through a pass forward, play on (FORCE_START).
+    TheirPassingAttack,
     /// The ball at rest in blue's defense area, play on: blue's keeper must clear it.
     BallInOurArea,
 }
@@ -23,10 +26,11 @@ pub enum Scenario {
 const SPOT_STREAM: u64 = 0x5ce7_a210_0000_0001;
 
 impl Scenario {
-    pub const ALL: [Scenario; 4] = [
+    pub const ALL: [Scenario; 5] = [
         Scenario::OurFreeKick,
         Scenario::TheirFreeKick,
         Scenario::TheirAttack,
+        Scenario::TheirPassingAttack,
         Scenario::BallInOurArea,
     ];
 
@@ -35,6 +39,7 @@ impl Scenario {
             Scenario::OurFreeKick => "our-free-kick",
             Scenario::TheirFreeKick => "their-free-kick",
             Scenario::TheirAttack => "their-attack",
+            Scenario::TheirPassingAttack => "their-passing-attack",
             Scenario::BallInOurArea => "ball-in-our-area",
         }
     }
@@ -47,15 +52,19 @@ impl Scenario {
     pub fn attacker(self) -> TeamColor {
         match self {
             Scenario::OurFreeKick | Scenario::BallInOurArea => TeamColor::Blue,
-            Scenario::TheirFreeKick | Scenario::TheirAttack => TeamColor::Yellow,
+            Scenario::TheirFreeKick | Scenario::TheirAttack | Scenario::TheirPassingAttack => TeamColor::Yellow,
         }
     }
 
-    /// Where the ball lies for the trial of `seed`: 1.5-3 m into the defending team's half,
-    /// anywhere across but 0.3 m off the touch lines.
+    /// Where the ball lies for the trial of `seed`: 1.5-3 m into the defending team's half
+    /// (for the passing attack 0-1 m short of it: beyond the scripted team's 4.5 m shooting
+    /// range in Division B), anywhere across but 0.3 m off the touch lines.
     pub fn spot(self, seed: u64, half_width: f64) -> Vec2 {
         let mut draws = SplitMix64::new(seed ^ SPOT_STREAM);
-        let depth = draws.uniform(1.5, 3.0);
+        let depth = match self {
+            Scenario::TheirPassingAttack => draws.uniform(-1.0, 0.0),
+            _ => draws.uniform(1.5, 3.0),
+        };
         let y = draws.uniform(-(half_width - 0.3), half_width - 0.3);
         match self.attacker() {
             // Blue attacks +x.
@@ -85,7 +94,7 @@ impl Scenario {
             Scenario::OurFreeKick => sim.operator_request(OperatorRequest::FreeKick(TeamColor::Blue)),
             Scenario::TheirFreeKick => sim.operator_request(OperatorRequest::FreeKick(TeamColor::Yellow)),
             Scenario::BallInOurArea => sim.operator_request(OperatorRequest::ForceStart),
-            Scenario::TheirAttack => {
+            Scenario::TheirAttack | Scenario::TheirPassingAttack => {
                 // A yellow robot just behind the ball, facing blue's goal.
                 let behind = spot + Vec2::new(0.12, 0.0);
                 sim.teleport_robot(TeamColor::Yellow, 2, behind, std::f64::consts::PI);

@@ -132,6 +132,34 @@ pub struct TacticShown {
     pub detected: Option<OpponentTactic>,
 }
 
+/// What a second-level guard blocks (seed 5.2).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Block {
+    /// The opponent's shot: on its line to our goal.
+    Shot,
+    /// The pass to it: halfway along its way from the first-level threat.
+    Pass,
+}
+
+/// One secondary defender's spot: the opponent and what of it it blocks (none with the
+/// ball-line defense's markers), the robot of ours sent there, whether as the held task.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct GuardShown {
+    pub pos: Vec2,
+    pub guarded: Option<(u8, Block)>,
+    pub robot: Option<u8>,
+    pub held: bool,
+}
+
+/// The open-play defense (the seed's figure 6 as data): the first-level threat, the
+/// opponent it is when a pass is imminent, and the secondary defenders' spots, best first.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct DefenseShown {
+    pub threat: Vec2,
+    pub receiver: Option<u8>,
+    pub guards: Vec<GuardShown>,
+}
+
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct StrategyDebug {
     pub roles: Vec<(u8, Role)>,
@@ -141,4 +169,6 @@ pub struct StrategyDebug {
     pub shot: Option<ShotShown>,
     /// Every opponent's tactic odds and detection (seed 4.1).
     pub tactics: Vec<TacticShown>,
+    /// The threats and who guards them, in open play (seed 5).
+    pub defense: Option<DefenseShown>,
 }

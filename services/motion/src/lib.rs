@@ -274,14 +274,31 @@ fn other_robots<'a>(robot: &RobotState, world: &'a World) -> impl Iterator<Item 
 }
 
 /// What the robot's trajectory must keep clear of: the other robots (keeping their velocity,
-/// and braking), the ball while the rules keep us off it (or, with `avoid_ball`, while the
-/// robot goes around it), the defense areas it may not enter, the walls.
-fn obstacles(robot: &RobotState, world: &World, rules: &Rules, avoid_ball: bool) -> Obstacles {
-    let others = other_robots(robot, world).filter(|o| finite(o));
+/// and braking; opponents where they are for a robot holding its ground), the ball while the
+/// rules keep us off it (or, with `avoid_ball`, while the robot goes around it), the defense
+/// areas it may not enter, the walls.
+/// What a robot keeps clear of besides the world's rules: the ball on its way (going round
+/// it), and whether it holds its ground against opponents (on its spot, not at the ball).
+#[derive(Debug, Clone, Copy, Default)]
+struct Caution {
+    avoid_ball: bool,
+    hold_ground: bool,
+}
+
+fn obstacles(robot: &RobotState, world: &World, rules: &Rules, caution: Caution) -> Obstacles {
     // Sized up front: two predictions a robot, the ball and a placement line (a flat map
     // would grow the vector five times a robot and frame).
     let mut discs: Vec<Disc> = Vec::with_capacity(2 * (world.ours.len() + world.theirs.len()) + 16);
-    discs.extend(others.flat_map(|o| Disc::robot(o.pos, o.vel, ROBOT_CLEARANCE, PREDICTION_GROWTH)));
+    let ours = world.ours.iter().filter(|o| o.id != robot.id && finite(o));
+    discs.extend(ours.flat_map(|o| Disc::robot(o.pos, o.vel, ROBOT_CLEARANCE, PREDICTION_GROWTH)));
+    // A robot holding its ground does not give way to where an opponent is heading, only to
+    // where it is: a defender on its spot backed off from every opponent running at it and
+    // left the shot open (the foul of running into it is theirs).
+    let theirs = world.theirs.iter().filter(|o| finite(o));
+    discs.extend(theirs.flat_map(|o| {
+        let vel = if caution.hold_ground { Vec2::zeros() } else { o.vel };
+        Disc::robot(o.pos, vel, ROBOT_CLEARANCE, PREDICTION_GROWTH)
+    }));
     if let Some(ball) = rules.keep_off_ball {
         discs.push(Disc {
             pos: ball.pos,
@@ -305,7 +322,7 @@ fn obstacles(robot: &RobotState, world: &World, rules: &Rules, avoid_ball: bool)
                 until: f64::INFINITY,
             }));
         }
-    } else if let Some(ball) = world.ball.filter(|_| avoid_ball) {
+    } else if let Some(ball) = world.ball.filter(|_| caution.avoid_ball) {
         discs.push(Disc {
             pos: ball.pos,
             vel: ball.vel,
@@ -786,6 +803,9 @@ fn kick_way(robot: &RobotState, plan: &RobotPlan, ball_state: &BallState, world:
     }
 }
 
+/// A robot this near its target (m), not at the ball, holds its ground against opponents.
+const HOLD_GROUND: f64 = 0.3;
+
 /// The command of one robot, and the detour it chose (to try first next frame).
 fn drive(robot: &RobotState, aim: &Aim, frame: &Frame<'_>, state: &MotionState) -> (RobotCommand, Option<(Vec2, f64)>) {
     let (world, rules, config, dt) = (frame.world, &frame.rules, frame.config, frame.dt);
@@ -799,7 +819,15 @@ fn drive(robot: &RobotState, aim: &Aim, frame: &Frame<'_>, state: &MotionState) 
     } else {
         rules::way_out(legal_target(aim.target, robot, world, rules), robot, world, rules)
     };
-    let mut obstacles = obstacles(robot, world, rules, aim.avoid_ball);
+    let caution = Caution {
+        avoid_ball: aim.avoid_ball,
+        hold_ground: aim.meeting.is_none()
+            && aim.kick <= 0.0
+            && !aim.at_ball
+            && !aim.carrying
+            && (target - robot.pos).norm() < HOLD_GROUND,
+    };
+    let mut obstacles = obstacles(robot, world, rules, caution);
     obstacles.relax(robot.pos, target, ROBOT_CONTACT + 0.005);
     let choice = choose(&Request {
         pos: robot.pos,

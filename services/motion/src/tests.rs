@@ -464,7 +464,7 @@ fn blocked_paths_are_detoured_and_the_detour_is_clear() {
         });
         let rules = rules_of(&w);
         let limits = limits(&MotionConfig::default(), &rules);
-        let mut obstacles = obstacles(&w.ours[0], &w, &rules, false);
+        let mut obstacles = obstacles(&w.ours[0], &w, &rules, Caution::default());
         let (start, target) = (Vec2::new(x, y), Vec2::new(tx, ty));
         obstacles.relax(start, target, ROBOT_CONTACT + 0.005);
         let request = Request {
@@ -723,7 +723,7 @@ fn the_work_per_robot_and_frame_is_bounded() {
     let w = world(Situation::Play, robot_at(0.0, 0.0));
     let rules = rules_of(&w);
     let limits = limits(&MotionConfig::default(), &rules);
-    let obstacles = obstacles(&w.ours[0], &w, &rules, false);
+    let obstacles = obstacles(&w.ours[0], &w, &rules, Caution::default());
     for previous in [None, Some((Vec2::new(1.0, 1.0), 0.5))] {
         for target in [Vec2::new(3.0, 0.0), Vec2::zeros()] {
             let request = Request {
@@ -909,4 +909,26 @@ fn a_kick_whose_ball_or_robot_cannot_get_through_turns_touches_or_pulls_the_ball
     );
     // ... where any other robot, kept out of our area, is told nothing new.
     check_kick_way(ball, clear_to, &[], false, Way::AsPlanned);
+}
+
+/// A robot standing on its spot does not give way to where an opponent is heading, only to
+/// where it is: a defender that backed off from every opponent running at it left the shot
+/// open. A teammate's way it still clears.
+#[test]
+fn a_robot_on_its_spot_holds_its_ground_against_an_opponent_running_at_it() {
+    let runner = RobotState {
+        id: 4,
+        pos: Vec2::new(-1.2, 0.0),
+        vel: Vec2::new(-2.0, 0.0),
+        ..RobotState::default()
+    };
+    let speed = |c: RobotCommand| (c.forward.powi(2) + c.left.powi(2)).sqrt();
+    let mut against_opponent = world(Situation::Play, robot_at(-2.0, 0.0));
+    against_opponent.theirs = vec![runner];
+    let held = command(&against_opponent, Some(&go_to(Vec2::new(-2.0, 0.0))));
+    let mut against_teammate = world(Situation::Play, robot_at(-2.0, 0.0));
+    against_teammate.ours.push(runner);
+    let cleared = command(&against_teammate, Some(&go_to(Vec2::new(-2.0, 0.0))));
+    assert!(speed(held) < 0.05, "{held:?}");
+    assert!(speed(cleared) > 0.1, "{cleared:?}");
 }

@@ -13,8 +13,8 @@ pub use process::{ProcessConfig, Processes, RestartPolicy};
 pub use referee::{BallPlacement, RefereeRules};
 pub use simulator::{Division, Personality, Preset, Realism, RealismOverrides, SimulatorConfig};
 pub use stages::{
-    BallModelConfig, EstimatorConfig, MotionConfig, PassValue, Policy, RadioBackend, RadioConfig, StrategyConfig,
-    VisionConfig,
+    BallModelConfig, Defense, EstimatorConfig, MotionConfig, PassValue, Policy, RadioBackend, RadioConfig,
+    StrategyConfig, ThreatConfig, VisionConfig,
 };
 
 use serde::Deserialize;

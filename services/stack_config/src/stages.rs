@@ -217,6 +217,65 @@ pub enum PassValue {
     C1Only,
 }
 
+/// How open play defends (`[strategy] defense`): against the seed's threats (section 5), or
+/// on the ball's line to our goal with markers goal-side of the nearest opponents (the
+/// ablation: a ball-following defense).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Defense {
+    #[default]
+    Threats,
+    BallLine,
+}
+
+/// `[strategy.threats]`: the threat-based defense's constants (seed 5).
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct ThreatConfig {
+    /// c of the seed's risk of receiving (equation 6): how much a robot off the ball's way
+    /// is discounted.
+    pub receive_risk_c: f64,
+    /// A pass is imminent when the best opponent's risk of receiving is above this (negative:
+    /// minus about the seconds the ball needs to reach it straight on).
+    pub imminent_risk: f64,
+    /// ... and the ball rolls at least this fast (m/s), not toward our goal.
+    pub pass_min_speed: f64,
+    /// Opponents within this (m) of our goal line rank first among the second-level threats.
+    pub near_goal_m: f64,
+    /// An opponent's open angle on our goal counts up to this (rad); wider ones rank equal.
+    pub open_angle_enough_rad: f64,
+    /// Our reaction to an opponent's move (s: vision, the frame, the radio, the motors): a
+    /// robot guarding a shot stands where the opponent's move in this time keeps the shot
+    /// blocked.
+    pub reaction_s: f64,
+}
+
+impl Default for ThreatConfig {
+    fn default() -> Self {
+        ThreatConfig {
+            receive_risk_c: 10.0,
+            imminent_risk: -1.5,
+            pass_min_speed: 0.5,
+            near_goal_m: 4.5,
+            open_angle_enough_rad: 0.15,
+            reaction_s: 0.1,
+        }
+    }
+}
+
+impl ThreatConfig {
+    fn validate(&self) -> Result<(), Violation> {
+        non_negative("strategy.threats.receive_risk_c", self.receive_risk_c)?;
+        if self.imminent_risk.is_nan() || self.imminent_risk >= 0.0 {
+            return Err(Violation::new("strategy.threats.imminent_risk", "must be negative"));
+        }
+        positive("strategy.threats.pass_min_speed", self.pass_min_speed)?;
+        positive("strategy.threats.near_goal_m", self.near_goal_m)?;
+        positive("strategy.threats.open_angle_enough_rad", self.open_angle_enough_rad)?;
+        non_negative("strategy.threats.reaction_s", self.reaction_s)
+    }
+}
+
 /// `[strategy]`.
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -239,6 +298,8 @@ pub struct StrategyConfig {
     /// arrive together (false: the receiver goes at once, the ablation).
     pub pass_ahead: bool,
     pub pass_value: PassValue,
+    pub defense: Defense,
+    pub threats: ThreatConfig,
     /// Seeds the pass-location searches: the same seed and worlds give the same plans.
     pub seed: u64,
 }
@@ -255,6 +316,8 @@ impl Default for StrategyConfig {
             pass_threshold: 0.02,
             pass_ahead: true,
             pass_value: PassValue::default(),
+            defense: Defense::default(),
+            threats: ThreatConfig::default(),
             seed: 1,
         }
     }
@@ -276,7 +339,7 @@ impl StrategyConfig {
                 return Err(Violation::new(key, "must be a probability between 0 and 1"));
             }
         }
-        Ok(())
+        self.threats.validate()
     }
 }
 

@@ -204,3 +204,40 @@ fn the_realism_keys_replace_the_presets_values() {
     );
     assert_eq!(SimulatorConfig::default().realism(), Realism::IDEAL);
 }
+
+#[test]
+fn the_defense_and_its_threat_keys_are_checked_and_named() {
+    let cases = [
+        ("[strategy]\ndefense = \"ball-line\"", None),
+        (
+            "[strategy]\ndefense = \"threats\"\n[strategy.threats]\nreceive_risk_c = 5.0\nimminent_risk = -2.0",
+            None,
+        ),
+        ("[strategy]\ndefense = \"zone\"", Some("strategy")),
+        (
+            "[strategy.threats]\nimminent_risk = 0.5",
+            Some("strategy.threats.imminent_risk"),
+        ),
+        (
+            "[strategy.threats]\nreceive_risk_c = -1.0",
+            Some("strategy.threats.receive_risk_c"),
+        ),
+        (
+            "[strategy.threats]\npass_min_speed = 0.0",
+            Some("strategy.threats.pass_min_speed"),
+        ),
+        (
+            "[strategy.threats]\nreaction_s = -0.1",
+            Some("strategy.threats.reaction_s"),
+        ),
+        ("[strategy.threats]\nreaction = 0.1", Some("strategy")),
+    ];
+    check_keys(&cases);
+    let parsed = parse(
+        "[stack]\nname = \"t\"\nteam_color = \"blue\"\n[strategy]\ndefense = \"ball-line\"\n",
+        Path::new("test.toml"),
+    )
+    .unwrap();
+    assert_eq!(parsed.strategy.defense, Defense::BallLine);
+    assert_eq!(StrategyConfig::default().defense, Defense::Threats);
+}

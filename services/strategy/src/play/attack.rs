@@ -3,6 +3,7 @@
 //! (seed 3.1), the pass scheduled so that the ball and the receiver arrive together (seed
 //! 3.2); supporters stand where future passes are worth most; defenders and markers defend.
 
+use super::guards::{self, guard_spots, GuardSpot};
 use super::support::{self, Support};
 use super::{defender_demands, defenders_for, Assignments};
 use crate::evaluation::shot::{open_intervals, GoalMouth, Shot};
@@ -10,11 +11,12 @@ use crate::evaluation::stn::{choose_kick, KickChoice, PassTimes};
 use crate::playbook::roles::{Cost, Demand, Role};
 use crate::playbook::scene::{Scene, CONTACT};
 use crate::playbook::{KeptAim, Memory, PassPlan};
-use crate::tactic::{clear_direction, clear_target, defender_spot, mark_spot, Tactic};
+use crate::tactic::{clear_direction, clear_target, Tactic};
 use crate::Debug;
 use domain::debug::ShotShown;
 use domain::rules::{SetPieceTimes, MAX_KICK_SPEED};
 use domain::{RobotState, Situation, Vec2};
+use stack_config::Defense;
 
 /// A pass arrives at the receiver at least this fast (m/s: slower ones are easy to cut) ...
 const MIN_ARRIVAL_SPEED: f64 = 1.0;
@@ -45,10 +47,12 @@ pub fn run(scene: &Scene, memory: &mut Memory, field: &[RobotState], debug: &mut
     if their_ball(scene) {
         memory.defending_until = scene.now + DEFENDING_HOLD;
     }
-    let demands = demands(scene, memory, field);
+    let spots = guard_spots(scene, memory, field);
+    let demands = demands(scene, memory, field, &spots);
     let assigned = memory.roles.assign(scene, field, &demands);
-    let defenders = assigned.iter().filter(|(_, r)| matches!(r, Role::Defender(_))).count();
-    let markers = marked_opponents(scene);
+    guards::remember(memory, &assigned, &spots);
+    debug.defense = Some(guards::shown(scene, &assigned, &spots));
+    let defender_targets = super::defender_targets(scene, &assigned);
     // Supporters first: the attacker's choice of pass reads their searches.
     let supporters: Vec<u8> = assigned
         .iter()
@@ -77,14 +81,11 @@ pub fn run(scene: &Scene, memory: &mut Memory, field: &[RobotState], debug: &mut
                 },
                 None => Tactic::Position { target: robot.pos },
             },
-            Role::Defender(i) => Tactic::Position {
-                target: defender_spot(scene, usize::from(i), defenders),
+            Role::Defender(_) => Tactic::Position {
+                target: super::target_of(&defender_targets, id).unwrap_or(robot.pos),
             },
-            Role::Marker(i) => match markers.get(usize::from(i)) {
-                Some(o) => Tactic::Position {
-                    target: mark_spot(scene, o),
-                },
-                None => Tactic::Position { target: robot.pos },
+            Role::Marker(i) => Tactic::Position {
+                target: spots.get(usize::from(i)).map_or(robot.pos, |s| s.pos),
             },
             Role::Supporter(_) => Tactic::Position {
                 target: support.target_of(id).unwrap_or(robot.pos),
@@ -98,7 +99,7 @@ pub fn run(scene: &Scene, memory: &mut Memory, field: &[RobotState], debug: &mut
 
 /// The roles in priority order: the attacker (the pass's passer, or after the kick its
 /// receiver), the receiver of a planned pass, defenders, then supporters and markers.
-fn demands(scene: &Scene, memory: &Memory, field: &[RobotState]) -> Vec<Demand> {
+fn demands(scene: &Scene, memory: &Memory, field: &[RobotState], spots: &[GuardSpot]) -> Vec<Demand> {
     let mut demands = Vec::with_capacity(field.len());
     match memory.pass {
         Some(p) if p.kicked_at.is_some() => demands.push(Demand::new(Role::Attacker, Cost::Robot(p.receiver))),
@@ -113,8 +114,12 @@ fn demands(scene: &Scene, memory: &Memory, field: &[RobotState]) -> Vec<Demand> 
     }
     let n = field.len();
     let mut defense = defender_demands(scene, defenders_for(n)).into_iter();
-    let marked = marked_opponents(scene);
     let defending = scene.now < memory.defending_until;
+    // A held task's robot keeps its spot; the others go to the nearest free robot.
+    let guard = |i: u8| {
+        let spot = spots[usize::from(i)];
+        Demand::new(Role::Marker(i), spot.holder.map_or(Cost::To(spot.pos), Cost::Robot))
+    };
     let mut marker = 0u8;
     let mut supporter = 0u8;
     // A defender, a supporter, the second defender, then supporters with markers between
@@ -123,11 +128,13 @@ fn demands(scene: &Scene, memory: &Memory, field: &[RobotState]) -> Vec<Demand> 
     if let Some(d) = defense.next() {
         demands.push(d);
     }
-    if defending && !marked.is_empty() {
-        demands.push(Demand::new(
-            Role::Marker(marker),
-            Cost::To(mark_spot(scene, &marked[0])),
-        ));
+    // Against the threats both primary defenders come before any marker while they have the
+    // ball: the second one, filled last, was often still on its way when they shot.
+    if defending && scene.config.defense == Defense::Threats {
+        demands.extend(defense.by_ref());
+    }
+    if defending && !spots.is_empty() {
+        demands.push(guard(marker));
         marker += 1;
     } else {
         demands.push(Demand::new(Role::Supporter(supporter), Cost::Any));
@@ -136,10 +143,9 @@ fn demands(scene: &Scene, memory: &Memory, field: &[RobotState]) -> Vec<Demand> 
     demands.extend(defense);
     while demands.len() < n {
         let enough = defending || (supporter >= 3 && marker < supporter - 2);
-        let want_marker = enough && usize::from(marker) < marked.len();
+        let want_marker = enough && usize::from(marker) < spots.len();
         if want_marker {
-            let spot = mark_spot(scene, &marked[usize::from(marker)]);
-            demands.push(Demand::new(Role::Marker(marker), Cost::To(spot)));
+            demands.push(guard(marker));
             marker += 1;
         } else {
             demands.push(Demand::new(Role::Supporter(supporter), Cost::Any));
@@ -169,30 +175,6 @@ fn their_ball(scene: &Scene) -> bool {
     let ball = scene.ball.pos;
     let near = |r: &RobotState, d: f64| (r.pos - ball).norm() < d;
     scene.theirs().iter().any(|o| near(o, CONTACT + 0.1)) && !scene.ours.iter().any(|r| near(r, 0.5))
-}
-
-/// Their robots worth marking, most dangerous first: not their keeper, not the one at the
-/// ball, nearest our goal.
-fn marked_opponents(scene: &Scene) -> Vec<RobotState> {
-    let goal = scene.field.our_goal();
-    let keeper = scene.world.game.their_goalkeeper;
-    let at_ball = scene
-        .theirs()
-        .iter()
-        .min_by(|a, b| {
-            (a.pos - scene.ball.pos)
-                .norm()
-                .total_cmp(&(b.pos - scene.ball.pos).norm())
-        })
-        .map(|r| r.id);
-    let mut list: Vec<RobotState> = scene
-        .theirs()
-        .iter()
-        .filter(|r| r.id != keeper && Some(r.id) != at_ball)
-        .copied()
-        .collect();
-    list.sort_by(|a, b| (a.pos - goal).norm().total_cmp(&(b.pos - goal).norm()));
-    list
 }
 
 /// Where the attacker will have the ball: where it lies, or where it meets a moving one.

@@ -5,7 +5,7 @@ use super::{defender_demands, defenders_for, Assignments};
 use crate::playbook::roles::{Cost, Demand, Role};
 use crate::playbook::scene::Scene;
 use crate::playbook::Memory;
-use crate::tactic::{defender_spot, mark_spot, wall_spot, Tactic};
+use crate::tactic::{mark_spot, wall_spot, Tactic};
 use domain::RobotState;
 
 pub fn run(scene: &Scene, memory: &mut Memory, field: &[RobotState]) -> Assignments {
@@ -32,12 +32,14 @@ pub fn run(scene: &Scene, memory: &mut Memory, field: &[RobotState]) -> Assignme
     let spare = n.saturating_sub(demands.len());
     demands.extend((0..spare).map(|i| Demand::new(Role::Supporter(i as u8), Cost::Any)));
     let assigned = memory.roles.assign(scene, field, &demands);
+    let defender_targets = super::defender_targets(scene, &assigned);
     assigned
         .iter()
         .map(|&(id, role)| {
             let target = match role {
                 Role::Wall(i) => wall_spot(scene, usize::from(i), walls),
-                Role::Defender(i) => defender_spot(scene, usize::from(i), defenders),
+                Role::Defender(_) => super::target_of(&defender_targets, id)
+                    .unwrap_or_else(|| scene.robot(id).map_or(scene.ball.pos, |r| r.pos)),
                 Role::Marker(i) => mark_spot(scene, &marked[usize::from(i)]),
                 _ => scene.robot(id).map_or(scene.ball.pos, |r| r.pos),
             };

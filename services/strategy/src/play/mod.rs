@@ -14,6 +14,7 @@
 
 mod attack;
 mod defend;
+mod guards;
 mod kickoff;
 mod penalty;
 mod placement;
@@ -192,6 +193,37 @@ pub fn defender_demands(scene: &Scene, count: usize) -> Vec<Demand> {
     (0..count)
         .map(|i| Demand::new(Role::Defender(i as u8), Cost::To(defender_spot(scene, i, count))))
         .collect()
+}
+
+/// Each primary defender's spot (`defender_spot`), by robot: of two, each takes the spot
+/// that keeps them from crossing (the pairing with the shorter ways; the spots swap sides as
+/// the threat moves, and two defenders crossing in front of the goal left it open).
+pub fn defender_targets(scene: &Scene, assigned: &[(u8, Role)]) -> Vec<(u8, Vec2)> {
+    let mut defenders: Vec<(u8, u8)> = assigned
+        .iter()
+        .filter_map(|&(id, role)| match role {
+            Role::Defender(i) => Some((i, id)),
+            _ => None,
+        })
+        .collect();
+    defenders.sort_unstable();
+    let count = defenders.len();
+    let mut targets: Vec<(u8, Vec2)> = defenders
+        .iter()
+        .map(|&(i, id)| (id, defender_spot(scene, usize::from(i), count)))
+        .collect();
+    if let [(a, sa), (b, sb)] = targets[..] {
+        let way = |id: u8, to: Vec2| scene.robot(id).map_or(0.0, |r| (r.pos - to).norm());
+        if way(a, sb) + way(b, sa) < way(a, sa) + way(b, sb) {
+            targets = vec![(a, sb), (b, sa)];
+        }
+    }
+    targets
+}
+
+/// The target given to robot `id`.
+pub fn target_of(targets: &[(u8, Vec2)], id: u8) -> Option<Vec2> {
+    targets.iter().find(|(r, _)| *r == id).map(|(_, p)| *p)
 }
 
 /// The robot holding `role` in `assigned`.

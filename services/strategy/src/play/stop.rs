@@ -7,7 +7,7 @@ use super::{defender_demands, defenders_for, Assignments};
 use crate::playbook::roles::{Cost, Demand, Role};
 use crate::playbook::scene::Scene;
 use crate::playbook::Memory;
-use crate::tactic::{defender_spot, Tactic};
+use crate::tactic::Tactic;
 use domain::{RobotState, Vec2};
 
 /// The ready robot stands this far (m) from the ball, between it and our goal.
@@ -26,12 +26,14 @@ pub fn run(scene: &Scene, memory: &mut Memory, field: &[RobotState]) -> Assignme
         .collect();
     let ready = super::holder(&assigned, Role::Attacker);
     let support = support::search(scene, memory, &supporters, ready, scene.ball.pos);
+    let defender_targets = super::defender_targets(scene, &assigned);
     assigned
         .iter()
         .map(|&(id, role)| {
             let target = match role {
                 Role::Attacker => ready_spot(scene),
-                Role::Defender(i) => defender_spot(scene, usize::from(i), defenders),
+                Role::Defender(_) => super::target_of(&defender_targets, id)
+                    .unwrap_or_else(|| scene.robot(id).map_or(Vec2::zeros(), |r| r.pos)),
                 _ => support
                     .target_of(id)
                     .or_else(|| scene.robot(id).map(|r| r.pos))

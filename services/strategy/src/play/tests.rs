@@ -637,3 +637,111 @@ fn the_debug_shows_each_opponents_detected_tactic() {
         "{keeper:?}"
     );
 }
+
+/// The uncovered share of our goal as the ball sees it (0..1) with the keeper where it stands
+/// and `count` defenders where the defense puts them, for a ball at rest at `ball`.
+fn uncovered(config: &StrategyConfig, ball: (f64, f64), count: usize) -> f64 {
+    use crate::evaluation::shot::{open_intervals, GoalMouth};
+    use crate::tactic::{defender_spot, keeper_stand};
+    use domain::rules::BALL_RADIUS;
+    let world = Scene::new(Situation::Play, ball).world(1.0);
+    let scene = crate::playbook::scene::Scene::new(&world, config, MotionLimits::default(), None);
+    let mouth = GoalMouth::ours(&world.field);
+    let from = Vec2::new(ball.0, ball.1);
+    let radius = ROBOT.radius + BALL_RADIUS;
+    let mut blockers: Vec<Vec2> = (0..count).map(|i| defender_spot(&scene, i, count)).collect();
+    blockers.push(keeper_stand(&scene));
+    let open: f64 = open_intervals(from, &mouth, &blockers, radius)
+        .iter()
+        .map(|o| o.angle)
+        .sum();
+    let whole: f64 = open_intervals(from, &mouth, &[], radius).iter().map(|o| o.angle).sum();
+    open / whole
+}
+
+/// The seed's primary defense (5.1) on constructed geometry: from balls 1.2-3 m before our
+/// goal (outside the area and a margin), the keeper where it stands and two defenders covering the open angles beside it
+/// leave at most 3 % of the goal open; the defenders on the ball-goal line beside one another
+/// (the ablation) leave far more; one defender less open than none.
+#[test]
+fn the_keeper_and_the_defenders_cover_the_goal_as_the_ball_sees_it() {
+    let threats = StrategyConfig::default();
+    let ball_line = StrategyConfig {
+        defense: stack_config::Defense::BallLine,
+        ..StrategyConfig::default()
+    };
+    let goal = Field::division_b().our_goal();
+    let (mut worst, mut worst_line, mut worst_one, mut worst_none) = (0.0_f64, 0.0_f64, 0.0_f64, 1.0_f64);
+    for i in 0..=15 {
+        for j in -8..=8 {
+            let ball = (-3.3 + 0.2 * f64::from(i), 0.25 * f64::from(j));
+            let distance = (Vec2::new(ball.0, ball.1) - goal).norm();
+            if !(1.2..=3.0).contains(&distance)
+                || Field::division_b().in_our_defense_area(Vec2::new(ball.0, ball.1), 0.15)
+            {
+                continue;
+            }
+            worst = worst.max(uncovered(&threats, ball, 2));
+            worst_line = worst_line.max(uncovered(&ball_line, ball, 2));
+            worst_one = worst_one.max(uncovered(&threats, ball, 1));
+            worst_none = worst_none.min(uncovered(&threats, ball, 0));
+        }
+    }
+    println!("uncovered, worst: two covering {worst:.3}, two on the line {worst_line:.3}, one {worst_one:.3}; the keeper alone at least {worst_none:.3}");
+    assert!(worst <= 0.03, "{worst}");
+    assert!(worst_line > 3.0 * worst.max(0.05), "{worst_line}");
+    assert!(worst_one < worst_none, "{worst_one} {worst_none}");
+}
+
+/// The seed's held task (5.2): the robot guarding an opponent's shot keeps guarding it when
+/// the ball is passed to that opponent (now the first-level threat), until the primary
+/// defenders stand on the new threat's line. The debug frame shows the threat and the guards.
+#[test]
+fn the_guard_of_a_receivers_shot_holds_it_until_the_primary_defenders_are_in_place() {
+    // Their robot 3 has the ball on the touch line's side, their 4 waits nearer our goal.
+    let mut scene = Scene::new(Situation::Play, (1.05, -1.5));
+    scene.theirs[3] = (3, 1.2, -1.5);
+    let mut playbook = playbook();
+    let mut time = 1.0;
+    let mut step = |scene: &Scene| {
+        time += 1.0 / 60.0;
+        playbook.step(&scene.world(time), time)
+    };
+    // Their robot 4, nearest our goal, is guarded first.
+    let mut before = step(&scene);
+    for _ in 0..10 {
+        before = step(&scene);
+    }
+    let defense = before.1.defense.clone().expect("open play shows its defense");
+    assert_eq!(defense.receiver, None);
+    let first = defense.guards[0];
+    assert_eq!(first.guarded, Some((4, domain::debug::Block::Shot)), "{defense:?}");
+    let guard = first.robot.expect("a robot guards the first spot");
+    // The pass to robot 4: the threat becomes it, and the guard holds its shot.
+    scene.ball = Vec2::new(0.8, -1.5);
+    scene.ball_vel = Vec2::new(-4.0, 0.0);
+    let (plan, debug) = step(&scene);
+    let defense = debug.defense.expect("open play shows its defense");
+    assert_eq!(defense.receiver, Some(4), "{defense:?}");
+    let held = defense.guards[0];
+    assert!(held.held && held.robot == Some(guard), "{defense:?}");
+    assert_eq!(held.guarded, Some((4, domain::debug::Block::Shot)));
+    assert!((robot_plan(&plan, guard).target - held.pos).norm() < 1e-9);
+    // The primary defenders come to their spots: the task ends.
+    let defenders: Vec<(u8, Vec2)> = debug
+        .roles
+        .iter()
+        .filter(|(_, r)| matches!(r, crate::playbook::roles::Role::Defender(_)))
+        .map(|&(id, _)| (id, robot_plan(&plan, id).target))
+        .collect();
+    assert_eq!(defenders.len(), 2, "{:?}", debug.roles);
+    for (id, spot) in defenders {
+        let ours = scene.ours.iter_mut().find(|r| r.0 == id).unwrap();
+        *ours = (id, spot.x, spot.y);
+    }
+    scene.ball = Vec2::new(0.6, -1.5);
+    let (_, debug) = step(&scene);
+    let defense = debug.defense.expect("open play shows its defense");
+    assert_eq!(defense.receiver, Some(4));
+    assert!(defense.guards.iter().all(|g| !g.held), "{defense:?}");
+}

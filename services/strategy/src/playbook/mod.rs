@@ -8,6 +8,7 @@ pub mod scene;
 
 use crate::evaluation::pass::PassSearch;
 use crate::evaluation::tactics::TacticDetector;
+use crate::evaluation::threats::{Block, ThreatSource};
 use crate::play;
 use crate::tactic::{self, PlacerStep, Tactic};
 use crate::Debug;
@@ -70,6 +71,11 @@ pub struct Memory {
     pub attack_aim: Option<KeptAim>,
     /// Each opponent's tactic (seed 4.1), smoothed over frames.
     pub tactics: TacticDetector,
+    /// Last frame's first-level threat, who guarded which opponent's shot or pass (robot,
+    /// opponent, block), and the held task (seed 5.2).
+    pub threat_source: ThreatSource,
+    pub guarding: Vec<(u8, u8, Block)>,
+    pub held_guard: Option<HeldGuard>,
     pub seed: u64,
 }
 
@@ -93,6 +99,15 @@ pub struct KeptAim {
     pub chip: bool,
     pub shot: bool,
     pub at: f64,
+}
+
+/// The seed's held task: `robot` keeps blocking `opponent`'s shot after the ball was passed to
+/// it, from `since` (stack time) until the primary defenders are in place.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct HeldGuard {
+    pub robot: u8,
+    pub opponent: u8,
+    pub since: f64,
 }
 
 #[derive(Clone)]

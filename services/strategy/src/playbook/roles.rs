@@ -60,7 +60,10 @@ impl Roles {
                     Cost::Robot(_) => f64::INFINITY,
                     Cost::Any => 0.0,
                 };
-                let kept = self.held.iter().any(|&(id, role)| id == r.id && role == demand.role);
+                let kept = self
+                    .held
+                    .iter()
+                    .any(|&(id, role)| id == r.id && interchangeable(role, demand.role));
                 // NaN (a robot with a broken state) sorts last.
                 let cost = if kept { base - hysteresis } else { base };
                 if cost.is_nan() {
@@ -91,6 +94,15 @@ impl Roles {
     pub fn held(&self) -> &[(u8, Role)] {
         &self.held
     }
+}
+
+/// Whether a robot that held `held` keeps the hysteresis for `wanted`: the same role, or
+/// any primary defender's for another (the play pairs the defenders with their spots by
+/// distance, so which of them is number 0 changes nothing; counted apart, the two swapped
+/// nine times in ten seconds as their spots crossed, each swap sending a robot across the
+/// goal).
+fn interchangeable(held: Role, wanted: Role) -> bool {
+    held == wanted || matches!((held, wanted), (Role::Defender(_), Role::Defender(_)))
 }
 
 #[cfg(test)]

@@ -1,10 +1,11 @@
 //! One world as the plays and tactics read it: the ball (a resting one where it lies when
 //! unseen), our goalkeeper, our robots in id order, the robot limits, the time.
 
+use crate::evaluation::threats::{first_level_threat, FirstThreat};
 use domain::calc_motion::{time_2d, MotionLimits};
 use domain::intercept::{min_time_intercept, FieldRect, InterceptKind, InterceptQuery, MovingBall};
 use domain::{BallState, Field, RobotState, Situation, Vec2, World, ROBOT};
-use stack_config::StrategyConfig;
+use stack_config::{Defense, StrategyConfig};
 
 /// The closest a robot's centre gets to the ball's centre.
 pub const CONTACT: f64 = ROBOT.ball_contact_distance();
@@ -26,6 +27,10 @@ pub struct Scene<'a> {
     pub limits: MotionLimits,
     /// How many robots we may have on the field (the referee's count after yellow cards).
     pub allowed: usize,
+    /// Where a shot on our goal would come from next (seed 5.1): the ball, or with
+    /// `defense = "threats"` the receiver of an imminent pass. The keeper and the primary
+    /// defenders line up on it.
+    pub threat: FirstThreat,
     pub now: f64,
 }
 
@@ -45,6 +50,10 @@ impl<'a> Scene<'a> {
             0 => ours.len(),
             n => usize::from(n),
         };
+        let threat = match (config.defense, world.ball) {
+            (Defense::Threats, Some(seen)) => first_level_threat(&seen, &world.theirs, &world.field, &config.threats),
+            _ => FirstThreat::ball(ball.pos),
+        };
         Scene {
             world,
             config,
@@ -56,6 +65,7 @@ impl<'a> Scene<'a> {
             ours,
             limits,
             allowed,
+            threat,
             now: world.time,
         }
     }

@@ -34,6 +34,10 @@ const CLEAR_ALIGNED: f64 = 0.3;
 /// docs/BENCHMARKS.md.)
 const STAND_DISTANCE: f64 = ROBOT.radius + 0.15;
 
+/// An opponent this near the ball (m, centre to centre) controls it: the keeper does not
+/// go out to meet it.
+const CONTROLLED_BALL: f64 = 0.5;
+
 /// `clear` is the direction a clearance goes (the play keeps it from frame to frame).
 pub fn goalkeeper(robot: &RobotState, scene: &Scene, clear: Vec2) -> RobotPlan {
     let field = scene.field;
@@ -76,7 +80,13 @@ pub fn goalkeeper(robot: &RobotState, scene: &Scene, clear: Vec2) -> RobotPlan {
         // area too: the keeper goes to the point of the path in the area instead.
         return go_to(robot.id, block, face(block, ball.pos));
     }
-    if ball.vel.norm() > 0.5 {
+    // A ball an opponent is dribbling or chasing is theirs: going out to meet it on its way
+    // left the goal empty as they carried it toward the area.
+    let theirs = scene
+        .theirs()
+        .iter()
+        .any(|o| (o.pos - ball.pos).norm() < CONTROLLED_BALL);
+    if ball.vel.norm() > 0.5 && !theirs {
         if let Some(meet) = meeting_in_area(scene, robot) {
             // A pass or a loose ball through the area: stand in its way there.
             return go_to(robot.id, meet, face(meet, ball.pos));
@@ -126,14 +136,21 @@ fn meeting_in_area(scene: &Scene, robot: &RobotState) -> Option<Vec2> {
         .map(|s| keep_in_area(scene, ball.pos + direction * s))
 }
 
-/// On the line from the goal's centre to the ball, `STAND_DISTANCE` from the centre, in front
-/// of the goal line (the defenders stand on the same line at the edge of the area); at their
-/// penalty on the goal line where the bisector of the mouth's angle at the ball meets it.
+/// Where the keeper stands in open play when no ball comes at the goal (the primary
+/// defenders cover what it leaves open).
+pub fn keeper_stand(scene: &Scene) -> Vec2 {
+    stand_point(scene, scene.field.our_goal().x + ROBOT.radius + 0.02, false)
+}
+
+/// On the line from the goal's centre to the first-level threat (the ball, or the receiver of
+/// an imminent pass), `STAND_DISTANCE` from the centre, in front of the goal line (the
+/// defenders stand on the same line at the edge of the area); at their penalty on the goal
+/// line where the bisector of the mouth's angle at the ball meets it.
 fn stand_point(scene: &Scene, line_x: f64, on_line: bool) -> Vec2 {
     let field = scene.field;
-    let ball = scene.ball.pos;
     let goal = field.our_goal();
     let half = field.goal_width / 2.0;
+    let ball = if on_line { scene.ball.pos } else { scene.threat.pos };
     if on_line {
         let (left, right) = (Vec2::new(goal.x, half), Vec2::new(goal.x, -half));
         let (dl, dr) = ((left - ball).norm(), (right - ball).norm());

@@ -10,6 +10,7 @@ use crate::playbook::scene::{face, Scene, CONTACT};
 use domain::{RobotPlan, RobotState, Skill, Vec2};
 
 pub use defense::{defender_spot, mark_spot, wall_spot};
+pub use goalkeeper::keeper_stand;
 pub use goalkeeper::{clear_direction, clear_target, goalkeeper};
 pub use placer::{ball_placer, PlacerStep};
 
