@@ -27,7 +27,10 @@ mod world;
 
 pub use camera::{BallDetectionFrame, CameraFrame, RobotDetectionFrame};
 pub use command::{CommandFrame, FeedbackFrame, RobotCommandFrame, RobotFeedbackFrame};
-pub use debug::{PassFrame, PassSampleFrame, RoleFrame, ShotFrame, StrategyDebugFrame, TacticFrame, MAX_PASS_SAMPLES};
+pub use debug::{
+    GuardFrame, PassFrame, PassSampleFrame, RoleFrame, ShotFrame, StrategyDebugFrame, TacticFrame, ThreatFrame,
+    MAX_GUARDS, MAX_PASS_SAMPLES,
+};
 pub use game_state::GameStateFrame;
 pub use geometry::{FieldFrame, GeometryFrame};
 pub use plan::{PlanFrame, RobotPlanFrame};

@@ -273,10 +273,6 @@ fn other_robots<'a>(robot: &RobotState, world: &'a World) -> impl Iterator<Item 
     world.ours.iter().filter(move |o| o.id != id).chain(&world.theirs)
 }
 
-/// What the robot's trajectory must keep clear of: the other robots (keeping their velocity,
-/// and braking; opponents where they are for a robot holding its ground), the ball while the
-/// rules keep us off it (or, with `avoid_ball`, while the robot goes around it), the defense
-/// areas it may not enter, the walls.
 /// What a robot keeps clear of besides the world's rules: the ball on its way (going round
 /// it), and whether it holds its ground against opponents (on its spot, not at the ball).
 #[derive(Debug, Clone, Copy, Default)]
@@ -285,6 +281,10 @@ struct Caution {
     hold_ground: bool,
 }
 
+/// What the robot's trajectory must keep clear of: the other robots (keeping their velocity,
+/// and braking; opponents where they are for a robot holding its ground), the ball while the
+/// rules keep us off it (or, with `avoid_ball`, while the robot goes around it), the defense
+/// areas it may not enter, the walls.
 fn obstacles(robot: &RobotState, world: &World, rules: &Rules, caution: Caution) -> Obstacles {
     // Sized up front: two predictions a robot, the ball and a placement line (a flat map
     // would grow the vector five times a robot and frame).
@@ -803,7 +803,8 @@ fn kick_way(robot: &RobotState, plan: &RobotPlan, ball_state: &BallState, world:
     }
 }
 
-/// A robot this near its target (m), not at the ball, holds its ground against opponents.
+/// A robot this near its target (m), not at the ball (a defender, a marker, a supporter or a
+/// receiver waiting on its spot), holds its ground against opponents.
 const HOLD_GROUND: f64 = 0.3;
 
 /// The command of one robot, and the detour it chose (to try first next frame).

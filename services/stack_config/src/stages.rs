@@ -266,8 +266,11 @@ impl Default for ThreatConfig {
 impl ThreatConfig {
     fn validate(&self) -> Result<(), Violation> {
         non_negative("strategy.threats.receive_risk_c", self.receive_risk_c)?;
-        if self.imminent_risk.is_nan() || self.imminent_risk >= 0.0 {
-            return Err(Violation::new("strategy.threats.imminent_risk", "must be negative"));
+        if !self.imminent_risk.is_finite() || self.imminent_risk >= 0.0 {
+            return Err(Violation::new(
+                "strategy.threats.imminent_risk",
+                "must be negative and finite",
+            ));
         }
         positive("strategy.threats.pass_min_speed", self.pass_min_speed)?;
         positive("strategy.threats.near_goal_m", self.near_goal_m)?;

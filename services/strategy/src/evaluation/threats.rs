@@ -308,6 +308,13 @@ mod tests {
         check_first(moving(-1.0, 1.5, 0.0, -0.3), &[(-1.0, -0.5)], ThreatSource::Ball);
         check_first(moving(-2.0, 0.0, -3.0, 0.1), &[(-4.0, 0.0)], ThreatSource::Ball);
         check_first(pass, &[(2.0, 1.5)], ThreatSource::Ball);
+        // A passer just off a fast ball, behind it, does not receive it (near the ball,
+        // equation 6 alone would rate it high).
+        check_first(moving(-1.0, 1.5, 0.0, -6.0), &[(-1.0, 1.8)], ThreatSource::Ball);
+        // Straight ahead but too far to receive soon (6 m at 3 m/s: below the threshold); at
+        // 3 m it is the receiver.
+        check_first(moving(2.0, 2.0, -3.0, 0.0), &[(-4.0, 2.0)], ThreatSource::Ball);
+        check_first(moving(2.0, 2.0, -3.0, 0.0), &[(-1.0, 2.0)], ThreatSource::Receiver(0));
         // Of two ahead, the one more squarely in the way.
         check_first(pass, &[(-0.3, -0.5), (-1.0, -1.0)], ThreatSource::Receiver(1));
     }

@@ -64,13 +64,20 @@ fn threat_spots(scene: &Scene, memory: &mut Memory, field: &[RobotState]) -> Vec
             guard: Some((h.opponent, Block::Shot)),
         })
     });
-    held.into_iter()
-        .chain(guards.iter().map(|g| GuardSpot {
+    let mut spots: Vec<GuardSpot> = guards
+        .iter()
+        .map(|g| GuardSpot {
             pos: g.pos,
             holder: None,
             guard: Some((g.opponent, g.block)),
-        }))
-        .collect()
+        })
+        .collect();
+    // The held spot goes where its robot's slot was, so that the other markers' slots keep
+    // their hysteresis with their spots.
+    if let (Some(spot), Some(h)) = (held, memory.held_guard) {
+        spots.insert(usize::from(h.slot).min(spots.len()), spot);
+    }
+    spots
 }
 
 /// The held task: it begins when the ball is passed to an opponent whose shot one of ours was
@@ -86,9 +93,15 @@ fn follow_held(scene: &Scene, memory: &mut Memory, field: &[RobotState]) {
             .find(|(_, o, block)| *o == opponent && *block == Block::Shot)
             .map(|(robot, _, _)| *robot);
         if let (true, Some(robot)) = (began, blocker) {
+            // The slot it guarded from: its role keeps meaning its spot.
+            let slot = memory.roles.held().iter().find_map(|&(id, role)| match role {
+                Role::Marker(i) if id == robot => Some(i),
+                _ => None,
+            });
             memory.held_guard = Some(HeldGuard {
                 robot,
                 opponent,
+                slot: slot.unwrap_or(0),
                 since: scene.now,
             });
         }
@@ -97,7 +110,7 @@ fn follow_held(scene: &Scene, memory: &mut Memory, field: &[RobotState]) {
         let moved_on = source != ThreatSource::Receiver(h.opponent);
         let over = scene.now - h.since > HELD_LIMIT;
         let gone = !field.iter().any(|r| r.id == h.robot);
-        if moved_on || over || gone || primary_in_place(scene, memory) {
+        if moved_on || over || gone || primary_in_place(scene, memory, field) {
             memory.held_guard = None;
         }
     }
@@ -105,12 +118,27 @@ fn follow_held(scene: &Scene, memory: &mut Memory, field: &[RobotState]) {
 }
 
 /// Whether every primary defender's spot against this frame's threat has one of the robots
-/// that held the defenders' roles last frame on it.
-fn primary_in_place(scene: &Scene, memory: &Memory) -> bool {
-    let targets = super::defender_targets(scene, memory.roles.held());
+/// that held the defenders' roles last frame on it (of those still on the field).
+fn primary_in_place(scene: &Scene, memory: &Memory, field: &[RobotState]) -> bool {
+    let on_field: Vec<(u8, Role)> = memory
+        .roles
+        .held()
+        .iter()
+        .copied()
+        .filter(|(id, _)| field.iter().any(|r| r.id == *id))
+        .collect();
+    let targets = super::defender_targets(scene, &on_field);
     targets
         .iter()
         .all(|&(id, spot)| scene.robot(id).is_some_and(|r| (r.pos - spot).norm() < IN_PLACE))
+}
+
+/// Forgets what open play's defense followed (outside open play it would start a held task
+/// from a stale guard on the first frame back).
+pub fn forget(memory: &mut Memory) {
+    memory.guarding.clear();
+    memory.held_guard = None;
+    memory.threat_source = ThreatSource::Ball;
 }
 
 /// Remembers which robot guards which opponent's shot or pass this frame (for the held task).

@@ -109,6 +109,9 @@ pub fn run(scene: &Scene, memory: &mut Memory, debug: &mut Debug) -> Assignments
     if !matches!(scene.situation, Situation::BallPlacement { ours: true }) {
         memory.placement = None;
     }
+    if !matches!(scene.situation, Situation::Play | Situation::FreeKick { ours: true }) {
+        guards::forget(memory);
+    }
     // The kicker of our set piece may not touch the ball again before another robot has: near
     // it, whatever its role, it first backs away from the ball (a supporter's way could run
     // through it: a double touch).
@@ -188,7 +191,7 @@ pub fn defenders_for(field: usize) -> usize {
     }
 }
 
-/// The defenders' demands (their spots on the ball's line to our goal).
+/// The defenders' demands (their spots against the first-level threat).
 pub fn defender_demands(scene: &Scene, count: usize) -> Vec<Demand> {
     (0..count)
         .map(|i| Demand::new(Role::Defender(i as u8), Cost::To(defender_spot(scene, i, count))))

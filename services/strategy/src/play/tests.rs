@@ -720,10 +720,15 @@ fn the_guard_of_a_receivers_shot_holds_it_until_the_primary_defenders_are_in_pla
     // The pass to robot 4: the threat becomes it, and the guard holds its shot.
     scene.ball = Vec2::new(0.8, -1.5);
     scene.ball_vel = Vec2::new(-4.0, 0.0);
-    let (plan, debug) = step(&scene);
-    let defense = debug.defense.expect("open play shows its defense");
+    let (mut plan, mut debug) = step(&scene);
+    // It holds while the defenders are away (the ball on its way).
+    for _ in 0..5 {
+        scene.ball.x -= 4.0 / 60.0;
+        (plan, debug) = step(&scene);
+    }
+    let defense = debug.defense.clone().expect("open play shows its defense");
     assert_eq!(defense.receiver, Some(4), "{defense:?}");
-    let held = defense.guards[0];
+    let held = *defense.guards.iter().find(|g| g.held).expect("a held guard");
     assert!(held.held && held.robot == Some(guard), "{defense:?}");
     assert_eq!(held.guarded, Some((4, domain::debug::Block::Shot)));
     assert!((robot_plan(&plan, guard).target - held.pos).norm() < 1e-9);
@@ -739,9 +744,34 @@ fn the_guard_of_a_receivers_shot_holds_it_until_the_primary_defenders_are_in_pla
         let ours = scene.ours.iter_mut().find(|r| r.0 == id).unwrap();
         *ours = (id, spot.x, spot.y);
     }
-    scene.ball = Vec2::new(0.6, -1.5);
+    scene.ball.x -= 4.0 / 60.0;
     let (_, debug) = step(&scene);
     let defense = debug.defense.expect("open play shows its defense");
     assert_eq!(defense.receiver, Some(4));
     assert!(defense.guards.iter().all(|g| !g.held), "{defense:?}");
+}
+
+/// Two primary defenders each take the spot nearer them, whichever role number they hold:
+/// the spots swap sides as the threat moves, and crossing in front of the goal opened it.
+#[test]
+fn the_two_defenders_take_the_spots_that_keep_them_from_crossing() {
+    use crate::playbook::roles::Role;
+    use crate::tactic::defender_spot;
+    let world = Scene::new(Situation::Play, (-2.0, 1.0)).world(1.0);
+    let config = StrategyConfig::default();
+    let mut scene = crate::playbook::scene::Scene::new(&world, &config, MotionLimits::default(), None);
+    let (s0, s1) = (defender_spot(&scene, 0, 2), defender_spot(&scene, 1, 2));
+    assert!((s0 - s1).norm() > 0.15, "{s0:?} {s1:?}");
+    // Robot 1 stands on spot 1 and holds Defender(0); robot 2 on spot 0 holds Defender(1).
+    for (id, at) in [(1, s1), (2, s0)] {
+        scene.ours.iter_mut().find(|r| r.id == id).unwrap().pos = at;
+    }
+    let targets = super::defender_targets(&scene, &[(1, Role::Defender(0)), (2, Role::Defender(1))]);
+    assert_eq!(targets, vec![(1, s1), (2, s0)]);
+    // Standing the other way round, they keep the numbers' spots.
+    for (id, at) in [(1, s0), (2, s1)] {
+        scene.ours.iter_mut().find(|r| r.id == id).unwrap().pos = at;
+    }
+    let targets = super::defender_targets(&scene, &[(1, Role::Defender(0)), (2, Role::Defender(1))]);
+    assert_eq!(targets, vec![(1, s0), (2, s1)]);
 }

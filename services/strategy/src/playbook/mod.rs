@@ -107,6 +107,8 @@ pub struct KeptAim {
 pub struct HeldGuard {
     pub robot: u8,
     pub opponent: u8,
+    /// The robot's marker slot when the task began.
+    pub slot: u8,
     pub since: f64,
 }
 

@@ -37,8 +37,9 @@ pub fn defender_spot(scene: &Scene, index: usize, count: usize) -> Vec2 {
 fn line_spot(scene: &Scene, index: usize, count: usize) -> Vec2 {
     let field = scene.field;
     let goal = field.our_goal();
-    let ball = scene.threat.pos;
-    let direction = (ball - goal).try_normalize(1e-9).unwrap_or(Vec2::new(1.0, 0.0));
+    let direction = (scene.threat.pos - goal)
+        .try_normalize(1e-9)
+        .unwrap_or(Vec2::new(1.0, 0.0));
     let (depth, half) = (
         field.defense_depth + DEFENDER_MARGIN,
         field.defense_width / 2.0 + DEFENDER_MARGIN,
@@ -54,7 +55,7 @@ fn line_spot(scene: &Scene, index: usize, count: usize) -> Vec2 {
     } else {
         f64::INFINITY
     };
-    // A ball behind our goal line leaves the ray through neither edge: the front then.
+    // A threat behind our goal line leaves the ray through neither edge: the front then.
     let exit = to_front.min(to_side);
     let centre = goal + direction * if exit.is_finite() { exit } else { depth };
     let across = Vec2::new(-direction.y, direction.x);
@@ -77,7 +78,8 @@ fn cover_spot(scene: &Scene, index: usize, count: usize) -> Option<Vec2> {
     let goal = field.our_goal();
     let threat = scene.threat.pos;
     let area = grown_area(scene);
-    if threat.x <= goal.x + 0.05 || inside(threat, area) || count == 0 {
+    // No keeper: nobody covers the middle, the ball's line is the better guess.
+    if threat.x <= goal.x + 0.05 || inside(threat, area) || count == 0 || scene.goalkeeper.is_none() {
         return None;
     }
     let half = field.goal_width / 2.0;
@@ -104,14 +106,13 @@ fn cover_spot(scene: &Scene, index: usize, count: usize) -> Option<Vec2> {
     if open.is_empty() {
         return None;
     }
-    let beside = |first: Vec2, n: usize| -> Option<Vec<Vec2>> {
-        let across = (first - threat).try_normalize(1e-9).map(|d| Vec2::new(-d.y, d.x))?;
+    // `n` spots side by side across the way from the threat, centred on `middle`.
+    let beside = |middle: Vec2, n: usize| -> Option<Vec<Vec2>> {
+        let across = (middle - threat).try_normalize(1e-9).map(|d| Vec2::new(-d.y, d.x))?;
+        let centre = (n.max(1) - 1) as f64 / 2.0;
         Some(
             (0..n)
-                .map(|i| {
-                    let k = i.div_ceil(2) as f64 * if i % 2 == 1 { 1.0 } else { -1.0 };
-                    first + across * (k * SIDE_BY_SIDE)
-                })
+                .map(|i| middle + across * ((i as f64 - centre) * SIDE_BY_SIDE))
                 .collect(),
         )
     };

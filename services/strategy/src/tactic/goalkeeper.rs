@@ -1,4 +1,5 @@
-//! The goalkeeper: stands before the goal's centre toward the ball; blocks the ball's
+//! The goalkeeper: stands before the goal's centre toward the first-level threat (the ball,
+//! or the receiver of an imminent pass); blocks the ball's
 //! predicted path when it heads for the goal; stands in the way of a pass through the area;
 //! clears a ball that rests or rolls slowly in the area, toward the open side of the field.
 //! It never leaves the area.
@@ -82,11 +83,11 @@ pub fn goalkeeper(robot: &RobotState, scene: &Scene, clear: Vec2) -> RobotPlan {
     }
     // A ball an opponent is dribbling or chasing is theirs: going out to meet it on its way
     // left the goal empty as they carried it toward the area.
-    let theirs = scene
+    let opponent_controls = scene
         .theirs()
         .iter()
         .any(|o| (o.pos - ball.pos).norm() < CONTROLLED_BALL);
-    if ball.vel.norm() > 0.5 && !theirs {
+    if ball.vel.norm() > 0.5 && !opponent_controls {
         if let Some(meet) = meeting_in_area(scene, robot) {
             // A pass or a loose ball through the area: stand in its way there.
             return go_to(robot.id, meet, face(meet, ball.pos));
@@ -150,16 +151,16 @@ fn stand_point(scene: &Scene, line_x: f64, on_line: bool) -> Vec2 {
     let field = scene.field;
     let goal = field.our_goal();
     let half = field.goal_width / 2.0;
-    let ball = if on_line { scene.ball.pos } else { scene.threat.pos };
+    let from = if on_line { scene.ball.pos } else { scene.threat.pos };
     if on_line {
         let (left, right) = (Vec2::new(goal.x, half), Vec2::new(goal.x, -half));
-        let (dl, dr) = ((left - ball).norm(), (right - ball).norm());
+        let (dl, dr) = ((left - from).norm(), (right - from).norm());
         // The bisector meets the mouth where it divides it in the ratio of the distances.
         let on_mouth = left + (right - left) * (dl / (dl + dr).max(1e-9));
         return Vec2::new(line_x, bounded(on_mouth.y, -half + ROBOT.radius, half - ROBOT.radius));
     }
-    let toward_ball = (ball - goal).try_normalize(1e-9).unwrap_or(Vec2::new(1.0, 0.0));
-    let mut p = goal + toward_ball * STAND_DISTANCE;
+    let toward = (from - goal).try_normalize(1e-9).unwrap_or(Vec2::new(1.0, 0.0));
+    let mut p = goal + toward * STAND_DISTANCE;
     p.x = p.x.max(line_x);
     p.y = bounded(p.y, -half - ROBOT.radius, half + ROBOT.radius);
     keep_in_area(scene, p)
