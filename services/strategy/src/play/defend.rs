@@ -48,23 +48,10 @@ pub fn run(scene: &Scene, memory: &mut Memory, field: &[RobotState]) -> Assignme
         .collect()
 }
 
-/// Their robots that could receive the free kick, nearest our goal first: not their keeper,
-/// not the kicker (the one nearest the ball).
+/// Their robots that could receive the free kick, nearest our goal first: those open play
+/// marks (not their keeper, not the kicker nearest the ball) that are on the field.
 fn marked(scene: &Scene) -> Vec<RobotState> {
-    let keeper = scene.world.game.their_goalkeeper;
-    let ball = scene.ball.pos;
-    let kicker = scene
-        .theirs()
-        .iter()
-        .min_by(|a, b| (a.pos - ball).norm().total_cmp(&(b.pos - ball).norm()))
-        .map(|r| r.id);
-    let goal = scene.field.our_goal();
-    let mut list: Vec<RobotState> = scene
-        .theirs()
-        .iter()
-        .filter(|r| r.id != keeper && Some(r.id) != kicker && scene.field.contains(r.pos, 0.0))
-        .copied()
-        .collect();
-    list.sort_by(|a, b| (a.pos - goal).norm().total_cmp(&(b.pos - goal).norm()));
+    let mut list = super::guards::marked_opponents(scene);
+    list.retain(|r| scene.field.contains(r.pos, 0.0));
     list
 }

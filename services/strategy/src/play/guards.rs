@@ -184,7 +184,7 @@ pub fn shown(scene: &Scene, assigned: &[(u8, Role)], spots: &[GuardSpot]) -> Def
 
 /// Their robots worth marking, most dangerous first: not their keeper, not the one at the
 /// ball, nearest our goal.
-fn marked_opponents(scene: &Scene) -> Vec<RobotState> {
+pub(super) fn marked_opponents(scene: &Scene) -> Vec<RobotState> {
     let goal = scene.field.our_goal();
     let keeper = scene.world.game.their_goalkeeper;
     let at_ball = scene
