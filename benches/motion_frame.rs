@@ -11,8 +11,11 @@
 //! motion's, not the neighbours'; the repeats find the caches warm). Motion is deterministic,
 //! so every repeat computes the same commands.
 //!
-//! `cargo bench -p benches --bench motion_frame -- [SECONDS] [SEEDS] [MOTION_SEED] [REPEATS]`
-//! (default 60 s, 3 seeds, motion seed 0, 3 repeats). The contacts are chaotic per game:
+//! `cargo bench -p benches --bench motion_frame -- [SECONDS] [SEEDS] [MOTION_SEED] [REPEATS]
+//! [--beside N]` (default 60 s, 3 seeds, motion seed 0, 3 repeats). With `--beside N`, a
+//! second motion with `whole_searches_per_frame = N` runs beside the one that plays, on the
+//! very same scenes (its own memory, its commands dropped), the two timed in turns: the pair
+//! compares on one run of a noisy machine. The contacts are chaotic per game:
 //! another motion seed (the seed of its random waypoints) plays equally good games that
 //! differ, which shows how far the totals spread by chance.
 //! Under `valgrind --tool=callgrind` a short run (`-- 5 1 0 1`) is enough for a profile.
@@ -30,6 +33,9 @@ struct Game {
     first_us: Vec<f64>,
     /// The best of each frame's repeated calls (us).
     best_us: Vec<f64>,
+    /// With `--beside`: the best of each frame's calls of the playing motion and of the one
+    /// beside it, taken in turns (us).
+    paired_us: Vec<(f64, f64)>,
     /// Physics steps at which one of ours touched another robot (centres closer than contact),
     /// counted once per contact.
     contacts: usize,
@@ -44,6 +50,8 @@ struct Run {
     seconds: f64,
     motion_seed: u64,
     repeats: usize,
+    /// `whole_searches_per_frame` of the motion run beside the playing one.
+    beside: Option<usize>,
 }
 
 fn play(run: Run, seed: u64) -> Game {
@@ -51,6 +59,7 @@ fn play(run: Run, seed: u64) -> Game {
         seconds,
         motion_seed,
         repeats,
+        beside,
     } = run;
     let config = SimulatorConfig {
         division: Division::A,
@@ -60,11 +69,17 @@ fn play(run: Run, seed: u64) -> Game {
     let mut sim = Simulator::new(SimulatorSetup::new(config, TeamColor::Blue), seed);
     let strategy_config = StrategyConfig::default();
     let motion_config = MotionConfig::default();
+    let beside_config = MotionConfig {
+        whole_searches_per_frame: beside.unwrap_or(1),
+        ..MotionConfig::default()
+    };
     let mut ball_in_play = BallInPlay::default();
     let mut state = MotionState::new(motion::DEFAULT_SEED ^ seed ^ motion_seed.wrapping_mul(0x9E37_79B9_7F4A_7C15));
+    let mut beside_state = state.clone();
     let mut game = Game {
         first_us: Vec::new(),
         best_us: Vec::new(),
+        paired_us: Vec::new(),
         contacts: 0,
         nearest: f64::INFINITY,
         goals: (0, 0),
@@ -94,6 +109,21 @@ fn play(run: Run, seed: u64) -> Game {
                 let repeated = motion::control(&mut again, inputs, &motion_config);
                 best = best.min(start.elapsed());
                 assert!(repeated == commands && again == state, "motion is not deterministic");
+            }
+            if beside.is_some() {
+                let (mut ours, mut theirs) = (f64::INFINITY, f64::INFINITY);
+                let before_beside = beside_state.clone();
+                for _ in 0..repeats {
+                    let mut again = before.clone();
+                    let start = Instant::now();
+                    motion::control(&mut again, inputs, &motion_config);
+                    ours = ours.min(start.elapsed().as_secs_f64());
+                    beside_state = before_beside.clone();
+                    let start = Instant::now();
+                    motion::control(&mut beside_state, inputs, &beside_config);
+                    theirs = theirs.min(start.elapsed().as_secs_f64());
+                }
+                game.paired_us.push((ours * 1e6, theirs * 1e6));
             }
             game.first_us.push(first.as_secs_f64() * 1e6);
             game.best_us.push(best.as_secs_f64() * 1e6);
@@ -135,6 +165,10 @@ fn main() {
         seconds: args.first().copied().unwrap_or(60.0),
         motion_seed: args.get(2).copied().unwrap_or(0.0) as u64,
         repeats: (args.get(3).copied().unwrap_or(3.0) as usize).max(1),
+        beside: std::env::args()
+            .skip_while(|a| a != "--beside")
+            .nth(1)
+            .map(|n| n.parse().expect("--beside N: a number of whole searches a frame")),
     };
     let seeds = args.get(1).copied().unwrap_or(3.0) as u64;
     println!(
@@ -151,7 +185,7 @@ fn main() {
         run.repeats
     );
     println!("|---|---|---|---|---|---|---|---|---|---|---|");
-    let (mut first, mut best) = (Vec::new(), Vec::new());
+    let (mut first, mut best, mut paired) = (Vec::new(), Vec::new(), Vec::new());
     let (mut contacts, mut conceded) = (0, 0);
     for seed in 1..=seeds {
         let mut game = play(run, seed);
@@ -169,6 +203,7 @@ fn main() {
         );
         first.extend(game.first_us);
         best.extend(game.best_us);
+        paired.extend(game.paired_us);
     }
     println!(
         "| all | {} | {} | {} | {contacts} | | {conceded} conceded |",
@@ -176,4 +211,15 @@ fn main() {
         spread(&mut first),
         spread(&mut best)
     );
+    if let Some(n) = run.beside {
+        let (mut ours, mut theirs): (Vec<f64>, Vec<f64>) = paired.into_iter().unzip();
+        println!(
+            "\nThe same scenes, each frame timed in turns (best of {}): whole searches a frame 1 (default) \
+             against {n}\n\n| whole searches a frame | p50 (us) | p99 | max |\n|---|---|---|---|\n\
+             | 1 | {} |\n| {n} | {} |",
+            run.repeats,
+            spread(&mut ours),
+            spread(&mut theirs)
+        );
+    }
 }

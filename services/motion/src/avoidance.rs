@@ -19,6 +19,11 @@
 //! checked at `HORIZON / CHECK_STEP` intervals. No clock, no global random source: the random
 //! waypoints come from a seed the caller passes.
 //!
+//! A whole search runs when the caller asks for one (`Scope`): the robots take turns, and in
+//! between a robot keeps last frame's detour while it stays free, or else searches the ways by
+//! it, its neighbours and the braking point. Half the work a frame, and the dearest frames
+//! (several robots jammed in traffic at once, each falling back) cost 0.6 of what they did.
+//!
 //! Cheap where it can be without changing the choice: the candidates are planned lazily in the
 //! order of their time (`Ranking`: a lower bound first, the CalcMotion2D only once the bound is
 //! the smallest left), one whose first leg is blocked before its switch is passed over unplanned,
@@ -1001,11 +1006,33 @@ pub struct Request<'a> {
     pub lead: f64,
     /// Last frame's choice for this robot, if it was a detour.
     pub previous: Option<(Vec2, f64)>,
+    /// How far this frame's search looks (`Scope`); without a previous choice it is whole.
+    pub scope: Scope,
     pub seed: u64,
 }
 
+/// How far one frame's search for a detour looks. A whole search costs tens of microseconds a
+/// robot, most of it spent proving the faster ways blocked, and mostly finds last frame's way
+/// again (it is carried on: `NEIGHBOURS`, `HYSTERESIS`); so the robots take turns (the caller
+/// rotates them) and in between each keeps or repairs its way. The direct trajectory is tried
+/// first either way: a path that clears is taken at once.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Scope {
+    /// Every waypoint: last frame's choice and its neighbours, the braking point, the grid
+    /// around the straight path and the random ones.
+    Whole,
+    /// Last frame's choice, a frame on, while it keeps the grown clearances; else the fastest
+    /// free way by it, its neighbours or the braking point; else a whole search.
+    Local,
+    /// As `Local`, but with nothing free by last frame's choice (which kept no clearance
+    /// either), the best of the ways by it: a robot jammed in traffic waits for its turn at
+    /// the whole search (the dearest frames were several jammed robots searching everything).
+    Jammed,
+}
+
 /// Chooses the fastest collision-free way to the target (the direct trajectory whenever it is
-/// free), or, when every candidate touches something, the one that overlaps least.
+/// free), or, when every candidate touches something, the one that overlaps least; over the
+/// ways `request.scope` asks for.
 pub fn choose(request: &Request<'_>) -> Choice {
     let Request {
         pos,
@@ -1017,30 +1044,134 @@ pub fn choose(request: &Request<'_>) -> Choice {
         ..
     } = *request;
     let direct = calc_motion_2d(pos, vel, target, limits);
-    let direct_choice = |free| Ways::direct_choice(&direct, lead, free);
     let checks = obstacles.checks();
-    let direct_until = checked_time(0.0, &direct);
-    if checks.first_hit(&direct, 0.0, direct_until, Margin::Grown).is_none() {
-        return direct_choice(true);
+    if checks
+        .first_hit(&direct, 0.0, checked_time(0.0, &direct), Margin::Grown)
+        .is_none()
+    {
+        return Ways::direct_choice(&direct, lead, true);
     }
-    // Waypoints and their first legs (the trajectory from the robot's state to rest at W).
-    let waypoints = waypoints(request);
-    let legs: Vec<Trajectory2D> = waypoints
-        .iter()
-        .map(|&w| calc_motion_2d_quick(pos, vel, w, limits))
-        .collect();
-    let mut ranking = Ranking::new(&legs, request);
-    let ways = Ways {
-        direct: &direct,
-        waypoints: &waypoints,
-        legs: &legs,
-        lead,
+    let Some(previous) = request.previous.filter(|_| request.scope != Scope::Whole) else {
+        return search(request, &checks, &direct, &waypoints(request));
     };
+    if let Some(kept) = kept_detour(request, &checks, &direct, previous) {
+        return kept;
+    }
+    let local = local_waypoints(request, previous);
+    if request.scope == Scope::Jammed {
+        return search(request, &checks, &direct, &local);
+    }
+    search_free(request, &checks, &direct, &local)
+        .unwrap_or_else(|| search(request, &checks, &direct, &waypoints(request)))
+}
+
+/// The fastest way via `waypoints` (index 0 last frame's choice, index 1 the braking point)
+/// that keeps the grown clearances; else the fastest that keeps the base ones; else the one
+/// that overlaps least. The direct trajectory is known not to keep the grown clearances.
+fn search(request: &Request<'_>, checks: &Checks<'_>, direct: &Trajectory2D, waypoints: &[Vec2]) -> Choice {
+    let legs = first_legs(request, waypoints);
+    let ways = Ways::of(request, direct, waypoints, &legs);
+    let mut ranking = Ranking::new(&legs, request);
+    if let Some(choice) = first_free(checks, &mut ranking, &ways) {
+        return choice;
+    }
+    let fallback = ranking.into_fallback(FALLBACK_CANDIDATES);
+
+    // Else the fastest that keeps the base clearances (the direct trajectory first), found
+    // with the cheap checks that stop at the first interval that misses them (and try what
+    // missed them last first); the first legs once per waypoint, as far as the switches ask.
+    let mut hints = Hints::default();
+    if checks.keeps_base(direct, 0.0, checked_time(0.0, direct), &mut hints) {
+        return Ways::direct_choice(direct, request.lead, true);
+    }
+    let mut base_sweeps: Vec<Option<LegSweep>> = vec![None; legs.len()];
+    let keeps_base = |c: &Candidate, sweeps: &mut [Option<LegSweep>], hints: &mut Hints| {
+        let leg = &legs[c.waypoint];
+        let sweep = sweeps[c.waypoint].get_or_insert_with(|| LegSweep::start(checks, leg, Margin::Base));
+        !checks.leg_blocked_before(leg, leg.duration().min(HORIZON), c.switch, sweep)
+            && (c.switch >= HORIZON || checks.keeps_base(&c.second, c.switch, checked_time(c.switch, &c.second), hints))
+    };
+    if let Some(c) = fallback.iter().find(|c| keeps_base(c, &mut base_sweeps, &mut hints)) {
+        return Choice {
+            free: true,
+            ..ways.choice(c.waypoint, c.switch, &c.second)
+        };
+    }
+    // Else, nothing keeping even the base clearances (an execution error left no margin, or a
+    // robot does not keep its velocity), the way that overlaps least.
+    least_overlap(checks, &ways, &fallback, request.previous.is_some())
+}
+
+/// `search` without its fallbacks: the fastest way via `waypoints` that keeps the grown
+/// clearances, if one does.
+fn search_free(
+    request: &Request<'_>,
+    checks: &Checks<'_>,
+    direct: &Trajectory2D,
+    waypoints: &[Vec2],
+) -> Option<Choice> {
+    let legs = first_legs(request, waypoints);
+    let ways = Ways::of(request, direct, waypoints, &legs);
+    first_free(checks, &mut Ranking::new(&legs, request), &ways)
+}
+
+/// The first legs: the trajectories from the robot's state to rest at each waypoint.
+fn first_legs(request: &Request<'_>, waypoints: &[Vec2]) -> Vec<Trajectory2D> {
+    waypoints
+        .iter()
+        .map(|&w| calc_motion_2d_quick(request.pos, request.vel, w, request.limits))
+        .collect()
+}
+
+/// Last frame's detour (`previous`), its switch a frame nearer, if it still keeps the grown
+/// clearances: the candidate a whole search would give last frame's choice, checked as it
+/// checks one.
+fn kept_detour(
+    request: &Request<'_>,
+    checks: &Checks<'_>,
+    direct: &Trajectory2D,
+    (waypoint, switch): (Vec2, f64),
+) -> Option<Choice> {
+    let switch = switch - request.dt;
+    if switch <= 0.0 {
+        return None;
+    }
+    let leg = calc_motion_2d_quick(request.pos, request.vel, waypoint, request.limits);
+    if checks
+        .first_hit(&leg, 0.0, switch.min(HORIZON), Margin::Grown)
+        .is_some()
+    {
+        return None;
+    }
+    let (p, v) = leg.state_at(switch);
+    let second = calc_motion_2d_quick(p, v, request.target, request.limits);
+    if switch < HORIZON
+        && checks
+            .first_hit(&second, switch, checked_time(switch, &second), Margin::Grown)
+            .is_some()
+    {
+        return None;
+    }
+    let ways = Ways {
+        direct,
+        waypoints: &[waypoint],
+        legs: &[leg],
+        lead: request.lead,
+    };
+    Some(Choice {
+        free: true,
+        ..ways.choice(0, switch, &second)
+    })
+}
+
+/// The fastest candidate of `ranking` that keeps the grown clearances.
+fn first_free(checks: &Checks<'_>, ranking: &mut Ranking<'_>, ways: &Ways<'_>) -> Option<Choice> {
     // Whether a candidate keeps the grown clearances: its first leg up to the switch and its
     // second leg. What blocked the latest candidates is tried on the second leg first, as
     // most are blocked there; then the first leg, swept once per waypoint and only as far as
     // the switch times asked so far; then the rest of the second leg. A candidate whose first
     // leg is already known to be blocked before its switch is passed over unplanned.
+    let (legs, obstacles) = (ways.legs, checks.obstacles);
     let mut leg_sweeps: Vec<Option<LegSweep>> = vec![None; legs.len()];
     let mut hints = Hints::default();
     // The fastest candidate that keeps the grown clearances wins.
@@ -1059,7 +1190,7 @@ pub fn choose(request: &Request<'_>) -> Choice {
             continue;
         }
         let leg = &legs[waypoint];
-        let sweep = leg_sweeps[waypoint].get_or_insert_with(|| LegSweep::start(&checks, leg, Margin::Grown));
+        let sweep = leg_sweeps[waypoint].get_or_insert_with(|| LegSweep::start(checks, leg, Margin::Grown));
         if checks.leg_blocked_before(leg, leg.duration().min(HORIZON), switch, sweep) {
             continue;
         }
@@ -1068,37 +1199,13 @@ pub fn choose(request: &Request<'_>) -> Choice {
             || !(obstacles.blocked_at(second.position_at(0.0))
                 || checks.swept_hit(second, switch, until, Margin::Grown, &mut hints));
         if free {
-            return Choice {
+            return Some(Choice {
                 free: true,
                 ..ways.choice(waypoint, switch, second)
-            };
+            });
         }
     }
-    let fallback = ranking.into_fallback(FALLBACK_CANDIDATES);
-
-    // Else the fastest that keeps the base clearances (the direct trajectory first), found
-    // with the cheap checks that stop at the first interval that misses them (and try what
-    // missed them last first); the first legs once per waypoint, as far as the switches ask.
-    let mut hints = Hints::default();
-    if checks.keeps_base(&direct, 0.0, direct_until, &mut hints) {
-        return direct_choice(true);
-    }
-    let mut base_sweeps: Vec<Option<LegSweep>> = vec![None; legs.len()];
-    let keeps_base = |c: &Candidate, sweeps: &mut [Option<LegSweep>], hints: &mut Hints| {
-        let leg = &legs[c.waypoint];
-        let sweep = sweeps[c.waypoint].get_or_insert_with(|| LegSweep::start(&checks, leg, Margin::Base));
-        !checks.leg_blocked_before(leg, leg.duration().min(HORIZON), c.switch, sweep)
-            && (c.switch >= HORIZON || checks.keeps_base(&c.second, c.switch, checked_time(c.switch, &c.second), hints))
-    };
-    if let Some(c) = fallback.iter().find(|c| keeps_base(c, &mut base_sweeps, &mut hints)) {
-        return Choice {
-            free: true,
-            ..ways.choice(c.waypoint, c.switch, &c.second)
-        };
-    }
-    // Else, nothing keeping even the base clearances (an execution error left no margin, or a
-    // robot does not keep its velocity), the way that overlaps least.
-    least_overlap(&checks, &ways, &fallback, request.previous.is_some())
+    None
 }
 
 /// The ways of one `choose`: the direct trajectory, the waypoints and their first legs.
@@ -1110,7 +1217,21 @@ struct Ways<'a> {
     lead: f64,
 }
 
-impl Ways<'_> {
+impl<'a> Ways<'a> {
+    fn of(
+        request: &Request<'_>,
+        direct: &'a Trajectory2D,
+        waypoints: &'a [Vec2],
+        legs: &'a [Trajectory2D],
+    ) -> Ways<'a> {
+        Ways {
+            direct,
+            waypoints,
+            legs,
+            lead: request.lead,
+        }
+    }
+
     fn direct_choice(direct: &Trajectory2D, lead: f64, free: bool) -> Choice {
         Choice {
             waypoint: None,
@@ -1429,9 +1550,23 @@ fn checked_time(offset: f64, trajectory: &Trajectory2D) -> f64 {
     (HORIZON - offset).min(trajectory.duration() + REST_CHECK).max(0.0)
 }
 
-/// The waypoints of one request: the previous choice first, then a fixed grid around the
-/// straight path, then seeded random ones.
-pub(crate) fn waypoints(request: &Request<'_>) -> Vec<Vec2> {
+/// The waypoints of a local search: last frame's choice, the braking point, the choice's
+/// neighbours (the first two in the places `waypoints` gives them).
+fn local_waypoints(request: &Request<'_>, (previous, _): (Vec2, f64)) -> Vec<Vec2> {
+    let (dir, normal) = path_axes(request);
+    let mut points = Vec::with_capacity(2 + NEIGHBOURS.len());
+    points.push(previous);
+    points.push(braking_point(request));
+    points.extend(
+        NEIGHBOURS
+            .iter()
+            .map(|&(along, lateral)| previous + dir * along + normal * lateral),
+    );
+    points
+}
+
+/// The straight path's direction and its normal (+x for a zero-length path).
+fn path_axes(request: &Request<'_>) -> (Vec2, Vec2) {
     let path = request.target - request.pos;
     let length = path.norm();
     let dir = if length > 1e-6 {
@@ -1439,16 +1574,26 @@ pub(crate) fn waypoints(request: &Request<'_>) -> Vec<Vec2> {
     } else {
         Vec2::new(1.0, 0.0)
     };
-    let normal = Vec2::new(-dir.y, dir.x);
-    let span = length.max(MIN_PATH_LENGTH);
+    (dir, Vec2::new(-dir.y, dir.x))
+}
+
+/// Where braking now ends: the way out when everything ahead is blocked.
+fn braking_point(request: &Request<'_>) -> Vec2 {
+    let accel = request.limits.max_accel.max(1e-6);
+    request.pos + request.vel * (request.vel.norm() / (2.0 * accel))
+}
+
+/// The waypoints of one request: the previous choice first, then a fixed grid around the
+/// straight path, then seeded random ones.
+pub(crate) fn waypoints(request: &Request<'_>) -> Vec<Vec2> {
+    let (dir, normal) = path_axes(request);
+    let span = (request.target - request.pos).norm().max(MIN_PATH_LENGTH);
     let at = |along: f64, lateral: f64| request.pos + dir * (along * span) + normal * lateral;
     let mut points = Vec::with_capacity(MAX_WAYPOINTS);
     // Index 0 is the previous choice (or, without one, the grid's first point twice: the
     // slot keeps the indices stable and a duplicate costs only a cheap, identical check).
     points.push(request.previous.map_or(at(GRID_ALONG[0], GRID_LATERAL[0]), |(w, _)| w));
-    // Where braking now ends: the way out when everything ahead is blocked.
-    let accel = request.limits.max_accel.max(1e-6);
-    points.push(request.pos + request.vel * (request.vel.norm() / (2.0 * accel)));
+    points.push(braking_point(request));
     for &along in &GRID_ALONG {
         for &lateral in &GRID_LATERAL {
             points.push(at(along, lateral));
@@ -1500,6 +1645,7 @@ mod tests {
             dt: 1.0 / 60.0,
             lead: 0.02,
             previous: (rng.uniform(0.0, 1.0) < 0.5).then(|| (Vec2::new(rng.uniform(-1.0, 1.0), 0.5), 0.4)),
+            scope: Scope::Whole,
             seed: rng.next_u64(),
         }
     }

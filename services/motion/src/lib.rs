@@ -22,7 +22,7 @@ pub mod prediction;
 pub mod process;
 pub mod rules;
 
-use avoidance::{choose, Disc, Obstacles, Request};
+use avoidance::{choose, Disc, Obstacles, Request, Scope};
 use ball_skills::{
     carry_limits, comes_toward, dribble, give_way, holding, kick, meet, GiveWay, KickBall, Meeting, MeetingRequest,
 };
@@ -88,6 +88,24 @@ pub struct Inputs<'a> {
     pub robot_lag: f64,
 }
 
+/// A robot's detour, remembered to be tried first next frame.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Detour {
+    robot: u8,
+    waypoint: Vec2,
+    /// The switch time, from the frame it was chosen in (s).
+    switch: f64,
+    /// Where the robot was going when it last searched every way.
+    searched_for: Vec2,
+    /// Whether it kept (at least) the base clearances (`avoidance::Choice::free`).
+    free: bool,
+}
+
+/// A target that moved on by more than this (m) since the robot last searched every way asks
+/// for a whole search: the ways near its detour may no longer be the best (a defender's spot
+/// slides with the ball a few centimetres a frame).
+const RETARGET: f64 = 0.2;
+
 /// What motion remembers from one frame to the next: each robot's last detour (so the choice
 /// does not flip between frames), the meetings with the ball and who gave way to it, the
 /// commands still on their way, and the frame count that seeds the sampled waypoints.
@@ -95,8 +113,8 @@ pub struct Inputs<'a> {
 pub struct MotionState {
     seed: u64,
     frame: u64,
-    /// (robot id, waypoint, switch time from the frame it was chosen in).
-    detours: Vec<(u8, Vec2, f64)>,
+    /// Each robot's last detour, in the order of the robots.
+    detours: Vec<Detour>,
     /// (robot id, where it meets the ball) of the robots intercepting or receiving.
     meetings: Vec<(u8, Vec2)>,
     /// The robots that gave way to the ball.
@@ -123,7 +141,35 @@ impl MotionState {
     }
 
     fn detour(&self, id: u8) -> Option<(Vec2, f64)> {
-        self.detours.iter().find(|d| d.0 == id).map(|d| (d.1, d.2))
+        self.detours
+            .iter()
+            .find(|d| d.robot == id)
+            .map(|d| (d.waypoint, d.switch))
+    }
+
+    fn searched_for(&self, id: u8) -> Option<Vec2> {
+        self.detours.iter().find(|d| d.robot == id).map(|d| d.searched_for)
+    }
+
+    /// How far robot `id`'s search for a way to `target` looks this frame: whole when it is its
+    /// turn (the robots with a detour take turns, `whole_searches` of them a frame), when it
+    /// has no detour, or when its target moved on by more than `RETARGET` since its last whole
+    /// search; else local, or jammed when its detour kept no clearance.
+    fn scope(&self, id: u8, target: Vec2, whole_searches: usize) -> Scope {
+        let n = self.detours.len();
+        let Some(k) = self.detours.iter().position(|d| d.robot == id) else {
+            return Scope::Whole;
+        };
+        let first = (self.frame as usize).wrapping_mul(whole_searches) % n.max(1);
+        let turn = n <= whole_searches || (k + n - first) % n < whole_searches;
+        let detour = &self.detours[k];
+        if turn || (target - detour.searched_for).norm() > RETARGET {
+            Scope::Whole
+        } else if detour.free {
+            Scope::Local
+        } else {
+            Scope::Jammed
+        }
     }
 
     fn meeting(&self, id: u8) -> Option<Vec2> {
@@ -190,9 +236,7 @@ pub fn control(state: &mut MotionState, inputs: Inputs<'_>, config: &MotionConfi
                         giving_way.push(robot.id);
                     }
                     let (command, detour) = drive(robot, &aim, frame, state);
-                    if let Some((waypoint, switch)) = detour {
-                        detours.push((robot.id, waypoint, switch));
-                    }
+                    detours.extend(detour);
                     command
                 }
                 _ => RobotCommand::stop(robot.id),
@@ -808,7 +852,7 @@ fn kick_way(robot: &RobotState, plan: &RobotPlan, ball_state: &BallState, world:
 const HOLD_GROUND: f64 = 0.3;
 
 /// The command of one robot, and the detour it chose (to try first next frame).
-fn drive(robot: &RobotState, aim: &Aim, frame: &Frame<'_>, state: &MotionState) -> (RobotCommand, Option<(Vec2, f64)>) {
+fn drive(robot: &RobotState, aim: &Aim, frame: &Frame<'_>, state: &MotionState) -> (RobotCommand, Option<Detour>) {
     let (world, rules, config, dt) = (frame.world, &frame.rules, frame.config, frame.dt);
     let limits = if aim.carrying {
         carry_limits(&frame.limits())
@@ -830,6 +874,7 @@ fn drive(robot: &RobotState, aim: &Aim, frame: &Frame<'_>, state: &MotionState) 
     };
     let mut obstacles = obstacles(robot, world, rules, caution);
     obstacles.relax(robot.pos, target, ROBOT_CONTACT + 0.005);
+    let scope = state.scope(robot.id, target, config.whole_searches_per_frame);
     let choice = choose(&Request {
         pos: robot.pos,
         vel: robot.vel,
@@ -839,6 +884,7 @@ fn drive(robot: &RobotState, aim: &Aim, frame: &Frame<'_>, state: &MotionState) 
         dt,
         lead: dt + VELOCITY_LEAD,
         previous: state.detour(robot.id),
+        scope,
         seed: state.robot_seed(robot.id),
     });
     let velocity = if choice.waypoint.is_none() && (target - robot.pos).norm() < SETTLE_DISTANCE {
@@ -884,7 +930,16 @@ fn drive(robot: &RobotState, aim: &Aim, frame: &Frame<'_>, state: &MotionState) 
     let detour = choice
         .waypoint
         .filter(|_| choice.switch_time > dt)
-        .map(|w| (w, choice.switch_time));
+        .map(|waypoint| Detour {
+            robot: robot.id,
+            waypoint,
+            switch: choice.switch_time,
+            searched_for: match scope {
+                Scope::Whole => target,
+                Scope::Local | Scope::Jammed => state.searched_for(robot.id).unwrap_or(target),
+            },
+            free: choice.free,
+        });
     (command, detour)
 }
 

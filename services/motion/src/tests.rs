@@ -434,6 +434,122 @@ fn the_direct_trajectory_wins_when_it_is_free() {
 }
 
 #[test]
+fn between_its_whole_searches_a_robot_keeps_a_free_detour_and_else_searches_near_it() {
+    use avoidance::{choose, Request};
+    use domain::calc_motion::calc_motion_2d_quick;
+    // Our robot at rest goes past an opponent standing between it and its target.
+    let (start, target) = (Vec2::new(-2.0, 0.0), Vec2::new(2.0, 0.0));
+    let scene = |others: &[(f64, f64)]| {
+        let mut w = world(Situation::Play, robot_at(start.x, start.y));
+        w.theirs = others
+            .iter()
+            .enumerate()
+            .map(|(k, &(x, y))| robot(3 + k as u8, x, y))
+            .collect();
+        let rules = rules_of(&w);
+        let mut obstacles = obstacles(&w.ours[0], &w, &rules, Caution::default());
+        obstacles.relax(start, target, ROBOT_CONTACT + 0.005);
+        (obstacles, limits(&MotionConfig::default(), &rules))
+    };
+    let dt = 1.0 / 60.0;
+    let choice = |(obstacles, limits): &(Obstacles, MotionLimits), previous, scope| {
+        choose(&Request {
+            pos: start,
+            vel: Vec2::zeros(),
+            target,
+            limits,
+            obstacles,
+            dt,
+            lead: dt,
+            previous,
+            scope,
+            seed: 7,
+        })
+    };
+    let one = scene(&[(0.0, 0.0)]);
+    let whole = choice(&one, None, Scope::Whole);
+    let waypoint = whole.waypoint.expect("a detour");
+    assert!(whole.free, "{whole:?}");
+    assert_eq!(
+        choice(&one, None, Scope::Local),
+        whole,
+        "without a detour a local search is whole"
+    );
+    let previous = Some((waypoint, whole.switch_time));
+    // Still free: kept, its switch a frame nearer.
+    let kept = choice(&one, previous, Scope::Local);
+    assert!(kept.free && kept.waypoint == Some(waypoint), "{kept:?}");
+    assert!((kept.switch_time - (whole.switch_time - dt)).abs() < 1e-12, "{kept:?}");
+    // An opponent on the kept way's second leg, as it passes the first: a neighbour of the
+    // kept way goes round both.
+    let leg = calc_motion_2d_quick(start, Vec2::zeros(), waypoint, &one.1);
+    let (p, v) = leg.state_at(whole.switch_time);
+    let on_way = calc_motion_2d_quick(p, v, target, &one.1).position_at(0.7);
+    let near = scene(&[(0.0, 0.0), (on_way.x, on_way.y)]);
+    let repaired = choice(&near, previous, Scope::Local);
+    let moved = repaired.waypoint.map(|w| (w - waypoint).norm());
+    assert!(
+        repaired.free && moved.is_some_and(|m| m > 0.1 && m < 0.31),
+        "{repaired:?}"
+    );
+    // On its first leg, nothing by the kept way is free: a whole search finds a way.
+    let on_way = leg.position_at(0.5 * whole.switch_time);
+    let blocked = scene(&[(0.0, 0.0), (on_way.x, on_way.y)]);
+    let searched = choice(&blocked, previous, Scope::Local);
+    assert!(searched.free, "{searched:?}");
+    assert_eq!(searched, choice(&blocked, previous, Scope::Whole));
+    // ... unless the robot was jammed already: it waits for its turn, on the best way near.
+    let jammed = choice(&blocked, previous, Scope::Jammed);
+    assert!(!jammed.free && jammed != searched, "{jammed:?}");
+}
+
+#[test]
+fn the_robots_with_detours_take_turns_at_the_whole_search() {
+    let target = Vec2::new(1.0, 0.0);
+    let mut state = MotionState::new(1);
+    state.detours = (1..=4)
+        .map(|robot| Detour {
+            robot,
+            waypoint: Vec2::zeros(),
+            switch: 0.5,
+            searched_for: target,
+            free: robot != 4,
+        })
+        .collect();
+    let moved = target + Vec2::new(0.0, RETARGET + 0.01);
+    for (per_frame, frames) in [(1, 8), (3, 4), (4, 2)] {
+        // Robot 4's detour kept no clearance: between its turns it is jammed.
+        let mut turns = [0; 4];
+        for frame in 0..frames {
+            state.frame = frame;
+            let whole: Vec<u8> = (1..=4)
+                .filter(|&id| state.scope(id, target, per_frame) == Scope::Whole)
+                .collect();
+            assert_eq!(whole.len(), per_frame, "{per_frame} a frame, frame {frame}: {whole:?}");
+            whole.iter().for_each(|&id| turns[usize::from(id) - 1] += 1);
+            let others = (1..=4).filter(|id| !whole.contains(id));
+            let expected = |id| if id == 4 { Scope::Jammed } else { Scope::Local };
+            assert!(
+                others
+                    .clone()
+                    .all(|id| state.scope(id, target, per_frame) == expected(id)),
+                "{whole:?}"
+            );
+            assert_eq!(
+                state.scope(9, target, per_frame),
+                Scope::Whole,
+                "a robot without a detour"
+            );
+            assert!(
+                (1..=4).all(|id| state.scope(id, moved, per_frame) == Scope::Whole),
+                "a target moved on"
+            );
+        }
+        assert!(turns.iter().all(|&t| t == turns[0]), "{per_frame} a frame: {turns:?}");
+    }
+}
+
+#[test]
 fn blocked_paths_are_detoured_and_the_detour_is_clear() {
     use avoidance::{choose, Request};
     // (what, start, target, obstacle position, obstacle velocity)
@@ -476,6 +592,7 @@ fn blocked_paths_are_detoured_and_the_detour_is_clear() {
             dt: 1.0 / 60.0,
             lead: 1.0 / 60.0,
             previous: None,
+            scope: Scope::Whole,
             seed: 7,
         };
         let choice = choose(&request);
@@ -735,6 +852,7 @@ fn the_work_per_robot_and_frame_is_bounded() {
                 dt: 1.0 / 60.0,
                 lead: 1.0 / 60.0,
                 previous,
+                scope: Scope::Whole,
                 seed: 3,
             };
             let points = avoidance::waypoints(&request);

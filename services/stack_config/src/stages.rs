@@ -358,6 +358,10 @@ pub struct MotionConfig {
     pub plan_timeout_ms: f64,
     /// Gain of the position feedback on top of the planned velocity (1/s).
     pub position_gain: f64,
+    /// How many robots with a detour search every way to their target each frame, in turns;
+    /// the others keep their detour while it stays free or search near it. More than the
+    /// robots on the field: every robot, every frame (about twice motion's work a frame).
+    pub whole_searches_per_frame: usize,
 }
 
 impl Default for MotionConfig {
@@ -371,6 +375,7 @@ impl Default for MotionConfig {
             max_angular_accel: 30.0,
             plan_timeout_ms: 1000.0,
             position_gain: 2.0,
+            whole_searches_per_frame: 1,
         }
     }
 }
@@ -382,7 +387,11 @@ impl MotionConfig {
         positive("motion.max_angular_speed", self.max_angular_speed)?;
         positive("motion.max_angular_accel", self.max_angular_accel)?;
         positive("motion.plan_timeout_ms", self.plan_timeout_ms)?;
-        positive("motion.position_gain", self.position_gain)
+        positive("motion.position_gain", self.position_gain)?;
+        if self.whole_searches_per_frame == 0 {
+            return Err(Violation::new("motion.whole_searches_per_frame", "must be at least 1"));
+        }
+        Ok(())
     }
 }
 

@@ -241,3 +241,20 @@ fn the_defense_and_its_threat_keys_are_checked_and_named() {
     assert_eq!(parsed.strategy.defense, Defense::BallLine);
     assert_eq!(StrategyConfig::default().defense, Defense::Threats);
 }
+
+#[test]
+fn motion_searches_at_least_one_robot_a_frame_and_the_key_is_named() {
+    let cases = [
+        ("[motion]\nwhole_searches_per_frame = 3", None),
+        (
+            "[motion]\nwhole_searches_per_frame = 0",
+            Some("motion.whole_searches_per_frame"),
+        ),
+        (
+            "[motion]\nwhole_searches_per_frame = -1",
+            Some("motion.whole_searches_per_frame"),
+        ),
+    ];
+    check_keys(&cases);
+    assert_eq!(MotionConfig::default().whole_searches_per_frame, 1);
+}

@@ -793,8 +793,20 @@ impl ScriptedOpponent {
         // Stay on the field (a little run-off is fine).
         let max_x = half_length + 0.1;
         let max_y = self.field.half_width() + 0.1;
-        intent.target.x = intent.target.x.clamp(-max_x, max_x);
-        intent.target.y = intent.target.y.clamp(-max_y, max_y);
+        let on_field = |p: Vec2| Vec2::new(p.x.clamp(-max_x, max_x), p.y.clamp(-max_y, max_y));
+        intent.target = on_field(intent.target);
+        // A ball by the line or out: the way off it may lead off the field, and the clamp back
+        // onto it inside the distance (three robots stood 0.45 m off a ball gone out in STOP);
+        // then off it toward the middle of the field.
+        if Self::must_keep_off_ball(tactic, mode) {
+            let near = match mode {
+                Mode::RivalPlacement { spot } => closest_point_on_segment(intent.target, ball, spot),
+                _ => ball,
+            };
+            if (intent.target - near).norm() < BALL_KEEP_OFF {
+                intent.target = on_field(near + unit_or(-near, -Vec2::x()) * BALL_KEEP_OFF);
+            }
+        }
     }
 
     /// A global velocity toward the target: braking in time, away from nearby robots and, when

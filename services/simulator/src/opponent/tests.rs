@@ -186,3 +186,36 @@ fn primary_defense_stands_on_the_defense_area_edge_on_the_ball_line() {
         intent.target
     );
 }
+
+#[test]
+fn in_stop_a_robot_keeps_off_a_ball_by_the_line_or_gone_out() {
+    let team = opponent();
+    let (half_length, half_width) = (team.field.half_length(), team.field.half_width());
+    let stop = Mode::Stop {
+        rival_free_kick_next: false,
+    };
+    // (ball, where the robot was going): by the touch line, out over it, out in a corner.
+    let cases = [
+        (Vec2::new(1.0, half_width - 0.05), Vec2::new(1.1, half_width)),
+        (Vec2::new(-1.0, half_width + 0.15), Vec2::new(-1.0, half_width - 0.1)),
+        (
+            Vec2::new(half_length + 0.1, half_width + 0.1),
+            Vec2::new(half_length, half_width),
+        ),
+    ];
+    for (ball, target) in cases {
+        for tactic in [Tactic::Attacker, Tactic::Mark(1), Tactic::Support] {
+            let mut intent = Intent::watching(target, ball);
+            team.apply_rules(&mut intent, tactic, stop, ball);
+            let off = (intent.target - ball).norm();
+            assert!(
+                off >= BALL_KEEP_OFF - 1e-9,
+                "{tactic:?}, ball {ball:?}: {:?} at {off}",
+                intent.target
+            );
+            assert!(
+                intent.target.y.abs() <= half_width + 0.1 + 1e-9 && intent.target.x.abs() <= half_length + 0.1 + 1e-9
+            );
+        }
+    }
+}
