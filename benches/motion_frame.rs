@@ -160,15 +160,23 @@ fn spread(times: &mut [f64]) -> String {
 }
 
 fn main() {
-    let args: Vec<f64> = std::env::args().skip(1).filter_map(|a| a.parse().ok()).collect();
+    // `--beside N` and its value apart; the rest are the positional numbers.
+    let mut words: Vec<String> = std::env::args().skip(1).collect();
+    let beside = words.iter().position(|a| a == "--beside").map(|at| {
+        let n: usize = words
+            .get(at + 1)
+            .and_then(|n| n.parse().ok())
+            .filter(|&n| n >= 1)
+            .expect("--beside N: whole searches a frame, at least 1");
+        words.drain(at..at + 2);
+        n
+    });
+    let args: Vec<f64> = words.iter().filter_map(|a| a.parse().ok()).collect();
     let run = Run {
         seconds: args.first().copied().unwrap_or(60.0),
         motion_seed: args.get(2).copied().unwrap_or(0.0) as u64,
         repeats: (args.get(3).copied().unwrap_or(3.0) as usize).max(1),
-        beside: std::env::args()
-            .skip_while(|a| a != "--beside")
-            .nth(1)
-            .map(|n| n.parse().expect("--beside N: a number of whole searches a frame")),
+        beside,
     };
     let seeds = args.get(1).copied().unwrap_or(3.0) as u64;
     println!(

@@ -1124,8 +1124,8 @@ fn first_legs(request: &Request<'_>, waypoints: &[Vec2]) -> Vec<Trajectory2D> {
 }
 
 /// Last frame's detour (`previous`), its switch a frame nearer, if it still keeps the grown
-/// clearances: the candidate a whole search would give last frame's choice, checked as it
-/// checks one.
+/// clearances: the candidate a whole search gives last frame's choice, checked as
+/// `first_free` checks one (less the hints, which only change the work).
 fn kept_detour(
     request: &Request<'_>,
     checks: &Checks<'_>,
@@ -1137,10 +1137,8 @@ fn kept_detour(
         return None;
     }
     let leg = calc_motion_2d_quick(request.pos, request.vel, waypoint, request.limits);
-    if checks
-        .first_hit(&leg, 0.0, switch.min(HORIZON), Margin::Grown)
-        .is_some()
-    {
+    let mut sweep = LegSweep::start(checks, &leg, Margin::Grown);
+    if checks.leg_blocked_before(&leg, leg.duration().min(HORIZON), switch, &mut sweep) {
         return None;
     }
     let (p, v) = leg.state_at(switch);

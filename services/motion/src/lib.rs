@@ -99,6 +99,8 @@ struct Detour {
     searched_for: Vec2,
     /// Whether it kept (at least) the base clearances (`avoidance::Choice::free`).
     free: bool,
+    /// Frames since the robot last searched every way.
+    since_whole: u32,
 }
 
 /// A target that moved on by more than this (m) since the robot last searched every way asks
@@ -147,23 +149,31 @@ impl MotionState {
             .map(|d| (d.waypoint, d.switch))
     }
 
-    fn searched_for(&self, id: u8) -> Option<Vec2> {
-        self.detours.iter().find(|d| d.robot == id).map(|d| d.searched_for)
+    /// Robot `id`'s last whole search: the target it searched for, and how many frames ago.
+    fn searched(&self, id: u8) -> Option<(Vec2, u32)> {
+        self.detours
+            .iter()
+            .find(|d| d.robot == id)
+            .map(|d| (d.searched_for, d.since_whole))
     }
 
     /// How far robot `id`'s search for a way to `target` looks this frame: whole when it is its
-    /// turn (the robots with a detour take turns, `whole_searches` of them a frame), when it
-    /// has no detour, or when its target moved on by more than `RETARGET` since its last whole
-    /// search; else local, or jammed when its detour kept no clearance.
+    /// turn (the `whole_searches` robots whose detours were searched whole longest ago, the
+    /// earlier in the list on a tie), when it has no detour, or when its target moved on by
+    /// more than `RETARGET` since its last whole search; else local, or jammed when its
+    /// detour kept no clearance.
     fn scope(&self, id: u8, target: Vec2, whole_searches: usize) -> Scope {
-        let n = self.detours.len();
         let Some(k) = self.detours.iter().position(|d| d.robot == id) else {
             return Scope::Whole;
         };
-        let first = (self.frame as usize).wrapping_mul(whole_searches) % n.max(1);
-        let turn = n <= whole_searches || (k + n - first) % n < whole_searches;
         let detour = &self.detours[k];
-        if turn || (target - detour.searched_for).norm() > RETARGET {
+        let staler = self
+            .detours
+            .iter()
+            .enumerate()
+            .filter(|&(j, d)| d.since_whole > detour.since_whole || (d.since_whole == detour.since_whole && j < k))
+            .count();
+        if staler < whole_searches || (target - detour.searched_for).norm() > RETARGET {
             Scope::Whole
         } else if detour.free {
             Scope::Local
@@ -934,11 +944,15 @@ fn drive(robot: &RobotState, aim: &Aim, frame: &Frame<'_>, state: &MotionState) 
             robot: robot.id,
             waypoint,
             switch: choice.switch_time,
-            searched_for: match scope {
-                Scope::Whole => target,
-                Scope::Local | Scope::Jammed => state.searched_for(robot.id).unwrap_or(target),
+            searched_for: match (scope, state.searched(robot.id)) {
+                (Scope::Local | Scope::Jammed, Some((searched_for, _))) => searched_for,
+                _ => target,
             },
             free: choice.free,
+            since_whole: match (scope, state.searched(robot.id)) {
+                (Scope::Local | Scope::Jammed, Some((_, since))) => since.saturating_add(1),
+                _ => 0,
+            },
         });
     (command, detour)
 }

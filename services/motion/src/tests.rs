@@ -506,46 +506,66 @@ fn between_its_whole_searches_a_robot_keeps_a_free_detour_and_else_searches_near
 #[test]
 fn the_robots_with_detours_take_turns_at_the_whole_search() {
     let target = Vec2::new(1.0, 0.0);
-    let mut state = MotionState::new(1);
-    state.detours = (1..=4)
-        .map(|robot| Detour {
-            robot,
-            waypoint: Vec2::zeros(),
-            switch: 0.5,
-            searched_for: target,
-            free: robot != 4,
-        })
-        .collect();
-    let moved = target + Vec2::new(0.0, RETARGET + 0.01);
-    for (per_frame, frames) in [(1, 8), (3, 4), (4, 2)] {
+    let detour = |robot| Detour {
+        robot,
+        waypoint: Vec2::zeros(),
+        switch: 0.5,
+        searched_for: target,
         // Robot 4's detour kept no clearance: between its turns it is jammed.
-        let mut turns = [0; 4];
-        for frame in 0..frames {
-            state.frame = frame;
-            let whole: Vec<u8> = (1..=4)
-                .filter(|&id| state.scope(id, target, per_frame) == Scope::Whole)
-                .collect();
-            assert_eq!(whole.len(), per_frame, "{per_frame} a frame, frame {frame}: {whole:?}");
-            whole.iter().for_each(|&id| turns[usize::from(id) - 1] += 1);
-            let others = (1..=4).filter(|id| !whole.contains(id));
-            let expected = |id| if id == 4 { Scope::Jammed } else { Scope::Local };
-            assert!(
-                others
-                    .clone()
-                    .all(|id| state.scope(id, target, per_frame) == expected(id)),
-                "{whole:?}"
+        free: robot != 4,
+        since_whole: 0,
+    };
+    let moved = target + Vec2::new(0.0, RETARGET + 0.01);
+    for per_frame in [1, 2, 3, 4] {
+        let mut state = MotionState::new(1);
+        state.detours = (1..=4).map(detour).collect();
+        let mut last_whole = [0usize; 6];
+        for frame in 1..=24 {
+            // Robot 2's detour goes and comes back (a direct way for a while): the others'
+            // turns go on.
+            if frame == 9 {
+                state.detours.retain(|d| d.robot != 2);
+            }
+            if frame == 12 {
+                // A robot without a detour searches whole: its new detour comes from one.
+                state.detours.insert(0, detour(2));
+                last_whole[2] = frame - 1;
+            }
+            let ids: Vec<u8> = state.detours.iter().map(|d| d.robot).collect();
+            let scopes: Vec<Scope> = ids.iter().map(|&id| state.scope(id, target, per_frame)).collect();
+            let whole = scopes.iter().filter(|s| **s == Scope::Whole).count();
+            assert_eq!(
+                whole,
+                per_frame.min(ids.len()),
+                "{per_frame} a frame, frame {frame}: {scopes:?}"
             );
+            for (&id, &scope) in ids.iter().zip(&scopes) {
+                let between = if id == 4 { Scope::Jammed } else { Scope::Local };
+                assert!(scope == Scope::Whole || scope == between, "robot {id}: {scope:?}");
+                assert_eq!(
+                    state.scope(id, moved, per_frame),
+                    Scope::Whole,
+                    "robot {id}'s target moved on"
+                );
+                if scope == Scope::Whole {
+                    last_whole[usize::from(id)] = frame;
+                }
+                // Every robot's turn comes round within as many frames as the robots need.
+                let round = ids.len().div_ceil(per_frame);
+                assert!(
+                    frame - last_whole[usize::from(id)] < round + 3,
+                    "robot {id} at frame {frame}"
+                );
+            }
             assert_eq!(
                 state.scope(9, target, per_frame),
                 Scope::Whole,
                 "a robot without a detour"
             );
-            assert!(
-                (1..=4).all(|id| state.scope(id, moved, per_frame) == Scope::Whole),
-                "a target moved on"
-            );
+            for (d, scope) in state.detours.iter_mut().zip(&scopes) {
+                d.since_whole = if *scope == Scope::Whole { 0 } else { d.since_whole + 1 };
+            }
         }
-        assert!(turns.iter().all(|&t| t == turns[0]), "{per_frame} a frame: {turns:?}");
     }
 }
 

@@ -794,17 +794,33 @@ impl ScriptedOpponent {
         let max_x = half_length + 0.1;
         let max_y = self.field.half_width() + 0.1;
         let on_field = |p: Vec2| Vec2::new(p.x.clamp(-max_x, max_x), p.y.clamp(-max_y, max_y));
+        let off_field = intent.target;
         intent.target = on_field(intent.target);
-        // A ball by the line or out: the way off it may lead off the field, and the clamp back
-        // onto it inside the distance (three robots stood 0.45 m off a ball gone out in STOP);
-        // then off it toward the middle of the field.
-        if Self::must_keep_off_ball(tactic, mode) {
-            let near = match mode {
-                Mode::RivalPlacement { spot } => closest_point_on_segment(intent.target, ball, spot),
-                _ => ball,
+        // A ball by the line or out: the way off it led off the field, and the clamp back
+        // onto it put the target inside the distance (three robots stood 0.45 m off a ball
+        // gone out in STOP). Then the first of the other ways off it that stays on the field
+        // and out of both areas.
+        if Self::must_keep_off_ball(tactic, mode) && (intent.target - off_field).norm() > 1e-9 {
+            let from_ball = |p: Vec2| match mode {
+                Mode::RivalPlacement { spot } => (p - closest_point_on_segment(p, ball, spot)).norm(),
+                _ => (p - ball).norm(),
             };
-            if (intent.target - near).norm() < BALL_KEEP_OFF {
-                intent.target = on_field(near + unit_or(-near, -Vec2::x()) * BALL_KEEP_OFF);
+            if from_ball(intent.target) < BALL_KEEP_OFF - 1e-6 {
+                let away = unit_or(off_field - ball, -Vec2::x());
+                let ways = [
+                    Vec2::new(-away.y, away.x),
+                    Vec2::new(away.y, -away.x),
+                    unit_or(-ball, -Vec2::x()),
+                ];
+                let allowed = |p: Vec2| {
+                    from_ball(p) >= BALL_KEEP_OFF - 1e-6
+                        && self.outside_rival_defense_area(p, 0.25) == p
+                        && (tactic == Tactic::Goalkeeper || self.outside_own_defense_area(p, 0.1) == p)
+                };
+                let reach = BALL_KEEP_OFF + 0.02;
+                if let Some(p) = ways.iter().map(|&d| on_field(ball + d * reach)).find(|&p| allowed(p)) {
+                    intent.target = p;
+                }
             }
         }
     }

@@ -194,28 +194,46 @@ fn in_stop_a_robot_keeps_off_a_ball_by_the_line_or_gone_out() {
     let stop = Mode::Stop {
         rival_free_kick_next: false,
     };
-    // (ball, where the robot was going): by the touch line, out over it, out in a corner.
+    let placement = |spot| Mode::RivalPlacement { spot };
+    // (mode, ball, where the robot was going): by the touch line, out over it, out in a
+    // corner, out beside each goal by its defense area, their placement along the line.
     let cases = [
-        (Vec2::new(1.0, half_width - 0.05), Vec2::new(1.1, half_width)),
-        (Vec2::new(-1.0, half_width + 0.15), Vec2::new(-1.0, half_width - 0.1)),
+        (stop, Vec2::new(1.0, half_width - 0.05), Vec2::new(1.1, half_width)),
         (
+            stop,
+            Vec2::new(-1.0, half_width + 0.15),
+            Vec2::new(-1.0, half_width - 0.1),
+        ),
+        (
+            stop,
             Vec2::new(half_length + 0.1, half_width + 0.1),
             Vec2::new(half_length, half_width),
         ),
+        (stop, Vec2::new(-half_length - 0.1, 1.2), Vec2::new(-half_length, 1.2)),
+        (stop, Vec2::new(half_length + 0.1, -1.2), Vec2::new(half_length, -1.2)),
+        (
+            placement(Vec2::new(1.0, half_width - 0.3)),
+            Vec2::new(1.0, half_width + 0.1),
+            Vec2::new(1.2, half_width),
+        ),
     ];
-    for (ball, target) in cases {
+    for (mode, ball, target) in cases {
         for tactic in [Tactic::Attacker, Tactic::Mark(1), Tactic::Support] {
             let mut intent = Intent::watching(target, ball);
-            team.apply_rules(&mut intent, tactic, stop, ball);
-            let off = (intent.target - ball).norm();
+            team.apply_rules(&mut intent, tactic, mode, ball);
+            let p = intent.target;
+            let off = match mode {
+                Mode::RivalPlacement { spot } => (p - closest_point_on_segment(p, ball, spot)).norm(),
+                _ => (p - ball).norm(),
+            };
+            let what = format!("{tactic:?} {mode:?}, ball {ball:?}: {p:?} at {off}");
+            assert!(off >= BALL_KEEP_OFF - 1e-6, "{what}");
             assert!(
-                off >= BALL_KEEP_OFF - 1e-9,
-                "{tactic:?}, ball {ball:?}: {:?} at {off}",
-                intent.target
+                p.y.abs() <= half_width + 0.1 + 1e-9 && p.x.abs() <= half_length + 0.1 + 1e-9,
+                "{what}"
             );
-            assert!(
-                intent.target.y.abs() <= half_width + 0.1 + 1e-9 && intent.target.x.abs() <= half_length + 0.1 + 1e-9
-            );
+            assert_eq!(team.outside_own_defense_area(p, 0.0), p, "{what}");
+            assert_eq!(team.outside_rival_defense_area(p, 0.0), p, "{what}");
         }
     }
 }
