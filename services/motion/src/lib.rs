@@ -121,6 +121,8 @@ pub struct MotionState {
     meetings: Vec<(u8, Vec2)>,
     /// The robots that gave way to the ball.
     giving_way: Vec<u8>,
+    /// (robot id, `KickWay::turn`) of the robots kicking.
+    kick_turns: Vec<(u8, f64)>,
     in_flight: InFlight,
 }
 
@@ -138,6 +140,7 @@ impl MotionState {
             detours: Vec::new(),
             meetings: Vec::new(),
             giving_way: Vec::new(),
+            kick_turns: Vec::new(),
             in_flight: InFlight::default(),
         }
     }
@@ -186,6 +189,10 @@ impl MotionState {
         self.meetings.iter().find(|m| m.0 == id).map(|m| m.1)
     }
 
+    fn kick_turn(&self, id: u8) -> Option<f64> {
+        self.kick_turns.iter().find(|k| k.0 == id).map(|k| k.1)
+    }
+
     fn robot_seed(&self, id: u8) -> u64 {
         let mut mix =
             domain::random::SplitMix64::new(self.seed ^ self.frame.wrapping_mul(0x100_0000_01B3) ^ u64::from(id) << 56);
@@ -223,6 +230,7 @@ pub fn control(state: &mut MotionState, inputs: Inputs<'_>, config: &MotionConfi
     let mut detours = Vec::with_capacity(world.ours.len());
     let mut meetings = Vec::new();
     let mut giving_way = Vec::new();
+    let mut kick_turns = Vec::new();
     let commands: Vec<RobotCommand> = world
         .ours
         .iter()
@@ -233,6 +241,7 @@ pub fn control(state: &mut MotionState, inputs: Inputs<'_>, config: &MotionConfi
                     let memory = Memory {
                         meeting: state.meeting(robot.id),
                         gave_way: state.giving_way.contains(&robot.id),
+                        kick_turn: state.kick_turn(robot.id),
                     };
                     let is_kicker = kicker == Some(robot.id);
                     let frame = if is_kicker { &kicker_frame } else { &frame };
@@ -245,6 +254,9 @@ pub fn control(state: &mut MotionState, inputs: Inputs<'_>, config: &MotionConfi
                     if aim.give_way.is_some() {
                         giving_way.push(robot.id);
                     }
+                    if let Some(turn) = aim.kick_turn {
+                        kick_turns.push((robot.id, turn));
+                    }
                     let (command, detour) = drive(robot, &aim, frame, state);
                     detours.extend(detour);
                     command
@@ -256,6 +268,7 @@ pub fn control(state: &mut MotionState, inputs: Inputs<'_>, config: &MotionConfi
     state.detours = detours;
     state.meetings = meetings;
     state.giving_way = giving_way;
+    state.kick_turns = kick_turns;
     state
         .in_flight
         .record(&commands, inputs.world.time, inputs.command_latency);
@@ -415,6 +428,8 @@ struct Aim {
     /// kick's does), so that a ball by a wall is reached, and the command's safeguard lets the
     /// robot next to the one the ball rests against.
     at_ball: bool,
+    /// A kick's way off the plan's direction (`KickWay::turn`), remembered for the next frame.
+    kick_turn: Option<f64>,
 }
 
 impl Aim {
@@ -431,6 +446,7 @@ impl Aim {
             carrying: false,
             avoid_ball: false,
             at_ball: false,
+            kick_turn: None,
         }
     }
 
@@ -449,6 +465,7 @@ impl Aim {
 struct Memory {
     meeting: Option<Vec2>,
     gave_way: bool,
+    kick_turn: Option<f64>,
 }
 
 /// The plan's skill made concrete for this frame (`ball_skills` for the ball).
@@ -474,13 +491,20 @@ fn aim(robot: &RobotState, plan: &RobotPlan, frame: &Frame<'_>, memory: Memory) 
         gave_way: memory.gave_way,
     };
     let meet_ball = |kind| meet(&request(kind));
+    let kicker = Kicker {
+        robot,
+        plan,
+        world,
+        limits,
+        previous_turn: memory.kick_turn,
+    };
     // Receiving and dribbling need the dribbler whatever the plan says.
     let dribbler = if plan.dribbler > 0.0 { plan.dribbler } else { 1.0 };
     match plan.skill {
         Skill::Intercept => match meet_ball(InterceptKind::Redirect) {
             Some(m) => Aim::meeting(&m, plan.dribbler),
             // A slow ball: take it like a kick (or, without a kick, collect it).
-            None if plan.kick_speed > 0.0 => kick_aim(robot, plan, &ball, world, limits),
+            None if plan.kick_speed > 0.0 => kick_aim(&kicker, &ball),
             None => {
                 let step = dribble(robot, &ball, Pose::new(ball.pos, plan.orientation), COLLECT_DISTANCE);
                 Aim::at(step.target, step.orientation, dribbler)
@@ -540,7 +564,7 @@ fn aim(robot: &RobotState, plan: &RobotPlan, frame: &Frame<'_>, memory: Memory) 
                 .flatten();
             match redirect {
                 Some(m) => Aim::meeting(&m, plan.dribbler),
-                None => kick_aim(robot, plan, &ball, world, limits),
+                None => kick_aim(&kicker, &ball),
             }
         }
         Skill::GoTo | Skill::Stop => Aim::at(plan.target, plan.orientation, plan.dribbler),
@@ -579,29 +603,51 @@ fn rolling(ball: &BallState) -> bool {
 /// Where a rolling ball will be when the robot gets to it: predicted by the ball model to the
 /// time the robot needs to its approach point behind it (a few fixed-point steps); a ball at
 /// rest or in the air as it is. A kick aimed at where the ball was trails it for as long as it rolls.
-fn ball_ahead(
-    robot: &RobotState,
-    plan: &RobotPlan,
-    ball: &BallState,
-    world: &World,
-    limits: &MotionLimits,
-) -> BallState {
+fn ball_ahead(kicker: &Kicker<'_>, ball: &BallState) -> BallState {
+    let Kicker {
+        robot,
+        plan,
+        world,
+        limits,
+        ..
+    } = *kicker;
     if !rolling(ball) {
         return *ball;
     }
     let aim = (plan.kick_target - ball.pos).try_normalize(1e-9).unwrap_or(Vec2::x());
+    // No further than where it leaves the field: beyond, there is no ball to play.
+    let speed = ball.vel.norm();
+    let exit = domain::intercept::FieldRect::from_field(&world.field, 0.0).exit_distance(ball.pos, ball.vel / speed);
+    let horizon = world
+        .ball_model
+        .path(speed, ball.phase)
+        .time_to_distance(exit)
+        .unwrap_or(KICK_LEAD_HORIZON)
+        .min(KICK_LEAD_HORIZON);
     let mut t = 0.0;
     let mut ahead = *ball;
     for _ in 0..3 {
         let (pos, vel) = world.ball_model.predict(ball.pos, ball.vel, ball.phase, t);
         ahead = BallState { pos, vel, ..*ball };
         let approach = pos - aim * (domain::intercept::KICKER_OFFSET + ball_skills::KICK_APPROACH);
-        t = time_2d(robot.pos, robot.vel, approach, limits).min(KICK_LEAD_HORIZON);
+        t = time_2d(robot.pos, robot.vel, approach, limits).min(horizon);
     }
     ahead
 }
 
-fn kick_aim(robot: &RobotState, plan: &RobotPlan, ball: &BallState, world: &World, limits: &MotionLimits) -> Aim {
+/// What a kick's aim is worked out from, besides the ball.
+#[derive(Clone, Copy)]
+struct Kicker<'a> {
+    robot: &'a RobotState,
+    plan: &'a RobotPlan,
+    world: &'a World,
+    limits: &'a MotionLimits,
+    /// Last frame's `KickWay::turn`.
+    previous_turn: Option<f64>,
+}
+
+fn kick_aim(kicker: &Kicker<'_>, ball: &BallState) -> Aim {
+    let Kicker { robot, plan, world, .. } = *kicker;
     if plan.kick_speed <= 0.0 && plan.chip_speed <= 0.0 {
         // A kick with no speed is one waiting for its time: lined up behind the ball, going
         // round it (never through it: a touch would be the set piece's kick).
@@ -617,8 +663,8 @@ fn kick_aim(robot: &RobotState, plan: &RobotPlan, ball: &BallState, world: &Worl
     if ball_skills::holding(robot, ball) && ball.z <= ball_skills::FLYING_HEIGHT {
         return held_kick_aim(robot, plan);
     }
-    let ahead = ball_ahead(robot, plan, ball, world, limits);
-    let way = kick_way(robot, plan, &ahead, world);
+    let ahead = ball_ahead(kicker, ball);
+    let way = kick_way(kicker, &ahead);
     if let Some(away) = way.pull {
         return pull_aim(robot, &ahead, away);
     }
@@ -660,6 +706,7 @@ fn kick_aim(robot: &RobotState, plan: &RobotPlan, ball: &BallState, world: &Worl
         avoid_ball: step.avoid_ball,
         // A chip goes over what is in the way: only the plan's own, not a turned touch.
         chip: plan.chip_speed > 0.0 && plan.kick_speed <= 0.0 && !way.touch,
+        kick_turn: way.turn,
         ..Aim::at(target, step.orientation, plan.dribbler)
     }
 }
@@ -700,6 +747,8 @@ struct KickWay {
     speed: f64,
     touch: bool,
     pull: Option<Vec2>,
+    /// How far the way is turned off the plan's direction (rad), for a way forward.
+    turn: Option<f64>,
 }
 
 /// A pulled ball is carried this far (m) at a time: the robot backs off with it until a kick
@@ -761,7 +810,8 @@ const TOUCH_INSET: f64 = 0.02;
 /// a touch toward open space. With no forward way (a ball resting against an opponent or at
 /// our post), the ball is pulled off with the dribbler first. Waiting for the way to clear
 /// would leave the ball where it is for as long as the opponent likes.
-fn kick_way(robot: &RobotState, plan: &RobotPlan, ball_state: &BallState, world: &World) -> KickWay {
+fn kick_way(kicker: &Kicker<'_>, ball_state: &BallState) -> KickWay {
+    let Kicker { robot, plan, world, .. } = *kicker;
     let ball = ball_state.pos;
     let planned = KickWay {
         target: plan.kick_target,
@@ -769,6 +819,7 @@ fn kick_way(robot: &RobotState, plan: &RobotPlan, ball_state: &BallState, world:
         speed: plan.kick_speed.max(plan.chip_speed),
         touch: false,
         pull: None,
+        turn: None,
     };
     let Some(wanted) = (plan.kick_target - ball).try_normalize(1e-9) else {
         return planned;
@@ -820,17 +871,42 @@ fn kick_way(robot: &RobotState, plan: &RobotPlan, ball_state: &BallState, world:
     let mut tries = [TOUCH_INSET, 0.0]
         .into_iter()
         .flat_map(|inset| std::iter::once(0.0).chain(turns.clone()).map(move |turn| (inset, turn)));
-    let free = tries.find(|&(inset, turn)| kick_free(domain::geometry::rotate(wanted, turn), inset));
+    let first = tries.find(|&(inset, turn)| kick_free(domain::geometry::rotate(wanted, turn), inset));
+    // Last frame's way while it stays free, unless the plan's is: the free way nearest the
+    // plan's changes with every step of the robots by the ball, and a kicker chasing its
+    // heading spun round and round two metres from the ball.
+    let kept = |turn: f64| {
+        [TOUCH_INSET, 0.0]
+            .into_iter()
+            .any(|inset| kick_free(domain::geometry::rotate(wanted, turn), inset))
+    };
+    let free = match first {
+        Some((_, 0.0)) => first,
+        _ => kicker
+            .previous_turn
+            .filter(|&turn| turn != 0.0 && kept(turn))
+            .map(|turn| (0.0, turn))
+            .or(first),
+    };
+    // A way's target lies as far off as the plan's: the kick of a rolling ball lines up with
+    // the ball where it is now, and a target a metre from where the ball is met pointed the
+    // robot anywhere while the ball was still far from there.
+    let reach = (plan.kick_target - ball).norm();
     let touch = |turn: f64| KickWay {
-        target: ball + domain::geometry::rotate(wanted, turn),
+        target: ball + domain::geometry::rotate(wanted, turn) * reach,
         speed: TOUCH_SPEED,
         touch: true,
         pull: None,
+        turn: Some(turn),
     };
     match free {
-        Some((_, 0.0)) => planned,
+        Some((_, 0.0)) => KickWay {
+            turn: Some(0.0),
+            ..planned
+        },
         Some((_, turn)) if turn.abs() <= KICK_WAY_KEEPS_SPEED => KickWay {
-            target: ball + domain::geometry::rotate(wanted, turn) * (plan.kick_target - ball).norm(),
+            target: ball + domain::geometry::rotate(wanted, turn) * reach,
+            turn: Some(turn),
             ..planned
         },
         Some((_, turn)) if turn.abs() <= std::f64::consts::FRAC_PI_2 => touch(turn),

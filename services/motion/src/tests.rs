@@ -992,18 +992,13 @@ fn check_kick_way(ball: Vec2, kick_target: Vec2, theirs: &[Vec2], keeper: bool, 
     if keeper {
         w.game.our_goalkeeper = 1;
     }
-    let plan = RobotPlan {
-        id: 1,
-        skill: Skill::Kick,
-        kick_target,
-        kick_speed: 4.0,
-        ..RobotPlan::default()
-    };
+    let plan = kick_toward(kick_target);
     let resting = BallState {
         pos: ball,
         ..BallState::default()
     };
-    let way = kick_way(&ours, &plan, &resting, &w);
+    let limits = MotionLimits::default();
+    let way = kick_way(&kicker_of(&w, &plan, &limits), &resting);
     let got = match way.pull {
         Some(_) => Way::Pull,
         None if way.touch => Way::Touch,
@@ -1069,4 +1064,102 @@ fn a_robot_on_its_spot_holds_its_ground_against_an_opponent_running_at_it() {
     let cleared = command(&against_teammate, Some(&go_to(Vec2::new(-2.0, 0.0))));
     assert!(speed(held) < 0.05, "{held:?}");
     assert!(speed(cleared) > 0.1, "{cleared:?}");
+}
+
+/// The way of a kick with last frame's `previous_turn`: robot 1 at (0, 0), the ball at rest at
+/// (1, 0) toward their goal, their robots `theirs`.
+fn kick_way_after(previous_turn: Option<f64>, theirs: &[Vec2]) -> KickWay {
+    let mut w = world(Situation::Play, robot_at(0.0, 0.0));
+    w.theirs = theirs
+        .iter()
+        .enumerate()
+        .map(|(i, p)| robot(i as u8, p.x, p.y))
+        .collect();
+    let plan = kick_toward(Vec2::new(4.5, 0.0));
+    let limits = MotionLimits::default();
+    let kicker = Kicker {
+        previous_turn,
+        ..kicker_of(&w, &plan, &limits)
+    };
+    kick_way(&kicker, &w.ball.unwrap())
+}
+
+/// Robot 1's plan to kick at 4 m/s toward `kick_target`.
+fn kick_toward(kick_target: Vec2) -> RobotPlan {
+    RobotPlan {
+        id: 1,
+        skill: Skill::Kick,
+        kick_target,
+        kick_speed: 4.0,
+        ..RobotPlan::default()
+    }
+}
+
+/// The kicker of `plan`: our first robot in `world`, with nothing remembered.
+fn kicker_of<'a>(world: &'a World, plan: &'a RobotPlan, limits: &'a MotionLimits) -> Kicker<'a> {
+    Kicker {
+        robot: &world.ours[0],
+        plan,
+        world,
+        limits,
+        previous_turn: None,
+    }
+}
+
+/// Of the free ways round a robot by the ball, a kicker keeps last frame's while it stays free
+/// (the plan's own, once free, comes first): the nearest free way changes with every step of
+/// the robots by the ball, and a kicker chasing its heading spun round and round at the
+/// angular limit two metres from the ball.
+#[test]
+fn a_kick_keeps_its_way_round_a_blocker_while_that_way_stays_free() {
+    let step = KICK_WAY_STEP;
+    let blocker = [Vec2::new(1.15, 0.1)];
+    let first = kick_way_after(None, &blocker).turn.unwrap();
+    assert!(first != 0.0, "the plan's way is blocked");
+    // Another free way, further round from the blocker: kept.
+    let other = first + first.signum() * step;
+    assert_eq!(kick_way_after(Some(other), &blocker).turn, Some(other));
+    // A way into the blocker is not kept; nor is any once the plan's way is free.
+    assert_eq!(kick_way_after(Some(step), &blocker).turn, Some(first));
+    assert_eq!(kick_way_after(Some(other), &[]).turn, Some(0.0));
+}
+
+/// A kick of a rolling ball goes for where the ball will be when the robot gets there, but no
+/// further than where it leaves the field (beyond there is no ball to play, and the ways round
+/// a point past the touch line changed every frame); and the robot faces about the way it
+/// kicks along, a touch's too.
+#[test]
+fn a_kick_of_a_rolling_ball_meets_it_on_the_field_facing_its_way() {
+    let plan = kick_toward(Vec2::new(4.5, 0.0));
+    let limits = MotionLimits::default();
+    let rolling = |x: f64, y: f64, vx: f64, vy: f64| BallState {
+        pos: Vec2::new(x, y),
+        vel: Vec2::new(vx, vy),
+        ..BallState::default()
+    };
+    // Toward the touch line (y = 3): met on it, not beyond.
+    let w = world(Situation::Play, robot_at(0.0, 0.0));
+    let ball = rolling(1.0, 2.5, 0.0, 2.0);
+    let ahead = ball_ahead(&kicker_of(&w, &plan, &limits), &ball).pos;
+    assert!(ahead.y > 2.6 && ahead.y <= w.field.width / 2.0 + 1e-9, "{ahead:?}");
+    // Rolling away from the robot toward an opponent a little off its path: touched round it,
+    // and faced so from the start.
+    let mut w = world(Situation::Play, robot_at(-1.0, 0.0));
+    let ball = rolling(0.0, 0.0, 1.0, 0.0);
+    let ahead = ball_ahead(&kicker_of(&w, &plan, &limits), &ball);
+    w.theirs = vec![robot(0, ahead.pos.x + 0.18, ahead.pos.y + 0.04)];
+    let kicker = kicker_of(&w, &plan, &limits);
+    let way = kick_way(&kicker, &ahead);
+    assert!(way.touch, "{way:?}");
+    let along = way.target - ahead.pos;
+    let faced = kick_aim(&kicker, &ball).orientation;
+    let off = wrap_angle(faced - along.y.atan2(along.x));
+    // Lined up with the ball where it is now, the robot's heading is off the way by the roll
+    // still to come seen from the way's target: 0.2 rad here (0.43 with the touch's target a
+    // metre from the meeting point).
+    assert!(
+        off.abs() < 0.25,
+        "faces {faced}, {off} off the way {way:?}, the ball met at {:?}",
+        ahead.pos
+    );
 }

@@ -375,7 +375,7 @@ impl Default for MotionConfig {
             max_angular_accel: 30.0,
             plan_timeout_ms: 1000.0,
             position_gain: 2.0,
-            whole_searches_per_frame: 3,
+            whole_searches_per_frame: 1,
         }
     }
 }

@@ -256,5 +256,5 @@ fn motion_searches_at_least_one_robot_a_frame_and_the_key_is_named() {
         ),
     ];
     check_keys(&cases);
-    assert_eq!(MotionConfig::default().whole_searches_per_frame, 3);
+    assert_eq!(MotionConfig::default().whole_searches_per_frame, 1);
 }
