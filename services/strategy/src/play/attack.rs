@@ -115,10 +115,17 @@ fn demands(scene: &Scene, memory: &Memory, field: &[RobotState], spots: &[GuardS
     let n = field.len();
     let mut defense = defender_demands(scene, defenders_for(n)).into_iter();
     let defending = scene.now < memory.defending_until;
-    // A held task's robot keeps its spot; the others go to the nearest free robot.
+    // A held task's robot keeps its spot; the others go to the nearest free robot, the
+    // hysteresis to the robot that guarded the same opponent last frame: the slots are the
+    // threats' ranks, and as the ranks changed a marker kept its slot and was sent to
+    // another opponent every few frames, turning round and round on the way.
     let guard = |i: u8| {
         let spot = spots[usize::from(i)];
-        Demand::new(Role::Marker(i), spot.holder.map_or(Cost::To(spot.pos), Cost::Robot))
+        let demand = Demand::new(Role::Marker(i), spot.holder.map_or(Cost::To(spot.pos), Cost::Robot));
+        match spot.guard {
+            Some(_) => demand.kept_by(spot.guarded_by),
+            None => demand,
+        }
     };
     let mut marker = 0u8;
     let mut supporter = 0u8;

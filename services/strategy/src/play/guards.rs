@@ -26,6 +26,8 @@ pub struct GuardSpot {
     pub pos: Vec2,
     pub holder: Option<u8>,
     pub guard: Option<(u8, Block)>,
+    /// The robot that guarded the same opponent's shot or pass last frame.
+    pub guarded_by: Option<u8>,
 }
 
 /// The spots, best first, for `field` (our robots but the keeper); starts and ends the held
@@ -38,6 +40,7 @@ pub fn guard_spots(scene: &Scene, memory: &mut Memory, field: &[RobotState]) -> 
                 pos: mark_spot(scene, o),
                 holder: None,
                 guard: None,
+                guarded_by: None,
             })
             .collect(),
         Defense::Threats => threat_spots(scene, memory, field),
@@ -62,6 +65,7 @@ fn threat_spots(scene: &Scene, memory: &mut Memory, field: &[RobotState]) -> Vec
             pos: shot_guard(scene.field, opponent, config.reaction_s),
             holder: Some(h.robot),
             guard: Some((h.opponent, Block::Shot)),
+            guarded_by: Some(h.robot),
         })
     });
     let mut spots: Vec<GuardSpot> = guards
@@ -70,6 +74,11 @@ fn threat_spots(scene: &Scene, memory: &mut Memory, field: &[RobotState]) -> Vec
             pos: g.pos,
             holder: None,
             guard: Some((g.opponent, g.block)),
+            guarded_by: memory
+                .guarding
+                .iter()
+                .find(|&&(_, opponent, block)| (opponent, block) == (g.opponent, g.block))
+                .map(|&(robot, _, _)| robot),
         })
         .collect();
     // The held spot goes where its robot's slot was, so that the other markers' slots keep

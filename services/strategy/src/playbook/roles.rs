@@ -28,11 +28,34 @@ pub enum Cost {
 pub struct Demand {
     pub role: Role,
     pub cost: Cost,
+    pub kept: Kept,
+}
+
+/// Which robot a demand's hysteresis favours.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Kept {
+    /// The one that held this role (or one interchangeable with it) last frame.
+    ByRole,
+    /// This one, if any: for a role whose meaning moves from frame to frame (a marker's slot is
+    /// a rank, and the opponent at that rank changes).
+    ByRobot(Option<u8>),
 }
 
 impl Demand {
     pub fn new(role: Role, cost: Cost) -> Demand {
-        Demand { role, cost }
+        Demand {
+            role,
+            cost,
+            kept: Kept::ByRole,
+        }
+    }
+
+    /// The hysteresis goes to `robot` (to none for `None`), not to the role's last holder.
+    pub fn kept_by(self, robot: Option<u8>) -> Demand {
+        Demand {
+            kept: Kept::ByRobot(robot),
+            ..self
+        }
     }
 }
 
@@ -60,10 +83,13 @@ impl Roles {
                     Cost::Robot(_) => f64::INFINITY,
                     Cost::Any => 0.0,
                 };
-                let kept = self
-                    .held
-                    .iter()
-                    .any(|&(id, role)| id == r.id && interchangeable(role, demand.role));
+                let kept = match demand.kept {
+                    Kept::ByRole => self
+                        .held
+                        .iter()
+                        .any(|&(id, role)| id == r.id && interchangeable(role, demand.role)),
+                    Kept::ByRobot(robot) => robot == Some(r.id),
+                };
                 // NaN (a robot with a broken state) sorts last.
                 let cost = if kept { base - hysteresis } else { base };
                 if cost.is_nan() {
@@ -161,6 +187,66 @@ mod tests {
         // Without hysteresis the attacker swaps every frame; with it, never.
         assert_eq!(swaps(&attackers(0.0)), 19);
         assert_eq!(swaps(&attackers(0.3)), 0);
+    }
+
+    /// Two markers between two opponents' guard spots 0.6 m apart, each a little nearer its
+    /// own; between two frames the opponents' ranks swap, so the slot each marker held now
+    /// guards the other opponent. Who guarded that opponent keeps it (`kept_by`); with the
+    /// hysteresis on the slot the two swapped.
+    #[test]
+    fn a_marker_keeps_its_opponent_when_the_threats_ranks_swap() {
+        let config = StrategyConfig::default();
+        let (a, b) = (Vec2::new(-2.0, 1.0), Vec2::new(-2.0, 1.6));
+        let robots = vec![
+            RobotState {
+                id: 1,
+                pos: Vec2::new(-2.3, 1.25),
+                ..RobotState::default()
+            },
+            RobotState {
+                id: 2,
+                pos: Vec2::new(-1.7, 1.35),
+                ..RobotState::default()
+            },
+        ];
+        let world = World {
+            ball: Some(BallState::default()),
+            ours: robots.clone(),
+            ..World::default()
+        };
+        let scene = Scene::new(&world, &config, MotionLimits::default(), None);
+        let holder = |assigned: &[(u8, Role)], slot: u8| {
+            assigned
+                .iter()
+                .find(|(_, r)| *r == Role::Marker(slot))
+                .map(|(id, _)| *id)
+        };
+        // Who guards b before the swap and after it.
+        let guards_of_b = |by_opponent: bool| {
+            let mut roles = Roles::default();
+            let first = [
+                Demand::new(Role::Marker(0), Cost::To(a)),
+                Demand::new(Role::Marker(1), Cost::To(b)),
+            ];
+            let before = roles.assign(&scene, &robots, &first);
+            let kept = |demand: Demand, guarded_by| {
+                if by_opponent {
+                    demand.kept_by(guarded_by)
+                } else {
+                    demand
+                }
+            };
+            let second = [
+                kept(Demand::new(Role::Marker(0), Cost::To(b)), holder(&before, 1)),
+                kept(Demand::new(Role::Marker(1), Cost::To(a)), holder(&before, 0)),
+            ];
+            let after = roles.assign(&scene, &robots, &second);
+            (holder(&before, 1), holder(&after, 0))
+        };
+        let (before, after) = guards_of_b(true);
+        assert_eq!(before, after, "the marker of each opponent keeps it");
+        let (before, after) = guards_of_b(false);
+        assert_ne!(before, after, "the slot's hysteresis swaps them");
     }
 
     /// Their kickoff's slow shot rolls at our attacker, which stands in its path drifting a
