@@ -138,6 +138,15 @@ mod tests {
     use domain::{BallState, World};
     use stack_config::StrategyConfig;
 
+    /// Robot `id` at rest at (x, y).
+    fn at(id: u8, x: f64, y: f64) -> RobotState {
+        RobotState {
+            id,
+            pos: Vec2::new(x, y),
+            ..RobotState::default()
+        }
+    }
+
     /// The attacker over frames in which two robots close on a resting ball at nearly the
     /// same distance, their lead changing every frame.
     fn attackers(hysteresis: f64) -> Vec<u8> {
@@ -149,18 +158,7 @@ mod tests {
         (0..20)
             .map(|k| {
                 let wobble = if k % 2 == 0 { 0.02 } else { -0.02 };
-                let robots = vec![
-                    RobotState {
-                        id: 1,
-                        pos: Vec2::new(-1.0 - wobble, 0.0),
-                        ..RobotState::default()
-                    },
-                    RobotState {
-                        id: 2,
-                        pos: Vec2::new(1.0 - wobble, 0.0),
-                        ..RobotState::default()
-                    },
-                ];
+                let robots = vec![at(1, -1.0 - wobble, 0.0), at(2, 1.0 - wobble, 0.0)];
                 let world = World {
                     ball: Some(BallState::default()),
                     ours: robots.clone(),
@@ -197,18 +195,7 @@ mod tests {
     fn a_marker_keeps_its_opponent_when_the_threats_ranks_swap() {
         let config = StrategyConfig::default();
         let (a, b) = (Vec2::new(-2.0, 1.0), Vec2::new(-2.0, 1.6));
-        let robots = vec![
-            RobotState {
-                id: 1,
-                pos: Vec2::new(-2.3, 1.25),
-                ..RobotState::default()
-            },
-            RobotState {
-                id: 2,
-                pos: Vec2::new(-1.7, 1.35),
-                ..RobotState::default()
-            },
-        ];
+        let robots = vec![at(1, -2.3, 1.25), at(2, -1.7, 1.35)];
         let world = World {
             ball: Some(BallState::default()),
             ours: robots.clone(),
