@@ -121,8 +121,8 @@ pub struct MotionState {
     meetings: Vec<(u8, Vec2)>,
     /// The robots that gave way to the ball.
     giving_way: Vec<u8>,
-    /// (robot id, `KickWay::turn`) of the robots kicking.
-    kick_turns: Vec<(u8, f64)>,
+    /// (robot id, `KickWay::turn`, the kick target it turned off) of the robots kicking.
+    kick_turns: Vec<(u8, f64, Vec2)>,
     in_flight: InFlight,
 }
 
@@ -189,8 +189,13 @@ impl MotionState {
         self.meetings.iter().find(|m| m.0 == id).map(|m| m.1)
     }
 
-    fn kick_turn(&self, id: u8) -> Option<f64> {
-        self.kick_turns.iter().find(|k| k.0 == id).map(|k| k.1)
+    /// Robot `id`'s last way off the plan's direction, if it kicked toward about the same
+    /// target (the turn means nothing for another).
+    fn kick_turn(&self, id: u8, kick_target: Vec2) -> Option<f64> {
+        self.kick_turns
+            .iter()
+            .find(|k| k.0 == id && (k.2 - kick_target).norm() < KICK_WAY_RETARGET)
+            .map(|k| k.1)
     }
 
     fn robot_seed(&self, id: u8) -> u64 {
@@ -241,7 +246,7 @@ pub fn control(state: &mut MotionState, inputs: Inputs<'_>, config: &MotionConfi
                     let memory = Memory {
                         meeting: state.meeting(robot.id),
                         gave_way: state.giving_way.contains(&robot.id),
-                        kick_turn: state.kick_turn(robot.id),
+                        kick_turn: state.kick_turn(robot.id, p.kick_target),
                     };
                     let is_kicker = kicker == Some(robot.id);
                     let frame = if is_kicker { &kicker_frame } else { &frame };
@@ -255,7 +260,7 @@ pub fn control(state: &mut MotionState, inputs: Inputs<'_>, config: &MotionConfi
                         giving_way.push(robot.id);
                     }
                     if let Some(turn) = aim.kick_turn {
-                        kick_turns.push((robot.id, turn));
+                        kick_turns.push((robot.id, turn, p.kick_target));
                     }
                     let (command, detour) = drive(robot, &aim, frame, state);
                     detours.extend(detour);
@@ -617,7 +622,9 @@ fn ball_ahead(kicker: &Kicker<'_>, ball: &BallState) -> BallState {
     let aim = (plan.kick_target - ball.pos).try_normalize(1e-9).unwrap_or(Vec2::x());
     // No further than where it leaves the field: beyond, there is no ball to play.
     let speed = ball.vel.norm();
-    let exit = domain::intercept::FieldRect::from_field(&world.field, 0.0).exit_distance(ball.pos, ball.vel / speed);
+    // (A ball is out once wholly over the line.)
+    let exit =
+        domain::intercept::FieldRect::from_field(&world.field, BALL_RADIUS).exit_distance(ball.pos, ball.vel / speed);
     let horizon = world
         .ball_model
         .path(speed, ball.phase)
@@ -787,6 +794,8 @@ fn pull_aim(robot: &RobotState, ball: &BallState, away: Vec2) -> Aim {
     }
 }
 
+/// A kick's way is remembered for a kick target that moves less than this (m) a frame.
+const KICK_WAY_RETARGET: f64 = 0.3;
 /// Kick directions tried when the plan's is blocked: every `KICK_WAY_STEP` either way.
 const KICK_WAY_STEP: f64 = std::f64::consts::PI / 12.0;
 /// Within this of the plan's direction (rad) the kick keeps the plan's speed; further round,
@@ -872,26 +881,31 @@ fn kick_way(kicker: &Kicker<'_>, ball_state: &BallState) -> KickWay {
         .into_iter()
         .flat_map(|inset| std::iter::once(0.0).chain(turns.clone()).map(move |turn| (inset, turn)));
     let first = tries.find(|&(inset, turn)| kick_free(domain::geometry::rotate(wanted, turn), inset));
-    // Last frame's way while it stays free, unless the plan's is: the free way nearest the
-    // plan's changes with every step of the robots by the ball, and a kicker chasing its
-    // heading spun round and round two metres from the ball.
+    // Last frame's way while it stays free and is of the kind of the nearest free way (a
+    // turned kick, or a touch, forward): the free way nearest the plan's changes with every
+    // step of the robots by the ball, and a kicker chasing its heading spun round and round
+    // two metres from the ball. The plan's own way, once free, is always taken.
+    let kind = |turn: f64| match turn.abs() {
+        0.0 => 0,
+        t if t <= KICK_WAY_KEEPS_SPEED => 1,
+        t if t <= std::f64::consts::FRAC_PI_2 => 2,
+        _ => 3,
+    };
     let kept = |turn: f64| {
-        [TOUCH_INSET, 0.0]
-            .into_iter()
-            .any(|inset| kick_free(domain::geometry::rotate(wanted, turn), inset))
+        first.is_some_and(|(_, nearest)| kind(turn) == kind(nearest) && kind(turn) < 3)
+            && [TOUCH_INSET, 0.0]
+                .into_iter()
+                .any(|inset| kick_free(domain::geometry::rotate(wanted, turn), inset))
     };
-    let free = match first {
-        Some((_, 0.0)) => first,
-        _ => kicker
-            .previous_turn
-            .filter(|&turn| turn != 0.0 && kept(turn))
-            .map(|turn| (0.0, turn))
-            .or(first),
-    };
+    let free = kicker
+        .previous_turn
+        .filter(|&turn| kept(turn))
+        .map(|turn| (0.0, turn))
+        .or(first);
     // A way's target lies as far off as the plan's: the kick of a rolling ball lines up with
     // the ball where it is now, and a target a metre from where the ball is met pointed the
     // robot anywhere while the ball was still far from there.
-    let reach = (plan.kick_target - ball).norm();
+    let reach = (plan.kick_target - ball).norm().max(1.0);
     let touch = |turn: f64| KickWay {
         target: ball + domain::geometry::rotate(wanted, turn) * reach,
         speed: TOUCH_SPEED,

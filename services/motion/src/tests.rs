@@ -1119,9 +1119,38 @@ fn a_kick_keeps_its_way_round_a_blocker_while_that_way_stays_free() {
     // Another free way, further round from the blocker: kept.
     let other = first + first.signum() * step;
     assert_eq!(kick_way_after(Some(other), &blocker).turn, Some(other));
-    // A way into the blocker is not kept; nor is any once the plan's way is free.
-    assert_eq!(kick_way_after(Some(step), &blocker).turn, Some(first));
+    // A way into the blocker is not kept, nor one of another kind than the nearest free way
+    // (a touch, a way backward), nor any once the plan's way is free.
+    for not_kept in [step, 3.0 * first, 9.0 * first] {
+        assert_eq!(kick_way_after(Some(not_kept), &blocker).turn, Some(first), "{not_kept}");
+    }
     assert_eq!(kick_way_after(Some(other), &[]).turn, Some(0.0));
+    // Through `control`, frame to frame: the way is remembered for the next frame, kept
+    // there, and forgotten for another kick target.
+    let mut w = world(Situation::Play, robot_at(0.0, 0.0));
+    w.theirs = vec![robot(0, blocker[0].x, blocker[0].y)];
+    let goal = Vec2::new(4.5, 0.0);
+    let frame = |state: &mut MotionState, kick_target: Vec2| {
+        let plan = Plan {
+            time: 0.0,
+            robots: vec![kick_toward(kick_target)],
+        };
+        let inputs = Inputs {
+            world: &w,
+            plan: Some(&plan),
+            dt: 1.0 / 60.0,
+            command_latency: 0.0,
+            robot_lag: 0.0,
+        };
+        control(state, inputs, &MotionConfig::default());
+        state.kick_turns.iter().map(|k| k.1).collect::<Vec<_>>()
+    };
+    let mut state = MotionState::default();
+    assert_eq!(frame(&mut state, goal), [first]);
+    state.kick_turns = vec![(1, other, goal)];
+    assert_eq!(frame(&mut state, goal), [other]);
+    state.kick_turns = vec![(1, other, goal + Vec2::new(0.0, 0.5))];
+    assert_eq!(frame(&mut state, goal), [first]);
 }
 
 /// A kick of a rolling ball goes for where the ball will be when the robot gets there, but no
@@ -1137,11 +1166,14 @@ fn a_kick_of_a_rolling_ball_meets_it_on_the_field_facing_its_way() {
         vel: Vec2::new(vx, vy),
         ..BallState::default()
     };
-    // Toward the touch line (y = 3): met on it, not beyond.
+    // Toward the touch line (y = 3): met on it (at most wholly over it), not beyond.
     let w = world(Situation::Play, robot_at(0.0, 0.0));
     let ball = rolling(1.0, 2.5, 0.0, 2.0);
     let ahead = ball_ahead(&kicker_of(&w, &plan, &limits), &ball).pos;
-    assert!(ahead.y > 2.6 && ahead.y <= w.field.width / 2.0 + 1e-9, "{ahead:?}");
+    assert!(
+        ahead.y > 2.6 && ahead.y <= w.field.width / 2.0 + BALL_RADIUS + 1e-9,
+        "{ahead:?}"
+    );
     // Rolling away from the robot toward an opponent a little off its path: touched round it,
     // and faced so from the start.
     let mut w = world(Situation::Play, robot_at(-1.0, 0.0));

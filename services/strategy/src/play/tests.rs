@@ -775,3 +775,35 @@ fn the_two_defenders_take_the_spots_that_keep_them_from_crossing() {
     let targets = super::defender_targets(&scene, &[(1, Role::Defender(0)), (2, Role::Defender(1))]);
     assert_eq!(targets, vec![(1, s0), (2, s1)]);
 }
+
+/// Their two robots waiting nearer our goal than the ball, at about the same threat, their
+/// ranks changing every frame: each is guarded by the same robot throughout (the guard's
+/// hysteresis follows the opponent; on the rank's slot the two guards swapped every frame).
+#[test]
+fn each_opponent_keeps_its_guard_while_their_ranks_change() {
+    let mut scene = Scene::new(Situation::Play, (1.05, -1.5));
+    scene.theirs[3] = (3, 1.2, -1.5);
+    scene.theirs[4] = (4, -0.5, -1.2);
+    scene.theirs[5] = (5, -0.5, 1.2);
+    let mut playbook = playbook();
+    let mut guards_of = Vec::new();
+    for k in 0..30 {
+        let wobble = if k % 2 == 0 { 0.03 } else { -0.03 };
+        scene.theirs[4].1 = -0.5 + wobble;
+        scene.theirs[5].1 = -0.5 - wobble;
+        let time = 1.0 + f64::from(k) / 60.0;
+        let (_, debug) = playbook.step(&scene.world(time), time);
+        let defense = debug.defense.expect("open play shows its defense");
+        let guard = |opponent: u8| {
+            defense
+                .guards
+                .iter()
+                .find(|g| g.guarded.is_some_and(|(o, _)| o == opponent))
+                .and_then(|g| g.robot)
+        };
+        guards_of.push((guard(4), guard(5)));
+    }
+    let (four, five) = guards_of[0];
+    assert!(four.is_some() && five.is_some() && four != five, "{guards_of:?}");
+    assert!(guards_of.iter().all(|&g| g == (four, five)), "{guards_of:?}");
+}
