@@ -15,7 +15,8 @@
 use benches::{date, in_parallel, machine, wilson};
 use domain::Skill;
 use integration_tests::closed_loop::{
-    drive_to_random_poses, percentile, receive_passes, PassReport, PosesReport, Trial, PASS_SLACK,
+    drive_to_random_poses, kick_from, percentile, receive_passes, KickOutcome, KickStart, PassReport, PosesReport,
+    Trial, KICK_SPEED, KICK_TIMEOUT, PASS_SLACK,
 };
 use simulator::TouchKind;
 use stack_config::Preset;
@@ -140,6 +141,10 @@ fn main() {
         .iter()
         .flat_map(|&m| (1..=seeds).map(move |seed| (m, seed)))
         .collect();
+    kicks(&runs, &trial);
+    if std::env::args().any(|a| a == "--kicks") {
+        return;
+    }
 
     println!("## Random poses among six robots moving at 1 m/s ({GOALS} poses a seed)\n");
     println!(
@@ -214,4 +219,48 @@ fn main() {
             percentile(&control_us, 0.5)
         );
     }
+}
+
+/// The kick of a resting ball from around it: time to the kick by bearing and distance.
+fn kicks(runs: &[(u64, u64)], trial: &(dyn Fn((u64, u64)) -> Trial + Sync)) {
+    const BEARINGS: [f64; 5] = [0.0, 45.0, 90.0, 135.0, 180.0];
+    const DISTANCES: [f64; 2] = [0.3, 0.6];
+    println!(
+        "## A resting ball kicked from around it ({} starts a cell)\n",
+        runs.len()
+    );
+    println!(
+        "The robot at rest facing the ball, `bearing` round it from straight behind for a kick at {KICK_SPEED} m/s \
+         toward +x; the cell: the median time to the kick (s), how many kicked within {KICK_TIMEOUT} s, and the \
+         largest error of the ball's way 50 ms after the kick (rad).\n"
+    );
+    println!("| distance | {} |", BEARINGS.map(|b| format!("{b}")).join(" | "));
+    println!("|---|{}", "---|".repeat(BEARINGS.len()));
+    for distance in DISTANCES {
+        let cells: Vec<String> = BEARINGS
+            .iter()
+            .map(|&bearing| {
+                let start = KickStart {
+                    bearing: bearing.to_radians(),
+                    distance,
+                };
+                let outcomes: Vec<KickOutcome> = in_parallel(runs, |&run| kick_from(trial(run), start));
+                let mut times: Vec<f64> = outcomes.iter().filter_map(|o| o.kicked).collect();
+                times.sort_by(f64::total_cmp);
+                let worst = outcomes
+                    .iter()
+                    .filter(|o| o.kicked.is_some())
+                    .map(|o| o.direction_error)
+                    .fold(0.0, f64::max);
+                let median = if times.is_empty() {
+                    "-".to_string()
+                } else {
+                    format!("{:.2}", percentile(&times, 0.5))
+                };
+                format!("{median} ({}/{}, {worst:.2})", times.len(), outcomes.len())
+            })
+            .collect();
+        println!("| {distance} m | {} |", cells.join(" | "));
+    }
+    println!();
 }

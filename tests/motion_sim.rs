@@ -870,15 +870,15 @@ fn kick_held(target: Vec2, opponent: Option<Vec2>) -> (Option<f64>, f64, f64) {
 }
 
 /// A robot with the ball on its dribbler kicks it toward a target to its side or behind it by
-/// turning with the ball, not by going round it: within 2 s (a half turn at the carry's 2
-/// rad/s takes 1.7 s), within 6 degrees, the ball never more than 5 cm from its front
-/// meanwhile, also with an opponent standing beside the ball. Before, it let the ball go
-/// (0.2 m and more from its front) to get behind it; in games, with an opponent pressing
-/// there, it circled and lost the ball.
+/// turning with the ball, not by going round it: within 2 s, within 6 degrees, the ball never
+/// more than 5 cm from its front meanwhile, also with an opponent standing beside the ball
+/// (off the kick's way: at -90 degrees it would stand in it, and the kick is turned past it).
+/// Before, it let the ball go (0.2 m and more from its front) to get behind it; in games, with
+/// an opponent pressing there, it circled and lost the ball.
 #[test]
 fn a_robot_holding_the_ball_turns_with_it_and_kicks() {
     let mut failed = Vec::new();
-    for degrees in [45.0_f64, 90.0, 135.0, 180.0, -90.0] {
+    for degrees in [45.0_f64, 90.0, 135.0, 180.0, -120.0] {
         let a = degrees.to_radians();
         let target = Vec2::new(3.0 * a.cos(), 3.0 * a.sin());
         for opponent in [None, Some(Vec2::new(0.15, -0.2))] {
@@ -892,4 +892,38 @@ fn a_robot_holding_the_ball_turns_with_it_and_kicks() {
         }
     }
     assert!(failed.is_empty(), "{failed:?}");
+}
+
+/// From in front of a resting ball in play, the kicker takes it on its dribbler and swings
+/// round it (the ball kept where it lay) instead of going round it: against the `realistic`
+/// preset (a 50 ms lag, a dribbler that loses the ball above 3 m/s^2), the ball is on the
+/// dribbler before the kick, within 6 cm of its spot until the kick, and leaves within
+/// 0.12 rad of the aim. Turning on the spot instead swings the ball round the robot's centre
+/// (it moves 0.2 m), going round never takes it.
+#[test]
+fn a_kicker_in_front_of_the_ball_takes_it_and_swings_round_it() {
+    for (seed, bearing) in [(1, 120.0_f64), (2, 150.0), (3, 180.0), (4, -150.0)] {
+        for distance in [0.3, 0.6] {
+            let trial = Trial {
+                seed,
+                motion_seed: seed,
+                preset: Preset::Realistic,
+            };
+            let start = KickStart {
+                bearing: bearing.to_radians(),
+                distance,
+            };
+            let kick = kick_from(trial, start);
+            println!("{start:?}: {kick:?}");
+            assert!(kick.kicked.is_some(), "{start:?}: no kick");
+            assert!(kick.dribbled, "{start:?}: not taken on the dribbler");
+            assert!(kick.moved < 0.06, "{start:?}: the ball moved {:.3} m", kick.moved);
+            assert!(
+                kick.direction_error < 0.12,
+                "{start:?}: {:.3} rad off",
+                kick.direction_error
+            );
+            assert!((kick.speed - KICK_SPEED).abs() < 0.5, "{start:?}: {} m/s", kick.speed);
+        }
+    }
 }

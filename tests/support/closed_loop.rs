@@ -858,3 +858,95 @@ pub fn receive_passes(trial: Trial, passes: usize, skill: Skill) -> PassReport {
     }
     report
 }
+
+/// Where a kick starts: blue 0 at rest `distance` (m) from a resting ball, facing it,
+/// `bearing` (rad) round the ball from straight behind it for a kick toward +x.
+#[derive(Debug, Clone, Copy)]
+pub struct KickStart {
+    pub bearing: f64,
+    pub distance: f64,
+}
+
+/// How a kick from a `KickStart` went.
+#[derive(Debug, Clone, Copy)]
+pub struct KickOutcome {
+    /// When blue 0 kicked the ball (s from the start), if it did within `KICK_TIMEOUT`.
+    pub kicked: Option<f64>,
+    /// How far the ball's way 50 ms after the kick is off the aim (rad).
+    pub direction_error: f64,
+    /// The ball's speed 50 ms after the kick (m/s).
+    pub speed: f64,
+    /// Blue 0 took the ball on its dribbler before the kick.
+    pub dribbled: bool,
+    /// How far the ball got from where it lay before the kick (m).
+    pub moved: f64,
+}
+
+/// A kick not made within this (s) is not made.
+pub const KICK_TIMEOUT: f64 = 4.0;
+/// The kick's target, seen from the ball, and its speed (m/s).
+pub const KICK_AIM: Vec2 = Vec2::new(3.0, 0.0);
+pub const KICK_SPEED: f64 = 4.0;
+
+/// Blue 0, alone, told to `Kick` a resting ball at (0, 0.5) toward `KICK_AIM` from `start`.
+pub fn kick_from(trial: Trial, start: KickStart) -> KickOutcome {
+    const KICKER: u32 = 0;
+    let ball = Vec2::new(0.0, 0.5);
+    let mut sim = trial.simulator();
+    keep_only(&mut sim, &[KICKER], &[]);
+    sim.teleport_ball(ball, Vec2::zeros());
+    let offset = domain::geometry::rotate(Vec2::new(-start.distance, 0.0), start.bearing);
+    let robot = ball + offset;
+    let facing = (-offset).y.atan2(-offset.x);
+    teleport(&mut sim, Placement::at_rest(TeamColor::Blue, KICKER, robot, facing));
+    let mut state = motion_state(trial.motion_seed);
+    let plans = move |world: &World| Plan {
+        time: world.time,
+        robots: vec![RobotPlan {
+            id: KICKER as u8,
+            skill: Skill::Kick,
+            target: ball,
+            kick_target: ball + KICK_AIM,
+            kick_speed: KICK_SPEED,
+            ..RobotPlan::default()
+        }],
+    };
+    let began = sim.time();
+    let mut kicked: Option<f64> = None;
+    let mut after: Option<(f64, Vec2)> = None;
+    let (mut dribbled, mut moved) = (false, 0.0_f64);
+    run_ours(
+        &mut sim,
+        &mut state,
+        Run {
+            seconds: KICK_TIMEOUT + 0.1,
+            situation: Some(Situation::Play),
+            plans: &plans,
+            latency_error: 0.0,
+        },
+        &mut |sim, _| {
+            if let Some((touch, at)) = sim.last_touch() {
+                if kicked.is_none() && touch.kind == TouchKind::Kick && touch.team == TeamColor::Blue {
+                    kicked = Some(at - began);
+                }
+                dribbled |= kicked.is_none() && touch.kind == TouchKind::Dribble;
+            }
+            if kicked.is_none() {
+                moved = moved.max((sim.ball().pos - ball).norm());
+            }
+            if let (Some(k), None) = (kicked, after) {
+                if sim.time() - began >= k + 0.05 {
+                    after = Some((sim.time(), sim.ball().vel));
+                }
+            }
+        },
+    );
+    let vel = after.map_or(Vec2::zeros(), |(_, v)| v);
+    KickOutcome {
+        kicked: kicked.filter(|&k| k <= KICK_TIMEOUT),
+        direction_error: wrap_angle(vel.y.atan2(vel.x) - KICK_AIM.y.atan2(KICK_AIM.x)).abs(),
+        speed: vel.norm(),
+        dribbled,
+        moved,
+    }
+}

@@ -121,6 +121,8 @@ pub struct MotionState {
     meetings: Vec<(u8, Vec2)>,
     /// The robots that gave way to the ball.
     giving_way: Vec<u8>,
+    /// The robots taking a resting ball on the dribbler for a kick (`takes_from_front`).
+    taking: Vec<u8>,
     /// (robot id, `KickWay::turn`, the kick target it turned off) of the robots kicking.
     kick_turns: Vec<(u8, f64, Vec2)>,
     in_flight: InFlight,
@@ -140,6 +142,7 @@ impl MotionState {
             detours: Vec::new(),
             meetings: Vec::new(),
             giving_way: Vec::new(),
+            taking: Vec::new(),
             kick_turns: Vec::new(),
             in_flight: InFlight::default(),
         }
@@ -235,6 +238,7 @@ pub fn control(state: &mut MotionState, inputs: Inputs<'_>, config: &MotionConfi
     let mut detours = Vec::with_capacity(world.ours.len());
     let mut meetings = Vec::new();
     let mut giving_way = Vec::new();
+    let mut taking = Vec::new();
     let mut kick_turns = Vec::new();
     let commands: Vec<RobotCommand> = world
         .ours
@@ -246,6 +250,7 @@ pub fn control(state: &mut MotionState, inputs: Inputs<'_>, config: &MotionConfi
                     let memory = Memory {
                         meeting: state.meeting(robot.id),
                         gave_way: state.giving_way.contains(&robot.id),
+                        taking: state.taking.contains(&robot.id),
                         kick_turn: state.kick_turn(robot.id, p.kick_target),
                     };
                     let is_kicker = kicker == Some(robot.id);
@@ -258,6 +263,9 @@ pub fn control(state: &mut MotionState, inputs: Inputs<'_>, config: &MotionConfi
                     }
                     if aim.give_way.is_some() {
                         giving_way.push(robot.id);
+                    }
+                    if aim.taking {
+                        taking.push(robot.id);
                     }
                     if let Some(turn) = aim.kick_turn {
                         kick_turns.push((robot.id, turn, p.kick_target));
@@ -273,6 +281,7 @@ pub fn control(state: &mut MotionState, inputs: Inputs<'_>, config: &MotionConfi
     state.detours = detours;
     state.meetings = meetings;
     state.giving_way = giving_way;
+    state.taking = taking;
     state.kick_turns = kick_turns;
     state
         .in_flight
@@ -435,6 +444,11 @@ struct Aim {
     at_ball: bool,
     /// A kick's way off the plan's direction (`KickWay::turn`), remembered for the next frame.
     kick_turn: Option<f64>,
+    /// Turn about this point (the held ball) instead of driving to `target`: the ball stays
+    /// where it is while the robot swings round it to `orientation`.
+    pivot: Option<Vec2>,
+    /// Taking a resting ball on the dribbler for a kick (`takes_from_front`), remembered.
+    taking: bool,
 }
 
 impl Aim {
@@ -452,6 +466,8 @@ impl Aim {
             avoid_ball: false,
             at_ball: false,
             kick_turn: None,
+            pivot: None,
+            taking: false,
         }
     }
 
@@ -471,6 +487,8 @@ struct Memory {
     meeting: Option<Vec2>,
     gave_way: bool,
     kick_turn: Option<f64>,
+    /// It took the ball from where it was for a kick (`Aim::taking`).
+    taking: bool,
 }
 
 /// The plan's skill made concrete for this frame (`ball_skills` for the ball).
@@ -502,6 +520,7 @@ fn aim(robot: &RobotState, plan: &RobotPlan, frame: &Frame<'_>, memory: Memory) 
         world,
         limits,
         previous_turn: memory.kick_turn,
+        taking: memory.taking,
     };
     // Receiving and dribbling need the dribbler whatever the plan says.
     let dribbler = if plan.dribbler > 0.0 { plan.dribbler } else { 1.0 };
@@ -651,6 +670,8 @@ struct Kicker<'a> {
     limits: &'a MotionLimits,
     /// Last frame's `KickWay::turn`.
     previous_turn: Option<f64>,
+    /// It took the ball from where it was last frame (`Memory::taking`).
+    taking: bool,
 }
 
 fn kick_aim(kicker: &Kicker<'_>, ball: &BallState) -> Aim {
@@ -668,12 +689,40 @@ fn kick_aim(kicker: &Kicker<'_>, ball: &BallState) -> Aim {
         };
     }
     if ball_skills::holding(robot, ball) && ball.z <= ball_skills::FLYING_HEIGHT {
-        return held_kick_aim(robot, plan);
+        // The plan's kick unless a robot right by the ball stands in its way (`kick_way`
+        // then turns it or pulls the ball off first): a ball swung round and kicked into
+        // the robot it rests against stays where it is.
+        let direction = (plan.kick_target - ball.pos).try_normalize(1e-9).unwrap_or(Vec2::x());
+        let others: Vec<Vec2> = other_robots(robot, world).map(|o| o.pos).collect();
+        let way = if gets_away(ball.pos, direction, &others) {
+            KickWay {
+                target: plan.kick_target,
+                speed: plan.kick_speed.max(plan.chip_speed),
+                touch: false,
+                pull: None,
+                turn: None,
+            }
+        } else {
+            kick_way(kicker, ball)
+        };
+        match way.pull {
+            Some(away) => return pull_aim(robot, ball, away),
+            None => return held_kick_aim(kicker, ball, &way),
+        }
     }
     let ahead = ball_ahead(kicker, ball);
     let way = kick_way(kicker, &ahead);
     if let Some(away) = way.pull {
         return pull_aim(robot, &ahead, away);
+    }
+    // Only for the plan's own way: one turned round a robot by the ball is not swung into.
+    if way.turn == Some(0.0) && takes_from_front(kicker, ball) {
+        let step = dribble(robot, ball, Pose::new(ball.pos, robot.orientation), COLLECT_DISTANCE);
+        return Aim {
+            at_ball: true,
+            taking: true,
+            ..Aim::at(step.target, step.orientation, 1.0)
+        };
     }
     let direction = (way.target - ahead.pos).try_normalize(1e-9).unwrap_or(Vec2::zeros());
     let kick_ball = KickBall {
@@ -722,27 +771,89 @@ fn kick_aim(kicker: &Kicker<'_>, ball: &BallState) -> Aim {
 /// the heading (0.05 rad is 0.2 m at 4 m).
 const HELD_KICK_HEADING: f64 = 0.05;
 
-/// A ball held on the dribbler is turned with, not gone round: the robot turns where it
-/// stands (at the carry's angular speed, the dribbler on) until it faces the target, then
-/// kicks. Going round to get behind it let the ball go, and an opponent pressing at the ball
-/// took it while the robot circled (a received pass was never passed on).
-fn held_kick_aim(robot: &RobotState, plan: &RobotPlan) -> Aim {
-    let heading = (plan.kick_target - robot.pos)
+/// A ball held on the dribbler is turned with, not gone round: the robot swings round the
+/// ball (`Aim::pivot`, the dribbler on) until it faces the kick's way, then kicks. Going round to
+/// get behind it let the ball go, and an opponent pressing at the ball took it while the robot
+/// circled; turning on the spot swings the ball round the robot's centre, and the dribbler's
+/// grip holds that only slowly.
+fn held_kick_aim(kicker: &Kicker<'_>, ball: &BallState, way: &KickWay) -> Aim {
+    let Kicker { robot, plan, world, .. } = *kicker;
+    let heading = (way.target - ball.pos)
         .try_normalize(1e-9)
         .unwrap_or_else(|| domain::geometry::unit_from_angle(robot.orientation));
     let orientation = heading.y.atan2(heading.x);
     let ready = domain::geometry::wrap_angle(orientation - robot.orientation).abs() < HELD_KICK_HEADING;
-    let chip = plan.chip_speed > 0.0 && plan.kick_speed <= 0.0;
-    Aim {
-        kick: if ready {
-            plan.kick_speed.max(plan.chip_speed)
-        } else {
-            0.0
-        },
+    let kick = Aim {
+        kick: if ready { way.speed } else { 0.0 },
         carrying: true,
-        chip,
+        chip: plan.chip_speed > 0.0 && plan.kick_speed <= 0.0 && !way.touch,
+        kick_turn: way.turn,
         ..Aim::at(robot.pos, orientation, 1.0)
+    };
+    match swing(robot, ball.pos, orientation, world) {
+        Some(orientation) => Aim {
+            orientation,
+            pivot: Some(ball.pos),
+            ..kick
+        },
+        // No room to swing either way: turn on the spot, slowly (`carrying`).
+        None => kick,
     }
+}
+
+/// A swing round a held ball is clear when the robot's centre keeps this far (m) from every
+/// other robot's along its arc, checked every `SWING_STEP` (rad).
+const SWING_CLEARANCE: f64 = ROBOT_CONTACT + 0.02;
+const SWING_STEP: f64 = 0.2;
+/// A swing the long way round is commanded at most this far ahead (rad): a heading further
+/// than half a turn would be read as the short way.
+const SWING_LEAD: f64 = 2.5;
+
+/// The heading to command for swinging round `center` to `orientation`: the short way if the
+/// robot's centre keeps clear of the other robots along its arc, else the long way if that
+/// does, else none.
+fn swing(robot: &RobotState, center: Vec2, orientation: f64, world: &World) -> Option<f64> {
+    let short = domain::geometry::wrap_angle(orientation - robot.orientation);
+    let arm = robot.pos - center;
+    let clear = |delta: f64| {
+        let steps = (delta.abs() / SWING_STEP).ceil() as usize;
+        (1..=steps).all(|k| {
+            let at = center + domain::geometry::rotate(arm, delta * k as f64 / steps as f64);
+            other_robots(robot, world).all(|o| (o.pos - at).norm() >= SWING_CLEARANCE)
+        })
+    };
+    let long = short - std::f64::consts::TAU.copysign(short);
+    if clear(short) {
+        Some(orientation)
+    } else if clear(long) {
+        Some(robot.orientation + long.clamp(-SWING_LEAD, SWING_LEAD))
+    } else {
+        None
+    }
+}
+
+/// A resting ball with the robot this far round it (rad) from behind, for the kick, is taken
+/// on the dribbler from the robot's side and swung round (`held_kick_aim`) rather than gone
+/// round; one the robot took last frame down to `FRONT_TAKE_KEPT`. Going round a ball from in front costs a second, and the ball is free
+/// for the opponent all that time.
+const FRONT_TAKE_BEARING: f64 = 100.0 * std::f64::consts::PI / 180.0;
+const FRONT_TAKE_KEPT: f64 = 70.0 * std::f64::consts::PI / 180.0;
+
+/// Whether the kick takes the ball from where the robot is (`FRONT_TAKE_BEARING`): in play
+/// only (a set piece's kicker may touch the ball once), a ball on the ground and slow.
+fn takes_from_front(kicker: &Kicker<'_>, ball: &BallState) -> bool {
+    let Kicker { robot, plan, world, .. } = *kicker;
+    if world.game.situation != Situation::Play || rolling(ball) || ball.z > ball_skills::FLYING_HEIGHT {
+        return false;
+    }
+    let (Some(aim), Some(from_ball)) = (
+        (plan.kick_target - ball.pos).try_normalize(1e-9),
+        (robot.pos - ball.pos).try_normalize(1e-9),
+    ) else {
+        return false;
+    };
+    let bearing = (-from_ball.dot(&aim)).clamp(-1.0, 1.0).acos();
+    bearing > FRONT_TAKE_BEARING || (kicker.taking && bearing > FRONT_TAKE_KEPT)
 }
 
 /// A kick as it is made: toward `target` at `speed`; `touch` when it is a touch toward open
@@ -855,14 +966,7 @@ fn kick_way(kicker: &Kicker<'_>, ball_state: &BallState) -> KickWay {
     };
     // ... and a kick's ball gets past the robots next to it (a ball resting against one is
     // not kicked into it).
-    let ball_gets_away = |direction: Vec2| {
-        others.iter().all(|&o| {
-            let along = (o - ball).dot(&direction);
-            along <= 0.0
-                || (o - ball - direction * along.min(KICK_WAY_BALL_PATH)).norm()
-                    >= ROBOT_RADIUS + BALL_RADIUS + TOUCH_INSET
-        })
-    };
+    let ball_gets_away = |direction: Vec2| gets_away(ball, direction, &others);
     // A touch's press stops short of the robots' contact.
     let press_clear = |direction: Vec2| {
         let pressed = ball - direction * PRESSED_CONTACT;
@@ -947,6 +1051,16 @@ fn kick_way(kicker: &Kicker<'_>, ball_state: &BallState) -> KickWay {
     }
 }
 
+/// Whether a ball kicked from `ball` along `direction` gets past the robots at `others`
+/// (none within `KICK_WAY_BALL_PATH` of it along the way).
+fn gets_away(ball: Vec2, direction: Vec2, others: &[Vec2]) -> bool {
+    others.iter().all(|&o| {
+        let along = (o - ball).dot(&direction);
+        along <= 0.0
+            || (o - ball - direction * along.min(KICK_WAY_BALL_PATH)).norm() >= ROBOT_RADIUS + BALL_RADIUS + TOUCH_INSET
+    })
+}
+
 /// A robot this near its target (m), not at the ball (a defender, a marker, a supporter or a
 /// receiver waiting on its spot), holds its ground against opponents.
 const HOLD_GROUND: f64 = 0.3;
@@ -954,6 +1068,9 @@ const HOLD_GROUND: f64 = 0.3;
 /// The command of one robot, and the detour it chose (to try first next frame).
 fn drive(robot: &RobotState, aim: &Aim, frame: &Frame<'_>, state: &MotionState) -> (RobotCommand, Option<Detour>) {
     let (world, rules, config, dt) = (frame.world, &frame.rules, frame.config, frame.dt);
+    if let Some(center) = aim.pivot {
+        return (pivot(robot, center, aim, &frame.limits(), dt + frame.robot_lag), None);
+    }
     let limits = if aim.carrying {
         carry_limits(&frame.limits())
     } else {
@@ -1045,6 +1162,41 @@ fn drive(robot: &RobotState, aim: &Aim, frame: &Frame<'_>, state: &MotionState) 
             },
         });
     (command, detour)
+}
+
+/// A robot swinging round a held ball turns at most this fast (rad/s) and accelerates its
+/// turn at most this hard (rad/s^2): the ball stays put as long as the wheels follow the turn,
+/// and a robot that lags its turn drags the ball sideways.
+const PIVOT_ANGULAR_SPEED: f64 = 6.0;
+const PIVOT_ANGULAR_ACCEL: f64 = 20.0;
+/// It closes a gap to the ball at this rate (1/s).
+const PIVOT_PRESS_GAIN: f64 = 5.0;
+
+/// The command that turns the robot to `aim.orientation` about `center` (a point ahead of
+/// it): in the robot's frame the centre stays where it is, so the sideways speed is the turn
+/// rate times its distance ahead, whatever the heading. The turn is commanded `lead` (s) ahead
+/// (the control period and the robot's lag), so that the robot ramps its turn at the limit.
+fn pivot(robot: &RobotState, center: Vec2, aim: &Aim, limits: &MotionLimits, lead: f64) -> RobotCommand {
+    let limits = MotionLimits {
+        max_angular_speed: limits.max_angular_speed.min(PIVOT_ANGULAR_SPEED),
+        max_angular_accel: limits.max_angular_accel.min(PIVOT_ANGULAR_ACCEL),
+        ..*limits
+    };
+    let angular = turn(robot, aim.orientation, &limits, lead);
+    let ahead = domain::geometry::rotate(center - robot.pos, -robot.orientation)
+        .x
+        .max(0.0);
+    RobotCommand {
+        id: robot.id,
+        // Pressing the front onto the ball as it swings: `holding` counts a ball a little
+        // off the front, and a swing round a ball not touched yet leaves it behind.
+        forward: (ahead - COLLECT_DISTANCE) * PIVOT_PRESS_GAIN,
+        left: -angular * ahead,
+        angular,
+        kick_speed: if aim.chip { 0.0 } else { aim.kick },
+        chip_speed: if aim.chip { aim.kick } else { 0.0 },
+        dribbler: aim.dribbler,
+    }
 }
 
 /// The angular velocity to command: CalcMotion's rotation, re-planned every frame, but no

@@ -1103,6 +1103,7 @@ fn kicker_of<'a>(world: &'a World, plan: &'a RobotPlan, limits: &'a MotionLimits
         world,
         limits,
         previous_turn: None,
+        taking: false,
     }
 }
 
@@ -1193,5 +1194,47 @@ fn a_kick_of_a_rolling_ball_meets_it_on_the_field_facing_its_way() {
         off.abs() < 0.25,
         "faces {faced}, {off} off the way {way:?}, the ball met at {:?}",
         ahead.pos
+    );
+}
+
+/// A robot holding the ball swings round it to kick behind itself: turning, and moving
+/// sideways so that the point where the ball sits does not move (`pivot`); with a robot on
+/// the arc of the short way it swings the long way, and with robots on both arcs it turns on
+/// the spot.
+#[test]
+fn a_robot_holding_the_ball_swings_round_it_clear_of_other_robots() {
+    // (the other robots, which way it turns: +1 counterclockwise, -1 clockwise, 0 on the spot)
+    let check = |theirs: &[Vec2], expect: f64| {
+        let mut w = with_ball(world(Situation::Play, robot_at(0.0, 0.0)), COLLECT_DISTANCE, 0.0);
+        // Facing +x, the kick toward (-3, -0.3): the short way is clockwise.
+        w.theirs = theirs
+            .iter()
+            .enumerate()
+            .map(|(i, p)| robot(i as u8, p.x, p.y))
+            .collect();
+        let plan = Plan {
+            time: 0.0,
+            robots: vec![kick_toward(Vec2::new(-3.0, -0.3))],
+        };
+        let c = command(&w, Some(&plan));
+        let swing = if c.left.abs() > 1e-6 { c.angular.signum() } else { 0.0 };
+        assert_eq!(swing, expect, "{theirs:?}: {c:?}");
+        if expect != 0.0 {
+            // The ball's point (COLLECT_DISTANCE ahead) moves at forward, left + angular * d.
+            let ball_point_speed = Vec2::new(c.forward, c.left + c.angular * COLLECT_DISTANCE).norm();
+            assert!(ball_point_speed < 1e-6, "{theirs:?}: {c:?}");
+        } else {
+            assert!(
+                c.angular.abs() > 0.0 && c.angular.abs() <= ball_skills::CARRY_ANGULAR_SPEED + 1e-9,
+                "{c:?}"
+            );
+        }
+    };
+    check(&[], -1.0);
+    // Clockwise, the robot's centre swings round the ball through (d, d): above it.
+    check(&[Vec2::new(COLLECT_DISTANCE, 0.2)], 1.0);
+    check(
+        &[Vec2::new(COLLECT_DISTANCE, -0.2), Vec2::new(COLLECT_DISTANCE, 0.2)],
+        0.0,
     );
 }
