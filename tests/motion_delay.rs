@@ -140,21 +140,24 @@ fn the_orientation_still_settles_when_the_latency_is_misjudged_by_a_frame() {
 }
 
 /// A game of 11 against 11 (division A, the scripted opponent, the simulator's referee) with
-/// strategy and motion in closed loop at the simulator's default 15 ms command latency: the
-/// longest time (s) any of our robots turned faster than half motion's angular limit, from
-/// the simulator's truth at every physics step.
-fn longest_fast_turn(seconds: f64, seed: u64) -> (f64, u8) {
+/// the playbook and motion in closed loop at the simulator's default 15 ms command latency,
+/// both seeded with `motion_seed` (in the default preset every simulator seed plays the same
+/// game; the seeds of motion's sampled detours and strategy's pass searches make them
+/// differ): the longest time (s) any of our robots turned faster than half motion's angular
+/// limit, from the simulator's truth at every physics step.
+fn longest_fast_turn(seconds: f64, motion_seed: u64) -> (f64, u8) {
     let config = SimulatorConfig {
         division: stack_config::Division::A,
         robots_per_team: 11,
         ..SimulatorConfig::default()
     };
-    let mut sim = Simulator::new(simulator::SimulatorSetup::new(config, TeamColor::Blue), seed);
+    let mut sim = Simulator::new(simulator::SimulatorSetup::new(config, TeamColor::Blue), 14);
     let strategy_config = stack_config::StrategyConfig::default();
     let motion_config = MotionConfig::default();
+    let mut strategy = strategy::Strategy::new(&strategy_config, strategy::limits(&motion_config), motion_seed);
     let fast = motion_config.max_angular_speed / 2.0;
     let mut ball_in_play = domain::BallInPlay::default();
-    let mut state = MotionState::default();
+    let mut state = motion_state(motion_seed);
     let mut fast_since = [None::<f64>; 16];
     let mut longest = (0.0, 0u8);
     let mut next_control = sim.time();
@@ -164,7 +167,7 @@ fn longest_fast_turn(seconds: f64, seed: u64) -> (f64, u8) {
             let referee = domain::Situation::from_referee(&sim.referee_state(), domain::game::Color::Blue);
             let mut world = world_of(&sim, referee);
             world.game.situation = ball_in_play.follow(&world);
-            let plan = strategy::plan(&world, &strategy_config);
+            let (plan, _) = strategy.step(&world, world.time);
             let commands = motion::control(&mut state, inputs(&sim, &world, &plan), &motion_config);
             send_ours(&mut sim, &commands);
         }
@@ -186,7 +189,10 @@ fn longest_fast_turn(seconds: f64, seed: u64) -> (f64, u8) {
 
 /// The robots that spun for tens of seconds against opponents: in a 60 s game none of ours
 /// turns faster than half its angular limit for more than a second (a half turn at that speed
-/// takes a quarter of one).
+/// takes a quarter of one). With the playbook's markers and supporters facing the ball from
+/// their spots (which jump as threats and pass values change) this game had a marker spin
+/// for 1.22 s; over motion seeds 1-30 the median was 0.77 s, 7 games over a second (0.26 s and
+/// 1 now, `docs/BENCHMARKS.md`).
 #[test]
 fn in_a_game_of_11_against_11_no_robot_spins() {
     let (longest, id) = longest_fast_turn(60.0, 14);

@@ -270,6 +270,13 @@ fn attacker_tactic(
     support: &Support,
     debug: &mut Debug,
 ) -> Tactic {
+    // A ball at rest or slow in our defense area is the keeper's: the attacker, which may
+    // not go in, waits at the area's edge nearest it (motion keeps the spot outside). Told to
+    // kick it, it circled the area's edge for seconds, turning at its limit.
+    let slow = scene.ball_speed() < MOVING_BALL;
+    if slow && scene.field.in_our_defense_area(scene.ball.pos, 0.0) {
+        return Tactic::Position { target: scene.ball.pos };
+    }
     let (tactic, aim) = choose_attack(scene, memory, robot, support, debug);
     keep_aim(scene, memory, robot, tactic, aim)
 }

@@ -290,6 +290,50 @@ fn the_keeper_clears_a_ball_resting_in_our_defense_area() {
     assert_eq!(robot_plan(&plan(&scene, 1), 0).skill, Skill::GoTo);
 }
 
+/// A ball resting in our defense area is the keeper's alone: the attacker, which may not go
+/// in, does not try to kick it (it circled the area's edge turning at its limit) but goes to
+/// the area's edge nearest it.
+#[test]
+fn the_attacker_leaves_a_ball_resting_in_our_defense_area_to_the_keeper() {
+    use crate::playbook::roles::Role;
+    let scene = Scene::new(Situation::Play, (-4.0, 0.3));
+    let roles = roles(&scene, 2);
+    let (attacker, _) = *roles.iter().find(|(_, r)| *r == Role::Attacker).expect("an attacker");
+    assert_ne!(attacker, 0, "{roles:?}");
+    let attack = robot_plan(&plan(&scene, 2), attacker);
+    assert_eq!(attack.skill, Skill::GoTo, "{attack:?}");
+    assert!((attack.target - scene.ball).norm() < 1e-9, "{attack:?}");
+    // Rolling out of the area, it is the attacker's to take again.
+    let mut rolling = Scene::new(Situation::Play, (-4.0, 0.3));
+    rolling.ball_vel = Vec2::new(2.0, 0.0);
+    let roles = super::tests::roles(&rolling, 2);
+    let (attacker, _) = *roles.iter().find(|(_, r)| *r == Role::Attacker).expect("an attacker");
+    assert_ne!(robot_plan(&plan(&rolling, 2), attacker).skill, Skill::GoTo);
+}
+
+/// A robot sent to a spot faces the ball from where it is, not from the spot: a marker's or
+/// supporter's spot jumps (the threats' ranks, the pass values change), and a heading worked
+/// out from the spot flipped by half a turn with it. Their robot 3 has the ball; whichever of
+/// ours is sent to a spot on the far side of the ball still faces the ball from its place.
+#[test]
+fn a_robot_on_its_way_to_a_spot_faces_the_ball_from_where_it_is() {
+    let scene = Scene::new(Situation::Play, (-0.39, 1.5));
+    let world = scene.world(1.0);
+    let plan = plan(&scene, 3);
+    let mut checked = 0;
+    for p in plan.robots.iter().filter(|p| p.skill == Skill::GoTo && p.id != 0) {
+        let robot = world.ours.iter().find(|r| r.id == p.id).unwrap();
+        if (p.target - robot.pos).norm() < 0.3 {
+            continue;
+        }
+        let to_ball = scene.ball - robot.pos;
+        let error = domain::geometry::wrap_angle(p.orientation - to_ball.y.atan2(to_ball.x));
+        assert!(error.abs() < 1e-9, "robot {}: {p:?}", p.id);
+        checked += 1;
+    }
+    assert!(checked >= 2, "{plan:?}");
+}
+
 /// With the ball at rest in the field the keeper stands just before the goal's centre on the
 /// ball's line to it (the defenders stand on that line at the edge of the area), wherever the
 /// ball is: straight in front, on a wing, near the goal line.

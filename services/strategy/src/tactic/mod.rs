@@ -98,7 +98,12 @@ pub fn plan(robot: &RobotState, tactic: &Tactic, scene: &Scene) -> RobotPlan {
             kick_speed: speed,
             ..RobotPlan::default()
         },
-        Tactic::Position { target } => go_to(id, target, face(target, ball)),
+        // Facing the ball from where the robot is, not from its spot: the spots of markers
+        // and supporters jump as threats and pass values change, and a heading worked out
+        // from the spot flipped by half a turn with them (robots spun at their limit for a
+        // second and more); from the robot it only turns as the robot moves. At the spot the
+        // two are the same.
+        Tactic::Position { target } => go_to(id, target, face(robot.pos, ball)),
         Tactic::Pose { target, orientation } => go_to(id, target, orientation),
         Tactic::BallPlacer { spot, step } => ball_placer(robot, scene, spot, step),
         Tactic::Off { target } => go_to(id, target, face(target, ball)),
