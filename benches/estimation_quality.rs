@@ -297,13 +297,19 @@ fn ball_truth() -> BallModel {
 }
 
 fn ball_config() -> SimulatorConfig {
-    SimulatorConfig {
+    let mut config = SimulatorConfig {
         preset: preset(),
         division: Division::A,
         robots_per_team: 1,
         scripted_opponent: false,
         ..SimulatorConfig::default()
-    }
+    };
+    // One long half: the trials outlast the default half, and in the break's HALT the robots
+    // (the kicker too) do not act on their commands.
+    config.referee.half_duration_s = 1e6;
+    config.referee.fouls = false;
+    config.referee.no_progress_s = 1e6;
+    config
 }
 
 /// Errors of the ball prediction, per horizon: with the estimator's phase, and always as rolling

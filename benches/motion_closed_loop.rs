@@ -1,10 +1,12 @@
 //! Motion driving simulated robots, over many seeds (the acceptance runs of
-//! `tests/motion_sim.rs` with more statistics): random poses among six moving robots, and passes
-//! intercepted. Prints markdown tables; quality figures are deterministic for the seeds, the
-//! timings are not (the runs share the machine's threads).
+//! `tests/motion_sim.rs` with more statistics): a resting ball kicked from around it, random
+//! poses among six moving robots, and passes intercepted. Prints markdown tables; quality
+//! figures are deterministic for the seeds, the timings are not (the runs share the machine's
+//! threads).
 //!
 //! `cargo bench -p benches --bench motion_closed_loop [-- SEEDS [MOTION_SEED [MOTION_SEEDS]]
-//! [--realistic]]` (default 8 seeds, motion seed 0, one motion seed, the `ideal` simulator;
+//! [--realistic] [--kicks]]` (`--kicks`: the kick table only, a second or two; default 8
+//! seeds, motion seed 0, one motion seed, the `ideal` simulator;
 //! `--realistic`: its `realistic` preset, robots, ball and kicks off the stack's models).
 //! Another motion seed (motion's random
 //! waypoints) plays the same seeds differently, and the figures move by chance: with 32 seeds

@@ -192,7 +192,7 @@ fn longest_fast_turn(seconds: f64, motion_seed: u64) -> (f64, u8) {
 /// takes a quarter of one). With the playbook's markers and supporters facing the ball from
 /// their spots (which jump as threats and pass values change) this game had a marker spin
 /// for 1.22 s; over motion seeds 1-30 the median was 0.77 s, 7 games over a second (0.26 s and
-/// 1 now, `docs/BENCHMARKS.md`).
+/// 1 now, `docs/BENCHMARKS.md`: motion seed 21, a kicker before their area at 1.01 s).
 #[test]
 fn in_a_game_of_11_against_11_no_robot_spins() {
     let (longest, id) = longest_fast_turn(60.0, 14);

@@ -871,20 +871,26 @@ fn kick_held(target: Vec2, opponent: Option<Vec2>) -> (Option<f64>, f64, f64) {
 
 /// A robot with the ball on its dribbler kicks it toward a target to its side or behind it by
 /// turning with the ball, not by going round it: within 2 s, within 6 degrees, the ball never
-/// more than 5 cm from its front meanwhile, also with an opponent standing beside the ball
-/// (off the kick's way: at -90 degrees it would stand in it, and the kick is turned past it).
-/// Before, it let the ball go (0.2 m and more from its front) to get behind it; in games, with
-/// an opponent pressing there, it circled and lost the ball.
+/// more than 5 cm from its front meanwhile, also with an opponent standing beside the ball; at
+/// -90 degrees that opponent stands in the kick's way, and the kick is turned past it (10-45
+/// degrees off the target). Before, it let the ball go (0.2 m and more from its front) to get
+/// behind it; in games, with an opponent pressing there, it circled and lost the ball.
 #[test]
 fn a_robot_holding_the_ball_turns_with_it_and_kicks() {
     let mut failed = Vec::new();
-    for degrees in [45.0_f64, 90.0, 135.0, 180.0, -120.0] {
+    for degrees in [45.0_f64, 90.0, 135.0, 180.0, -120.0, -90.0] {
         let a = degrees.to_radians();
         let target = Vec2::new(3.0 * a.cos(), 3.0 * a.sin());
         for opponent in [None, Some(Vec2::new(0.15, -0.2))] {
             let (at, error, loose) = kick_held(target, opponent);
             println!("target at {degrees} deg, opponent {opponent:?}: kicked at {at:?} s, {error:.1} deg off, ball up to {loose:.3} m from the front");
-            if !at.is_some_and(|t| t <= 2.0) || error > 6.0 || loose > 0.05 {
+            let in_the_way = degrees == -90.0 && opponent.is_some();
+            let aimed = if in_the_way {
+                (10.0..=45.0).contains(&error)
+            } else {
+                error <= 6.0
+            };
+            if !at.is_some_and(|t| t <= 2.0) || !aimed || loose > 0.05 {
                 failed.push(format!(
                     "{degrees} deg {opponent:?}: {at:?} s, {error:.1} deg, {loose:.3} m"
                 ));

@@ -84,6 +84,9 @@ const SIGHTING_MAX_AGE_S: f64 = 0.1;
 /// [`HELD_HIDDEN_MAX_S`].
 const HIDDEN_S: f64 = 0.05;
 pub const HELD_HIDDEN_MAX_S: f64 = 3.0;
+/// A ball whose way ran onto a robot's front is held once unseen for longer than this (s: a
+/// camera period and a little; not in the update before a frame that sees it).
+const CAUGHT_UNSEEN_S: f64 = 0.02;
 /// On a robot's front: its centre this far (m) before the front plate up to this far beyond the
 /// touching distance, within the plate's width and this margin, and moving with the robot
 /// within this speed (m/s).
@@ -91,8 +94,11 @@ const FRONT_BEHIND: f64 = 0.01;
 const FRONT_BEYOND: f64 = 0.03;
 const FRONT_MARGIN: f64 = 0.01;
 const FRONT_RELATIVE_SPEED: f64 = 1.0;
-/// An unseen ball is collected by a front that comes this close (m) to touching it.
+/// An unseen ball is collected by a front that comes this close (m) to touching it ...
 const COLLECT_REACH: f64 = 0.01;
+/// ... at one of this many points of its way between two updates (a 6.5 m/s ball moves 11 cm
+/// a frame; the front's zone is 11 cm deep).
+const COLLECT_STEPS: usize = 8;
 /// A ball seen again within this (m) of where the dribbler holds it is still there.
 const FRONT_TOLERANCE: f64 = 0.05;
 /// Position uncertainty (m) of a ball in a dribbler, and its velocity's (m/s).
@@ -216,7 +222,14 @@ fn collected(pos: Vec2, t: f64, robots: &impl Robots) -> Option<AtFront> {
         color,
         id,
         local: Vec2::new(touching, local.y.clamp(-half_width, half_width)),
+        caught: true,
     })
+}
+
+/// `collected` at the first of `COLLECT_STEPS` points along the straight way from `from` to
+/// `to` (where the unseen ball was predicted at the last update, and now) that a front reaches.
+fn collected_on_way(from: Vec2, to: Vec2, t: f64, robots: &impl Robots) -> Option<AtFront> {
+    (1..=COLLECT_STEPS).find_map(|k| collected(from + (to - from) * (k as f64 / COLLECT_STEPS as f64), t, robots))
 }
 
 /// A detected kick, in capture time and vision coordinates.
@@ -300,6 +313,9 @@ struct AtFront {
     id: u8,
     /// The ball's centre in the robot's frame (x forward).
     local: Vec2,
+    /// Unseen, its way ran onto the front (`collected`): held after `CAUGHT_UNSEEN_S`, not
+    /// only after `HIDDEN_S` (by then a caught pass was coasted through the robot).
+    caught: bool,
 }
 
 /// The track as it was before a velocity change, kept until the change is confirmed.
@@ -357,6 +373,7 @@ impl BallTrack {
         }
         let new_instant = t - self.last_seen >= same_instant;
         let mut motion = self.motion.unwrap_or(Motion::Ground(BallPhase::Rolling));
+        let predicted_from = filter.pos;
         if t > self.t {
             filter.predict(t - self.t, motion, model, cfg.ball_accel_noise);
             if let Some(before) = &mut self.before_kick {
@@ -366,9 +383,12 @@ impl BallTrack {
             }
             motion = motion.at_speed(filter.vel.norm(), model);
         }
-        // Unseen, a ball a robot's front drives onto is in its dribbler from then on.
-        if self.at_front.is_none() && t - self.last_seen > HIDDEN_S {
-            self.at_front = collected(filter.pos, t, robots);
+        // Unseen, a ball a robot's front drives onto is in its dribbler from then on; looked
+        // for along its way since the last update, from the first frame it is not seen: a pass
+        // caught at a few m/s is past the front plate by the time it counts as hidden, and was
+        // coasted on through the receiver (which chased it and lost the ball it held).
+        if self.at_front.is_none() && t > self.last_seen {
+            self.at_front = collected_on_way(predicted_from, filter.pos, t, robots);
         }
         // Hidden in a dribbler since: the ball is where the robot's front is now.
         let held = self
@@ -517,7 +537,12 @@ impl BallTrack {
         let on_front = (ROBOT.front_distance - FRONT_BEHIND..=touching + FRONT_BEYOND).contains(&local.x)
             && local.y.abs() <= ROBOT.front_half_width() + FRONT_MARGIN
             && (filter.vel - pose.vel).norm() < FRONT_RELATIVE_SPEED;
-        on_front.then_some(AtFront { color, id, local })
+        on_front.then_some(AtFront {
+            color,
+            id,
+            local,
+            caught: false,
+        })
     }
 
     /// The robot whose front the ball lies on at `t`: seen there last, or hidden in its
@@ -536,9 +561,9 @@ impl BallTrack {
     /// or one that drove onto it).
     fn hidden_at(&self, t: f64) -> Option<AtFront> {
         let unseen = t - self.last_seen;
-        (unseen > HIDDEN_S && unseen <= HELD_HIDDEN_MAX_S)
-            .then_some(self.at_front)
-            .flatten()
+        let front = self.at_front?;
+        let hidden = unseen > HIDDEN_S || (front.caught && unseen > CAUGHT_UNSEEN_S);
+        (hidden && unseen <= HELD_HIDDEN_MAX_S).then_some(front)
     }
 
     /// Confirms or withdraws a kick, and estimates the kick speed.

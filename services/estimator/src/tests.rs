@@ -705,6 +705,31 @@ fn a_robot_that_drives_onto_a_hidden_ball_carries_it() {
     );
 }
 
+/// A pass at 3 m/s caught on the front of a robot at rest facing it, hidden from the cameras
+/// from 4 cm before the touch on: the world has the ball on the robot's front from the catch
+/// on. Before, the check for a catch waited until the ball had been unseen for three frames,
+/// by which time the coasted ball was past the front plate, and the world sent it on through
+/// the robot at the pass's speed.
+#[test]
+fn a_pass_caught_out_of_sight_is_on_the_receivers_front() {
+    let touch = domain::ROBOT.front_distance + domain::rules::BALL_RADIUS;
+    let truth = move |t: f64| Vec2::new((1.5 - 3.0 * t).max(touch), 0.0);
+    let caught = (1.5 - touch) / 3.0;
+    hidden_run(
+        60,
+        |_| (Vec2::zeros(), 0.0),
+        |_, t| (truth(t).x > touch + 0.04).then(|| truth(t)),
+        |k, est, world| {
+            let t = k as f64 * FRAME_S;
+            if t > caught + 0.03 {
+                let at = est.world_capture_time(t + 100.0);
+                let error = world.ball.map(|b| (b.pos - truth(at)).norm());
+                assert!(error.is_some_and(|e| e < 0.03), "frame {k}: {error:?} {:?}", world.ball);
+            }
+        },
+    );
+}
+
 #[test]
 fn a_ghost_ball_seen_once_never_takes_the_track() {
     // The ball rests at (0.5, 0.5), unseen from frame 20; frame 32 holds one ghost at (-2, 1);

@@ -694,21 +694,29 @@ fn kick_aim(kicker: &Kicker<'_>, ball: &BallState) -> Aim {
         // the robot it rests against stays where it is.
         let direction = (plan.kick_target - ball.pos).try_normalize(1e-9).unwrap_or(Vec2::x());
         let others: Vec<Vec2> = other_robots(robot, world).map(|o| o.pos).collect();
-        let way = if gets_away(ball.pos, direction, &others) {
+        // A way turned last frame stays `kick_way`'s (which keeps it while it is free): on
+        // the edge of `gets_away` the ball's jitter would switch between the two every frame.
+        let turned = kicker.previous_turn.is_some_and(|turn| turn != 0.0);
+        let way = if !turned && gets_away(ball.pos, direction, &others) {
             KickWay {
                 target: plan.kick_target,
                 speed: plan.kick_speed.max(plan.chip_speed),
                 touch: false,
                 pull: None,
-                turn: None,
+                turn: Some(0.0),
             }
         } else {
             kick_way(kicker, ball)
         };
-        match way.pull {
-            Some(away) => return pull_aim(robot, ball, away),
-            None => return held_kick_aim(kicker, ball, &way),
-        }
+        let aim = match way.pull {
+            Some(away) => pull_aim(robot, ball, away),
+            None => held_kick_aim(kicker, ball, &way),
+        };
+        // Still taking it: a ball that slips off mid-swing is taken again, not gone round.
+        return Aim {
+            taking: world.game.situation == Situation::Play,
+            ..aim
+        };
     }
     let ahead = ball_ahead(kicker, ball);
     let way = kick_way(kicker, &ahead);
@@ -790,7 +798,10 @@ fn held_kick_aim(kicker: &Kicker<'_>, ball: &BallState, way: &KickWay) -> Aim {
         kick_turn: way.turn,
         ..Aim::at(robot.pos, orientation, 1.0)
     };
-    match swing(robot, ball.pos, orientation, world) {
+    // In play only: a set piece's kicker swinging round the ball on its dribbler would move
+    // it before the kick (a double touch).
+    let in_play = world.game.situation == Situation::Play;
+    match swing(robot, ball.pos, orientation, world).filter(|_| in_play) {
         Some(orientation) => Aim {
             orientation,
             pivot: Some(ball.pos),
@@ -810,16 +821,24 @@ const SWING_STEP: f64 = 0.2;
 const SWING_LEAD: f64 = 2.5;
 
 /// The heading to command for swinging round `center` to `orientation`: the short way if the
-/// robot's centre keeps clear of the other robots along its arc, else the long way if that
-/// does, else none.
+/// robot's centre keeps clear of the other robots, the areas it may not enter and the walls
+/// along its arc, else the long way if that does, else none.
 fn swing(robot: &RobotState, center: Vec2, orientation: f64, world: &World) -> Option<f64> {
     let short = domain::geometry::wrap_angle(orientation - robot.orientation);
     let arm = robot.pos - center;
+    // The swing bypasses the trajectory's safeguards: its arc keeps the hull out of the areas
+    // it may not enter and the centre inside the walls itself.
+    let boxes = rules::keep_out_boxes(robot, world, ROBOT_RADIUS + 0.01, ROBOT_RADIUS);
+    let (low, high) = rules::allowed_region(world);
+    let may_be_at = |p: Vec2| {
+        let inside = |(lo, hi): &(Vec2, Vec2)| p.x > lo.x && p.x < hi.x && p.y > lo.y && p.y < hi.y;
+        inside(&(low, high)) && !boxes.iter().any(inside)
+    };
     let clear = |delta: f64| {
         let steps = (delta.abs() / SWING_STEP).ceil() as usize;
         (1..=steps).all(|k| {
             let at = center + domain::geometry::rotate(arm, delta * k as f64 / steps as f64);
-            other_robots(robot, world).all(|o| (o.pos - at).norm() >= SWING_CLEARANCE)
+            may_be_at(at) && other_robots(robot, world).all(|o| (o.pos - at).norm() >= SWING_CLEARANCE)
         })
     };
     let long = short - std::f64::consts::TAU.copysign(short);

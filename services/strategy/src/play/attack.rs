@@ -270,15 +270,42 @@ fn attacker_tactic(
     support: &Support,
     debug: &mut Debug,
 ) -> Tactic {
-    // A ball at rest or slow in our defense area is the keeper's: the attacker, which may
-    // not go in, waits at the area's edge nearest it (motion keeps the spot outside). Told to
-    // kick it, it circled the area's edge for seconds, turning at its limit.
-    let slow = scene.ball_speed() < MOVING_BALL;
+    // A ball the keeper clears (slow in our defense area) is the keeper's: the attacker,
+    // which may not go in, waits off the clearance's line on its own side, ready for what
+    // comes out. Told to kick it, it circled the area's edge for seconds, turning at its
+    // limit; waiting at the edge nearest the ball, it stood in the clearance's way.
+    let slow = scene.ball_speed() < crate::tactic::CLEAR_BALL_SPEED;
     if slow && scene.field.in_our_defense_area(scene.ball.pos, 0.0) {
-        return Tactic::Position { target: scene.ball.pos };
+        return Tactic::Position {
+            target: beside_the_clearance(scene, memory, robot),
+        };
     }
     let (tactic, aim) = choose_attack(scene, memory, robot, support, debug);
     keep_aim(scene, memory, robot, tactic, aim)
+}
+
+/// The attacker waits this far out along the keeper's clearance (m) and this far off its
+/// line.
+const CLEARANCE_OUT: f64 = 1.2;
+const CLEARANCE_BESIDE: f64 = 0.6;
+
+/// Where the attacker waits while the keeper clears: beside the clearance's line (the
+/// keeper's last aim, else straight away from our goal), on the attacker's side of it.
+fn beside_the_clearance(scene: &Scene, memory: &Memory, robot: &RobotState) -> Vec2 {
+    let ball = scene.ball.pos;
+    let out = memory
+        .clear_aim
+        .or_else(|| (ball - scene.field.our_goal()).try_normalize(1e-9))
+        .unwrap_or(Vec2::x());
+    let across = Vec2::new(-out.y, out.x);
+    let side = if (robot.pos - ball).dot(&across) >= 0.0 {
+        1.0
+    } else {
+        -1.0
+    };
+    scene
+        .field
+        .clamp(ball + out * CLEARANCE_OUT + across * (side * CLEARANCE_BESIDE), 0.3)
 }
 
 /// What an attacker's kick is aimed at, for keeping its aim.

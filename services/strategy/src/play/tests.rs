@@ -291,18 +291,23 @@ fn the_keeper_clears_a_ball_resting_in_our_defense_area() {
 }
 
 /// A ball resting in our defense area is the keeper's alone: the attacker, which may not go
-/// in, does not try to kick it (it circled the area's edge turning at its limit) but goes to
-/// the area's edge nearest it.
+/// in, does not try to kick it (it circled the area's edge turning at its limit) but waits
+/// out of the area, at least 0.5 m off the keeper's clearance.
 #[test]
 fn the_attacker_leaves_a_ball_resting_in_our_defense_area_to_the_keeper() {
     use crate::playbook::roles::Role;
+    let field = Field::division_b();
     let scene = Scene::new(Situation::Play, (-4.0, 0.3));
     let roles = roles(&scene, 2);
     let (attacker, _) = *roles.iter().find(|(_, r)| *r == Role::Attacker).expect("an attacker");
     assert_ne!(attacker, 0, "{roles:?}");
-    let attack = robot_plan(&plan(&scene, 2), attacker);
+    let resting = plan(&scene, 2);
+    let attack = robot_plan(&resting, attacker);
     assert_eq!(attack.skill, Skill::GoTo, "{attack:?}");
-    assert!((attack.target - scene.ball).norm() < 1e-9, "{attack:?}");
+    assert!(!field.in_our_defense_area(attack.target, ROBOT.radius), "{attack:?}");
+    let clearance = robot_plan(&resting, 0).kick_target;
+    let off = domain::geometry::distance_to_segment(attack.target, scene.ball, clearance);
+    assert!(off >= 0.5, "{off} m off the clearance to {clearance:?}: {attack:?}");
     // Rolling out of the area, it is the attacker's to take again.
     let mut rolling = Scene::new(Situation::Play, (-4.0, 0.3));
     rolling.ball_vel = Vec2::new(2.0, 0.0);

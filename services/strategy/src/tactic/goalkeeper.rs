@@ -10,7 +10,7 @@ use domain::geometry::closest_point_on_segment;
 use domain::{RobotPlan, RobotState, Situation, Skill, Vec2, ROBOT};
 
 /// A ball slower than this (m/s) in our defense area is cleared.
-const CLEAR_BALL_SPEED: f64 = 0.6;
+pub const CLEAR_BALL_SPEED: f64 = 0.6;
 /// A ball heading for the goal mouth (grown by this, m) within this time (s) is blocked.
 const MOUTH_MARGIN: f64 = 0.15;
 const SHOT_HORIZON: f64 = 2.0;

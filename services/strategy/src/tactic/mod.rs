@@ -11,7 +11,7 @@ use domain::{RobotPlan, RobotState, Skill, Vec2};
 
 pub use defense::{defender_spot, mark_spot, wall_spot};
 pub use goalkeeper::keeper_stand;
-pub use goalkeeper::{clear_direction, clear_target, goalkeeper};
+pub use goalkeeper::{clear_direction, clear_target, goalkeeper, CLEAR_BALL_SPEED};
 pub use placer::{ball_placer, PlacerStep};
 
 /// What a robot does this frame.
