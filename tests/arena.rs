@@ -84,10 +84,13 @@ fn a_self_play_game_runs_with_both_teams_played_by_the_stack() {
 fn the_scripted_team_keeps_off_the_ball_when_the_rules_say_so() {
     // In STOP and at our set pieces, counted from a second after the referee's command (the
     // time to get clear of a ball that was near when it came), from the truth. What remains
-    // (about one in 8 minutes of play, 2026-12-23) is a ball that went out, came back off the
-    // wall and rolled at a robot faster than the STOP speed lets it get away.
+    // (about one in 6 minutes of play: 9 in 18 games of 3 minutes, 2026-12-24) is a robot near
+    // the ball when it went out, still inside 0.5 m a second later (our robots round it), or a
+    // ball that came back off the wall and rolled at a robot faster than the STOP speed lets
+    // it get away. Over 36 minutes, so that one game's two do not decide (6 games of 3 minutes
+    // gave 2 or 4 as our stack's world changed a little).
     let mut breaches = Vec::new();
-    for seed in 1..=6 {
+    for seed in 1..=12 {
         let record = play(&against_baseline(seed, 180.0, Side::Scripted(Personality::Balanced))).unwrap();
         breaches.extend(
             record
@@ -105,7 +108,7 @@ fn the_scripted_team_keeps_off_the_ball_when_the_rules_say_so() {
                 .map(|e| format!("seed {seed}: {e}")),
         );
     }
-    assert!(breaches.len() <= 3, "{breaches:#?}");
+    assert!(breaches.len() <= 6, "{breaches:#?}");
 }
 
 #[test]

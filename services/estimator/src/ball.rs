@@ -84,9 +84,9 @@ const SIGHTING_MAX_AGE_S: f64 = 0.1;
 /// [`HELD_HIDDEN_MAX_S`].
 const HIDDEN_S: f64 = 0.05;
 pub const HELD_HIDDEN_MAX_S: f64 = 3.0;
-/// A ball whose way ran onto a robot's front is held once unseen for longer than this (s: a
-/// camera period and a little; not in the update before a frame that sees it).
-const CAUGHT_UNSEEN_S: f64 = 0.02;
+/// A ball whose way ran onto a robot's front is held once unseen for longer than this many
+/// camera periods (a frame missed, and a little).
+const CAUGHT_FRAME_PERIODS: f64 = 1.2;
 /// On a robot's front: its centre this far (m) before the front plate up to this far beyond the
 /// touching distance, within the plate's width and this margin, and moving with the robot
 /// within this speed (m/s).
@@ -222,14 +222,28 @@ fn collected(pos: Vec2, t: f64, robots: &impl Robots) -> Option<AtFront> {
         color,
         id,
         local: Vec2::new(touching, local.y.clamp(-half_width, half_width)),
-        caught: true,
+        caught_after: None,
     })
 }
 
 /// `collected` at the first of `COLLECT_STEPS` points along the straight way from `from` to
-/// `to` (where the unseen ball was predicted at the last update, and now) that a front reaches.
-fn collected_on_way(from: Vec2, to: Vec2, t: f64, robots: &impl Robots) -> Option<AtFront> {
-    (1..=COLLECT_STEPS).find_map(|k| collected(from + (to - from) * (k as f64 / COLLECT_STEPS as f64), t, robots))
+/// `to` (where the unseen ball was at the last update, and is predicted now) that a front
+/// reaches coming from ahead of it (a ball running into a robot's back or side is not on its
+/// front), held once unseen for `caught_after` (s).
+fn collected_on_way(from: Vec2, to: Vec2, t: f64, robots: &impl Robots, caught_after: f64) -> Option<AtFront> {
+    let touching = ROBOT.front_distance + BALL_RADIUS;
+    let from_ahead = |front: &AtFront| {
+        robots
+            .pose(front.color, front.id, t)
+            .is_some_and(|pose| pose.to_local(from).x > touching)
+    };
+    (1..=COLLECT_STEPS)
+        .filter_map(|k| collected(from + (to - from) * (k as f64 / COLLECT_STEPS as f64), t, robots))
+        .find(from_ahead)
+        .map(|front| AtFront {
+            caught_after: Some(caught_after),
+            ..front
+        })
 }
 
 /// A detected kick, in capture time and vision coordinates.
@@ -313,9 +327,9 @@ struct AtFront {
     id: u8,
     /// The ball's centre in the robot's frame (x forward).
     local: Vec2,
-    /// Unseen, its way ran onto the front (`collected`): held after `CAUGHT_UNSEEN_S`, not
-    /// only after `HIDDEN_S` (by then a caught pass was coasted through the robot).
-    caught: bool,
+    /// Unseen, its way ran onto the front (`collected_on_way`): held once unseen this long
+    /// (s), not only after `HIDDEN_S` (by then a caught pass was coasted through the robot).
+    caught_after: Option<f64>,
 }
 
 /// The track as it was before a velocity change, kept until the change is confirmed.
@@ -383,13 +397,6 @@ impl BallTrack {
             }
             motion = motion.at_speed(filter.vel.norm(), model);
         }
-        // Unseen, a ball a robot's front drives onto is in its dribbler from then on; looked
-        // for along its way since the last update, from the first frame it is not seen: a pass
-        // caught at a few m/s is past the front plate by the time it counts as hidden, and was
-        // coasted on through the receiver (which chased it and lost the ball it held).
-        if self.at_front.is_none() && t > self.last_seen {
-            self.at_front = collected_on_way(predicted_from, filter.pos, t, robots);
-        }
         // Hidden in a dribbler since: the ball is where the robot's front is now.
         let held = self
             .hidden_at(t)
@@ -404,6 +411,15 @@ impl BallTrack {
                 .norm_squared()
                 .total_cmp(&(b.pos - filter.pos).norm_squared())
         });
+        // Not seen in this update: a ball whose way since the last one ran onto a robot's
+        // front from ahead of it is caught there (a pass caught at a few m/s is past the
+        // front plate by the time it counts as hidden, and was coasted on through the
+        // receiver, which chased it and lost the ball it held).
+        let seen = nearest.is_some_and(|n| (n.pos - filter.pos).norm() <= cfg.gate_m);
+        if !seen && self.at_front.is_none() {
+            let caught_after = CAUGHT_FRAME_PERIODS * 2.0 * same_instant;
+            self.at_front = collected_on_way(predicted_from, filter.pos, t, robots, caught_after);
+        }
         let Some(nearest) = nearest else { return 0 };
         if (nearest.pos - filter.pos).norm() > cfg.gate_m {
             if t - self.last_seen > BALL_REACQUIRE_S {
@@ -541,7 +557,7 @@ impl BallTrack {
             color,
             id,
             local,
-            caught: false,
+            caught_after: None,
         })
     }
 
@@ -562,7 +578,7 @@ impl BallTrack {
     fn hidden_at(&self, t: f64) -> Option<AtFront> {
         let unseen = t - self.last_seen;
         let front = self.at_front?;
-        let hidden = unseen > HIDDEN_S || (front.caught && unseen > CAUGHT_UNSEEN_S);
+        let hidden = unseen > HIDDEN_S || front.caught_after.is_some_and(|after| unseen > after);
         (hidden && unseen <= HELD_HIDDEN_MAX_S).then_some(front)
     }
 

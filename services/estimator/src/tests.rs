@@ -730,6 +730,43 @@ fn a_pass_caught_out_of_sight_is_on_the_receivers_front() {
     );
 }
 
+/// ... but a ball rolling into the robot's back out of sight is not put on its front, and one
+/// seen rolling across just before the front plate is followed where it goes.
+#[test]
+fn a_ball_hidden_at_a_robots_back_or_seen_passing_its_front_is_not_caught() {
+    let touch = domain::ROBOT.front_distance + domain::rules::BALL_RADIUS;
+    let front = Vec2::new(touch, 0.0);
+    // From behind at 2 m/s, hidden from 0.25 m behind the robot's centre on.
+    let behind = |t: f64| Vec2::new(-1.0 + 2.0 * t, 0.0);
+    hidden_run(
+        50,
+        |_| (Vec2::zeros(), 0.0),
+        |_, t| (behind(t).x < -0.25).then(|| behind(t)),
+        |k, _, world| {
+            // Once its way is past the robot, it is not held at the front.
+            if k as f64 * FRAME_S > 0.65 {
+                let ball = world.ball.map(|b| b.pos);
+                assert!(ball.is_none_or(|b| (b - front).norm() > 0.05), "frame {k}: {ball:?}");
+            }
+        },
+    );
+    // Across the front 5 mm before the plate at 2 m/s, seen all along.
+    let across = move |t: f64| Vec2::new(touch + 0.005, -0.6 + 2.0 * t);
+    hidden_run(
+        36,
+        |_| (Vec2::zeros(), 0.0),
+        |_, t| Some(across(t)),
+        |k, est, world| {
+            let t = k as f64 * FRAME_S;
+            if t > 0.3 {
+                let at = est.world_capture_time(t + 100.0);
+                let error = world.ball.map(|b| (b.pos - across(at)).norm());
+                assert!(error.is_some_and(|e| e < 0.03), "frame {k}: {error:?}");
+            }
+        },
+    );
+}
+
 #[test]
 fn a_ghost_ball_seen_once_never_takes_the_track() {
     // The ball rests at (0.5, 0.5), unseen from frame 20; frame 32 holds one ghost at (-2, 1);

@@ -694,10 +694,11 @@ fn kick_aim(kicker: &Kicker<'_>, ball: &BallState) -> Aim {
         // the robot it rests against stays where it is.
         let direction = (plan.kick_target - ball.pos).try_normalize(1e-9).unwrap_or(Vec2::x());
         let others: Vec<Vec2> = other_robots(robot, world).map(|o| o.pos).collect();
-        // A way turned last frame stays `kick_way`'s (which keeps it while it is free): on
+        // After a turned way the plan's comes back only with `HELD_WAY_MARGIN` to spare: on
         // the edge of `gets_away` the ball's jitter would switch between the two every frame.
         let turned = kicker.previous_turn.is_some_and(|turn| turn != 0.0);
-        let way = if !turned && gets_away(ball.pos, direction, &others) {
+        let margin = if turned { HELD_WAY_MARGIN } else { 0.0 };
+        let way = if gets_away(ball.pos, direction, &others, margin) {
             KickWay {
                 target: plan.kick_target,
                 speed: plan.kick_speed.max(plan.chip_speed),
@@ -798,10 +799,7 @@ fn held_kick_aim(kicker: &Kicker<'_>, ball: &BallState, way: &KickWay) -> Aim {
         kick_turn: way.turn,
         ..Aim::at(robot.pos, orientation, 1.0)
     };
-    // In play only: a set piece's kicker swinging round the ball on its dribbler would move
-    // it before the kick (a double touch).
-    let in_play = world.game.situation == Situation::Play;
-    match swing(robot, ball.pos, orientation, world).filter(|_| in_play) {
+    match swing(robot, ball.pos, orientation, world) {
         Some(orientation) => Aim {
             orientation,
             pivot: Some(ball.pos),
@@ -985,7 +983,7 @@ fn kick_way(kicker: &Kicker<'_>, ball_state: &BallState) -> KickWay {
     };
     // ... and a kick's ball gets past the robots next to it (a ball resting against one is
     // not kicked into it).
-    let ball_gets_away = |direction: Vec2| gets_away(ball, direction, &others);
+    let ball_gets_away = |direction: Vec2| gets_away(ball, direction, &others, 0.0);
     // A touch's press stops short of the robots' contact.
     let press_clear = |direction: Vec2| {
         let pressed = ball - direction * PRESSED_CONTACT;
@@ -1071,14 +1069,18 @@ fn kick_way(kicker: &Kicker<'_>, ball_state: &BallState) -> KickWay {
 }
 
 /// Whether a ball kicked from `ball` along `direction` gets past the robots at `others`
-/// (none within `KICK_WAY_BALL_PATH` of it along the way).
-fn gets_away(ball: Vec2, direction: Vec2, others: &[Vec2]) -> bool {
+/// (none within `KICK_WAY_BALL_PATH` of it along the way), with `margin` (m) to spare.
+fn gets_away(ball: Vec2, direction: Vec2, others: &[Vec2], margin: f64) -> bool {
     others.iter().all(|&o| {
         let along = (o - ball).dot(&direction);
         along <= 0.0
-            || (o - ball - direction * along.min(KICK_WAY_BALL_PATH)).norm() >= ROBOT_RADIUS + BALL_RADIUS + TOUCH_INSET
+            || (o - ball - direction * along.min(KICK_WAY_BALL_PATH)).norm()
+                >= ROBOT_RADIUS + BALL_RADIUS + TOUCH_INSET + margin
     })
 }
+
+/// A held ball's kick goes back to the plan's way after a turned one with this much room (m).
+const HELD_WAY_MARGIN: f64 = 0.02;
 
 /// A robot this near its target (m), not at the ball (a defender, a marker, a supporter or a
 /// receiver waiting on its spot), holds its ground against opponents.
