@@ -824,19 +824,14 @@ const SWING_LEAD: f64 = 2.5;
 fn swing(robot: &RobotState, center: Vec2, orientation: f64, world: &World) -> Option<f64> {
     let short = domain::geometry::wrap_angle(orientation - robot.orientation);
     let arm = robot.pos - center;
-    // The swing bypasses the trajectory's safeguards: its arc keeps the hull out of the areas
-    // it may not enter and the centre inside the walls itself.
-    let boxes = rules::keep_out_boxes(robot, world, ROBOT_RADIUS + 0.01, ROBOT_RADIUS);
-    let (low, high) = rules::allowed_region(world);
-    let may_be_at = |p: Vec2| {
-        let inside = |(lo, hi): &(Vec2, Vec2)| p.x > lo.x && p.x < hi.x && p.y > lo.y && p.y < hi.y;
-        inside(&(low, high)) && !boxes.iter().any(inside)
-    };
+    // The swing bypasses the trajectory's safeguards: its arc keeps to where the robot may
+    // stand (out of the areas it may not enter, inside the walls) itself.
     let clear = |delta: f64| {
         let steps = (delta.abs() / SWING_STEP).ceil() as usize;
         (1..=steps).all(|k| {
             let at = center + domain::geometry::rotate(arm, delta * k as f64 / steps as f64);
-            may_be_at(at) && other_robots(robot, world).all(|o| (o.pos - at).norm() >= SWING_CLEARANCE)
+            rules::may_stand(at, robot, world)
+                && other_robots(robot, world).all(|o| (o.pos - at).norm() >= SWING_CLEARANCE)
         })
     };
     let long = short - std::f64::consts::TAU.copysign(short);
